@@ -1,0 +1,13 @@
+add_library(ddvnb_core
+  app.cc
+  atomic_file.cc
+  camera.cc
+  config.cc
+  image_io.cc
+  log.cc
+  progress.cc
+  se3.cc
+  trajectory_io.cc
+)
+target_link_libraries(ddvnb_core PUBLIC
+  Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp CLI11::CLI11 Threads::Threads)

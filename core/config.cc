@@ -1,0 +1,166 @@
+#include "core/config.h"
+
+#include <functional>
+
+#include "core/atomic_file.h"
+
+namespace ddvnb {
+namespace {
+
+std::vector<std::string> SplitKey(const std::string& key) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return parts;
+}
+
+// Looks `parts` up without creating nodes (const operator[] never inserts).
+YAML::Node Lookup(const YAML::Node& node, const std::vector<std::string>& parts, size_t i) {
+  if (i == parts.size()) return node;
+  if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node child = node[parts[i]];
+  if (!child) return YAML::Node(YAML::NodeType::Undefined);
+  return Lookup(child, parts, i + 1);
+}
+
+std::string Describe(const YAML::Node& node) {
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsMap()) return "a mapping";
+  if (node.IsSequence()) return "a list";
+  return "nothing";
+}
+
+}  // namespace
+
+struct ConfigReader::State {
+  std::string source;
+  YAML::Node root;
+  std::set<std::string> used;      // dotted keys read as values (everything under them is known)
+  std::set<std::string> sections;  // dotted keys read as sections (their keys are checked one by one)
+  std::vector<std::pair<std::string, std::string>> overrides;  // key, assignment as typed
+};
+
+std::pair<std::string, std::string> ParseOverride(const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  const std::string key = assignment.substr(0, eq);
+  if (eq == std::string::npos || key.empty() || key.front() == '.' || key.back() == '.' ||
+      key.find("..") != std::string::npos)
+    throw Error(Cat("--set ", assignment, ": expected dotted.key=value"));
+  return {key, assignment.substr(eq + 1)};
+}
+
+ConfigReader ConfigReader::FromFile(const std::string& path, const std::vector<std::string>& overrides) {
+  return FromString(ReadFile(path), path, overrides);
+}
+
+ConfigReader ConfigReader::FromString(const std::string& yaml, const std::string& source,
+                                      const std::vector<std::string>& overrides) {
+  auto state = std::make_shared<State>();
+  state->source = source;
+  try {
+    state->root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw Error(Cat(source, ":", e.mark.line + 1, ": malformed YAML (", e.msg, ")"));
+  }
+  if (state->root.IsNull()) state->root = YAML::Node(YAML::NodeType::Map);
+  if (!state->root.IsMap()) throw Error(Cat(source, ": expected a mapping of keys at the top level"));
+
+  for (const std::string& assignment : overrides) {
+    const auto [key, text] = ParseOverride(assignment);
+    YAML::Node value;
+    try {
+      value = YAML::Load(text);
+    } catch (const YAML::ParserException& e) {
+      throw Error(Cat("--set ", assignment, ": malformed value (", e.msg, ")"));
+    }
+    const std::vector<std::string> parts = SplitKey(key);
+    YAML::Node node = state->root;
+    for (size_t i = 0; i + 1 < parts.size(); ++i) {
+      if (!node[parts[i]]) node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node child = node[parts[i]];
+      if (!child.IsMap()) throw Error(Cat("--set ", assignment, ": '", parts[i], "' is not a mapping in ", source));
+      node.reset(child);  // rebind (operator= on a YAML::Node would assign the value)
+    }
+    node[parts.back()] = value;
+    state->overrides.emplace_back(key, assignment);
+  }
+  return ConfigReader(std::move(state), "");
+}
+
+ConfigReader::ConfigReader(std::shared_ptr<State> state, std::string prefix)
+    : state_(std::move(state)), prefix_(std::move(prefix)) {}
+
+const std::string& ConfigReader::source() const { return state_->source; }
+
+std::string ConfigReader::Qualified(const std::string& key) const { return prefix_ + key; }
+
+std::string ConfigReader::WhereIs(const std::string& key) const {
+  const std::string full = Qualified(key);
+  for (auto it = state_->overrides.rbegin(); it != state_->overrides.rend(); ++it)
+    if (it->first == full || full.rfind(it->first + ".", 0) == 0 || it->first.rfind(full + ".", 0) == 0)
+      return "--set " + it->second;
+  return state_->source;
+}
+
+YAML::Node ConfigReader::Find(const std::string& key) const {
+  return Lookup(state_->root, SplitKey(Qualified(key)), 0);
+}
+
+YAML::Node ConfigReader::Here() const {
+  return prefix_.empty() ? state_->root : Lookup(state_->root, SplitKey(prefix_.substr(0, prefix_.size() - 1)), 0);
+}
+
+void ConfigReader::MarkUsed(const std::string& key) const { state_->used.insert(Qualified(key)); }
+
+bool ConfigReader::Has(const std::string& key) const {
+  const YAML::Node node = Find(key);
+  return node && !node.IsNull();
+}
+
+ConfigReader ConfigReader::Section(const std::string& key) const {
+  const YAML::Node node = Find(key);
+  if (!node) throw Error(Cat(WhereIs(key), ": missing key '", Qualified(key), "'"));
+  if (!node.IsMap()) ThrowWrongType(node, key, "a mapping");
+  state_->sections.insert(Qualified(key));
+  return ConfigReader(state_, Qualified(key) + ".");
+}
+
+std::vector<std::string> ConfigReader::Keys() const {
+  std::vector<std::string> keys;
+  for (const auto& entry : Here()) keys.push_back(entry.first.as<std::string>());
+  return keys;
+}
+
+void ConfigReader::ThrowWrongType(const YAML::Node& node, const std::string& key, const char* expected) const {
+  throw Error(Cat(WhereIs(key), ": key '", Qualified(key), "' must be ", expected, " (got ", Describe(node), ")"));
+}
+
+void ConfigReader::CheckNoUnknownKeys() const {
+  // A key read as a value is known with everything under it; a key read as a section has its keys checked.
+  const ConfigReader top(state_, "");
+  std::function<void(const YAML::Node&, const std::string&)> check = [&](const YAML::Node& node,
+                                                                        const std::string& path) {
+    for (const auto& entry : node) {
+      const std::string key = path + entry.first.as<std::string>();
+      if (state_->used.count(key)) continue;
+      if (!state_->sections.count(key)) throw Error(Cat(top.WhereIs(key), ": unknown key '", key, "'"));
+      check(entry.second, key + ".");
+    }
+  };
+  check(Here(), prefix_);
+}
+
+std::string ConfigReader::EffectiveYaml() const {
+  YAML::Emitter out;
+  out << state_->root;
+  return std::string(out.c_str()) + "\n";
+}
+
+void ConfigReader::SaveEffective(const std::string& path) const { WriteFileAtomically(path, EffectiveYaml()); }
+
+}  // namespace ddvnb

@@ -1,0 +1,98 @@
+#include "core/image_io.h"
+
+#include <cmath>
+#include <filesystem>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+
+namespace ddvnb {
+namespace {
+
+// Decodes in memory so a missing file and a corrupt one give different messages.
+cv::Mat Decode(const std::string& path, int flags) {
+  const std::string bytes = ReadFile(path);
+  if (bytes.empty()) throw Error(Cat(path, ": empty file"));
+  const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
+  cv::Mat image;
+  try {
+    image = cv::imdecode(encoded, flags);
+  } catch (const cv::Exception& e) {
+    throw Error(Cat(path, ": cannot decode image (", e.msg, ")"));
+  }
+  if (image.empty()) throw Error(Cat(path, ": cannot decode image (truncated or not an image)"));
+  return image;
+}
+
+std::string Extension(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext.empty()) throw Error(Cat(path, ": image file name needs an extension (.png)"));
+  return ext;
+}
+
+void Encode(const std::string& path, const cv::Mat& image) {
+  std::vector<uchar> bytes;
+  if (!cv::imencode(Extension(path), image, bytes)) throw Error(Cat(path, ": cannot encode image"));
+  WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+}
+
+}  // namespace
+
+cv::Mat1f ReadDepthPng(const std::string& path, double depth_scale) {
+  const cv::Mat raw = Decode(path, cv::IMREAD_UNCHANGED);
+  if (raw.depth() != CV_16U || raw.channels() != 1)
+    throw Error(Cat(path, ": depth must be a 16-bit one-channel PNG (got ", raw.channels(), " channel(s) of ",
+                    raw.elemSize1() * 8, " bit)"));
+  cv::Mat1f depth_mm;
+  raw.convertTo(depth_mm, CV_32F, 1.0 / depth_scale);
+  return depth_mm;
+}
+
+int WriteDepthPng(const std::string& path, const cv::Mat1f& depth_mm, double depth_scale) {
+  cv::Mat_<uint16_t> raw(depth_mm.size());
+  int too_deep = 0;
+  for (int v = 0; v < depth_mm.rows; ++v) {
+    for (int u = 0; u < depth_mm.cols; ++u) {
+      const double scaled = std::round(double(depth_mm(v, u)) * depth_scale);
+      if (!(scaled > 0)) {  // also NaN
+        raw(v, u) = 0;
+      } else if (scaled > 65535 || !std::isfinite(scaled)) {
+        raw(v, u) = 0;
+        ++too_deep;
+      } else {
+        raw(v, u) = static_cast<uint16_t>(scaled);
+      }
+    }
+  }
+  Encode(path, raw);
+  return too_deep;
+}
+
+cv::Mat3b ReadColorImage(const std::string& path) {
+  const cv::Mat image = Decode(path, cv::IMREAD_UNCHANGED);
+  if (image.depth() != CV_8U) throw Error(Cat(path, ": frames must be 8-bit images"));
+  cv::Mat3b bgr;
+  switch (image.channels()) {
+    case 1: cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR); break;
+    case 3: bgr = image; break;
+    case 4: cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR); break;
+    default: throw Error(Cat(path, ": unsupported channel count ", image.channels()));
+  }
+  return bgr;
+}
+
+void WriteImage(const std::string& path, const cv::Mat& image) {
+  if (image.empty()) throw Error(Cat(path, ": refusing to write an empty image"));
+  Encode(path, image);
+}
+
+cv::Mat1b ReadMask(const std::string& path) {
+  const cv::Mat image = Decode(path, cv::IMREAD_GRAYSCALE);
+  return cv::Mat1b(image > 0);
+}
+
+}  // namespace ddvnb

@@ -1,0 +1,28 @@
+#pragma once
+// Image and depth files of DESIGN.md: 8-bit colour PNG frames, 16-bit depth PNG with value =
+// round(depth_mm * depth_scale), 0 = invalid. In memory, colour is OpenCV's BGR (CV_8UC3) and depth is
+// camera-space z in mm (CV_32F, 0 = invalid). Writes are atomic.
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace ddvnb {
+
+inline constexpr double kDepthScale = 100.0;                       // 0.01 mm steps
+inline constexpr double kMaxStorableDepthMm = 65535 / kDepthScale;  // 655.35 mm
+
+// Throws Error naming the path when the file is missing, truncated or not a 16-bit one-channel PNG.
+cv::Mat1f ReadDepthPng(const std::string& path, double depth_scale = kDepthScale);
+// Pixels deeper than the 16-bit range are written as 0 (invalid); returns how many. Non-finite or
+// non-positive depths are written as 0 too (they are invalid already).
+int WriteDepthPng(const std::string& path, const cv::Mat1f& depth_mm, double depth_scale = kDepthScale);
+
+// 8-bit colour (grey files are expanded to three channels); throws Error naming the path.
+cv::Mat3b ReadColorImage(const std::string& path);
+// Any 8-bit 1- or 3-channel image, encoded by the extension (PNG for frames).
+void WriteImage(const std::string& path, const cv::Mat& image);
+
+// Single-channel 8-bit mask (non-zero = inside); throws when the file is unreadable.
+cv::Mat1b ReadMask(const std::string& path);
+
+}  // namespace ddvnb

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package ddvnb builds, tests and runs with. Idempotent: when all are present
+# it only checks (no apt-get update), so it costs a second.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libtorch-dev                      # LibTorch 1.13 (CPU)
+  libopencv-dev                     # image IO, video, resize, undistort
+  libeigen3-dev                     # SE(3), geometry
+  libosmesa6-dev                    # offscreen GL renderer
+  libassimp-dev                     # STL/OBJ/PLY import
+  libyaml-cpp-dev                   # configs
+  libcli11-dev                      # command lines
+  libembree-dev                     # fast depth ray casting
+  libnlopt-cxx-dev                  # derivative-free optimisers (registration)
+  libgtest-dev libgmock-dev         # tests
+  libbenchmark-dev                  # benchmarks
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+sudo=""
+[ "$(id -u)" -ne 0 ] && sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

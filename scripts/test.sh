@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The README's test command: installs the Debian packages, configures, builds and runs every test.
+#   scripts/test.sh [BUILD_DIR]      (default: build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+jobs=$(nproc)
+
+bash scripts/install-deps.sh
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=ON
+cmake --build "$build" -j "$jobs"
+# Tests that render or train use the machine's threads themselves; run them one at a time per core.
+DDVNB_THREADS=1 ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 900

@@ -1,0 +1,16 @@
+# Each app's --help lists the contract's subcommands; an unimplemented subcommand or a bad flag exits non-zero.
+function(ddvnb_app_help_test app)
+  add_test(NAME ${app}.help COMMAND ${app} --help)
+  string(REPLACE ";" ".*" pattern "${ARGN}")
+  set_tests_properties(${app}.help PROPERTIES PASS_REGULAR_EXPRESSION "${pattern}")
+  add_test(NAME ${app}.bad_flag COMMAND ${app} --no-such-flag)
+  set_tests_properties(${app}.bad_flag PROPERTIES WILL_FAIL TRUE)
+  add_test(NAME ${app}.no_subcommand COMMAND ${app})
+  set_tests_properties(${app}.no_subcommand PROPERTIES WILL_FAIL TRUE)
+endfunction()
+
+ddvnb_app_help_test(ddvnb-sim airway path render dataset)
+if(DDVNB_WITH_TORCH)
+  ddvnb_app_help_test(ddvnb-train pose depth)
+  ddvnb_app_help_test(ddvnb-infer depth track eval depth-eval)
+endif()

@@ -1,0 +1,112 @@
+#include "core/camera.h"
+
+#include <fstream>
+
+#include <Eigen/LU>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+
+Camera TestCamera() {
+  Camera camera;
+  camera.width = 640;
+  camera.height = 480;
+  camera.fx = 300;
+  camera.fy = 310;
+  camera.cx = 319.5;
+  camera.cy = 239.5;
+  return camera;
+}
+
+TEST(Camera, BackProjectedPixelsProjectBack) {
+  const Camera camera = TestCamera();
+  for (double u : {0.0, 17.25, 319.5, 639.0})
+    for (double v : {0.0, 100.5, 479.0})
+      for (double z : {3.0, 55.5}) {
+        const Eigen::Vector3d p = camera.BackProject({u, v}, z);
+        EXPECT_DOUBLE_EQ(p.z(), z);  // depth is camera-space z, not ray length
+        EXPECT_TRUE(camera.Project(p).isApprox(Eigen::Vector2d(u, v), 1e-12));
+      }
+}
+
+TEST(Camera, RayIsKInverse) {
+  const Camera camera = TestCamera();
+  const Eigen::Vector3d pixel(100, 50, 1);
+  EXPECT_TRUE(camera.Ray({100, 50}).isApprox(camera.K().inverse() * pixel, 1e-12));
+  // The principal point looks straight ahead.
+  EXPECT_TRUE(camera.Ray({319.5, 239.5}).isApprox(Eigen::Vector3d(0, 0, 1), 1e-12));
+}
+
+TEST(Camera, ResizeKeepsTheImageEdgesFixed) {
+  // With integer pixel centres the left image edge is u = -0.5 and the right one u = width - 0.5. Halving the
+  // resolution must keep the same edge rays.
+  const Camera camera = TestCamera();
+  const Camera half = camera.Resized(320, 240);
+  EXPECT_DOUBLE_EQ(half.fx, 150);
+  EXPECT_DOUBLE_EQ(half.cx, 0.5 * (319.5 + 0.5) - 0.5);
+  for (double edge_u : {-0.5, 639.5}) {
+    const Eigen::Vector3d full_ray = camera.Ray({edge_u, 0});
+    const Eigen::Vector3d half_ray = half.Ray({(edge_u + 0.5) * 0.5 - 0.5, 0});
+    EXPECT_NEAR(full_ray.x(), half_ray.x(), 1e-12);
+  }
+}
+
+TEST(Camera, CropThenResizeFollowsTheDesignRule) {
+  const Camera camera = TestCamera();
+  const Camera square = camera.CenterSquare(128);
+  // Crop 480x480 at x0 = 80, then scale by 128 / 480.
+  const double s = 128.0 / 480.0;
+  EXPECT_EQ(square.width, 128);
+  EXPECT_EQ(square.height, 128);
+  EXPECT_DOUBLE_EQ(square.fx, s * 300);
+  EXPECT_DOUBLE_EQ(square.fy, s * 310);
+  EXPECT_DOUBLE_EQ(square.cx, s * (319.5 - 80 + 0.5) - 0.5);
+  EXPECT_DOUBLE_EQ(square.cy, s * (239.5 - 0 + 0.5) - 0.5);
+  // A world point seen by both cameras lands on corresponding pixels.
+  const Eigen::Vector3d point(4, -3, 20);
+  const Eigen::Vector2d full = camera.Project(point);
+  const Eigen::Vector2d small = square.Project(point);
+  EXPECT_NEAR(small.x(), s * (full.x() - 80 + 0.5) - 0.5, 1e-9);
+  EXPECT_NEAR(small.y(), s * (full.y() + 0.5) - 0.5, 1e-9);
+}
+
+TEST(Camera, LoadsYamlWithOptionalFields) {
+  testing::TempDir dir;
+  std::ofstream(dir.Path("camera.yaml")) << "width: 64\nheight: 48\nfx: 30\nfy: 31\ncx: 31.5\ncy: 23.5\n"
+                                             "far: 150\nk1: -0.2\nmask: mask.png\n";
+  const Camera camera = LoadCamera(dir.Path("camera.yaml"));
+  EXPECT_EQ(camera.width, 64);
+  EXPECT_DOUBLE_EQ(camera.fy, 31);
+  EXPECT_DOUBLE_EQ(camera.far_mm, 150);
+  EXPECT_DOUBLE_EQ(camera.distortion[0], -0.2);
+  EXPECT_TRUE(camera.HasDistortion());
+  EXPECT_EQ(camera.mask_path, dir.Path("mask.png"));
+
+  SaveCamera(camera, dir.Path("copy/camera.yaml"));
+  const Camera copy = LoadCamera(dir.Path("copy/camera.yaml"));
+  EXPECT_EQ(copy.K(), camera.K());
+  EXPECT_EQ(copy.distortion, camera.distortion);
+  EXPECT_EQ(std::filesystem::weakly_canonical(copy.mask_path), std::filesystem::weakly_canonical(camera.mask_path));
+}
+
+TEST(Camera, BadYamlNamesFileAndField) {
+  testing::TempDir dir;
+  const std::string path = dir.Path("camera.yaml");
+  std::ofstream(path) << "width: 64\nheight: 48\nfy: 31\ncx: 31.5\ncy: 23.5\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "fx", "missing");
+  std::ofstream(path) << "width: 64\nheight: 48\nfx: -3\nfy: 31\ncx: 31.5\ncy: 23.5\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "fx", "-3");
+  std::ofstream(path) << "width: 64\nheight: 48\nfx: 3\nfy: 31\ncx: 31.5\ncy: 23.5\nfar: 900\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "far");
+  std::ofstream(path) << "width: 64\nheight: 48\nfx: 3\nfy: 31\ncx: 31.5\ncy: 23.5\nfx_typo: 1\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "unknown key 'fx_typo'");
+  EXPECT_ERROR_MENTIONS(LoadCamera(dir.Path("missing.yaml")), "missing.yaml");
+}
+
+}  // namespace
+}  // namespace ddvnb

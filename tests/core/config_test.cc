@@ -1,0 +1,126 @@
+#include "core/config.h"
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+
+constexpr const char* kYaml = R"(
+name: lite
+train:
+  epochs: 10
+  lr: 1.0e-4
+  batch_size: 4
+  amsgrad: false
+widths: [16, 32]
+)";
+
+struct TrainOptions {
+  int epochs = 0;
+  double lr = 0;
+  int batch_size = 0;
+  bool amsgrad = true;
+  int seed = 0;
+};
+
+TrainOptions ReadTrain(const ConfigReader& reader) {
+  const ConfigReader train = reader.Section("train");
+  TrainOptions options;
+  options.epochs = train.Get<int>("epochs");
+  options.lr = train.Get<double>("lr");
+  options.batch_size = train.Get<int>("batch_size");
+  options.amsgrad = train.Get<bool>("amsgrad");
+  options.seed = train.Get<int>("seed", 7);
+  return options;
+}
+
+TEST(Config, ReadsTypedValuesAndDefaults) {
+  const ConfigReader reader = ConfigReader::FromString(kYaml, "lite.yaml");
+  const TrainOptions options = ReadTrain(reader);
+  EXPECT_EQ(options.epochs, 10);
+  EXPECT_DOUBLE_EQ(options.lr, 1e-4);
+  EXPECT_FALSE(options.amsgrad);
+  EXPECT_EQ(options.seed, 7);
+  EXPECT_EQ(reader.Get<std::string>("name"), "lite");
+  EXPECT_EQ(reader.Get<std::vector<int>>("widths"), (std::vector<int>{16, 32}));
+  EXPECT_EQ(reader.Get<int>("train.epochs"), 10);  // dotted paths reach into mappings
+  EXPECT_NO_THROW(reader.CheckNoUnknownKeys());
+}
+
+TEST(Config, TypoedKeyIsNamed) {
+  std::string yaml = kYaml;
+  yaml.insert(yaml.find("  lr:"), "  epocs: 3\n");
+  const ConfigReader reader = ConfigReader::FromString(yaml, "lite.yaml");
+  ReadTrain(reader);
+  reader.Get<std::string>("name");
+  reader.Get<std::vector<int>>("widths");
+  EXPECT_ERROR_MENTIONS(reader.CheckNoUnknownKeys(), "lite.yaml", "unknown key 'train.epocs'");
+}
+
+TEST(Config, UnreadTopLevelSectionIsUnknown) {
+  const ConfigReader reader = ConfigReader::FromString("a: 1\nextra:\n  b: 2\n", "x.yaml");
+  reader.Get<int>("a");
+  EXPECT_ERROR_MENTIONS(reader.CheckNoUnknownKeys(), "x.yaml", "unknown key 'extra'");
+}
+
+TEST(Config, MissingKeyIsNamed) {
+  const ConfigReader reader = ConfigReader::FromString("train:\n  lr: 0.1\n", "pose.yaml");
+  EXPECT_ERROR_MENTIONS(reader.Section("train").Get<int>("epochs"), "pose.yaml", "missing key 'train.epochs'");
+  EXPECT_ERROR_MENTIONS(reader.Section("model"), "pose.yaml", "missing key 'model'");
+}
+
+TEST(Config, WrongTypeIsNamed) {
+  const ConfigReader reader =
+      ConfigReader::FromString("epochs: ten\nlr: [1, 2]\nflag: maybe\nsection: 3\nratio: 2.5\n", "bad.yaml");
+  EXPECT_ERROR_MENTIONS(reader.Get<int>("epochs"), "bad.yaml", "'epochs'", "an integer", "ten");
+  EXPECT_ERROR_MENTIONS(reader.Get<double>("lr"), "bad.yaml", "'lr'", "a number", "a list");
+  EXPECT_ERROR_MENTIONS(reader.Get<bool>("flag"), "bad.yaml", "'flag'", "true or false");
+  EXPECT_ERROR_MENTIONS(reader.Section("section"), "bad.yaml", "'section'", "a mapping");
+  EXPECT_ERROR_MENTIONS(reader.Get<int>("ratio"), "bad.yaml", "an integer", "2.5");
+}
+
+TEST(Config, MalformedYamlNamesTheLine) {
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString("a: 1\nb: [1, 2\n", "broken.yaml"), "broken.yaml", "malformed");
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString("- 1\n- 2\n", "list.yaml"), "list.yaml", "mapping");
+}
+
+TEST(Config, OverridesReplaceAndAreCheckedTheSameWay) {
+  const ConfigReader reader =
+      ConfigReader::FromString(kYaml, "lite.yaml", {"train.epochs=3", "train.lr=0.5", "train.seed=11"});
+  const TrainOptions options = ReadTrain(reader);
+  EXPECT_EQ(options.epochs, 3);
+  EXPECT_DOUBLE_EQ(options.lr, 0.5);
+  EXPECT_EQ(options.seed, 11);
+  reader.Get<std::string>("name");
+  reader.Get<std::vector<int>>("widths");
+  EXPECT_NO_THROW(reader.CheckNoUnknownKeys());
+  // The effective config holds the overrides.
+  const ConfigReader again = ConfigReader::FromString(reader.EffectiveYaml(), "effective.yaml");
+  EXPECT_EQ(again.Get<int>("train.epochs"), 3);
+
+  const ConfigReader typo = ConfigReader::FromString(kYaml, "lite.yaml", {"train.epocs=3"});
+  ReadTrain(typo);
+  typo.Get<std::string>("name");
+  typo.Get<std::vector<int>>("widths");
+  EXPECT_ERROR_MENTIONS(typo.CheckNoUnknownKeys(), "--set train.epocs=3", "unknown key 'train.epocs'");
+
+  const ConfigReader wrong = ConfigReader::FromString(kYaml, "lite.yaml", {"train.epochs=many"});
+  EXPECT_ERROR_MENTIONS(ReadTrain(wrong), "--set train.epochs=many", "an integer");
+}
+
+TEST(Config, MalformedOverrides) {
+  EXPECT_ERROR_MENTIONS(ParseOverride("train.epochs"), "dotted.key=value");
+  EXPECT_ERROR_MENTIONS(ParseOverride("=3"), "dotted.key=value");
+  EXPECT_ERROR_MENTIONS(ParseOverride("a..b=3"), "dotted.key=value");
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString(kYaml, "lite.yaml", {"name.x=1"}), "--set name.x=1", "not a mapping");
+}
+
+TEST(Config, FromFileNamesTheFile) {
+  testing::TempDir dir;
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromFile(dir.Path("nope.yaml")), "nope.yaml");
+}
+
+}  // namespace
+}  // namespace ddvnb

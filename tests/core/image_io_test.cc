@@ -1,0 +1,84 @@
+#include "core/image_io.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/atomic_file.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+
+TEST(ImageIo, DepthRoundTripWithinOneStep) {
+  testing::TempDir dir;
+  cv::Mat1f depth(32, 48);
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) depth(v, u) = 1.0f + 4.123f * u + 7.77f * v;  // a ramp, mm
+  depth(3, 5) = 0.0f;                    // invalid stays invalid
+  depth(4, 5) = std::nanf("");           // NaN is invalid
+  depth(5, 5) = 700.0f;                  // deeper than 655.35 mm
+  const int too_deep = WriteDepthPng(dir.Path("d.png"), depth);
+  EXPECT_EQ(too_deep, 1);
+  const cv::Mat1f back = ReadDepthPng(dir.Path("d.png"));
+  ASSERT_EQ(back.size(), depth.size());
+  for (int v = 0; v < depth.rows; ++v)
+    for (int u = 0; u < depth.cols; ++u) {
+      if ((v == 3 || v == 4 || v == 5) && u == 5) {
+        EXPECT_EQ(back(v, u), 0.0f);
+      } else {
+        EXPECT_NEAR(back(v, u), depth(v, u), 0.5 / kDepthScale + 1e-5);
+      }
+    }
+}
+
+TEST(ImageIo, DepthScaleIsTheDesignOne) {
+  // 12.34 mm must be stored as the integer 1234.
+  testing::TempDir dir;
+  cv::Mat1f depth(1, 1, 12.34f);
+  WriteDepthPng(dir.Path("d.png"), depth);
+  const cv::Mat raw = cv::imread(dir.Path("d.png"), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(raw.type(), CV_16UC1);
+  EXPECT_EQ(raw.at<uint16_t>(0, 0), 1234);
+}
+
+TEST(ImageIo, TruncatedPngIsAClearError) {
+  testing::TempDir dir;
+  WriteDepthPng(dir.Path("d.png"), cv::Mat1f(64, 64, 10.0f));
+  const std::string bytes = ReadFile(dir.Path("d.png"));
+  WriteFileAtomically(dir.Path("cut.png"), bytes.substr(0, bytes.size() / 2));
+  EXPECT_ERROR_MENTIONS(ReadDepthPng(dir.Path("cut.png")), "cut.png", "decode");
+  EXPECT_ERROR_MENTIONS(ReadDepthPng(dir.Path("absent.png")), "absent.png");
+  EXPECT_ERROR_MENTIONS(ReadColorImage(dir.Path("cut.png")), "cut.png");
+}
+
+TEST(ImageIo, EightBitImageIsNotDepth) {
+  testing::TempDir dir;
+  WriteImage(dir.Path("rgb.png"), cv::Mat3b(8, 8, cv::Vec3b(1, 2, 3)));
+  EXPECT_ERROR_MENTIONS(ReadDepthPng(dir.Path("rgb.png")), "rgb.png", "16-bit");
+}
+
+TEST(ImageIo, ColorRoundTripIsExact) {
+  testing::TempDir dir;
+  cv::Mat3b image(16, 24);
+  cv::randu(image, 0, 255);
+  WriteImage(dir.Path("frame.png"), image);
+  const cv::Mat3b back = ReadColorImage(dir.Path("frame.png"));
+  EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0.0);
+}
+
+TEST(ImageIo, WritesLeaveNoTemporaryBehind) {
+  testing::TempDir dir;
+  WriteImage(dir.Path("a/b/frame.png"), cv::Mat3b(4, 4));
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir.Path("a/b"))) {
+    ++files;
+    EXPECT_EQ(entry.path().filename(), "frame.png");
+  }
+  EXPECT_EQ(files, 1);
+}
+
+}  // namespace
+}  // namespace ddvnb
