@@ -5,6 +5,8 @@ add_library(ddvnb_core
   config.cc
   image_io.cc
   log.cc
+  mosaic.cc
+  parallel.cc
   progress.cc
   se3.cc
   trajectory_io.cc

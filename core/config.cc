@@ -103,7 +103,7 @@ std::string ConfigReader::WhereIs(const std::string& key) const {
   const std::string full = Qualified(key);
   for (auto it = state_->overrides.rbegin(); it != state_->overrides.rend(); ++it)
     if (it->first == full || full.rfind(it->first + ".", 0) == 0 || it->first.rfind(full + ".", 0) == 0)
-      return "--set " + it->second;
+      return state_->source + " (--set " + it->second + ")";
   return state_->source;
 }
 

@@ -59,7 +59,7 @@ class ConfigReader {
   YAML::Node Here() const;  // this section's mapping
   void MarkUsed(const std::string& key) const;
   std::string Qualified(const std::string& key) const;
-  // The file name, or "--set KEY=VALUE" when the key came from an override.
+  // The file name, with "(--set KEY=VALUE)" when the key came from an override.
   std::string WhereIs(const std::string& key) const;
   [[noreturn]] void ThrowWrongType(const YAML::Node& node, const std::string& key, const char* expected) const;
 

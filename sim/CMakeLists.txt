@@ -1,2 +1,24 @@
+find_package(assimp REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+add_library(ddvnb_sim
+  airway_generator.cc
+  airway_mesher.cc
+  airway_tree.cc
+  branch_table.cc
+  camera_path.cc
+  dataset_builder.cc
+  depth_renderer.cc
+  frame_shader.cc
+  mesh_io.cc
+  osmesa_renderer.cc
+  raycast_renderer.cc
+  sequence_writer.cc
+  triangle_mesh.cc
+)
+target_link_libraries(ddvnb_sim PUBLIC ddvnb_core PRIVATE assimp::assimp embree PkgConfig::OSMESA)
+
 add_executable(ddvnb-sim ddvnb_sim_main.cc)
-target_link_libraries(ddvnb-sim PRIVATE ddvnb_core)
+target_link_libraries(ddvnb-sim PRIVATE ddvnb_sim)

@@ -1,15 +1,28 @@
 // ddvnb-sim: airway models, bronchoscope paths, virtual bronchoscopy rendering and datasets.
+#include <filesystem>
+
 #include <CLI/CLI.hpp>
 
 #include "core/app.h"
+#include "core/log.h"
+#include "core/trajectory_io.h"
+#include "sim/airway_generator.h"
+#include "sim/branch_table.h"
+#include "sim/camera_path.h"
+#include "sim/dataset_builder.h"
+#include "sim/depth_renderer.h"
+#include "sim/mesh_io.h"
+#include "sim/sequence_writer.h"
+
+namespace fs = std::filesystem;
 
 int main(int argc, char** argv) {
-  ddvnb::ConfigureThreads();
+  const int threads = ddvnb::ConfigureThreads();
   CLI::App app("Virtual bronchoscopy simulator: airways, paths, renderers, datasets", "ddvnb-sim");
   app.require_subcommand(1);
 
   auto* airway = app.add_subcommand("airway", "Make an airway model: DIR/airway.ply + DIR/centerline.yaml");
-  int airway_seed = 0;
+  int64_t airway_seed = 0;
   std::string airway_out, branches;
   ddvnb::ConfigFlags airway_config;
   airway->add_option("--seed", airway_seed, "Patient seed of the procedural generator");
@@ -17,37 +30,93 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   airway->add_option("--out", airway_out, "Output folder")->required();
   ddvnb::AddConfigFlags(airway, &airway_config, /*required=*/false);
-  airway->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-sim airway", "issue #3"); });
+  airway->callback([&] {
+    ddvnb::AirwayGeneratorOptions generator;
+    ddvnb::AirwayMesherOptions mesher;
+    if (!airway_config.path.empty()) {
+      const ddvnb::DatasetOptions options = ddvnb::ReadDatasetOptions(airway_config.Read());
+      generator = options.airway;
+      mesher = options.mesher;
+    }
+    const ddvnb::AirwayTree tree = branches.empty() ? ddvnb::GenerateAirwayTree(generator, uint64_t(airway_seed))
+                                                    : ddvnb::LoadBranchTable(branches);
+    ddvnb::WriteAirway(tree, mesher, airway_out);
+    if (!airway_config.path.empty()) airway_config.Read().SaveEffective((fs::path(airway_out) / "config.yaml").string());
+    ddvnb::LogInfo(ddvnb::Cat("wrote ", airway_out, "/airway.ply and centerline.yaml (", tree.branches.size(),
+                              " branches, ", tree.MaxGeneration(), " generations)"));
+  });
 
   auto* path = app.add_subcommand("path", "Plan a bronchoscope trajectory along the centreline (TUM)");
   std::string path_airway, path_out;
-  int path_seed = 0, path_frames = 300, path_target = -1;
-  double path_fps = 30.0;
-  path->add_option("--airway", path_airway, "Airway folder (airway.ply, centerline.yaml)")->required();
+  int64_t path_seed = 0;
+  ddvnb::PathOptions path_options;
+  ddvnb::ConfigFlags path_config;
+  path->add_option("--airway", path_airway, "Airway folder (centerline.yaml)")->required()->check(CLI::ExistingDirectory);
   path->add_option("--out", path_out, "Output TUM file")->required();
   path->add_option("--seed", path_seed, "Random seed");
-  path->add_option("--frames", path_frames, "Number of poses");
-  path->add_option("--fps", path_fps, "Frame rate");
-  path->add_option("--target", path_target, "Target branch id (default: random)");
-  path->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-sim path", "issue #3"); });
+  ddvnb::AddConfigFlags(path, &path_config, /*required=*/false);
+  auto* frames_flag = path->add_option("--frames", path_options.frames, "Number of poses");
+  auto* fps_flag = path->add_option("--fps", path_options.fps, "Frame rate");
+  auto* target_flag = path->add_option("--target", path_options.target_branch, "Target branch id (default: random)");
+  path->callback([&] {
+    ddvnb::PathOptions options = path_options;
+    if (!path_config.path.empty()) {
+      options = ddvnb::ReadDatasetOptions(path_config.Read()).path;
+      if (*frames_flag) options.frames = path_options.frames;
+      if (*fps_flag) options.fps = path_options.fps;
+      if (*target_flag) options.target_branch = path_options.target_branch;
+    }
+    const ddvnb::AirwayTree tree = ddvnb::LoadCenterline((fs::path(path_airway) / "centerline.yaml").string());
+    ddvnb::PathSummary summary;
+    const ddvnb::Trajectory poses = ddvnb::PlanPath(tree, options, uint64_t(path_seed), &summary);
+    ddvnb::WriteTumTrajectory(path_out, poses, summary.BriefReport());
+    ddvnb::LogInfo(summary.BriefReport());
+  });
 
   auto* render = app.add_subcommand("render", "Render depth (and RGB) at each pose of a trajectory");
-  std::string mesh, poses, camera, render_out, style = "patient";
+  std::string mesh, poses, camera, render_out, style = "patient", backend = "raycast", centerline;
   bool rgb = false;
-  render->add_option("--mesh", mesh, "Airway mesh (STL, OBJ, PLY; world mm)")->required();
-  render->add_option("--poses", poses, "TUM trajectory")->required();
-  render->add_option("--camera", camera, "Camera YAML")->required();
+  int64_t render_seed = 0;
+  render->add_option("--mesh", mesh, "Airway mesh (STL, OBJ, PLY; world mm)")->required()->check(CLI::ExistingFile);
+  render->add_option("--poses", poses, "TUM trajectory")->required()->check(CLI::ExistingFile);
+  render->add_option("--camera", camera, "Camera YAML")->required()->check(CLI::ExistingFile);
   render->add_option("--out", render_out, "Output sequence folder")->required();
   render->add_flag("--rgb", rgb, "Also render realistic frames");
-  render->add_option("--style", style, "Frame style: phantom or patient");
-  render->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-sim render", "issue #3"); });
+  render->add_option("--style", style, "Frame style")->check(CLI::IsMember({"phantom", "patient"}));
+  render->add_option("--seed", render_seed, "Appearance (material) seed");
+  render->add_option("--backend", backend, "Renderer")->check(CLI::IsMember({"raycast", "osmesa"}));
+  render->add_option("--centerline", centerline,
+                     "centerline.yaml for cartilage rings (default: beside the mesh, if there)");
+  render->callback([&] {
+    const ddvnb::Camera cam = ddvnb::LoadCamera(camera);
+    const ddvnb::Trajectory trajectory = ddvnb::ReadTumTrajectory(poses);
+    if (trajectory.empty()) throw ddvnb::Error(ddvnb::Cat(poses, ": no poses"));
+    const ddvnb::TriangleMesh airway_mesh = ddvnb::LoadMesh(mesh);
+    const std::unique_ptr<ddvnb::DepthRenderer> renderer = ddvnb::MakeRenderer(backend, airway_mesh);
+    const std::string rings_file =
+        !centerline.empty() ? centerline : (fs::path(mesh).parent_path() / "centerline.yaml").string();
+    std::vector<ddvnb::RingedSegment> rings;
+    if (fs::exists(rings_file)) rings = ddvnb::RingedSegments(ddvnb::LoadCenterline(rings_file));
+    const ddvnb::Material material = ddvnb::DrawMaterial(style, uint64_t(render_seed));
+    ddvnb::SequenceOptions options;
+    options.rgb = rgb;
+    options.material = &material;
+    options.rings = &rings;
+    options.noise_seed = uint64_t(render_seed);
+    options.threads = threads;
+    ddvnb::LogInfo(ddvnb::WriteSequence(*renderer, cam, trajectory, render_out, options).BriefReport());
+  });
 
   auto* dataset = app.add_subcommand("dataset", "Write cases x sequences of rendered data");
   std::string dataset_out;
   ddvnb::ConfigFlags dataset_config;
   ddvnb::AddConfigFlags(dataset, &dataset_config);
   dataset->add_option("--out", dataset_out, "Dataset root folder")->required();
-  dataset->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-sim dataset", "issue #3"); });
+  dataset->callback([&] {
+    const ddvnb::ConfigReader config = dataset_config.Read();
+    const ddvnb::DatasetOptions options = ddvnb::ReadDatasetOptions(config);
+    ddvnb::LogInfo(ddvnb::BuildDataset(options, dataset_out, config.EffectiveYaml(), threads).BriefReport());
+  });
 
   return ddvnb::RunApp(app, argc, argv);
 }

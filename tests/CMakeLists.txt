@@ -14,4 +14,5 @@ function(ddvnb_add_tests name)
 endfunction()
 
 add_subdirectory(core)
+add_subdirectory(sim)
 add_subdirectory(apps)

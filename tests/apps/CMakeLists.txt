@@ -14,3 +14,5 @@ if(DDVNB_WITH_TORCH)
   ddvnb_app_help_test(ddvnb-train pose depth)
   ddvnb_app_help_test(ddvnb-infer depth track eval depth-eval)
 endif()
+
+add_test(NAME ddvnb-sim.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:ddvnb-sim>)

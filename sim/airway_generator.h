@@ -1,0 +1,36 @@
+#pragma once
+// Procedural human-like airway trees: anatomical trachea, main and lobar bronchi (AIRWAY-FACTS.md), then
+// Kitaoka-style space-filling dichotomous branching below the lobar level. Each seed is a distinct patient.
+#include <cstdint>
+#include <string>
+
+#include "sim/airway_tree.h"
+
+namespace ddvnb {
+
+class ConfigReader;
+
+struct AirwayGeneratorOptions {
+  double trachea_length_min_mm = 100, trachea_length_max_mm = 120;
+  double trachea_diameter_min_mm = 15, trachea_diameter_max_mm = 20;
+  double right_main_angle_min_deg = 20, right_main_angle_max_deg = 30;
+  double left_main_angle_min_deg = 40, left_main_angle_max_deg = 50;
+  int max_generation = 7;               // trachea = 0; at least 6
+  double min_diameter_mm = 1.5;         // stop branching below this
+  double kitaoka_exponent = 2.8;        // n in d1 = d0 r^(1/n)
+  double flow_ratio_min = 0.3, flow_ratio_max = 0.5;  // r of the smaller daughter
+  double length_to_diameter = 3.0;      // branch length ~ 3 x diameter
+  double length_jitter = 0.25;          // relative, uniform +-
+  double plane_rotation_jitter_deg = 20;  // around the 90 deg plane rotation
+  double min_wall_gap_mm = 1.0;         // branches that would touch non-adjacent ones are tried again or cut
+
+  void Check(const std::string& context = "airway") const;
+};
+
+AirwayGeneratorOptions ReadAirwayGeneratorOptions(const ConfigReader& section);
+
+// World frame: LPS-like, x to the patient's left, y posterior, z superior; the trachea's entry is at the
+// origin and it runs down -z.
+AirwayTree GenerateAirwayTree(const AirwayGeneratorOptions& options, uint64_t seed);
+
+}  // namespace ddvnb

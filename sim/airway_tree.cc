@@ -1,0 +1,135 @@
+#include "sim/airway_tree.h"
+
+#include <cmath>
+#include <limits>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/atomic_file.h"
+#include "core/config.h"
+#include "core/error.h"
+
+namespace ddvnb {
+
+double DistanceToSegment(const Eigen::Vector3d& point, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0 ? std::clamp((point - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (point - (a + t * ab)).norm();
+}
+
+void AirwayTree::Check(const std::string& source) const {
+  if (branches.empty()) throw Error(Cat(source, ": airway has no branches"));
+  const int n = static_cast<int>(branches.size());
+  for (int i = 0; i < n; ++i) {
+    const Branch& b = branches[i];
+    if (b.id != i) throw Error(Cat(source, ": branch ", i, " has id ", b.id, " (ids must be 0..", n - 1, ")"));
+    if ((i == 0) != (b.parent < 0))
+      throw Error(Cat(source, ": branch ", i, (i == 0 ? " (the trachea) must have no parent" : " has no parent")));
+    if (b.parent >= n || b.parent >= i)
+      throw Error(Cat(source, ": branch ", i, " has parent ", b.parent, " (parents must come first)"));
+    if (!(std::isfinite(b.radius_mm) && b.radius_mm > 0))
+      throw Error(Cat(source, ": branch ", i, " radius must be > 0 (got ", b.radius_mm, ")"));
+    if (!b.start_mm.allFinite() || !b.end_mm.allFinite() || !(b.Length() > 0))
+      throw Error(Cat(source, ": branch ", i, " must have finite, distinct start and end points"));
+    for (int child : b.children)
+      if (child <= 0 || child >= n || branches[child].parent != i)
+        throw Error(Cat(source, ": branch ", i, " lists child ", child, " whose parent is not ", i));
+  }
+  for (int i = 1; i < n; ++i) {
+    const auto& siblings = branches[branches[i].parent].children;
+    if (std::find(siblings.begin(), siblings.end(), i) == siblings.end())
+      throw Error(Cat(source, ": branch ", i, " is missing from its parent's children"));
+  }
+}
+
+std::vector<int> AirwayTree::Leaves() const {
+  std::vector<int> leaves;
+  for (const Branch& b : branches)
+    if (b.children.empty()) leaves.push_back(b.id);
+  return leaves;
+}
+
+std::vector<int> AirwayTree::RouteTo(int branch_id) const {
+  if (branch_id < 0 || branch_id >= static_cast<int>(branches.size()))
+    throw Error(Cat("airway: no branch ", branch_id, " (the tree has ", branches.size(), ")"));
+  std::vector<int> route;
+  for (int id = branch_id; id >= 0; id = branches[id].parent) route.insert(route.begin(), id);
+  return route;
+}
+
+int AirwayTree::MaxGeneration() const {
+  int generation = 0;
+  for (const Branch& b : branches) generation = std::max(generation, b.generation);
+  return generation;
+}
+
+double AirwayTree::SignedDistance(const Eigen::Vector3d& point) const {
+  double distance = std::numeric_limits<double>::infinity();
+  for (const Branch& b : branches)
+    distance = std::min(distance, DistanceToSegment(point, b.start_mm, b.end_mm) - b.radius_mm);
+  return distance;
+}
+
+namespace {
+YAML::Node VectorNode(const Eigen::Vector3d& v) {
+  YAML::Node node(YAML::NodeType::Sequence);
+  for (int k = 0; k < 3; ++k) node.push_back(v[k]);
+  node.SetStyle(YAML::EmitterStyle::Flow);
+  return node;
+}
+}  // namespace
+
+void SaveCenterline(const AirwayTree& tree, const std::string& path) {
+  YAML::Node root;
+  root["units"] = "mm";
+  for (const Branch& b : tree.branches) {
+    YAML::Node node;
+    node["id"] = b.id;
+    node["parent"] = b.parent;
+    YAML::Node children(YAML::NodeType::Sequence);
+    for (int c : b.children) children.push_back(c);
+    children.SetStyle(YAML::EmitterStyle::Flow);
+    node["children"] = children;
+    node["start"] = VectorNode(b.start_mm);
+    node["end"] = VectorNode(b.end_mm);
+    node["radius"] = b.radius_mm;
+    node["generation"] = b.generation;
+    node["lobe"] = b.lobe;
+    root["branches"].push_back(node);
+  }
+  YAML::Emitter out;
+  out.SetDoublePrecision(9);
+  out << root;
+  WriteFileAtomically(path, std::string(out.c_str()) + "\n");
+}
+
+AirwayTree LoadCenterline(const std::string& path) {
+  const ConfigReader reader = ConfigReader::FromFile(path);
+  reader.Get<std::string>("units", "mm");
+  const YAML::Node list = reader.Get<YAML::Node>("branches");
+  if (!list.IsSequence()) throw Error(Cat(path, ": 'branches' must be a list"));
+  AirwayTree tree;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const ConfigReader branch =
+        ConfigReader::FromString(YAML::Dump(list[i]), Cat(path, ": branches[", i, "]"));
+    Branch b;
+    b.id = branch.Get<int>("id");
+    b.parent = branch.Get<int>("parent");
+    b.children = branch.Get<std::vector<int>>("children");
+    const auto start = branch.Get<std::vector<double>>("start"), end = branch.Get<std::vector<double>>("end");
+    if (start.size() != 3 || end.size() != 3) throw Error(Cat(path, ": branches[", i, "] start/end need 3 numbers"));
+    b.start_mm = Eigen::Vector3d(start[0], start[1], start[2]);
+    b.end_mm = Eigen::Vector3d(end[0], end[1], end[2]);
+    b.radius_mm = branch.Get<double>("radius");
+    b.generation = branch.Get<int>("generation");
+    b.lobe = branch.Get<std::string>("lobe", "");
+    branch.CheckNoUnknownKeys();
+    tree.branches.push_back(b);
+  }
+  reader.CheckNoUnknownKeys();
+  tree.Check(path);
+  return tree;
+}
+
+}  // namespace ddvnb

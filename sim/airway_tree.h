@@ -1,0 +1,47 @@
+#pragma once
+// The airway as a branch graph: each branch a straight segment from its parent's end (or the trachea's
+// entry) to its own end, with a lumen radius. It is what the generator grows, what a branch table describes,
+// what the mesher turns into a surface and what paths follow. Written as centerline.yaml.
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace ddvnb {
+
+struct Branch {
+  int id = 0;
+  int parent = -1;                    // -1 for the trachea
+  std::vector<int> children;
+  Eigen::Vector3d start_mm, end_mm;   // world frame
+  double radius_mm = 0;
+  int generation = 0;                 // trachea 0, main bronchi 1, ...
+  std::string lobe;                   // "trachea", "right", "left", "RUL", ... or "" where unknown
+
+  double Length() const { return (end_mm - start_mm).norm(); }
+  Eigen::Vector3d Direction() const { return (end_mm - start_mm).normalized(); }
+};
+
+struct AirwayTree {
+  std::vector<Branch> branches;  // branches[i].id == i; branches[0] is the trachea
+
+  // Throws Error("<source>: ...") unless ids are 0..n-1, branch 0 is the only root, parents and children agree,
+  // and every radius and length is positive and finite.
+  void Check(const std::string& source) const;
+  std::vector<int> Leaves() const;
+  // Branch ids from the trachea down to `branch_id`.
+  std::vector<int> RouteTo(int branch_id) const;
+  int MaxGeneration() const;
+
+  // Signed distance (mm) to the lumen wall of the union of the branches as capsules: negative inside.
+  double SignedDistance(const Eigen::Vector3d& point_mm) const;
+};
+
+// centerline.yaml: `branches:` list of {id, parent, children, start, end, radius, generation, lobe}.
+void SaveCenterline(const AirwayTree& tree, const std::string& path);
+AirwayTree LoadCenterline(const std::string& path);
+
+// Distance from `point` to the segment [a, b].
+double DistanceToSegment(const Eigen::Vector3d& point, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
+}  // namespace ddvnb

@@ -1,0 +1,52 @@
+#pragma once
+// Bronchoscope trajectories: from the trachea along the centreline into a target branch, as a smooth spline
+// inside the lumen with a margin from the wall, looking ahead along the path with hand jitter and roll, at a
+// varying speed with pauses at carinas and small back-and-forth motions, as clinicians drive a scope.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/trajectory_io.h"
+#include "sim/airway_tree.h"
+
+namespace ddvnb {
+
+class ConfigReader;
+
+struct PathOptions {
+  int frames = 300;
+  double fps = 30;
+  int target_branch = -1;              // -1: a random leaf of generation >= 3 where possible
+  std::string side = "any";            // random targets in the "right" or "left" lung, or "any"
+  double speed_min_mm_s = 3, speed_max_mm_s = 15;
+  double start_depth_mm = 15;          // first pose, below the trachea's entry
+  double wall_margin_mm = 2.0;         // camera centre at least this far from the wall; the route ends before
+                                       // the first branch narrower than this plus scope_clearance_mm
+  double scope_clearance_mm = 0.5;
+  double lateral_wander = 0.4;         // off-axis wander, as a fraction of the free radius
+  double look_ahead_mm = 8;            // the camera looks at the path this far ahead
+  double jitter_deg = 2.5;             // hand tremor of the viewing direction
+  double roll_deg = 25;                // slow roll around the optical axis
+  double pause_probability = 0.5;      // at each carina
+  double pause_s = 0.8;
+  double backup_probability = 0.3;     // at each carina, after a pause
+  double backup_mm = 4;
+
+  void Check(const std::string& context = "path") const;
+};
+
+PathOptions ReadPathOptions(const ConfigReader& section);
+
+struct PathSummary {
+  std::vector<int> route;             // branch ids, trachea first (cut where branches get too narrow)
+  int requested_target = -1;
+  double travelled_mm = 0;
+  double min_wall_clearance_mm = 0;   // of the camera centre, from the tree's signed distance
+  int pauses = 0, backups = 0;
+  bool reached_target = false;
+  std::string BriefReport() const;
+};
+
+Trajectory PlanPath(const AirwayTree& tree, const PathOptions& options, uint64_t seed, PathSummary* summary = nullptr);
+
+}  // namespace ddvnb

@@ -1,0 +1,181 @@
+#include "sim/dataset_builder.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include <yaml-cpp/yaml.h>
+
+#include "core/atomic_file.h"
+#include "core/config.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/log.h"
+#include "sim/depth_renderer.h"
+#include "sim/frame_shader.h"
+#include "sim/mesh_io.h"
+#include "sim/sequence_writer.h"
+
+namespace ddvnb {
+namespace fs = std::filesystem;
+
+namespace {
+uint64_t Mix(uint64_t a, uint64_t b) {
+  uint64_t x = a ^ (b + 0x9e3779b97f4a7c15ull + (a << 6) + (a >> 2));
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+std::string IndexedName(const char* prefix, int index) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%s_%03d", prefix, index);
+  return name;
+}
+}  // namespace
+
+uint64_t CaseSeed(uint64_t dataset_seed, int case_index) { return Mix(dataset_seed, uint64_t(case_index) + 1); }
+uint64_t SequenceSeed(uint64_t case_seed, int sequence_index) { return Mix(case_seed, uint64_t(sequence_index) + 1001); }
+
+void DatasetOptions::Check(const std::string& context) const {
+  CheckOption(cases >= 1, context, "dataset.cases", "must be >= 1", cases);
+  CheckOption(sequences_per_case >= 1, context, "dataset.sequences_per_case", "must be >= 1", sequences_per_case);
+  CheckOption(style == "patient" || style == "phantom", context, "dataset.style", "must be patient or phantom", style);
+  CheckOption(rgb || depth, context, "dataset.rgb", "or dataset.depth must be true", rgb);
+  CheckOption(intrinsics_jitter >= 0 && intrinsics_jitter < 0.5, context, "dataset.intrinsics_jitter",
+              "must be in [0, 0.5)", intrinsics_jitter);
+  CheckOption(backend == "raycast" || backend == "osmesa", context, "dataset.backend", "must be raycast or osmesa",
+              backend);
+  camera.Check(context + " (camera)");
+  airway.Check(context + " (airway)");
+  mesher.Check(context + " (mesher)");
+  path.Check(context + " (path)");
+}
+
+DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
+  DatasetOptions o;
+  const ConfigReader dataset = config.Section("dataset");
+  o.cases = dataset.Get<int>("cases");
+  o.sequences_per_case = dataset.Get<int>("sequences_per_case");
+  o.seed = static_cast<uint64_t>(dataset.Get<int64_t>("seed"));
+  o.style = dataset.Get<std::string>("style", o.style);
+  o.rgb = dataset.Get<bool>("rgb", o.rgb);
+  o.depth = dataset.Get<bool>("depth", o.depth);
+  const fs::path camera_path(dataset.Get<std::string>("camera"));
+  const fs::path config_dir = fs::path(config.source()).parent_path();
+  o.camera = LoadCamera((camera_path.is_absolute() ? camera_path : config_dir / camera_path).string());
+  if (dataset.Has("image_size")) {
+    const int size = dataset.Get<int>("image_size");
+    CheckOption(size >= 8 && size <= 4096, config.source(), "dataset.image_size", "must be in [8, 4096]", size);
+    o.camera = o.camera.CenterSquare(size);
+  }
+  o.intrinsics_jitter = dataset.Get<double>("intrinsics_jitter", o.intrinsics_jitter);
+  o.backend = dataset.Get<std::string>("backend", o.backend);
+  if (config.Has("airway")) o.airway = ReadAirwayGeneratorOptions(config.Section("airway"));
+  if (config.Has("mesher")) o.mesher = ReadAirwayMesherOptions(config.Section("mesher"));
+  if (config.Has("path")) o.path = ReadPathOptions(config.Section("path"));
+  config.CheckNoUnknownKeys();
+  o.Check(config.source());
+  return o;
+}
+
+TriangleMesh WriteAirway(const AirwayTree& tree, const AirwayMesherOptions& options, const std::string& dir) {
+  AirwayMesherSummary summary;
+  TriangleMesh mesh = MeshAirway(tree, options, &summary);
+  LogInfo(summary.BriefReport());
+  SavePly(mesh, (fs::path(dir) / "airway.ply").string());
+  SaveCenterline(tree, (fs::path(dir) / "centerline.yaml").string());
+  return mesh;
+}
+
+std::string DatasetSummary::BriefReport() const {
+  return Cat("dataset: ", cases, " cases, ", sequences, " sequences, ", frames, " frames in ", seconds, " s (",
+             seconds > 0 ? frames / seconds : 0.0, " frames/s)");
+}
+
+DatasetSummary BuildDataset(const DatasetOptions& options, const std::string& root, const std::string& effective_yaml,
+                            int threads) {
+  options.Check();
+  const auto start = std::chrono::steady_clock::now();
+  fs::create_directories(root);
+  DatasetSummary summary;
+  YAML::Node cases_node(YAML::NodeType::Sequence);
+  for (int c = 0; c < options.cases; ++c) {
+    const uint64_t case_seed = CaseSeed(options.seed, c);
+    const std::string case_name = IndexedName("case", c);
+    const fs::path case_dir = fs::path(root) / case_name;
+    LogInfo(Cat(case_name, ": growing and meshing the airway"));
+    const AirwayTree tree = GenerateAirwayTree(options.airway, case_seed);
+    const TriangleMesh mesh = WriteAirway(tree, options.mesher, case_dir.string());
+    const std::unique_ptr<DepthRenderer> renderer = MakeRenderer(options.backend, mesh);
+    const Material material = DrawMaterial(options.style, case_seed);
+    const std::vector<RingedSegment> rings = RingedSegments(tree);
+    YAML::Node case_node;
+    case_node["name"] = case_name;
+    case_node["seed"] = case_seed;
+    case_node["branches"] = tree.branches.size();
+    case_node["faces"] = mesh.faces.size();
+    for (int s = 0; s < options.sequences_per_case; ++s) {
+      const uint64_t sequence_seed = SequenceSeed(case_seed, s);
+      const std::string sequence_name = IndexedName("seq", s);
+      PathSummary path_summary;
+      const Trajectory poses = PlanPath(tree, options.path, sequence_seed, &path_summary);
+      Camera camera = options.camera;
+      std::mt19937_64 rng(sequence_seed);
+      const double focal_scale =
+          1 + std::uniform_real_distribution<double>(-options.intrinsics_jitter, options.intrinsics_jitter)(rng);
+      camera.fx *= focal_scale;
+      camera.fy *= focal_scale;
+      SequenceOptions sequence_options;
+      sequence_options.depth = options.depth;
+      sequence_options.rgb = options.rgb;
+      sequence_options.material = &material;
+      sequence_options.rings = &rings;
+      sequence_options.noise_seed = sequence_seed;
+      sequence_options.threads = threads;
+      const SequenceSummary written =
+          WriteSequence(*renderer, camera, poses, (case_dir / sequence_name).string(), sequence_options);
+      LogInfo(Cat(case_name, "/", sequence_name, ": ", path_summary.BriefReport(), "; ", written.BriefReport()));
+      YAML::Node sequence_node;
+      sequence_node["name"] = sequence_name;
+      sequence_node["seed"] = sequence_seed;
+      sequence_node["target_branch"] = path_summary.route.back();
+      sequence_node["frames"] = written.frames;
+      sequence_node["fx"] = camera.fx;
+      case_node["sequences"].push_back(sequence_node);
+      ++summary.sequences;
+      summary.frames += written.frames;
+    }
+    cases_node.push_back(case_node);
+    ++summary.cases;
+  }
+  YAML::Node meta;
+  meta["generator_version"] = kGeneratorVersion;
+  meta["domain"] = options.rgb ? (options.depth ? "real-style frames (X) + virtual depth and poses (Z)"
+                                                : "real-style frames (X)")
+                               : "virtual depth and poses (Z)";
+  meta["style"] = options.style;
+  meta["seed"] = options.seed;
+  meta["width"] = options.camera.width;
+  meta["height"] = options.camera.height;
+  const Camera& k = options.camera;
+  YAML::Node intrinsics(YAML::NodeType::Sequence);
+  for (double value : {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0}) intrinsics.push_back(value);
+  intrinsics.SetStyle(YAML::EmitterStyle::Flow);
+  meta["K"] = intrinsics;
+  meta["intrinsics_jitter"] = options.intrinsics_jitter;
+  meta["depth_scale"] = kDepthScale;
+  meta["z_max"] = options.camera.far_mm;
+  meta["fps"] = options.path.fps;
+  meta["cases"] = cases_node;
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  out << meta;
+  WriteFileAtomically((fs::path(root) / "config.yaml").string(), effective_yaml);
+  WriteFileAtomically((fs::path(root) / "dataset.yaml").string(), std::string(out.c_str()) + "\n");
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace ddvnb

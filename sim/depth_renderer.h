@@ -1,0 +1,33 @@
+#pragma once
+// The interface both rendering backends implement: what the camera sees of the airway surface at a pose.
+// Depth is camera-space z in mm (not ray length), 0 where no surface lies within [near, far]. Renderers never
+// depend on face orientation. Const methods are safe to call from several threads at once.
+#include <memory>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "core/camera.h"
+#include "sim/triangle_mesh.h"
+
+namespace ddvnb {
+
+// A geometry buffer: what shading needs besides the pose.
+struct SurfaceView {
+  cv::Mat1f depth_mm;    // 0 = no surface
+  cv::Mat3f normal_cam;  // unit normals in the camera frame, facing the camera; 0 where depth is 0
+};
+
+class DepthRenderer {
+ public:
+  virtual ~DepthRenderer() = default;
+  virtual cv::Mat1f RenderDepth(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const = 0;
+  virtual SurfaceView RenderSurface(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const = 0;
+  virtual std::string Name() const = 0;
+};
+
+// "raycast" (Embree; fast, thread-safe) or "osmesa" (offscreen OpenGL). Throws Error for another name.
+std::unique_ptr<DepthRenderer> MakeRenderer(const std::string& backend, const TriangleMesh& mesh);
+
+}  // namespace ddvnb

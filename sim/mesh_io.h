@@ -1,0 +1,19 @@
+#pragma once
+// Airway meshes on disk: STL, OBJ and PLY in world millimetres via assimp; PLY out (binary, indexed, shared
+// vertices, so a watertight surface stays watertight by index).
+#include <string>
+
+#include "sim/triangle_mesh.h"
+
+namespace ddvnb {
+
+// Loads every mesh of the file into one, welds vertices at identical positions (STL repeats them per face)
+// and checks it (no faces, non-finite vertices, unreadable file: Error naming the path).
+TriangleMesh LoadMesh(const std::string& path);
+// Binary little-endian PLY, written atomically.
+void SavePly(const TriangleMesh& mesh, const std::string& path);
+
+// Merges vertices with bit-identical positions and drops faces that become degenerate.
+void WeldVertices(TriangleMesh* mesh);
+
+}  // namespace ddvnb

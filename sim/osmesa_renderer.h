@@ -1,0 +1,30 @@
+#pragma once
+// The OpenGL backend: OSMesa (llvmpipe) offscreen rendering into a float framebuffer whose fragment shader writes
+// the exact camera-space z and the camera-frame normal (not a raw z-buffer). The projection is built from K with
+// pixel centres at integer coordinates. Calls are serialised on one context (GL contexts are per thread).
+#include <memory>
+#include <mutex>
+
+#include "sim/depth_renderer.h"
+
+namespace ddvnb {
+
+class OsmesaRenderer : public DepthRenderer {
+ public:
+  explicit OsmesaRenderer(const TriangleMesh& mesh);
+  ~OsmesaRenderer() override;
+
+  cv::Mat1f RenderDepth(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const override;
+  SurfaceView RenderSurface(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const override;
+  std::string Name() const override { return "osmesa"; }
+
+  // The clip-from-camera matrix for K (OpenCV camera frame, GL window row r = image row v = r).
+  static Eigen::Matrix4f Projection(const Camera& camera);
+
+ private:
+  struct Context;
+  std::unique_ptr<Context> context_;
+  mutable std::mutex mutex_;
+};
+
+}  // namespace ddvnb

@@ -1,0 +1,109 @@
+#include "sim/raycast_renderer.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <embree3/rtcore.h>
+
+#include "core/error.h"
+
+namespace ddvnb {
+
+RaycastRenderer::RaycastRenderer(const TriangleMesh& mesh) {
+  mesh.Check("raycast renderer");
+  // One internal thread: callers parallelise over frames or registrations, not inside one render.
+  device_ = rtcNewDevice("threads=1");
+  if (!device_) throw Error("raycast renderer: cannot create an Embree device");
+  scene_ = rtcNewScene(device_);
+  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                               3 * sizeof(float), mesh.vertices.size()));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                 3 * sizeof(unsigned), mesh.faces.size()));
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) std::memcpy(vertices + 3 * i, mesh.vertices[i].data(), 12);
+  for (size_t i = 0; i < mesh.faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) indices[3 * i + k] = static_cast<unsigned>(mesh.faces[i][k]);
+  rtcCommitGeometry(geometry);
+  rtcAttachGeometry(scene_, geometry);
+  rtcReleaseGeometry(geometry);
+  rtcCommitScene(scene_);
+  if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw Error("raycast renderer: Embree failed to build the scene");
+}
+
+RaycastRenderer::~RaycastRenderer() {
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+template <bool kWithNormals>
+void RaycastRenderer::Render(const Camera& camera, const Eigen::Isometry3d& world_from_cam, cv::Mat1f* depth,
+                             cv::Mat3f* normals) const {
+  camera.Check("render camera");
+  if (!world_from_cam.matrix().allFinite()) throw Error("render: pose is not finite");
+  *depth = cv::Mat1f::zeros(camera.height, camera.width);
+  if (kWithNormals) *normals = cv::Mat3f::zeros(camera.height, camera.width);
+  const Eigen::Matrix3f rotation = world_from_cam.linear().cast<float>();
+  const Eigen::Vector3f origin = world_from_cam.translation().cast<float>();
+  const float inv_fx = float(1 / camera.fx), inv_fy = float(1 / camera.fy);
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  // 4x4 pixel tiles: neighbouring rays traverse the same nodes.
+  for (int v0 = 0; v0 < camera.height; v0 += 4) {
+    for (int u0 = 0; u0 < camera.width; u0 += 4) {
+      alignas(64) RTCRayHit16 packet;
+      alignas(64) int valid[16];
+      for (int i = 0; i < 16; ++i) {
+        const int u = u0 + (i & 3), v = v0 + (i >> 2);
+        valid[i] = (u < camera.width && v < camera.height) ? -1 : 0;
+        // The direction has camera z = 1, so the hit distance t is the camera-space depth.
+        const Eigen::Vector3f direction =
+            rotation * Eigen::Vector3f((u - float(camera.cx)) * inv_fx, (v - float(camera.cy)) * inv_fy, 1.0f);
+        packet.ray.org_x[i] = origin.x();
+        packet.ray.org_y[i] = origin.y();
+        packet.ray.org_z[i] = origin.z();
+        packet.ray.dir_x[i] = direction.x();
+        packet.ray.dir_y[i] = direction.y();
+        packet.ray.dir_z[i] = direction.z();
+        packet.ray.tnear[i] = float(camera.near_mm);
+        packet.ray.tfar[i] = float(camera.far_mm);
+        packet.ray.time[i] = 0;
+        packet.ray.mask[i] = ~0u;
+        packet.ray.id[i] = i;
+        packet.ray.flags[i] = 0;
+        packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      }
+      rtcIntersect16(valid, scene_, &context, &packet);
+      for (int i = 0; i < 16; ++i) {
+        if (!valid[i] || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+        const int u = u0 + (i & 3), v = v0 + (i >> 2);
+        (*depth)(v, u) = packet.ray.tfar[i];
+        if (kWithNormals) {
+          Eigen::Vector3f normal = rotation.transpose() *
+                                   Eigen::Vector3f(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]);
+          normal.normalize();
+          const Eigen::Vector3f ray((u - float(camera.cx)) * inv_fx, (v - float(camera.cy)) * inv_fy, 1.0f);
+          if (normal.dot(ray) > 0) normal = -normal;  // face the camera whatever the winding
+          (*normals)(v, u) = cv::Vec3f(normal.x(), normal.y(), normal.z());
+        }
+      }
+    }
+  }
+}
+
+cv::Mat1f RaycastRenderer::RenderDepth(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const {
+  cv::Mat1f depth;
+  Render<false>(camera, world_from_cam, &depth, nullptr);
+  return depth;
+}
+
+SurfaceView RaycastRenderer::RenderSurface(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const {
+  SurfaceView view;
+  Render<true>(camera, world_from_cam, &view.depth_mm, &view.normal_cam);
+  return view;
+}
+
+}  // namespace ddvnb

@@ -1,0 +1,102 @@
+#include "sim/sequence_writer.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/image_io.h"
+#include "core/log.h"
+#include "core/mosaic.h"
+#include "core/parallel.h"
+#include "core/progress.h"
+#include "core/se3.h"
+#include "core/trajectory_io.h"
+
+namespace ddvnb {
+
+std::string FrameName(int index) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.png", index);
+  return name;
+}
+
+std::string SequenceSummary::BriefReport() const {
+  return Cat("sequence: ", frames, " frames in ", seconds, " s (", seconds > 0 ? frames / seconds : 0.0,
+             " frames/s), ", empty_frames, " empty frames, ", too_deep_pixels, " pixels beyond 655.35 mm");
+}
+
+SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camera, const Trajectory& poses,
+                              const std::string& out_dir, const SequenceOptions& options) {
+  camera.Check("camera");
+  if (poses.empty()) throw Error(Cat(out_dir, ": no poses to render"));
+  for (size_t i = 0; i < poses.size(); ++i)
+    if (!IsValidPose(poses[i].world_from_cam, 1e-6))
+      throw Error(Cat(out_dir, ": pose ", i, " is not a finite rigid transform"));
+  if (options.rgb && (!options.material || !options.rings)) throw Error("sequence: rgb needs a material");
+  const auto start = std::chrono::steady_clock::now();
+  namespace fs = std::filesystem;
+  fs::create_directories(out_dir);
+  std::atomic<int> too_deep{0}, empty{0}, done{0};
+  // Six evenly spaced frames (and their depth) make the sequence's preview.png.
+  constexpr int kPreviewFrames = 6;
+  const int n = static_cast<int>(poses.size());
+  std::vector<cv::Mat3b> preview_rgb(kPreviewFrames), preview_depth(kPreviewFrames);
+  ProgressBar bar(fs::path(out_dir).filename().string(), static_cast<int64_t>(poses.size()), "frame");
+  std::mutex bar_mutex;
+  ParallelFor(static_cast<int>(poses.size()), options.threads, [&](int i) {
+    const Eigen::Isometry3d& world_from_cam = poses[i].world_from_cam;
+    const std::string name = FrameName(i);
+    SurfaceView surface;
+    cv::Mat3b frame;
+    if (options.rgb) {
+      surface = renderer.RenderSurface(camera, world_from_cam);
+      frame = ShadeFrame(surface, camera, world_from_cam, *options.material, *options.rings,
+                         options.noise_seed * 1000003 + uint64_t(i));
+      WriteImage((fs::path(out_dir) / "rgb" / name).string(), frame);
+    } else {
+      surface.depth_mm = renderer.RenderDepth(camera, world_from_cam);
+    }
+    for (int k = 0; k < kPreviewFrames; ++k)
+      if (i == k * (n - 1) / (kPreviewFrames - 1)) {
+        preview_depth[k] = ColorizeDepth(surface.depth_mm, camera.far_mm * 0.5);
+        preview_rgb[k] = frame;
+      }
+    if (cv::countNonZero(surface.depth_mm) == 0) ++empty;
+    if (options.depth) too_deep += WriteDepthPng((fs::path(out_dir) / "depth" / name).string(), surface.depth_mm);
+    const int finished = ++done;
+    if (options.show_progress) {
+      std::lock_guard<std::mutex> lock(bar_mutex);
+      bar.Update(finished);
+    }
+  });
+  if (options.show_progress) bar.Finish();
+
+  std::vector<cv::Mat3b> tiles;
+  for (const auto* row : {&preview_rgb, &preview_depth})
+    for (const cv::Mat3b& tile : *row)
+      if (!tile.empty()) tiles.push_back(tile);
+  WriteImage((fs::path(out_dir) / "preview.png").string(),
+             TileImages(tiles, static_cast<int>(tiles.size()) / (options.rgb ? 2 : 1), std::min(camera.width, 160)));
+
+  std::string timestamps;
+  for (const StampedPose& pose : poses) timestamps += FormatExact(pose.timestamp_s) + "\n";
+  WriteFileAtomically((fs::path(out_dir) / "timestamps.txt").string(), timestamps);
+  SaveCamera(camera, (fs::path(out_dir) / "camera.yaml").string());
+  WriteTumTrajectory((fs::path(out_dir) / "poses.txt").string(), poses);
+
+  SequenceSummary summary;
+  summary.frames = static_cast<int>(poses.size());
+  summary.too_deep_pixels = too_deep;
+  summary.empty_frames = empty;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (summary.empty_frames > 0) LogWarning(Cat(out_dir, ": ", summary.empty_frames, " frames see no surface"));
+  if (summary.too_deep_pixels > 0)
+    LogWarning(Cat(out_dir, ": ", summary.too_deep_pixels, " pixels deeper than 655.35 mm were written as 0"));
+  return summary;
+}
+
+}  // namespace ddvnb

@@ -1,0 +1,39 @@
+#pragma once
+// Writes one rendered sequence in the layout of DESIGN.md: rgb/000000.png (optional), depth/000000.png,
+// poses.txt (TUM), timestamps.txt, camera.yaml. Every file is written atomically; poses.txt comes last, so a
+// sequence without it is incomplete.
+#include <cstdint>
+#include <string>
+
+#include "core/camera.h"
+#include "core/trajectory_io.h"
+#include "sim/depth_renderer.h"
+#include "sim/frame_shader.h"
+
+namespace ddvnb {
+
+struct SequenceOptions {
+  bool depth = true;
+  bool rgb = false;
+  const Material* material = nullptr;            // required with rgb
+  const std::vector<RingedSegment>* rings = nullptr;
+  uint64_t noise_seed = 0;                       // sensor noise of frame i uses (noise_seed, i)
+  int threads = 1;
+  bool show_progress = true;
+};
+
+struct SequenceSummary {
+  int frames = 0;
+  int too_deep_pixels = 0;   // deeper than the 16-bit PNG range, written as 0
+  int empty_frames = 0;      // frames whose depth has no valid pixel (camera outside the lumen?)
+  double seconds = 0;
+  std::string BriefReport() const;
+};
+
+SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camera, const Trajectory& poses,
+                              const std::string& out_dir, const SequenceOptions& options);
+
+// Frame file name for index i: "000042.png".
+std::string FrameName(int index);
+
+}  // namespace ddvnb

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# ddvnb-sim end to end through its command line: airway -> path -> render on a small tree, then bad inputs,
+# each of which must exit 2 with one line on stderr naming the file and the field.
+set -u
+sim=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect_error "words..." -- command...: exit code 2, exactly one stderr line, containing every word.
+expect_error() {
+  local words=() ; while [ "$1" != "--" ]; do words+=("$1"); shift; done; shift
+  "$@" >"$work/out" 2>"$work/err"
+  local rc=$?
+  [ $rc -eq 2 ] || fail "exit $rc (want 2): $*"
+  [ "$(wc -l <"$work/err")" -eq 1 ] || fail "stderr is not one line: $* :: $(cat "$work/err")"
+  for w in "${words[@]}"; do grep -qF -- "$w" "$work/err" || fail "stderr lacks '$w': $(cat "$work/err")"; done
+}
+
+cat >"$work/sim.yaml" <<YAML
+dataset: {cases: 1, sequences_per_case: 1, seed: 1, camera: $work/camera.yaml}
+airway: {max_generation: 3}
+mesher: {voxel_mm: 1.5}
+path: {frames: 5}
+YAML
+printf 'width: 32\nheight: 32\nfx: 13\nfy: 13\ncx: 15.5\ncy: 15.5\n' >"$work/camera.yaml"
+
+# The happy path.
+"$sim" airway --seed 3 --config "$work/sim.yaml" --out "$work/airway" 2>/dev/null || fail "airway"
+"$sim" path --airway "$work/airway" --out "$work/poses.txt" --frames 5 --seed 2 2>/dev/null || fail "path"
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" \
+  --out "$work/seq" --rgb 2>/dev/null || fail "render"
+for f in seq/rgb/000004.png seq/depth/000004.png seq/poses.txt seq/timestamps.txt seq/camera.yaml airway/centerline.yaml; do
+  [ -f "$work/$f" ] || fail "missing $f"
+done
+[ "$(grep -vc '^#' "$work/poses.txt")" -eq 5 ] || fail "path has not 5 poses"
+
+# Bad inputs.
+printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n' >"$work/no_faces.ply"
+expect_error no_faces.ply -- "$sim" render --mesh "$work/no_faces.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" --out "$work/x"
+printf 'x1,y1,z1,x2,y2,radius\n0,0,0,0,0,1\n' >"$work/branches.csv"
+expect_error branches.csv "'z2'" -- "$sim" airway --branches "$work/branches.csv" --out "$work/y"
+sed '2s/.*/0.03 1 2 nan 0 0 0 1/' "$work/poses.txt" >"$work/nan.txt"
+expect_error nan.txt "tz" "not finite" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/nan.txt" --camera "$work/camera.yaml" --out "$work/z"
+printf 'width: 32\nheight: 32\nfy: 13\ncx: 15.5\ncy: 15.5\n' >"$work/no_fx.yaml"
+expect_error no_fx.yaml "'fx'" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/no_fx.yaml" --out "$work/w"
+expect_error sim.yaml "mesher.voxl_mm" -- "$sim" airway --seed 1 --config "$work/sim.yaml" --set mesher.voxl_mm=2 --out "$work/v"
+expect_error centerline.yaml -- "$sim" path --airway "$work" --out "$work/p.txt"
+
+if [ $failures -eq 0 ]; then echo "1 passed, 0 failed"; else echo "0 passed, 1 failed"; exit 1; fi

@@ -1,0 +1,100 @@
+#include "sim/airway_generator.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+
+TEST(AirwayGenerator, TracheaAndMainBronchiFollowTheAnatomy) {
+  const AirwayGeneratorOptions options;
+  for (uint64_t seed : {1, 2, 3}) {
+    const AirwayTree tree = GenerateAirwayTree(options, seed);
+    const Branch& trachea = tree.branches[0];
+    EXPECT_GE(trachea.Length(), 100);
+    EXPECT_LE(trachea.Length(), 120);
+    EXPECT_GE(2 * trachea.radius_mm, 15);
+    EXPECT_LE(2 * trachea.radius_mm, 20);
+    ASSERT_EQ(trachea.children.size(), 2u);
+    const Branch& right = tree.branches[trachea.children[0]];
+    const Branch& left = tree.branches[trachea.children[1]];
+    const double right_angle = std::acos(right.Direction().dot(trachea.Direction())) * 180 / M_PI;
+    const double left_angle = std::acos(left.Direction().dot(trachea.Direction())) * 180 / M_PI;
+    EXPECT_NEAR(right_angle, 25, 5.01);
+    EXPECT_NEAR(left_angle, 45, 5.01);
+    EXPECT_LT(right.Length(), left.Length());          // right main bronchus is short
+    EXPECT_GT(right.radius_mm, left.radius_mm);        // and wide
+    EXPECT_LT(right.end_mm.x(), 0);                    // patient's right is -x
+    EXPECT_GT(left.end_mm.x(), 0);
+  }
+}
+
+TEST(AirwayGenerator, AtLeastSixGenerationsAndShrinkingBranches) {
+  const AirwayTree tree = GenerateAirwayTree(AirwayGeneratorOptions(), 4);
+  EXPECT_GE(tree.MaxGeneration(), 6);
+  for (const Branch& b : tree.branches)
+    for (int c : b.children) {
+      EXPECT_LT(tree.branches[c].radius_mm, b.radius_mm);
+      EXPECT_EQ(tree.branches[c].generation, b.generation + 1);
+      EXPECT_LT((tree.branches[c].start_mm - b.end_mm).norm(), 1e-9);  // daughters leave from the parent's end
+    }
+}
+
+TEST(AirwayGenerator, KitaokaDiameterRuleBelowTheLobes) {
+  // d1 = d0 r^(1/n), d2 = d0 (1-r)^(1/n) imply d1^n + d2^n = d0^n for every dichotomous split.
+  const AirwayGeneratorOptions options;
+  const AirwayTree tree = GenerateAirwayTree(options, 5);
+  int checked = 0;
+  for (const Branch& b : tree.branches) {
+    if (b.generation < 2 || b.children.size() != 2) continue;
+    const double n = options.kitaoka_exponent;
+    const double d0 = 2 * b.radius_mm, d1 = 2 * tree.branches[b.children[0]].radius_mm,
+                 d2 = 2 * tree.branches[b.children[1]].radius_mm;
+    EXPECT_NEAR(std::pow(d1, n) + std::pow(d2, n), std::pow(d0, n), 1e-9 * std::pow(d0, n));
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+}
+
+TEST(AirwayGenerator, DeterministicBySeedAndSeedsDiffer) {
+  const AirwayGeneratorOptions options;
+  const AirwayTree a = GenerateAirwayTree(options, 11), b = GenerateAirwayTree(options, 11),
+                   c = GenerateAirwayTree(options, 12);
+  ASSERT_EQ(a.branches.size(), b.branches.size());
+  for (size_t i = 0; i < a.branches.size(); ++i) {
+    EXPECT_EQ(a.branches[i].end_mm, b.branches[i].end_mm);
+    EXPECT_EQ(a.branches[i].radius_mm, b.branches[i].radius_mm);
+  }
+  EXPECT_NE(a.branches[0].Length(), c.branches[0].Length());
+  double carina_shift = (a.branches[0].end_mm - c.branches[0].end_mm).norm();
+  EXPECT_GT(carina_shift, 0.1);
+}
+
+TEST(AirwayGenerator, CentrelineYamlRoundTrip) {
+  testing::TempDir dir;
+  const AirwayTree tree = GenerateAirwayTree(AirwayGeneratorOptions(), 6);
+  SaveCenterline(tree, dir.Path("centerline.yaml"));
+  const AirwayTree back = LoadCenterline(dir.Path("centerline.yaml"));
+  ASSERT_EQ(back.branches.size(), tree.branches.size());
+  for (size_t i = 0; i < tree.branches.size(); ++i) {
+    EXPECT_LT((back.branches[i].end_mm - tree.branches[i].end_mm).norm(), 1e-6);
+    EXPECT_NEAR(back.branches[i].radius_mm, tree.branches[i].radius_mm, 1e-6);
+    EXPECT_EQ(back.branches[i].children, tree.branches[i].children);
+    EXPECT_EQ(back.branches[i].lobe, tree.branches[i].lobe);
+  }
+}
+
+TEST(AirwayGenerator, BadOptions) {
+  AirwayGeneratorOptions options;
+  options.max_generation = 0;
+  EXPECT_ERROR_MENTIONS(GenerateAirwayTree(options, 1), "max_generation");
+  options = AirwayGeneratorOptions();
+  options.flow_ratio_max = 0.7;
+  EXPECT_ERROR_MENTIONS(options.Check("sim.yaml"), "sim.yaml", "flow_ratio");
+}
+
+}  // namespace
+}  // namespace ddvnb

@@ -1,0 +1,75 @@
+#include "sim/airway_mesher.h"
+
+#include <gtest/gtest.h>
+
+#include "sim/airway_generator.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+
+AirwayTree SmallTree(uint64_t seed) {
+  AirwayGeneratorOptions options;
+  options.max_generation = 4;
+  return GenerateAirwayTree(options, seed);
+}
+
+TEST(AirwayMesher, GeneratedAirwayIsWatertightAndManifold) {
+  AirwayMesherOptions options;
+  options.voxel_mm = 1.0;
+  for (uint64_t seed : {1, 2}) {
+    const TriangleMesh mesh = MeshAirway(SmallTree(seed), options);
+    const MeshTopology topology = AnalyzeTopology(mesh);
+    EXPECT_TRUE(topology.Manifold()) << topology.BriefReport();
+    EXPECT_EQ(topology.misoriented_edges, 0) << topology.BriefReport();
+    EXPECT_EQ(topology.euler_characteristic, 2) << "one closed lumen without handles: " << topology.BriefReport();
+  }
+}
+
+TEST(AirwayMesher, SingleBranchSurfaceLiesAtItsRadius) {
+  // A lone straight branch meshes to a capsule: every vertex at distance R from the axis segment (within the
+  // linear interpolation error of the field, far below a voxel).
+  AirwayTree tree;
+  Branch b;
+  b.start_mm = Eigen::Vector3d(0, 0, 0);
+  b.end_mm = Eigen::Vector3d(0, 0, -40);
+  b.radius_mm = 6;
+  b.lobe = "trachea";
+  tree.branches.push_back(b);
+  AirwayMesherOptions options;
+  options.voxel_mm = 0.5;
+  const TriangleMesh mesh = MeshAirway(tree, options);
+  double worst = 0;
+  for (const Eigen::Vector3f& v : mesh.vertices)
+    worst = std::max(worst, std::abs(DistanceToSegment(v.cast<double>(), b.start_mm, b.end_mm) - b.radius_mm));
+  EXPECT_LT(worst, 0.05 * options.voxel_mm);
+  EXPECT_EQ(AnalyzeTopology(mesh).euler_characteristic, 2);
+}
+
+TEST(AirwayMesher, BifurcationsAreSmoothNotSlit) {
+  // Every surface vertex lies on the capsule union's wall, pulled inwards at most by the smooth union's k/4
+  // (plus the linear interpolation error of the field: ~h^2 / 8r on thin branches, up to ~h/2 across the creases
+  // where two capsules meet): an internal face left inside the lumen (a parent's cap inside its daughters,
+  // a slit) would sit millimetres deep.
+  const AirwayTree tree = SmallTree(3);
+  AirwayMesherOptions options;
+  options.voxel_mm = 0.75;
+  const TriangleMesh mesh = MeshAirway(tree, options);
+  for (const Eigen::Vector3f& v : mesh.vertices) {
+    const double distance = tree.SignedDistance(v.cast<double>());
+    ASSERT_GT(distance, -options.blend_mm / 4 - 0.6 * options.voxel_mm);
+    ASSERT_LT(distance, 0.6 * options.voxel_mm);
+  }
+}
+
+TEST(AirwayMesher, Deterministic) {
+  AirwayMesherOptions options;
+  options.voxel_mm = 1.5;
+  const TriangleMesh a = MeshAirway(SmallTree(9), options), b = MeshAirway(SmallTree(9), options);
+  ASSERT_EQ(a.vertices.size(), b.vertices.size());
+  EXPECT_TRUE(std::equal(a.vertices.begin(), a.vertices.end(), b.vertices.begin()));
+  EXPECT_TRUE(std::equal(a.faces.begin(), a.faces.end(), b.faces.begin()));
+}
+
+}  // namespace
+}  // namespace ddvnb

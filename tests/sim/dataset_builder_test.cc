@@ -1,0 +1,74 @@
+#include "sim/dataset_builder.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/atomic_file.h"
+#include "core/config.h"
+#include "core/image_io.h"
+#include "core/trajectory_io.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kTiny = std::string(DDVNB_SOURCE_DIR) + "/configs/sim/tiny.yaml";
+
+std::map<std::string, std::string> ReadTree(const std::string& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root))
+    if (entry.is_regular_file()) files[fs::relative(entry.path(), root).string()] = ReadFile(entry.path().string());
+  return files;
+}
+
+TEST(DatasetBuilder, TinyConfigWritesTheLayout) {
+  testing::TempDir dir;
+  const ConfigReader config = ConfigReader::FromFile(kTiny, {"dataset.sequences_per_case=2"});
+  const DatasetOptions options = ReadDatasetOptions(config);
+  const DatasetSummary summary = BuildDataset(options, dir.Path("ds"), config.EffectiveYaml(), 2);
+  EXPECT_EQ(summary.sequences, 2);
+  const std::string seq = dir.Path("ds/case_000/seq_001");
+  for (const char* file : {"ds/dataset.yaml", "ds/config.yaml", "ds/case_000/airway.ply", "ds/case_000/centerline.yaml"})
+    EXPECT_TRUE(fs::exists(dir.Path(file))) << file;
+  const Trajectory poses = ReadTumTrajectory(seq + "/poses.txt");
+  ASSERT_EQ(int(poses.size()), options.path.frames);
+  int rgb = 0, depth = 0;
+  for (const auto& entry : fs::directory_iterator(seq + "/rgb")) rgb += entry.path().extension() == ".png";
+  for (const auto& entry : fs::directory_iterator(seq + "/depth")) depth += entry.path().extension() == ".png";
+  EXPECT_EQ(rgb, options.path.frames);
+  EXPECT_EQ(depth, options.path.frames);
+  const Camera camera = LoadCamera(seq + "/camera.yaml");
+  const cv::Mat1f first = ReadDepthPng(seq + "/depth/000000.png");
+  EXPECT_EQ(first.cols, camera.width);
+  EXPECT_EQ(first.rows, camera.height);
+  EXPECT_EQ(camera.width, 64);
+  EXPECT_GT(cv::countNonZero(first), int(first.total() / 2));  // inside the lumen
+  EXPECT_EQ(ReadColorImage(seq + "/rgb/000000.png").size(), first.size());
+  // dataset.yaml records what reproduces it.
+  const ConfigReader meta = ConfigReader::FromFile(dir.Path("ds/dataset.yaml"));
+  EXPECT_EQ(meta.Get<double>("depth_scale"), 100);
+  EXPECT_EQ(meta.Get<std::string>("style"), "patient");
+  EXPECT_EQ(meta.Get<int>("seed"), 7);
+}
+
+TEST(DatasetBuilder, SameConfigGivesTheSameBytes) {
+  testing::TempDir dir;
+  const ConfigReader config = ConfigReader::FromFile(kTiny);
+  const DatasetOptions options = ReadDatasetOptions(config);
+  BuildDataset(options, dir.Path("a"), config.EffectiveYaml(), 2);
+  BuildDataset(options, dir.Path("b"), config.EffectiveYaml(), 1);  // thread count must not matter
+  const auto a = ReadTree(dir.Path("a")), b = ReadTree(dir.Path("b"));
+  ASSERT_EQ(a.size(), b.size());
+  for (const auto& [name, bytes] : a) EXPECT_TRUE(b.count(name) && b.at(name) == bytes) << name;
+}
+
+TEST(DatasetBuilder, ConfigErrorsNameTheKey) {
+  EXPECT_ERROR_MENTIONS(ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"dataset.style=cartoon"})), "style");
+  EXPECT_ERROR_MENTIONS(ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"path.frmes=3"})), "unknown key 'path.frmes'");
+  EXPECT_ERROR_MENTIONS(ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"dataset.camera=nope.yaml"})), "nope.yaml");
+}
+
+}  // namespace
+}  // namespace ddvnb

@@ -1,0 +1,169 @@
+// Both backends against closed forms (a ray in a cylinder, a tilted plane that pins the pixel-centre
+// convention), against each other on a generated airway, and from several threads.
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "sim/airway_generator.h"
+#include "sim/airway_mesher.h"
+#include "sim/depth_renderer.h"
+#include "sim/osmesa_renderer.h"
+#include "sim/raycast_renderer.h"
+#include "tests/sim/test_meshes.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+
+Camera SmallCamera(int size = 64) {
+  Camera camera;
+  camera.width = camera.height = size;
+  camera.fx = camera.fy = 0.4 * size;
+  camera.cx = camera.cy = (size - 1) / 2.0 + 0.25;  // off-centre on purpose
+  camera.near_mm = 1;
+  camera.far_mm = 300;
+  return camera;
+}
+
+class RendererTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(RendererTest, CylinderClosedForm) {
+  // Camera on the axis of a tube of radius R looking along it: depth = R / sqrt(xn^2 + yn^2).
+  const double radius = 8, length = 200;
+  const TriangleMesh tube = testing::Tube(radius, -5, length, 256, 4);
+  const auto renderer = MakeRenderer(GetParam(), tube);
+  const Camera camera = SmallCamera();
+  const cv::Mat1f depth = renderer->RenderDepth(camera, Eigen::Isometry3d::Identity());
+  // A 256-gon lies between R cos(pi/256) and R from the axis.
+  const double tessellation = 1 - std::cos(M_PI / 256);
+  int checked = 0;
+  for (int v = 0; v < camera.height; ++v)
+    for (int u = 0; u < camera.width; ++u) {
+      const double xn = (u - camera.cx) / camera.fx, yn = (v - camera.cy) / camera.fy;
+      const double expected = radius / std::hypot(xn, yn);
+      if (expected > 0.9 * length) continue;  // looks out of the open end
+      EXPECT_NEAR(depth(v, u), expected, expected * (tessellation + 1e-5)) << "pixel " << u << "," << v;
+      ++checked;
+    }
+  EXPECT_GT(checked, camera.width * camera.height / 2);
+}
+
+TEST_P(RendererTest, TiltedPlanePinsPixelCentres) {
+  // The plane z = a + b x (camera frame) has depth a / (1 - b xn) at pixel (u, v), xn = (u - cx) / fx; half a
+  // pixel of offset would move it by ~a b / (2 fx) = 0.2 mm here.
+  const double a = 30, b = 0.5;
+  TriangleMesh plane;
+  for (double x : {-200.0, 200.0})
+    for (double y : {-200.0, 200.0}) plane.vertices.emplace_back(float(x), float(y), float(a + b * x));
+  plane.faces = {{0, 1, 3}, {0, 3, 2}};
+  const auto renderer = MakeRenderer(GetParam(), plane);
+  const Camera camera = SmallCamera();
+  const cv::Mat1f depth = renderer->RenderDepth(camera, Eigen::Isometry3d::Identity());
+  for (int v = 0; v < camera.height; v += 3)
+    for (int u = 0; u < camera.width; u += 3) {
+      const double xn = (u - camera.cx) / camera.fx;
+      EXPECT_NEAR(depth(v, u), a / (1 - b * xn), 2e-3) << "pixel " << u << "," << v;
+    }
+}
+
+TEST_P(RendererTest, PoseMovesTheCamera) {
+  // The same tube seen from 2 mm off-axis, turned about x: still within the closed form of a ray from that
+  // point, checked through the pose by rendering the tube translated the other way.
+  const TriangleMesh tube = testing::Tube(8, -5, 200, 128, 4);
+  TriangleMesh shifted = tube;
+  for (Eigen::Vector3f& vertex : shifted.vertices) vertex += Eigen::Vector3f(-2, 1, 0);
+  Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+  world_from_cam.translation() = Eigen::Vector3d(2, -1, 0);
+  const Camera camera = SmallCamera(32);
+  const cv::Mat1f moved = MakeRenderer(GetParam(), tube)->RenderDepth(camera, world_from_cam);
+  const cv::Mat1f reference = MakeRenderer(GetParam(), shifted)->RenderDepth(camera, Eigen::Isometry3d::Identity());
+  EXPECT_LT(cv::norm(moved, reference, cv::NORM_INF), 1e-3);
+}
+
+TEST_P(RendererTest, NormalsFaceTheCameraAndAreUnit) {
+  const TriangleMesh tube = testing::Tube(8, -5, 200, 64, 4);
+  const SurfaceView view = MakeRenderer(GetParam(), tube)->RenderSurface(SmallCamera(32), Eigen::Isometry3d::Identity());
+  const Camera camera = SmallCamera(32);
+  for (int v = 0; v < 32; ++v)
+    for (int u = 0; u < 32; ++u) {
+      if (view.depth_mm(v, u) <= 0) continue;
+      const cv::Vec3f n = view.normal_cam(v, u);
+      EXPECT_NEAR(cv::norm(n), 1.0, 1e-3);
+      const Eigen::Vector3d ray = camera.Ray({double(u), double(v)});
+      EXPECT_LT(n[0] * ray.x() + n[1] * ray.y() + n[2] * ray.z(), 0);
+      // On a tube around z the normal is radial: no z component.
+      EXPECT_NEAR(n[2], 0.0, 1e-3);
+    }
+}
+
+TEST_P(RendererTest, NanPoseIsAnError) {
+  const auto renderer = MakeRenderer(GetParam(), testing::Tetrahedron());
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation().x() = std::nan("");
+  EXPECT_ERROR_MENTIONS(renderer->RenderDepth(SmallCamera(8), pose), "pose");
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, RendererTest, ::testing::Values("raycast", "osmesa"));
+
+Eigen::Isometry3d InsideTrachea(const AirwayTree& tree, double fraction) {
+  const Branch& trachea = tree.branches[0];
+  Eigen::Matrix3d rotation;
+  rotation.col(2) = trachea.Direction();
+  rotation.col(1) = (Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY().dot(rotation.col(2)) * rotation.col(2)).normalized();
+  rotation.col(0) = rotation.col(1).cross(rotation.col(2));
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = rotation;
+  pose.translation() = trachea.start_mm + fraction * (trachea.end_mm - trachea.start_mm) + Eigen::Vector3d(1.5, -1, 0);
+  return pose;
+}
+
+TEST(Renderers, BackendsAgreeOnAGeneratedAirway) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 4;
+  AirwayMesherOptions mesher;
+  mesher.voxel_mm = 1.0;
+  const AirwayTree tree = GenerateAirwayTree(generator, 21);
+  const TriangleMesh mesh = MeshAirway(tree, mesher);
+  const RaycastRenderer raycast(mesh);
+  const OsmesaRenderer osmesa(mesh);
+  for (double fraction : {0.3, 0.85}) {
+    const Eigen::Isometry3d pose = InsideTrachea(tree, fraction);
+    const cv::Mat1f a = raycast.RenderDepth(SmallCamera(), pose), b = osmesa.RenderDepth(SmallCamera(), pose);
+    std::vector<float> differences;
+    int disagree = 0;
+    for (int v = 0; v < a.rows; ++v)
+      for (int u = 0; u < a.cols; ++u) {
+        if (a(v, u) > 0 && b(v, u) > 0) differences.push_back(std::abs(a(v, u) - b(v, u)));
+        else if ((a(v, u) > 0) != (b(v, u) > 0)) ++disagree;
+      }
+    ASSERT_GT(differences.size(), a.total() * 9 / 10);
+    std::nth_element(differences.begin(), differences.begin() + differences.size() / 2, differences.end());
+    EXPECT_LE(differences[differences.size() / 2], 0.05);
+    EXPECT_LE(disagree, int(a.total() / 100));
+  }
+}
+
+TEST(Renderers, RaycastIsThreadSafe) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 3;
+  AirwayMesherOptions mesher;
+  mesher.voxel_mm = 1.5;
+  const AirwayTree tree = GenerateAirwayTree(generator, 5);
+  const RaycastRenderer renderer(MeshAirway(tree, mesher));
+  std::vector<cv::Mat1f> serial, parallel(8);
+  for (int i = 0; i < 8; ++i) serial.push_back(renderer.RenderDepth(SmallCamera(), InsideTrachea(tree, 0.1 * i + 0.1)));
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = t; i < 8; i += 2) parallel[i] = renderer.RenderDepth(SmallCamera(), InsideTrachea(tree, 0.1 * i + 0.1));
+    });
+  for (std::thread& thread : threads) thread.join();
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(cv::norm(serial[i], parallel[i], cv::NORM_INF), 0.0);
+}
+
+TEST(Renderers, UnknownBackend) {
+  EXPECT_ERROR_MENTIONS(MakeRenderer("vulkan", testing::Tetrahedron()), "vulkan");
+}
+
+}  // namespace
+}  // namespace ddvnb
