@@ -43,6 +43,11 @@ if(DDVNB_WITH_TORCH)
   add_subdirectory(infer)
 endif()
 
+option(DDVNB_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+if(DDVNB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
 if(BUILD_TESTING)
   add_subdirectory(tests)
 endif()

@@ -13,6 +13,7 @@ add_library(ddvnb_sim
   depth_renderer.cc
   frame_shader.cc
   mesh_io.cc
+  mesh_simplifier.cc
   osmesa_renderer.cc
   raycast_renderer.cc
   sequence_writer.cc

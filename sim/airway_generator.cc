@@ -59,7 +59,7 @@ class Grower {
     const Eigen::Vector3d right = -lateral_left, left = lateral_left, anterior = -coronal_normal;
     Lobar(right_main, Mix(right, 0.9, Eigen::Vector3d::UnitZ(), 0.35), 0.62, 12.0, "RUL", coronal_normal);
     const int intermedius =
-        Lobar(right_main, Mix(down, 1.0, right, 0.15), 0.82, Uniform(20, 28), "BI", right);
+        Lobar(right_main, Mix(down, 1.0, right, 0.15), 0.82, Uniform(20, 28), "BI", right, /*split=*/false);
     Lobar(intermedius, Mix(anterior, 1.0, down, 0.6), 0.6, 10.0, "RML", right);
     Lobar(intermedius, Mix(down, 1.0, Mix(right, 0.2, -anterior, 0.2), 1.0), 0.8, 12.0, "RLL", anterior);
     Lobar(left_main, Mix(left, 0.6, Mix(Eigen::Vector3d::UnitZ(), 0.5, anterior, 0.3), 1.0), 0.75, 12.0, "LUL",
@@ -96,15 +96,16 @@ class Grower {
     return b.id;
   }
 
-  // A lobar bronchus off `parent`'s end, with jittered direction; queued for Kitaoka splitting.
+  // A lobar bronchus off `parent`'s end, with jittered direction; queued for Kitaoka splitting unless its
+  // children are anatomical too (the bronchus intermedius).
   int Lobar(int parent, const Eigen::Vector3d& direction, double radius_ratio, double length, const std::string& lobe,
-            const Eigen::Vector3d& plane_normal) {
+            const Eigen::Vector3d& plane_normal, bool split = true) {
     const Branch& p = branches_[parent];
     const Eigen::Vector3d jittered =
         (direction + Eigen::Vector3d(Uniform(-0.1, 0.1), Uniform(-0.1, 0.1), Uniform(-0.1, 0.1))).normalized();
     const int id = Add(parent, p.end_mm, p.end_mm + jittered * length * Uniform(0.85, 1.15),
                        p.radius_mm * radius_ratio, p.generation + 1, lobe);
-    pending_.push_back({id, plane_normal});
+    if (split) pending_.push_back({id, plane_normal});
     return id;
   }
 
@@ -112,9 +113,8 @@ class Grower {
     // Above the carina's level (minus a margin) there is no lung tissue to supply.
     if (end.z() > branches_[1].start_mm.z() + 25.0) return false;
     for (const Branch& b : branches_) {
-      if (b.id == parent || b.parent == parent || b.id == branches_[parent].parent) continue;
-      if (SegmentDistance(start + (end - start).normalized() * std::min(radius * 2, (end - start).norm() * 0.5), end,
-                          b.start_mm, b.end_mm) < radius + b.radius_mm + options_.min_wall_gap_mm)
+      if (b.id == parent || b.parent == parent) continue;  // they meet this branch at its start by design
+      if (SegmentDistance(start, end, b.start_mm, b.end_mm) < radius + b.radius_mm + options_.min_wall_gap_mm)
         return false;
     }
     return true;

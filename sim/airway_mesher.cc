@@ -7,6 +7,7 @@
 
 #include "core/config.h"
 #include "core/error.h"
+#include "sim/mesh_simplifier.h"
 
 namespace ddvnb {
 namespace {
@@ -196,18 +197,22 @@ int KeepLargestComponent(TriangleMesh* mesh) {
 void AirwayMesherOptions::Check(const std::string& context) const {
   CheckOption(voxel_mm >= 0.05 && voxel_mm <= 5, context, "voxel_mm", "must be in [0.05, 5]", voxel_mm);
   CheckOption(blend_mm >= 0, context, "blend_mm", "must be >= 0", blend_mm);
+  CheckOption(simplify_error_mm >= 0 && simplify_error_mm <= voxel_mm, context, "simplify_error_mm",
+              "must be in [0, voxel_mm]", simplify_error_mm);
 }
 
 AirwayMesherOptions ReadAirwayMesherOptions(const ConfigReader& section) {
   AirwayMesherOptions o;
   o.voxel_mm = section.Get<double>("voxel_mm", o.voxel_mm);
   o.blend_mm = section.Get<double>("blend_mm", o.blend_mm);
+  o.simplify_error_mm = section.Get<double>("simplify_error_mm", o.simplify_error_mm);
   o.Check(section.source());
   return o;
 }
 
 std::string AirwayMesherSummary::BriefReport() const {
-  return Cat("mesher: grid ", grid_x, "x", grid_y, "x", grid_z, ", ", vertices, " vertices, ", faces, " faces, ",
+  return Cat("mesher: grid ", grid_x, "x", grid_y, "x", grid_z, ", ", vertices, " vertices, ", faces, " faces (",
+             faces_before_simplification, " before simplification), ",
              dropped_components, " stray components dropped, ", seconds, " s");
 }
 
@@ -219,6 +224,12 @@ TriangleMesh MeshAirway(const AirwayTree& tree, const AirwayMesherOptions& optio
   TriangleMesh mesh = TetMesher(grid).Run();
   const int dropped = KeepLargestComponent(&mesh);
   if (mesh.faces.empty()) throw Error("mesher: the airway produced no surface (branches thinner than a voxel?)");
+  const int marched_faces = static_cast<int>(mesh.faces.size());
+  if (options.simplify_error_mm > 0) {
+    SimplifyOptions simplify;
+    simplify.max_error_mm = options.simplify_error_mm;
+    SimplifyMesh(&mesh, simplify);
+  }
   if (summary) {
     summary->grid_x = grid.nx;
     summary->grid_y = grid.ny;
@@ -226,6 +237,7 @@ TriangleMesh MeshAirway(const AirwayTree& tree, const AirwayMesherOptions& optio
     summary->vertices = static_cast<int>(mesh.vertices.size());
     summary->faces = static_cast<int>(mesh.faces.size());
     summary->dropped_components = dropped;
+    summary->faces_before_simplification = marched_faces;
     summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return mesh;

@@ -1,7 +1,7 @@
 #pragma once
 // Branch tree -> one watertight, manifold lumen surface: the smooth union of the branches' capsules as a signed
 // distance field on a voxel grid, meshed by marching tetrahedra (no ambiguous cases, so no cracks), then cleaned
-// to its largest connected component. Bifurcations are smooth by construction: no internal faces, no slits.
+// to its largest connected component and simplified within a small error (marching tetrahedra over-tessellate). Bifurcations are smooth by construction: no internal faces, no slits.
 #include <string>
 
 #include "sim/airway_tree.h"
@@ -14,6 +14,7 @@ class ConfigReader;
 struct AirwayMesherOptions {
   double voxel_mm = 0.5;   // grid resolution
   double blend_mm = 1.0;   // smooth-union radius at bifurcations
+  double simplify_error_mm = 0.02;  // quadric-error simplification bound after meshing (0: keep every triangle)
   void Check(const std::string& context = "mesher") const;
 };
 
@@ -22,6 +23,7 @@ AirwayMesherOptions ReadAirwayMesherOptions(const ConfigReader& section);
 struct AirwayMesherSummary {
   int grid_x = 0, grid_y = 0, grid_z = 0;
   int vertices = 0, faces = 0, dropped_components = 0;
+  int faces_before_simplification = 0;
   double seconds = 0;
   std::string BriefReport() const;
 };

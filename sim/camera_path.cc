@@ -243,29 +243,64 @@ Trajectory PlanPath(const AirwayTree& tree, const PathOptions& options, uint64_t
     }
   }
 
-  // Positions: centreline plus a smooth off-axis wander that leaves the wall margin free; halved where the
-  // tree's signed distance says the margin is not kept (corners at junctions).
+  // Positions: centreline plus a smooth off-axis wander in a frame transported along the centreline, scaled down
+  // where it would break the wall margin. The scale is a moving average of a running minimum, so it never
+  // exceeds the safe one at any point and changes smoothly.
+  constexpr double kStep = 0.5;  // mm
+  const int samples = int(line.Length() / kStep) + 2;
+  std::vector<Eigen::Vector3d> wander(samples);
+  std::vector<double> safe_scale(samples);
+  Eigen::Vector3d e1 = Eigen::Vector3d::UnitY();
+  for (int k = 0; k < samples; ++k) {
+    const double sk = std::min(k * kStep, line.Length());
+    const Eigen::Vector3d tangent = line.Tangent(sk);
+    e1 = (e1 - e1.dot(tangent) * tangent).normalized();
+    const Eigen::Vector3d e2 = tangent.cross(e1);
+    const double free_radius = std::max(0.0, line.Radius(sk) - options.wall_margin_mm);
+    wander[k] = options.lateral_wander * free_radius * (wander_x(sk / 15.0) * e1 + wander_y(sk / 15.0 + 100) * e2) /
+                std::sqrt(2.0);
+    safe_scale[k] = 0;
+    for (double scale : {1.0, 0.5, 0.25, 0.125})
+      if (tree.SignedDistance(line.Point(sk) + scale * wander[k]) <= -options.wall_margin_mm) {
+        safe_scale[k] = scale;
+        break;
+      }
+  }
+  const auto filter = [&](const std::vector<double>& in, int radius, bool minimum) {
+    std::vector<double> out(in.size());
+    for (int k = 0; k < samples; ++k) {
+      double acc = minimum ? 1.0 : 0.0;
+      int count = 0;
+      for (int q = std::max(0, k - radius); q <= std::min(samples - 1, k + radius); ++q, ++count)
+        acc = minimum ? std::min(acc, in[q]) : acc + in[q];
+      out[k] = minimum ? acc : acc / count;
+    }
+    return out;
+  };
+  safe_scale = filter(filter(safe_scale, int(10 / kStep), true), int(5 / kStep), false);
+  const auto offset_at = [&](double sk) {
+    const double x = std::clamp(sk / kStep, 0.0, double(samples - 1));
+    const int k = std::min(int(x), samples - 2);
+    const double t = x - k;
+    return Eigen::Vector3d((1 - t) * safe_scale[k] * wander[k] + t * safe_scale[k + 1] * wander[k + 1]);
+  };
+
   Trajectory trajectory(options.frames);
-  Eigen::Vector3d up_reference = Eigen::Vector3d::UnitY();  // posterior; parallel-transported along the path
+  Eigen::Vector3d up_reference = Eigen::Vector3d::UnitY();  // posterior; parallel-transported over the frames
   double min_clearance = std::numeric_limits<double>::infinity();
   for (int i = 0; i < options.frames; ++i) {
     const double si = arc[i];
     const Eigen::Vector3d tangent = line.Tangent(si);
-    const Eigen::Vector3d e1 = (up_reference - up_reference.dot(tangent) * tangent).normalized();
-    const Eigen::Vector3d e2 = tangent.cross(e1);
-    const double free_radius = std::max(0.0, line.Radius(si) - options.wall_margin_mm);
-    Eigen::Vector3d offset = options.lateral_wander * free_radius *
-                             (wander_x(si / 15.0) * e1 + wander_y(si / 15.0 + 100) * e2) / std::sqrt(2.0);
-    Eigen::Vector3d position = line.Point(si) + offset;
-    for (int attempt = 0; attempt < 6 && tree.SignedDistance(position) > -options.wall_margin_mm; ++attempt) {
-      offset *= 0.5;
-      position = line.Point(si) + offset;
-    }
-    if (tree.SignedDistance(position) > -options.wall_margin_mm) position = line.Point(si);
+    const Eigen::Vector3d offset = offset_at(si);
+    const Eigen::Vector3d position = line.Point(si) + offset;
     min_clearance = std::min(min_clearance, -tree.SignedDistance(position));
 
     // Orientation: look ahead along the path, with tremor and roll.
-    const Eigen::Vector3d ahead = line.Point(si + options.look_ahead_mm) + offset * 0.5;
+    // Near the route's end the look-ahead point continues straight along the last tangent.
+    const double ahead_s = si + options.look_ahead_mm;
+    const Eigen::Vector3d ahead = line.Point(std::min(ahead_s, line.Length())) +
+                                  std::max(0.0, ahead_s - line.Length()) * line.Tangent(line.Length()) +
+                                  offset * 0.5;
     Eigen::Vector3d z_axis = (ahead - position).norm() > 1e-3 ? (ahead - position).normalized() : tangent;
     const double time = i * dt;
     const Eigen::Vector3d y_axis0 = (up_reference - up_reference.dot(z_axis) * z_axis).normalized();

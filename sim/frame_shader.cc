@@ -19,7 +19,9 @@ uint64_t Mix64(uint64_t x) {  // splitmix64 finaliser
 }
 
 double LatticeValue(int64_t x, int64_t y, int64_t z, uint64_t seed) {
-  const uint64_t h = Mix64(seed ^ Mix64(uint64_t(x) * 0x8da6b343 ^ Mix64(uint64_t(y) * 0xd8163841 ^ Mix64(uint64_t(z) * 0xcb1ab31f))));
+  // One finaliser over large odd multipliers of the lattice coordinates: cheap and well mixed.
+  const uint64_t h = Mix64(seed ^ (uint64_t(x) * 0x9E3779B185EBCA87ull) ^ (uint64_t(y) * 0xC2B2AE3D27D4EB4Full) ^
+                           (uint64_t(z) * 0x165667B19E3779F9ull));
   return double(h >> 11) * (2.0 / 9007199254740992.0) - 1.0;
 }
 
@@ -145,10 +147,10 @@ cv::Mat3b ShadeFrame(const SurfaceView& surface, const Camera& camera, const Eig
       const Eigen::Vector3d p = world_from_cam * (ray * double(z));
 
       // Albedo: mottled mucosa, vessels, pale rings.
-      double mottle = 1 + m.mottling * Fbm(p / m.mottling_scale_mm, m.texture_seed, 4);
+      double mottle = 1 + m.mottling * Fbm(p / m.mottling_scale_mm, m.texture_seed, 3);
       cv::Vec3f albedo = m.mucosa_rgb * float(mottle);
       if (m.vessel_density > 0) {
-        const double ridge = 1 - std::abs(Fbm(p / m.vessel_scale_mm, m.texture_seed + 17, 3));
+        const double ridge = 1 - std::abs(Fbm(p / m.vessel_scale_mm, m.texture_seed + 17, 2));
         const double fine = 1 - std::abs(ValueNoise(p / (0.4 * m.vessel_scale_mm), m.texture_seed + 29));
         const double vessel = m.vessel_density * std::max(SmoothStep(1 - m.vessel_width, 1, ridge),
                                                           0.6 * SmoothStep(1 - 0.5 * m.vessel_width, 1, fine));
@@ -177,6 +179,12 @@ cv::Mat3b ShadeFrame(const SurfaceView& surface, const Camera& camera, const Eig
   std::mt19937_64 noise_rng(Mix64(frame_seed ^ m.texture_seed));
   std::normal_distribution<float> gaussian(0.0f, 1.0f);
   const double half_diagonal2 = 0.25 * (double(w) * w + double(h) * h);
+  // sRGB-like gamma through a table: pow() per channel would dominate the frame's cost.
+  static const std::vector<float> kGamma = [] {
+    std::vector<float> table(4097);
+    for (size_t i = 0; i < table.size(); ++i) table[i] = std::pow(float(i) / 4096.0f, 1 / 2.2f);
+    return table;
+  }();
   cv::Mat3f encoded(h, w);
   for (int v = 0; v < h; ++v)
     for (int u = 0; u < w; ++u) {
@@ -186,7 +194,7 @@ cv::Mat3b ShadeFrame(const SurfaceView& surface, const Camera& camera, const Eig
       for (int k = 0; k < 3; ++k) {
         // Shot noise grows with the signal, read noise does not.
         const float sigma = float(m.noise_sigma) * (0.5f + std::sqrt(std::max(0.0f, c[k])));
-        c[k] = std::pow(std::clamp(c[k] + sigma * gaussian(noise_rng), 0.0f, 1.0f), 1 / 2.2f);
+        c[k] = kGamma[static_cast<size_t>(std::clamp(c[k] + sigma * gaussian(noise_rng), 0.0f, 1.0f) * 4096.0f + 0.5f)];
       }
       encoded(v, u) = cv::Vec3f(c[2], c[1], c[0]);  // BGR
     }

@@ -49,7 +49,7 @@ TEST(AirwayGenerator, KitaokaDiameterRuleBelowTheLobes) {
   const AirwayTree tree = GenerateAirwayTree(options, 5);
   int checked = 0;
   for (const Branch& b : tree.branches) {
-    if (b.generation < 2 || b.children.size() != 2) continue;
+    if (b.generation < 2 || b.children.size() != 2 || b.lobe == "BI") continue;  // BI splits anatomically
     const double n = options.kitaoka_exponent;
     const double d0 = 2 * b.radius_mm, d1 = 2 * tree.branches[b.children[0]].radius_mm,
                  d2 = 2 * tree.branches[b.children[1]].radius_mm;

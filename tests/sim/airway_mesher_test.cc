@@ -38,6 +38,7 @@ TEST(AirwayMesher, SingleBranchSurfaceLiesAtItsRadius) {
   tree.branches.push_back(b);
   AirwayMesherOptions options;
   options.voxel_mm = 0.5;
+  options.simplify_error_mm = 0;  // the marched surface itself (mesh_simplifier_test bounds the simplification)
   const TriangleMesh mesh = MeshAirway(tree, options);
   double worst = 0;
   for (const Eigen::Vector3f& v : mesh.vertices)

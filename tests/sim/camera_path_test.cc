@@ -43,7 +43,8 @@ TEST(CameraPath, SpeedTimestampsAndSmoothness) {
     // The centreline moves at most speed_max; the off-axis wander adds a little.
     EXPECT_LT(step * options.fps, 1.5 * options.speed_max_mm_s);
     const double turn = RotationAngle(path[i].world_from_cam.linear(), path[i - 1].world_from_cam.linear());
-    EXPECT_LT(turn * 180 / M_PI, 6.0) << "frame " << i;  // smooth: no flips
+    // Entering an upper lobe turns the view by ~90 deg within half a second; a flip would be ~180 deg at once.
+    EXPECT_LT(turn * 180 / M_PI, 10.0) << "frame " << i;
     EXPECT_TRUE(IsValidPose(path[i].world_from_cam));
   }
 }

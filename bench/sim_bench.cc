@@ -1,0 +1,74 @@
+// Simulator benchmarks: depth rendering of both backends at registration (64x64) and network (256x256) sizes on a
+// full-size generated airway (~1.5 M triangles at 0.5 mm), one thread, camera inside the lumen; and the shading
+// of one realistic frame.
+#include <benchmark/benchmark.h>
+
+#include "sim/airway_generator.h"
+#include "sim/airway_mesher.h"
+#include "sim/camera_path.h"
+#include "sim/frame_shader.h"
+#include "sim/osmesa_renderer.h"
+#include "sim/raycast_renderer.h"
+
+namespace ddvnb {
+namespace {
+
+struct Scene {
+  AirwayTree tree;
+  TriangleMesh mesh;
+  Trajectory poses;
+  Scene() {
+    tree = GenerateAirwayTree(AirwayGeneratorOptions(), 1);
+    mesh = MeshAirway(tree, AirwayMesherOptions());
+    PathOptions path;
+    path.frames = 600;
+    poses = PlanPath(tree, path, 1);
+  }
+};
+
+const Scene& GetScene() {
+  static const Scene scene;
+  return scene;
+}
+
+Camera BenchCamera(int size) {
+  Camera camera;
+  camera.width = camera.height = size;
+  camera.fx = camera.fy = size * 163.3 / 400;  // the default bronchoscope, ~120 deg diagonal
+  camera.cx = camera.cy = (size - 1) / 2.0;
+  camera.far_mm = 200;
+  return camera;
+}
+
+template <typename Renderer>
+void BM_RenderDepth(benchmark::State& state) {
+  const Scene& scene = GetScene();
+  static const Renderer renderer(scene.mesh);
+  const Camera camera = BenchCamera(int(state.range(0)));
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(renderer.RenderDepth(camera, scene.poses[i].world_from_cam));
+    i = (i + 37) % scene.poses.size();
+  }
+  state.counters["triangles"] = double(scene.mesh.faces.size());
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK_TEMPLATE(BM_RenderDepth, RaycastRenderer)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_RenderDepth, OsmesaRenderer)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond);
+
+void BM_ShadeFrame(benchmark::State& state) {
+  const Scene& scene = GetScene();
+  static const RaycastRenderer renderer(scene.mesh);
+  const Camera camera = BenchCamera(int(state.range(0)));
+  const SurfaceView surface = renderer.RenderSurface(camera, scene.poses[100].world_from_cam);
+  const Material material = DrawMaterial("patient", 1);
+  const auto rings = RingedSegments(scene.tree);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(ShadeFrame(surface, camera, scene.poses[100].world_from_cam, material, rings, 0));
+}
+BENCHMARK(BM_ShadeFrame)->Arg(256)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace ddvnb
+
+BENCHMARK_MAIN();
