@@ -1,6 +1,7 @@
 // Simulator benchmarks: depth rendering of both backends at registration (64x64) and network (256x256) sizes on a
-// full-size generated airway (~1.5 M triangles at 0.5 mm), one thread, camera inside the lumen; and the shading
-// of one realistic frame.
+// full-size generated airway, one thread, camera inside the lumen along a planned path; and the shading of one
+// realistic frame. Scene 0 is simplified to 0.005 mm (>= 100k triangles), scene 1 is the raw marching-tetrahedra
+// surface at 0.5 mm (~1.4 M triangles).
 #include <benchmark/benchmark.h>
 
 #include "sim/airway_generator.h"
@@ -17,18 +18,20 @@ struct Scene {
   AirwayTree tree;
   TriangleMesh mesh;
   Trajectory poses;
-  Scene() {
+  explicit Scene(double simplify_error_mm) {
     tree = GenerateAirwayTree(AirwayGeneratorOptions(), 1);
-    mesh = MeshAirway(tree, AirwayMesherOptions());
+    AirwayMesherOptions mesher;
+    mesher.simplify_error_mm = simplify_error_mm;
+    mesh = MeshAirway(tree, mesher);
     PathOptions path;
     path.frames = 600;
     poses = PlanPath(tree, path, 1);
   }
 };
 
-const Scene& GetScene() {
-  static const Scene scene;
-  return scene;
+const Scene& GetScene(int which = 0) {
+  static const Scene simplified(0.005), dense(0.0);
+  return which == 0 ? simplified : dense;
 }
 
 Camera BenchCamera(int size) {
@@ -42,8 +45,8 @@ Camera BenchCamera(int size) {
 
 template <typename Renderer>
 void BM_RenderDepth(benchmark::State& state) {
-  const Scene& scene = GetScene();
-  static const Renderer renderer(scene.mesh);
+  const Scene& scene = GetScene(int(state.range(1)));
+  const Renderer renderer(scene.mesh);
   const Camera camera = BenchCamera(int(state.range(0)));
   size_t i = 0;
   for (auto _ : state) {
@@ -53,8 +56,11 @@ void BM_RenderDepth(benchmark::State& state) {
   state.counters["triangles"] = double(scene.mesh.faces.size());
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK_TEMPLATE(BM_RenderDepth, RaycastRenderer)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(BM_RenderDepth, OsmesaRenderer)->Arg(64)->Arg(256)->Unit(benchmark::kMillisecond);
+// Args: image size, scene (0 simplified, 1 dense).
+BENCHMARK_TEMPLATE(BM_RenderDepth, RaycastRenderer)
+    ->ArgsProduct({{64, 128, 256}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_RenderDepth, OsmesaRenderer)->ArgsProduct({{64, 256}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 void BM_ShadeFrame(benchmark::State& state) {
   const Scene& scene = GetScene();
