@@ -15,4 +15,8 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(sim)
+if(DDVNB_WITH_TORCH)
+  add_subdirectory(nets)
+  add_subdirectory(losses)
+endif()
 add_subdirectory(apps)

@@ -1,0 +1,20 @@
+#pragma once
+// Saving and loading a net with the architecture it was built with. The archive records the architecture text
+// (options' Describe()); loading into a net of another architecture is a clear error naming the file and both
+// architectures, never a crash or a silently wrong net. Writes are atomic.
+#include <string>
+
+#include <torch/torch.h>
+
+namespace ddvnb {
+
+void SaveNet(torch::nn::Module& net, const std::string& architecture, const std::string& path);
+void LoadNet(torch::nn::Module& net, const std::string& architecture, const std::string& path);
+// The architecture recorded in a checkpoint.
+std::string CheckpointArchitecture(const std::string& path);
+
+// Writes/reads extra tensors and strings beside a net (optimiser state, step, config) under one archive.
+void SaveArchive(torch::serialize::OutputArchive& archive, const std::string& path);
+void LoadArchive(torch::serialize::InputArchive& archive, const std::string& path);
+
+}  // namespace ddvnb

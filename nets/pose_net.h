@@ -1,0 +1,41 @@
+#pragma once
+// The FlowNetC-based ego-motion net of DD-VNB: a shared 3-conv encoder on both depth maps, FlowNetC's correlation
+// and redirect conv, FlowNetC's later encoder convs, then five conv blocks that regress the 6-vector
+// a_from_b = (tx, ty, tz, rx, ry, rz) (mm, rad; DESIGN.md) from PoseNet(z_a, z_b). Depth inputs are normalised
+// to [-1, 1] by z_max. `width` scales every channel count (1 = FlowNetC's widths).
+#include <string>
+
+#include <torch/torch.h>
+
+#include "nets/correlation.h"
+
+namespace ddvnb {
+
+struct PoseNetOptions {
+  double width = 1.0;
+  CorrelationOptions correlation;          // paper: 20 / 2 -> 21x21 displacements
+  double translation_scale_mm = 10.0;      // the head's raw outputs are scaled to physical units
+  double rotation_scale_rad = 0.2;
+  void Check() const;
+  std::string Describe() const;
+};
+
+class PoseNetImpl : public torch::nn::Module {
+ public:
+  explicit PoseNetImpl(PoseNetOptions options);
+  // (N,1,H,W) x2, normalised depth -> (N,6) a_from_b; H and W divisible by 64.
+  torch::Tensor forward(const torch::Tensor& depth_a, const torch::Tensor& depth_b);
+  const PoseNetOptions& options() const { return options_; }
+
+ private:
+  torch::Tensor Encode(const torch::Tensor& depth);
+  PoseNetOptions options_;
+  torch::nn::Sequential encoder_{nullptr};   // conv1..conv3, shared
+  Correlation correlation_{nullptr};
+  torch::nn::Sequential redirect_{nullptr};  // conv_redir
+  torch::nn::Sequential trunk_{nullptr};     // conv3_1 .. conv6_1
+  torch::nn::Sequential head_{nullptr};      // five conv blocks -> 6
+};
+TORCH_MODULE(PoseNet);
+
+}  // namespace ddvnb

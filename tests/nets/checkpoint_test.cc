@@ -1,0 +1,53 @@
+#include "nets/checkpoint.h"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "nets/pose_net.h"
+#include "nets/resnet_generator.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+
+TEST(Checkpoint, SaveLoadGivesIdenticalOutputs) {
+  testing::TempDir dir;
+  torch::manual_seed(3);
+  const ResnetGeneratorOptions options{3, 1, 8, 2};
+  ResnetGenerator a(options), b(options);
+  SaveNet(*a, options.Describe(), dir.Path("g.pt"));
+  LoadNet(*b, options.Describe(), dir.Path("g.pt"));
+  torch::NoGradGuard no_grad;
+  const torch::Tensor x = torch::randn({1, 3, 32, 32});
+  EXPECT_TRUE(torch::equal(a->forward(x), b->forward(x)));
+  EXPECT_EQ(CheckpointArchitecture(dir.Path("g.pt")), options.Describe());
+}
+
+TEST(Checkpoint, AnotherArchitectureIsAClearError) {
+  testing::TempDir dir;
+  PoseNetOptions lite;
+  lite.width = 0.25;
+  lite.correlation = {4, 1};
+  PoseNet net(lite);
+  SaveNet(*net, lite.Describe(), dir.Path("pose.pt"));
+  PoseNetOptions other = lite;
+  other.width = 0.5;
+  PoseNet wider(other);
+  EXPECT_ERROR_MENTIONS(LoadNet(*wider, other.Describe(), dir.Path("pose.pt")), "pose.pt", lite.Describe(),
+                        other.Describe());
+  ResnetGenerator generator(ResnetGeneratorOptions{3, 1, 8, 2});
+  EXPECT_ERROR_MENTIONS(LoadNet(*generator, "ResnetGenerator(in=3,out=1,ngf=8,blocks=2)", dir.Path("pose.pt")),
+                        "pose.pt", "PoseNet");
+}
+
+TEST(Checkpoint, GarbageAndMissingFiles) {
+  testing::TempDir dir;
+  std::ofstream(dir.Path("junk.pt")) << "not a checkpoint";
+  ResnetGenerator net(ResnetGeneratorOptions{3, 1, 8, 2});
+  EXPECT_ERROR_MENTIONS(LoadNet(*net, "x", dir.Path("junk.pt")), "junk.pt", "checkpoint");
+  EXPECT_ERROR_MENTIONS(LoadNet(*net, "x", dir.Path("absent.pt")), "absent.pt");
+}
+
+}  // namespace
+}  // namespace ddvnb
