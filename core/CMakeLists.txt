@@ -2,6 +2,7 @@ add_library(ddvnb_core
   app.cc
   atomic_file.cc
   camera.cc
+  depth_metrics.cc
   config.cc
   image_io.cc
   log.cc
@@ -10,6 +11,7 @@ add_library(ddvnb_core
   progress.cc
   se3.cc
   trajectory_io.cc
+  trajectory_metrics.cc
 )
 target_link_libraries(ddvnb_core PUBLIC
   Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp CLI11::CLI11 Threads::Threads)

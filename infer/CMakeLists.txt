@@ -1,3 +1,13 @@
+find_package(NLopt REQUIRED)
+
+add_library(ddvnb_infer
+  registration.cc
+  sources.cc
+  tracker.cc
+)
+target_link_libraries(ddvnb_infer PUBLIC ddvnb_core ddvnb_sim ddvnb_nets PRIVATE NLopt::nlopt)
+ddvnb_use_torch(ddvnb_infer)
+
 add_executable(ddvnb-infer ddvnb_infer_main.cc)
-target_link_libraries(ddvnb-infer PRIVATE ddvnb_core)
+target_link_libraries(ddvnb-infer PRIVATE ddvnb_infer)
 ddvnb_use_torch(ddvnb-infer)

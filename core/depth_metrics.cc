@@ -1,0 +1,128 @@
+#include "core/depth_metrics.h"
+
+#include <cmath>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.h"
+
+namespace ddvnb {
+
+double MaskedNcc(const cv::Mat1f& a, const cv::Mat1f& b, const cv::Mat1b& mask, int min_pixels) {
+  if (a.size() != b.size()) throw Error(Cat("ncc: sizes differ (", a.cols, "x", a.rows, " vs ", b.cols, "x", b.rows, ")"));
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  int n = 0;
+  for (int v = 0; v < a.rows; ++v) {
+    const float* pa = a[v];
+    const float* pb = b[v];
+    const uchar* pm = mask.empty() ? nullptr : mask[v];
+    for (int u = 0; u < a.cols; ++u) {
+      if (pa[u] <= 0 || pb[u] <= 0 || (pm && !pm[u])) continue;
+      sa += pa[u];
+      sb += pb[u];
+      saa += double(pa[u]) * pa[u];
+      sbb += double(pb[u]) * pb[u];
+      sab += double(pa[u]) * pb[u];
+      ++n;
+    }
+  }
+  if (n < min_pixels) return 0;
+  const double cov = sab - sa * sb / n, va = saa - sa * sa / n, vb = sbb - sb * sb / n;
+  if (va <= 1e-12 || vb <= 1e-12) return 0;
+  return cov / std::sqrt(va * vb);
+}
+
+namespace {
+// SSIM (Wang et al. 2004) with an 11x11 Gaussian window on images in [0, 1], averaged over the weight mask.
+double Ssim(const cv::Mat1f& x, const cv::Mat1f& y, const cv::Mat1f& weight) {
+  constexpr double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+  const auto blur = [](const cv::Mat& m) {
+    cv::Mat out;
+    cv::GaussianBlur(m, out, cv::Size(11, 11), 1.5);
+    return out;
+  };
+  const cv::Mat mx = blur(x), my = blur(y);
+  const cv::Mat sxx = blur(x.mul(x)) - mx.mul(mx), syy = blur(y.mul(y)) - my.mul(my), sxy = blur(x.mul(y)) - mx.mul(my);
+  cv::Mat num = (2 * mx.mul(my) + c1).mul(2 * sxy + c2);
+  cv::Mat den = (mx.mul(mx) + my.mul(my) + c1).mul(sxx + syy + c2);
+  cv::Mat1f map;
+  cv::divide(num, den, map);
+  const double total = cv::sum(weight)[0];
+  return total > 0 ? cv::sum(map.mul(weight))[0] / total : 0.0;
+}
+}  // namespace
+
+DepthFrameMetrics EvaluateDepthFrame(const cv::Mat1f& gt_mm, const cv::Mat1f& est_mm, double z_max_mm,
+                                     const cv::Mat1b& mask) {
+  if (gt_mm.size() != est_mm.size())
+    throw Error(Cat("depth-eval: sizes differ (gt ", gt_mm.cols, "x", gt_mm.rows, ", estimate ", est_mm.cols, "x",
+                    est_mm.rows, ")"));
+  if (!mask.empty() && mask.size() != gt_mm.size()) throw Error("depth-eval: mask size differs from the depth maps");
+  DepthFrameMetrics m;
+  cv::Mat1f gt = cv::min(gt_mm, float(z_max_mm)), est = cv::min(cv::max(est_mm, 0.0f), float(z_max_mm));
+  cv::Mat1f weight(gt.size(), 0.0f);
+  double abs_sum = 0, sq_sum = 0, gt_sum = 0, est_sum = 0;
+  for (int v = 0; v < gt.rows; ++v)
+    for (int u = 0; u < gt.cols; ++u) {
+      if (gt(v, u) <= 0 || (!mask.empty() && !mask(v, u))) continue;
+      weight(v, u) = 1;
+      const double d = est(v, u) - gt(v, u);
+      abs_sum += std::abs(d);
+      sq_sum += d * d;
+      gt_sum += gt(v, u);
+      est_sum += est(v, u);
+      ++m.valid_pixels;
+    }
+  if (m.valid_pixels == 0) return m;
+  m.mae_mm = abs_sum / m.valid_pixels;
+  m.rmse_mm = std::sqrt(sq_sum / m.valid_pixels);
+  m.scale_drift = 1 - est_sum / gt_sum;
+  // NCC over the valid ground truth (the estimate may be 0 there: count it as 0 depth, not as invalid).
+  cv::Mat1f est_plus = est + 1e-3f;
+  m.ncc = MaskedNcc(gt, est_plus, cv::Mat1b(weight > 0));
+  m.ssim = Ssim(gt / z_max_mm, est / z_max_mm, weight);
+  return m;
+}
+
+DepthMetrics SummarizeDepth(const std::vector<DepthFrameMetrics>& frames) {
+  DepthMetrics s;
+  s.per_frame = frames;
+  s.frames = static_cast<int>(frames.size());
+  if (frames.empty()) return s;
+  const auto stats = [&](double DepthFrameMetrics::*field, double* mean, double* stddev) {
+    double sum = 0, sq = 0;
+    for (const auto& f : frames) sum += f.*field;
+    *mean = sum / frames.size();
+    for (const auto& f : frames) sq += (f.*field - *mean) * (f.*field - *mean);
+    if (stddev) *stddev = std::sqrt(sq / frames.size());
+  };
+  stats(&DepthFrameMetrics::mae_mm, &s.mae_mean_mm, &s.mae_std_mm);
+  stats(&DepthFrameMetrics::rmse_mm, &s.rmse_mean_mm, &s.rmse_std_mm);
+  stats(&DepthFrameMetrics::ncc, &s.ncc_mean, nullptr);
+  stats(&DepthFrameMetrics::ssim, &s.ssim_mean, nullptr);
+  stats(&DepthFrameMetrics::scale_drift, &s.scale_drift_mean, &s.scale_drift_std);
+  return s;
+}
+
+std::string DepthMetrics::Table() const {
+  char buffer[512];
+  std::snprintf(buffer, sizeof(buffer),
+                "frames        %d\nSSIM          %.3f\nNCC           %.3f\nMAE (mm)      %.3f +- %.3f\n"
+                "RMSE (mm)     %.3f +- %.3f\nscale drift   %.3f +- %.3f\n",
+                frames, ssim_mean, ncc_mean, mae_mean_mm, mae_std_mm, rmse_mean_mm, rmse_std_mm, scale_drift_mean,
+                scale_drift_std);
+  return buffer;
+}
+
+std::string DepthMetrics::Json() const {
+  std::ostringstream out;
+  out.precision(10);
+  out << "{\n  \"frames\": " << frames << ",\n  \"ssim\": " << ssim_mean << ",\n  \"ncc\": " << ncc_mean
+      << ",\n  \"mae_mm\": " << mae_mean_mm << ",\n  \"mae_std_mm\": " << mae_std_mm << ",\n  \"rmse_mm\": " << rmse_mean_mm
+      << ",\n  \"rmse_std_mm\": " << rmse_std_mm << ",\n  \"scale_drift\": " << scale_drift_mean
+      << ",\n  \"scale_drift_std\": " << scale_drift_std << "\n}\n";
+  return out.str();
+}
+
+}  // namespace ddvnb

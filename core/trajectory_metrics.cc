@@ -1,0 +1,94 @@
+#include "core/trajectory_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/se3.h"
+
+namespace ddvnb {
+namespace {
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  const size_t mid = values.size() / 2;
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  if (values.size() % 2) return values[mid];
+  return 0.5 * (values[mid] + *std::max_element(values.begin(), values.begin() + mid));
+}
+}  // namespace
+
+std::vector<std::pair<StampedPose, StampedPose>> AssociateByTimestamp(const Trajectory& gt, const Trajectory& est,
+                                                                      double max_dt_s) {
+  if (gt.empty()) throw Error("eval: the ground-truth trajectory has no poses");
+  if (est.empty()) throw Error("eval: the estimated trajectory has no poses");
+  Trajectory sorted = gt;
+  std::sort(sorted.begin(), sorted.end(),
+            [](const StampedPose& a, const StampedPose& b) { return a.timestamp_s < b.timestamp_s; });
+  std::vector<std::pair<StampedPose, StampedPose>> pairs;
+  for (const StampedPose& e : est) {
+    const auto it = std::lower_bound(sorted.begin(), sorted.end(), e.timestamp_s,
+                                     [](const StampedPose& p, double t) { return p.timestamp_s < t; });
+    const StampedPose* best = nullptr;
+    for (auto candidate : {it, it == sorted.begin() ? it : it - 1})
+      if (candidate != sorted.end() &&
+          (!best || std::abs(candidate->timestamp_s - e.timestamp_s) < std::abs(best->timestamp_s - e.timestamp_s)))
+        best = &*candidate;
+    if (!best || std::abs(best->timestamp_s - e.timestamp_s) > max_dt_s)
+      throw Error(Cat("eval: estimated pose at t = ", e.timestamp_s, " s has no ground truth within ", max_dt_s,
+                      " s (timestamps of the two files do not match)"));
+    pairs.emplace_back(*best, e);
+  }
+  return pairs;
+}
+
+TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, double max_dt_s) {
+  const auto pairs = AssociateByTimestamp(gt, est, max_dt_s);
+  TrajectoryMetrics m;
+  m.frames = static_cast<int>(pairs.size());
+  for (const auto& [g, e] : pairs) {
+    m.position_errors_mm.push_back((e.world_from_cam.translation() - g.world_from_cam.translation()).norm());
+    m.rotation_errors_deg.push_back(RotationAngle(g.world_from_cam.linear(), e.world_from_cam.linear()) * 180 / M_PI);
+  }
+  const std::vector<double>& err = m.position_errors_mm;
+  const double n = err.size();
+  m.ate_mean_mm = std::accumulate(err.begin(), err.end(), 0.0) / n;
+  double squares = 0, deviations = 0;
+  for (double x : err) {
+    squares += x * x;
+    deviations += (x - m.ate_mean_mm) * (x - m.ate_mean_mm);
+  }
+  m.ate_rmse_mm = std::sqrt(squares / n);
+  m.ate_std_mm = std::sqrt(deviations / n);
+  m.ate_median_mm = Median(err);
+  m.ate_max_mm = *std::max_element(err.begin(), err.end());
+  m.sr5_percent = 100.0 * std::count_if(err.begin(), err.end(), [](double x) { return x < 5; }) / n;
+  m.sr10_percent = 100.0 * std::count_if(err.begin(), err.end(), [](double x) { return x < 10; }) / n;
+  m.rotation_mean_deg = std::accumulate(m.rotation_errors_deg.begin(), m.rotation_errors_deg.end(), 0.0) / n;
+  m.rotation_median_deg = Median(m.rotation_errors_deg);
+  return m;
+}
+
+std::string TrajectoryMetrics::Table() const {
+  char buffer[512];
+  std::snprintf(buffer, sizeof(buffer),
+                "frames          %d\nATE (mm)        %.3f +- %.3f  (RMSE %.3f, median %.3f, max %.3f)\n"
+                "SR-5 / SR-10    %.1f %% / %.1f %%\nrotation (deg)  mean %.3f, median %.3f\n",
+                frames, ate_mean_mm, ate_std_mm, ate_rmse_mm, ate_median_mm, ate_max_mm, sr5_percent, sr10_percent,
+                rotation_mean_deg, rotation_median_deg);
+  return buffer;
+}
+
+std::string TrajectoryMetrics::Json() const {
+  std::ostringstream out;
+  out.precision(10);
+  out << "{\n  \"frames\": " << frames << ",\n  \"ate_mean_mm\": " << ate_mean_mm << ",\n  \"ate_std_mm\": " << ate_std_mm
+      << ",\n  \"ate_rmse_mm\": " << ate_rmse_mm << ",\n  \"ate_median_mm\": " << ate_median_mm
+      << ",\n  \"ate_max_mm\": " << ate_max_mm << ",\n  \"sr5_percent\": " << sr5_percent
+      << ",\n  \"sr10_percent\": " << sr10_percent << ",\n  \"rotation_mean_deg\": " << rotation_mean_deg
+      << ",\n  \"rotation_median_deg\": " << rotation_median_deg << "\n}\n";
+  return out.str();
+}
+
+}  // namespace ddvnb

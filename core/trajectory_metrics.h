@@ -1,0 +1,29 @@
+#pragma once
+// Localisation metrics of DESIGN.md: per-frame position error e = |t_est - t_gt| (mm, no alignment: both live
+// in the CT frame); ATE = mean +- std of e, RMSE, median; SR-5 / SR-10 = % of frames with e < 5 / < 10 mm;
+// rotation error = angle of R_gt^T R_est (deg).
+#include <string>
+#include <vector>
+
+#include "core/trajectory_io.h"
+
+namespace ddvnb {
+
+struct TrajectoryMetrics {
+  int frames = 0;
+  double ate_mean_mm = 0, ate_std_mm = 0, ate_rmse_mm = 0, ate_median_mm = 0, ate_max_mm = 0;
+  double sr5_percent = 0, sr10_percent = 0;
+  double rotation_mean_deg = 0, rotation_median_deg = 0;
+  std::vector<double> position_errors_mm, rotation_errors_deg;  // per associated frame
+  std::string Table() const;  // a human-readable table
+  std::string Json() const;
+};
+
+// Pairs each estimated pose with the ground-truth pose of the same timestamp (within `max_dt_s`); an estimate
+// without a partner is an Error naming its timestamp: a silent partial match would hide a broken run.
+std::vector<std::pair<StampedPose, StampedPose>> AssociateByTimestamp(const Trajectory& gt, const Trajectory& est,
+                                                                      double max_dt_s = 1e-3);
+
+TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, double max_dt_s = 1e-3);
+
+}  // namespace ddvnb

@@ -1,0 +1,172 @@
+#include "infer/registration.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include <nlopt.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/config.h"
+#include "core/depth_metrics.h"
+#include "core/error.h"
+#include "core/se3.h"
+
+namespace ddvnb {
+namespace {
+
+cv::Mat1f ClampDepth(const cv::Mat1f& depth_mm, double z_max_mm) {
+  cv::Mat1f out = cv::min(depth_mm, float(z_max_mm));
+  out.setTo(float(z_max_mm), depth_mm <= 0);
+  return out;
+}
+
+nlopt::algorithm Algorithm(const std::string& name) {
+  if (name == "bobyqa") return nlopt::LN_BOBYQA;
+  if (name == "praxis") return nlopt::LN_PRAXIS;
+  return nlopt::LN_NELDERMEAD;
+}
+
+}  // namespace
+
+void RegistrationOptions::Check(const std::string& context) const {
+  CheckOption(size >= 8 && size <= 512, context, "size", "must be in [8, 512]", size);
+  CheckOption(z_max_mm > 0 && z_max_mm < 655.35, context, "z_max_mm", "must be in (0, 655.35)", z_max_mm);
+  CheckOption(max_translation_mm > 0, context, "max_translation_mm", "must be > 0", max_translation_mm);
+  CheckOption(max_rotation_deg > 0 && max_rotation_deg <= 180, context, "max_rotation_deg", "must be in (0, 180]",
+              max_rotation_deg);
+  CheckOption(tolerance > 0 && tolerance < 1, context, "tolerance", "must be in (0, 1)", tolerance);
+  CheckOption(max_evaluations >= 10, context, "max_evaluations", "must be >= 10", max_evaluations);
+  CheckOption(min_ncc >= -1 && min_ncc <= 1, context, "min_ncc", "must be in [-1, 1]", min_ncc);
+  CheckOption(absolute_weight >= 0, context, "absolute_weight", "must be >= 0", absolute_weight);
+  CheckOption(algorithm == "bobyqa" || algorithm == "praxis" || algorithm == "neldermead", context, "algorithm",
+              "must be bobyqa, praxis or neldermead", algorithm);
+}
+
+RegistrationOptions ReadRegistrationOptions(const ConfigReader& s) {
+  RegistrationOptions o;
+  o.size = s.Get<int>("size", o.size);
+  o.max_translation_mm = s.Get<double>("max_translation_mm", o.max_translation_mm);
+  o.max_rotation_deg = s.Get<double>("max_rotation_deg", o.max_rotation_deg);
+  o.tolerance = s.Get<double>("tolerance", o.tolerance);
+  o.max_evaluations = s.Get<int>("max_evaluations", o.max_evaluations);
+  o.min_ncc = s.Get<double>("min_ncc", o.min_ncc);
+  o.algorithm = s.Get<std::string>("algorithm", o.algorithm);
+  o.absolute_weight = s.Get<double>("absolute_weight", o.absolute_weight);
+  o.Check(s.source());
+  return o;
+}
+
+std::string RegistrationSummary::BriefReport() const {
+  return Cat("registration: NCC ", initial_ncc, " -> ", ncc, " in ", evaluations, " renders, ", seconds * 1e3, " ms",
+             converged ? ", converged" : ", NOT converged", at_bound ? " (optimum on the search box)" : "");
+}
+
+cv::Mat1f PrepareRegistrationDepth(const cv::Mat1f& depth_mm, const Camera& camera, const RegistrationOptions& options,
+                                   Camera* registration_camera) {
+  if (depth_mm.cols != camera.width || depth_mm.rows != camera.height)
+    throw Error(Cat("registration: depth is ", depth_mm.cols, "x", depth_mm.rows, " but its camera is ", camera.width,
+                    "x", camera.height));
+  const Camera square = camera.CenterSquare(options.size);
+  const int side = std::min(camera.width, camera.height);
+  const cv::Mat1f cropped = ClampDepth(depth_mm, options.z_max_mm)(
+      cv::Rect((camera.width - side) / 2, (camera.height - side) / 2, side, side));
+  cv::Mat1f resized;
+  cv::resize(cropped, resized, cv::Size(options.size, options.size), 0, 0, cv::INTER_AREA);
+  if (registration_camera) *registration_camera = square;
+  return resized;
+}
+
+double RenderedNcc(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,
+                   const DepthRenderer& renderer, double z_max_mm, const cv::Mat1b& mask) {
+  const cv::Mat1f rendered = ClampDepth(renderer.RenderDepth(camera, world_from_cam), z_max_mm);
+  return MaskedNcc(ClampDepth(estimate, z_max_mm), rendered, mask);
+}
+
+RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
+                             const Eigen::Isometry3d& initial_world_from_cam, const DepthRenderer& renderer,
+                             const RegistrationOptions& options, const cv::Mat1b& mask) {
+  options.Check();
+  if (estimate.cols != camera.width || estimate.rows != camera.height)
+    throw Error(Cat("registration: estimate is ", estimate.cols, "x", estimate.rows, ", camera ", camera.width, "x",
+                    camera.height));
+  if (!IsValidPose(initial_world_from_cam, 1e-6)) throw Error("registration: initial pose is not a finite rigid transform");
+  const auto start = std::chrono::steady_clock::now();
+  const cv::Mat1f target = ClampDepth(estimate, options.z_max_mm);
+  const double rotation_scale = options.max_rotation_deg * M_PI / 180;
+  // x in [-1, 1]^6: the perturbation, in the camera frame, as a fraction of the search box.
+  const auto pose_of = [&](const std::vector<double>& x) {
+    Vector6d delta;
+    for (int k = 0; k < 3; ++k) {
+      delta[k] = x[k] * options.max_translation_mm;
+      delta[k + 3] = x[k + 3] * rotation_scale;
+    }
+    return Eigen::Isometry3d(initial_world_from_cam * PoseFromVector(delta));
+  };
+  int evaluations = 0;
+  double last_difference = 0;  // mean |target - rendered| / z_max of the latest evaluation
+  const auto ncc_of = [&](const std::vector<double>& x) {
+    ++evaluations;
+    const cv::Mat1f rendered = ClampDepth(renderer.RenderDepth(camera, pose_of(x)), options.z_max_mm);
+    last_difference = (mask.empty() ? cv::mean(cv::abs(target - rendered))[0]
+                                    : cv::mean(cv::abs(target - rendered), mask)[0]) /
+                      options.z_max_mm;
+    return MaskedNcc(target, rendered, mask);
+  };
+  RegistrationSummary summary;
+  std::vector<double> x(6, 0.0);
+  summary.initial_ncc = ncc_of(x);
+
+  nlopt::opt optimizer(Algorithm(options.algorithm), 6);
+  optimizer.set_lower_bounds(std::vector<double>(6, -1.0));
+  optimizer.set_upper_bounds(std::vector<double>(6, 1.0));
+  optimizer.set_initial_step(0.15);
+  optimizer.set_xtol_abs(options.tolerance);
+  optimizer.set_maxeval(options.max_evaluations);
+  // Minimise log(1 - NCC + w |difference|): NCC flattens towards 1 near the optimum, the log of the distance
+  // from the ideal does not, so the optimiser keeps a usable slope down to sub-millimetre steps.
+  double best_ncc = summary.initial_ncc, best_cost = std::numeric_limits<double>::infinity();
+  std::vector<double> best_x = x;
+  const auto objective = [&](const std::vector<double>& x) {
+    const double ncc = ncc_of(x);
+    const double cost = std::log(std::max(1e-12, 1 - ncc + options.absolute_weight * last_difference));
+    if (cost < best_cost) best_cost = cost, best_ncc = ncc, best_x = x;
+    return cost;
+  };
+  using Objective = decltype(objective);
+  optimizer.set_min_objective(
+      [](const std::vector<double>& x, std::vector<double>&, void* data) { return (*static_cast<Objective*>(data))(x); },
+      const_cast<void*>(static_cast<const void*>(&objective)));
+  nlopt::result result = nlopt::FAILURE;
+  objective(x);  // the start is a candidate too
+  try {
+    // Restarts from the best point with a fresh trust region: model-based optimisers shrink their step fast in
+    // the long, narrow valleys where a rotation and a translation trade off; a restart re-opens the step.
+    for (int restart = 0; restart < 4 && evaluations < options.max_evaluations; ++restart) {
+      const double before = best_cost;
+      std::vector<double> start = best_x;
+      optimizer.set_maxeval(options.max_evaluations - evaluations);
+      optimizer.set_initial_step(restart == 0 ? 0.15 : 0.05);
+      double value = 0;
+      result = optimizer.optimize(start, value);
+      if (before - best_cost < 1e-3) break;
+    }
+  } catch (const nlopt::roundoff_limited&) {
+    result = nlopt::ROUNDOFF_LIMITED;  // x holds the best point found
+  } catch (const std::exception& e) {
+    throw Error(Cat("registration: optimiser failed (", e.what(), ")"));
+  }
+  x = best_x;  // the best evaluated point, never worse than the start
+  const double best = best_ncc;
+  summary.world_from_cam = pose_of(x);
+  summary.ncc = best;
+  summary.evaluations = evaluations;
+  for (double xi : x) summary.at_bound |= std::abs(xi) > 0.98;
+  const bool met_tolerance = result == nlopt::XTOL_REACHED || result == nlopt::FTOL_REACHED ||
+                             result == nlopt::SUCCESS || result == nlopt::ROUNDOFF_LIMITED;
+  summary.converged = met_tolerance && !summary.at_bound && best >= options.min_ncc;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace ddvnb

@@ -1,0 +1,61 @@
+#pragma once
+// Depth-map registration against the airway model (paper eq. 9): maximise NCC(z_est, render(P)) over the 6 DoF
+// of P near an initial guess, with a derivative-free optimiser inside a
+// bounded search box (Nelder-Mead with restarts by default: on generated airways it was the most accurate of
+// NLopt's derivative-free methods, see docs/performance.md), at a registration resolution lower than the network's, the rendered depth clamped to z_max
+// as the network's estimate is, and the scope's mask respected.
+#include <string>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "core/camera.h"
+#include "sim/depth_renderer.h"
+
+namespace ddvnb {
+
+class ConfigReader;
+
+struct RegistrationOptions {
+  int size = 64;                       // registration resolution (square), pixels
+  double z_max_mm = 150;               // both maps are clamped to this; "no surface" counts as z_max
+  double max_translation_mm = 10.0;    // half-size of the search box around the initial guess
+  double max_rotation_deg = 20.0;
+  double tolerance = 0.01;             // the paper's Powell tolerance, on the box-normalised parameters
+  int max_evaluations = 800;
+  double min_ncc = 0.9;                // below this a registration is reported as failed
+  // NCC is blind to a depth offset, and a step along the airway's axis mostly is one; DD-VNB's depth is
+  // scale-aware, so the mean absolute difference (relative to z_max) joins the cost with this weight (0 = NCC only).
+  double absolute_weight = 0.0;
+  std::string algorithm = "neldermead";  // neldermead, bobyqa or praxis (NLopt); chosen by measurement
+  void Check(const std::string& context = "registration") const;
+};
+
+RegistrationOptions ReadRegistrationOptions(const ConfigReader& section);
+
+struct RegistrationSummary {
+  Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+  double ncc = 0, initial_ncc = 0;
+  int evaluations = 0;
+  double seconds = 0;
+  bool converged = false;   // the optimiser met its tolerance (not its evaluation limit), off the box's faces,
+                            // with ncc >= min_ncc
+  bool at_bound = false;    // the optimum lies on the search box: the true pose may be outside it
+  std::string BriefReport() const;
+};
+
+// Prepares an estimated depth map (any size, camera `camera`) for registration: clamped to z_max (0 -> z_max),
+// resized to options.size. The returned camera is the matching one.
+cv::Mat1f PrepareRegistrationDepth(const cv::Mat1f& depth_mm, const Camera& camera, const RegistrationOptions& options,
+                                   Camera* registration_camera);
+
+// `estimate` and `camera` at the registration resolution (see PrepareRegistrationDepth); `mask` optional, same size.
+RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
+                             const Eigen::Isometry3d& initial_world_from_cam, const DepthRenderer& renderer,
+                             const RegistrationOptions& options, const cv::Mat1b& mask = cv::Mat1b());
+
+// NCC between `estimate` and the model rendered at `world_from_cam`, both clamped as registration does.
+double RenderedNcc(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,
+                   const DepthRenderer& renderer, double z_max_mm, const cv::Mat1b& mask = cv::Mat1b());
+
+}  // namespace ddvnb

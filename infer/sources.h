@@ -1,0 +1,75 @@
+#pragma once
+// Where the tracker's depth and ego-motion come from: the true depth of a simulated sequence, or the depth net on
+// video frames; the ego-motion net, or (for tests and upper bounds) the true relative poses.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/camera.h"
+#include "core/trajectory_io.h"
+#include "infer/tracker.h"
+#include "nets/pose_net.h"
+#include "nets/resnet_generator.h"
+
+namespace ddvnb {
+
+// Lists DIR/000000.png, 000001.png, ... in order; a gap in the numbering or an empty folder is an Error.
+std::vector<std::string> ListFrames(const std::string& dir);
+
+// The true depth maps of a sequence folder (depth/*.png), centre-cropped and resized to size x size.
+class GroundTruthDepthSource : public DepthSource {
+ public:
+  GroundTruthDepthSource(const std::string& depth_dir, const Camera& camera, int size);
+  int Frames() const override { return static_cast<int>(files_.size()); }
+  cv::Mat1f Depth(int index) override;
+  const Camera& DepthCamera() const override { return square_; }
+
+ private:
+  std::vector<std::string> files_;
+  Camera camera_, square_;
+};
+
+// Video frames (a folder of PNGs or a video file) through G_depth: undistorted (when the camera has
+// coefficients), masked, centre-cropped and resized to the net's input, K adjusted.
+class NetworkDepthSource : public DepthSource {
+ public:
+  NetworkDepthSource(const std::string& frames, const Camera& camera, ResnetGenerator g_depth, int size,
+                     double z_max_mm, torch::Device device);
+  int Frames() const override { return static_cast<int>(images_.size()); }
+  cv::Mat1f Depth(int index) override;
+  const Camera& DepthCamera() const override { return square_; }
+  // The preprocessed frame i (BGR, size x size), as the net saw it.
+  const cv::Mat3b& Frame(int index) const { return images_[index]; }
+
+ private:
+  std::vector<cv::Mat3b> images_;
+  Camera square_;
+  ResnetGenerator g_depth_;
+  double z_max_mm_;
+  torch::Device device_;
+};
+
+// PoseNet(z_ref, z_cur) = ref_from_cur on normalised depth.
+class PoseNetEgoMotion : public EgoMotionSource {
+ public:
+  PoseNetEgoMotion(PoseNet net, double z_max_mm, torch::Device device);
+  Eigen::Isometry3d RefFromCur(int, const cv::Mat1f& ref_depth, int, const cv::Mat1f& cur_depth) override;
+
+ private:
+  PoseNet net_;
+  double z_max_mm_;
+  torch::Device device_;
+};
+
+// The true relative pose, optionally with a bias per frame of gap (to test drift and its correction).
+class OracleEgoMotion : public EgoMotionSource {
+ public:
+  explicit OracleEgoMotion(Trajectory truth, const Eigen::Isometry3d& bias_per_frame = Eigen::Isometry3d::Identity());
+  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f&, int cur_index, const cv::Mat1f&) override;
+
+ private:
+  Trajectory truth_;
+  Eigen::Isometry3d bias_;
+};
+
+}  // namespace ddvnb

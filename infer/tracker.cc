@@ -1,0 +1,192 @@
+#include "infer/tracker.h"
+
+#include <chrono>
+#include <future>
+#include <thread>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/config.h"
+#include "core/error.h"
+#include "core/log.h"
+
+namespace ddvnb {
+namespace {
+
+double Milliseconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+// One registration, with a wider retry from the same guess when it fails and recovery is on.
+struct RegistrationOutcome {
+  RegistrationSummary summary;
+  bool recovered = false;
+};
+
+}  // namespace
+
+void TrackerOptions::Check(const std::string& context) const {
+  CheckOption(mode == "er" || mode == "e" || mode == "r", context, "mode", "must be er, e or r", mode);
+  CheckOption(schedule == "offline" || schedule == "realtime", context, "schedule", "must be offline or realtime",
+              schedule);
+  CheckOption(m >= 1, context, "m", "must be >= 1", m);
+  CheckOption(recovery_scale >= 1, context, "recovery_scale", "must be >= 1", recovery_scale);
+  CheckOption(realtime_fps >= 0, context, "realtime_fps", "must be >= 0", realtime_fps);
+  registration.Check(context);
+}
+
+TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
+  TrackerOptions o;
+  o.mode = s.Get<std::string>("mode", o.mode);
+  o.schedule = s.Get<std::string>("schedule", o.schedule);
+  o.m = s.Get<int>("m", o.m);
+  o.lost_ncc = s.Get<double>("lost_ncc", o.lost_ncc);
+  o.recover = s.Get<bool>("recover", o.recover);
+  o.recovery_scale = s.Get<double>("recovery_scale", o.recovery_scale);
+  o.realtime_fps = s.Get<double>("realtime_fps", o.realtime_fps);
+  if (s.Has("registration")) o.registration = ReadRegistrationOptions(s.Section("registration"));
+  o.Check(s.source());
+  return o;
+}
+
+std::string TrackSummary::BriefReport() const {
+  return Cat("tracker: ", frames.size(), " frames in ", seconds, " s (", Hz(), " Hz), ", registrations,
+             " registrations, ", lost_frames, " frames lost, ", recoveries, " recoveries");
+}
+
+cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const RegistrationOptions& options) {
+  if (mask.empty()) return mask;
+  if (mask.cols != camera.width || mask.rows != camera.height)
+    throw Error(Cat("mask: ", mask.cols, "x", mask.rows, " but the frames' camera is ", camera.width, "x", camera.height));
+  const int side = std::min(camera.width, camera.height);
+  cv::Mat1b resized;
+  cv::resize(mask(cv::Rect((camera.width - side) / 2, (camera.height - side) / 2, side, side)), resized,
+             cv::Size(options.size, options.size), 0, 0, cv::INTER_NEAREST);
+  return resized;
+}
+
+TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
+                   const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
+                   const cv::Mat1b& depth_mask, const TrackCallback& callback) {
+  options.Check();
+  Camera camera;
+  const auto for_registration = [&](const cv::Mat1f& depth_mm) {
+    return PrepareRegistrationDepth(depth_mm, depth.DepthCamera(), options.registration, &camera);
+  };
+  for_registration(cv::Mat1f::zeros(depth.DepthCamera().height, depth.DepthCamera().width));  // sets `camera`
+  const cv::Mat1b mask = RegistrationMask(depth_mask, depth.DepthCamera(), options.registration);
+  if (options.mode != "r" && !ego_motion) throw Error(Cat("tracker: mode ", options.mode, " needs an ego-motion source"));
+  const int n = depth.Frames();
+  if (n <= 0) throw Error("tracker: no frames");
+  const auto start = std::chrono::steady_clock::now();
+  TrackSummary summary;
+  summary.frames.resize(n);
+  bool lost = false;
+
+  const auto register_once = [&](const cv::Mat1f& estimate, const Eigen::Isometry3d& guess) {
+    RegistrationOutcome outcome;
+    outcome.summary = Register(estimate, camera, guess, renderer, options.registration, mask);
+    if (outcome.summary.ncc < options.lost_ncc && options.recover) {
+      RegistrationOptions wide = options.registration;
+      wide.max_translation_mm *= options.recovery_scale;
+      wide.max_rotation_deg = std::min(180.0, wide.max_rotation_deg * options.recovery_scale);
+      wide.max_evaluations *= 2;
+      const RegistrationSummary retry = Register(estimate, camera, guess, renderer, wide, mask);
+      if (retry.ncc > outcome.summary.ncc) {
+        outcome.summary = retry;
+        outcome.recovered = retry.ncc >= options.lost_ncc;
+      }
+    }
+    return outcome;
+  };
+  // Applies a registration outcome: a lost registration keeps the guess (ego-motion carries on).
+  const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess) {
+    ++summary.registrations;
+    const bool good = outcome.summary.ncc >= options.lost_ncc;
+    if (good && lost) ++summary.recoveries;
+    lost = !good;
+    return good ? outcome.summary.world_from_cam : guess;
+  };
+  const auto report = [&](int i) {
+    summary.frames[i].lost = lost;
+    if (lost) ++summary.lost_frames;
+    if (callback) callback(i);
+  };
+
+  auto t0 = std::chrono::steady_clock::now();
+  cv::Mat1f ref_depth = depth.Depth(0);
+  summary.frames[0].depth_ms = Milliseconds(t0);
+  summary.frames[0].world_from_cam = initial_world_from_cam;
+  report(0);
+
+  if (options.mode == "r") {
+    Eigen::Isometry3d previous = initial_world_from_cam;
+    for (int i = 1; i < n; ++i) {
+      FrameResult& frame = summary.frames[i];
+      t0 = std::chrono::steady_clock::now();
+      const cv::Mat1f current = depth.Depth(i);
+      frame.depth_ms = Milliseconds(t0);
+      t0 = std::chrono::steady_clock::now();
+      const RegistrationOutcome outcome = register_once(for_registration(current), previous);
+      frame.registration_ms = Milliseconds(t0);
+      previous = accept(outcome, previous);
+      frame.world_from_cam = previous;
+      frame.registered = true;
+      frame.ncc = outcome.summary.ncc;
+      report(i);
+    }
+  } else {
+    int ref = 0;
+    Eigen::Isometry3d world_from_ref = initial_world_from_cam;
+    const bool registering = options.mode == "er";
+    const bool realtime = options.schedule == "realtime";
+    std::future<RegistrationOutcome> pending;
+    RegistrationOutcome offline_outcome;
+    const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess) {
+      if (!registering) return;
+      if (realtime) {
+        pending = std::async(std::launch::async, [&register_once, reference, guess] { return register_once(reference, guess); });
+      } else {
+        offline_outcome = register_once(reference, guess);
+      }
+    };
+    const auto registration_done = [&] {
+      return !realtime || pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    };
+    auto registration_started = std::chrono::steady_clock::now();
+    start_registration(for_registration(ref_depth), world_from_ref);
+    for (int i = 1; i < n; ++i) {
+      if (realtime && options.realtime_fps > 0)  // a live feed: frame i is not there before its time
+        std::this_thread::sleep_until(start + std::chrono::duration<double>(i / options.realtime_fps));
+      FrameResult& frame = summary.frames[i];
+      t0 = std::chrono::steady_clock::now();
+      const cv::Mat1f current = depth.Depth(i);
+      frame.depth_ms = Milliseconds(t0);
+      t0 = std::chrono::steady_clock::now();
+      const Eigen::Isometry3d ref_from_cur = ego_motion->RefFromCur(ref, ref_depth, i, current);
+      frame.ego_ms = Milliseconds(t0);
+      frame.world_from_cam = world_from_ref * ref_from_cur;
+      if (i - ref >= options.m && registration_done()) {
+        if (registering) {
+          const RegistrationOutcome outcome = realtime ? pending.get() : offline_outcome;
+          frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
+          const Eigen::Isometry3d refined_world_from_ref = accept(outcome, world_from_ref);
+          frame.world_from_cam = refined_world_from_ref * ref_from_cur;
+          frame.registered = true;
+          frame.ncc = outcome.summary.ncc;
+        }
+        ref = i;
+        ref_depth = current;
+        world_from_ref = frame.world_from_cam;
+        registration_started = std::chrono::steady_clock::now();
+        start_registration(for_registration(ref_depth), world_from_ref);
+      }
+      report(i);
+    }
+    if (realtime && pending.valid()) pending.wait();
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace ddvnb

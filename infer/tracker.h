@@ -1,0 +1,82 @@
+#pragma once
+// The dual-loop tracker of DD-VNB (paper section III.B, Fig. 2). Modes: "er" (ours: ego-motion every frame,
+// registration every m frames), "e" (ego-motion only, the same ref/m pairing), "r" (registration only, each frame
+// from the previous result). In er, registration of z_ref starts at ref from the current estimate while the
+// ego-motion loop outputs world_from_ref * ref_from_(ref+i); when it finishes, world_from_(ref+m) is the refined
+// world_from_ref chained with ref_from_(ref+m), the next reference and initial guess. The output is causal.
+// Schedules: "offline" (deterministic: a registration started at ref is applied at ref+m) and "realtime"
+// (registration on a worker thread, applied at the first frame >= ref+m at which it has finished).
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "infer/registration.h"
+
+namespace ddvnb {
+
+class ConfigReader;
+
+// Depth of frame i (mm, 0 = none) at the network's resolution, from the depth net or the truth.
+class DepthSource {
+ public:
+  virtual ~DepthSource() = default;
+  virtual int Frames() const = 0;
+  virtual cv::Mat1f Depth(int index) = 0;
+  virtual const Camera& DepthCamera() const = 0;  // the camera of those depth maps
+};
+
+// ref_from_cur between two frames (the ego-motion net, or an oracle in tests).
+class EgoMotionSource {
+ public:
+  virtual ~EgoMotionSource() = default;
+  virtual Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
+                                       const cv::Mat1f& cur_depth) = 0;
+};
+
+struct TrackerOptions {
+  std::string mode = "er";           // er, e, r
+  std::string schedule = "offline";  // offline, realtime
+  int m = 10;                        // frames per registration loop
+  double lost_ncc = 0.6;             // a registration below this marks tracking as lost
+  bool recover = true;               // on loss, search wider around the last good pose
+  double recovery_scale = 2.0;       // search box multiplier of a recovery
+  double realtime_fps = 30;          // realtime: frames arrive at this rate (a live feed); 0 = as fast as possible
+  RegistrationOptions registration;
+  void Check(const std::string& context = "tracker") const;
+};
+
+TrackerOptions ReadTrackerOptions(const ConfigReader& section);
+
+struct FrameResult {
+  Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+  bool registered = false;  // a registration result was applied at this frame
+  bool lost = false;
+  double ncc = 0;           // of the registration applied here (0 if none)
+  double depth_ms = 0, ego_ms = 0, registration_ms = 0;
+};
+
+struct TrackSummary {
+  std::vector<FrameResult> frames;
+  int registrations = 0, lost_frames = 0, recoveries = 0;
+  double seconds = 0;
+  double Hz() const { return seconds > 0 ? frames.size() / seconds : 0; }
+  std::string BriefReport() const;
+};
+
+// Progress: called after each frame with its index.
+using TrackCallback = std::function<void(int frame)>;
+
+// `mask` (optional) at the depth maps' resolution. Registration runs at options.registration.size.
+TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
+                   const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
+                   const cv::Mat1b& mask = cv::Mat1b(), const TrackCallback& callback = nullptr);
+
+// The mask resized (nearest) to the registration resolution, cropped like PrepareRegistrationDepth; empty stays
+// empty.
+cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const RegistrationOptions& options);
+
+}  // namespace ddvnb

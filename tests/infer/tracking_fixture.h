@@ -1,0 +1,62 @@
+#pragma once
+// A small simulated case for the localisation tests: a generated airway, a bronchoscope path through it and the
+// true depth along the path at 64x64, from near the carina into a main bronchus.
+#include <memory>
+
+#include "infer/tracker.h"
+#include "sim/airway_generator.h"
+#include "sim/airway_mesher.h"
+#include "sim/camera_path.h"
+#include "sim/raycast_renderer.h"
+
+namespace ddvnb::testing {
+
+class MemoryDepthSource : public DepthSource {
+ public:
+  MemoryDepthSource(std::vector<cv::Mat1f> depth, Camera camera) : depth_(std::move(depth)), camera_(camera) {}
+  int Frames() const override { return static_cast<int>(depth_.size()); }
+  cv::Mat1f Depth(int index) override { return depth_.at(index); }
+  const Camera& DepthCamera() const override { return camera_; }
+
+ private:
+  std::vector<cv::Mat1f> depth_;
+  Camera camera_;
+};
+
+struct TrackingCase {
+  AirwayTree tree;
+  std::unique_ptr<RaycastRenderer> renderer;
+  Camera camera;
+  Trajectory truth;
+  std::vector<cv::Mat1f> depth;
+
+  explicit TrackingCase(int frames, uint64_t seed = 3) {
+    AirwayGeneratorOptions generator;
+    generator.max_generation = 4;
+    tree = GenerateAirwayTree(generator, seed);
+    AirwayMesherOptions mesher;
+    mesher.voxel_mm = 1.0;
+    renderer = std::make_unique<RaycastRenderer>(MeshAirway(tree, mesher));
+    camera.width = camera.height = 64;
+    camera.fx = camera.fy = 64 * 163.3 / 400;
+    camera.cx = camera.cy = 31.5;
+    camera.far_mm = 200;
+    PathOptions path;
+    path.frames = frames;
+    path.speed_min_mm_s = 10;
+    path.speed_max_mm_s = 15;
+    // Start 35 mm above the carina: a straight trachea is a cylinder, whose depth says nothing about roll or the
+    // position along its axis; the bifurcation ahead does.
+    path.start_depth_mm = tree.branches[0].Length() - 35;
+    path.pause_probability = 0;
+    truth = PlanPath(tree, path, seed);
+    for (const StampedPose& pose : truth) depth.push_back(renderer->RenderDepth(camera, pose.world_from_cam));
+  }
+  MemoryDepthSource Source() const { return MemoryDepthSource(depth, camera); }
+};
+
+inline double PositionError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
+  return (a.translation() - b.translation()).norm();
+}
+
+}  // namespace ddvnb::testing
