@@ -12,6 +12,7 @@ add_library(ddvnb_core
   se3.cc
   trajectory_io.cc
   trajectory_metrics.cc
+  trajectory_plot.cc
 )
 target_link_libraries(ddvnb_core PUBLIC
   Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp CLI11::CLI11 Threads::Threads)

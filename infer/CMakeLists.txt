@@ -1,8 +1,10 @@
 find_package(NLopt REQUIRED)
 
 add_library(ddvnb_infer
+  initialisation.cc
   registration.cc
   sources.cc
+  track_job.cc
   tracker.cc
 )
 target_link_libraries(ddvnb_infer PUBLIC ddvnb_core ddvnb_sim ddvnb_nets PRIVATE NLopt::nlopt)

@@ -2,7 +2,17 @@
 #include <ATen/Parallel.h>
 #include <CLI/CLI.hpp>
 
+#include <iostream>
+
+#include <opencv2/imgproc.hpp>
+
 #include "core/app.h"
+#include "core/atomic_file.h"
+#include "core/depth_metrics.h"
+#include "core/image_io.h"
+#include "core/trajectory_metrics.h"
+#include "infer/sources.h"
+#include "infer/track_job.h"
 
 int main(int argc, char** argv) {
   // Debian's LibTorch starts with one thread; set the budget before any tensor work.
@@ -32,21 +42,45 @@ int main(int argc, char** argv) {
   track->add_option("--frames", frames, "Frames folder or video file")->required();
   track->add_option("--init-pose", init_pose, "TUM file whose first pose is the first frame's");
   track->add_option("--out", track_out, "Output TUM trajectory")->required();
-  track->add_option("--mode", mode, "er (dual loop), e (ego-motion only), r (registration only)")
+  auto* mode_flag = track->add_option("--mode", mode, "er (dual loop), e (ego-motion only), r (registration only)")
       ->check(CLI::IsMember({"er", "e", "r"}));
   track->add_option("--m", m, "Frames between registrations (default: the config's)");
   track->add_option("--depth-source", depth_source, "net or gt")->check(CLI::IsMember({"net", "gt"}));
   track->add_option("--gt-depth", gt_depth, "True depth folder (with --depth-source gt)");
   track->add_option("--timestamps", timestamps, "Frame timestamps file");
   track->add_option("--fps", fps, "Frame rate when no timestamps are given");
-  track->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-infer track", "issue #6"); });
+  track->callback([&] {
+    ddvnb::TrackRequest request;
+    request.config_path = track_config.path;
+    request.overrides = track_config.overrides;
+    request.models_dir = models;
+    request.airway = airway;
+    request.camera = camera;
+    request.frames = frames;
+    request.init_pose = init_pose;
+    request.out = track_out;
+    request.mode = *mode_flag ? mode : "";
+    request.m = m;
+    request.depth_source = depth_source;
+    request.gt_depth = gt_depth;
+    request.timestamps = timestamps;
+    request.fps = fps;
+    const ddvnb::TrackOutcome outcome = ddvnb::RunTrackJob(request);
+    std::cout << outcome.summary.BriefReport() << "\nwrote " << track_out << ", " << outcome.csv_path << ", "
+              << outcome.plot_path << "\n";
+  });
 
   auto* eval = app.add_subcommand("eval", "ATE, SR-5, SR-10 and rotation error of a trajectory");
   std::string gt, est, eval_out;
   eval->add_option("--gt", gt, "Ground-truth TUM trajectory")->required();
   eval->add_option("--est", est, "Estimated TUM trajectory")->required();
   eval->add_option("--out", eval_out, "JSON report");
-  eval->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-infer eval", "issue #6"); });
+  eval->callback([&] {
+    const ddvnb::TrajectoryMetrics metrics =
+        ddvnb::EvaluateTrajectory(ddvnb::ReadTumTrajectory(gt), ddvnb::ReadTumTrajectory(est));
+    std::cout << metrics.Table();
+    if (!eval_out.empty()) ddvnb::WriteFileAtomically(eval_out, metrics.Json());
+  });
 
   auto* depth_eval = app.add_subcommand("depth-eval", "MAE, RMSE, NCC, SSIM and scale drift of depth maps");
   ddvnb::ConfigFlags depth_eval_config;
@@ -55,7 +89,31 @@ int main(int argc, char** argv) {
   depth_eval->add_option("--est", est_dir, "Estimated depth folder")->required();
   ddvnb::AddConfigFlags(depth_eval, &depth_eval_config, /*required=*/false);
   depth_eval->add_option("--out", depth_eval_out, "JSON report");
-  depth_eval->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-infer depth-eval", "issue #6"); });
+  depth_eval->callback([&] {
+    double z_max_mm = 150;
+    if (!depth_eval_config.path.empty()) {
+      const ddvnb::ConfigReader config = depth_eval_config.Read();
+      z_max_mm = config.Get<double>("z_max_mm");
+    }
+    const std::vector<std::string> gt_files = ddvnb::ListFrames(gt_dir), est_files = ddvnb::ListFrames(est_dir);
+    if (gt_files.size() != est_files.size())
+      throw ddvnb::Error(ddvnb::Cat(est_dir, ": ", est_files.size(), " depth maps but ", gt_dir, " has ", gt_files.size()));
+    std::vector<ddvnb::DepthFrameMetrics> frames;
+    for (size_t i = 0; i < gt_files.size(); ++i) {
+      cv::Mat1f gt_depth = ddvnb::ReadDepthPng(gt_files[i]), est_depth = ddvnb::ReadDepthPng(est_files[i]);
+      if (est_depth.size() != gt_depth.size()) {  // estimates at the net's size: compare on the centred square
+        const int side = std::min(gt_depth.cols, gt_depth.rows);
+        cv::Mat1f square;
+        cv::resize(gt_depth(cv::Rect((gt_depth.cols - side) / 2, (gt_depth.rows - side) / 2, side, side)), square,
+                   est_depth.size(), 0, 0, cv::INTER_NEAREST);
+        gt_depth = square;
+      }
+      frames.push_back(ddvnb::EvaluateDepthFrame(gt_depth, est_depth, z_max_mm));
+    }
+    const ddvnb::DepthMetrics metrics = ddvnb::SummarizeDepth(frames);
+    std::cout << metrics.Table();
+    if (!depth_eval_out.empty()) ddvnb::WriteFileAtomically(depth_eval_out, metrics.Json());
+  });
 
   return ddvnb::RunApp(app, argc, argv);
 }

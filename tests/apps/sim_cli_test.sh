@@ -3,20 +3,7 @@
 # each of which must exit 2 with one line on stderr naming the file and the field.
 set -u
 sim=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# expect_error "words..." -- command...: exit code 2, exactly one stderr line, containing every word.
-expect_error() {
-  local words=() ; while [ "$1" != "--" ]; do words+=("$1"); shift; done; shift
-  "$@" >"$work/out" 2>"$work/err"
-  local rc=$?
-  [ $rc -eq 2 ] || fail "exit $rc (want 2): $*"
-  [ "$(wc -l <"$work/err")" -eq 1 ] || fail "stderr is not one line: $* :: $(cat "$work/err")"
-  for w in "${words[@]}"; do grep -qF -- "$w" "$work/err" || fail "stderr lacks '$w': $(cat "$work/err")"; done
-}
+source "$(dirname "$0")/cli_test_lib.sh"
 
 cat >"$work/sim.yaml" <<YAML
 dataset: {cases: 1, sequences_per_case: 1, seed: 1, camera: $work/camera.yaml}
@@ -48,4 +35,4 @@ expect_error no_fx.yaml "'fx'" -- "$sim" render --mesh "$work/airway/airway.ply"
 expect_error sim.yaml "mesher.voxl_mm" -- "$sim" airway --seed 1 --config "$work/sim.yaml" --set mesher.voxl_mm=2 --out "$work/v"
 expect_error centerline.yaml -- "$sim" path --airway "$work" --out "$work/p.txt"
 
-if [ $failures -eq 0 ]; then echo "1 passed, 0 failed"; else echo "0 passed, 1 failed"; exit 1; fi
+finish

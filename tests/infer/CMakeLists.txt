@@ -1,4 +1,4 @@
 ddvnb_add_tests(ddvnb_infer_tests
-  SOURCES registration_test.cc tracker_test.cc
+  SOURCES initialisation_test.cc registration_test.cc tracker_test.cc
   LIBS ddvnb_infer)
 ddvnb_use_torch(ddvnb_infer_tests)

@@ -1,0 +1,161 @@
+#include "infer/track_job.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/atomic_file.h"
+#include "core/config.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "core/trajectory_metrics.h"
+#include "core/trajectory_plot.h"
+#include "core/image_io.h"
+#include "infer/initialisation.h"
+#include "infer/sources.h"
+#include "nets/checkpoint.h"
+#include "nets/device.h"
+#include "nets/net_config.h"
+#include "sim/mesh_io.h"
+#include "sim/raycast_renderer.h"
+
+namespace ddvnb {
+namespace fs = std::filesystem;
+
+std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, const std::string& frames, double fps) {
+  std::string file = timestamps_file;
+  if (file.empty() && fs::is_directory(frames)) {
+    const fs::path beside = fs::path(frames).parent_path() / "timestamps.txt";
+    if (fs::exists(beside)) file = beside.string();
+  }
+  std::vector<double> stamps;
+  if (file.empty()) {
+    if (!(fps > 0)) throw Error(Cat("--fps must be > 0 (got ", fps, ")"));
+    for (int i = 0; i < n; ++i) stamps.push_back(i / fps);
+    return stamps;
+  }
+  std::istringstream in(ReadFile(file));
+  int line = 0;
+  for (std::string text; std::getline(in, text);) {
+    ++line;
+    if (text.find_first_not_of(" \t\r") == std::string::npos || text[0] == '#') continue;
+    try {
+      size_t used = 0;
+      stamps.push_back(std::stod(text, &used));
+    } catch (const std::exception&) {
+      throw Error(Cat(file, ":", line, ": not a timestamp ('", text, "')"));
+    }
+  }
+  if (static_cast<int>(stamps.size()) != n)
+    throw Error(Cat(file, ": ", stamps.size(), " timestamps for ", n, " frames"));
+  return stamps;
+}
+
+TrackOutcome RunTrackJob(const TrackRequest& request) {
+  const ConfigReader config = ConfigReader::FromFile(request.config_path, request.overrides);
+  const int image_size = config.Get<int>("image_size");
+  const double z_max_mm = config.Get<double>("z_max_mm");
+  config.Get<std::string>("profile", "");
+  const torch::Device device = ResolveDevice(config.Get<std::string>("device", "auto"), config.source());
+  TrackerOptions options = ReadTrackerOptions(config.Section("tracker"));
+  config.CheckNoUnknownKeys();
+  options.registration.z_max_mm = z_max_mm;
+  if (!request.mode.empty()) options.mode = request.mode;
+  if (request.m > 0) options.m = request.m;
+  options.Check(request.config_path);
+
+  const Camera camera = LoadCamera(request.camera);
+  const TriangleMesh mesh = LoadMesh(request.airway);
+  const RaycastRenderer renderer(mesh);
+  const bool need_models = request.depth_source == "net" || options.mode != "r";
+  if (need_models && request.models_dir.empty())
+    throw Error(Cat("--models is needed with --depth-source ", request.depth_source, " --mode ", options.mode));
+
+  std::unique_ptr<DepthSource> depth;
+  if (request.depth_source == "gt") {
+    if (request.gt_depth.empty()) throw Error("--depth-source gt needs --gt-depth DIR");
+    depth = std::make_unique<GroundTruthDepthSource>(request.gt_depth, camera, image_size);
+    if (fs::is_directory(request.frames) && static_cast<int>(ListFrames(request.frames).size()) != depth->Frames())
+      throw Error(Cat(request.frames, ": ", ListFrames(request.frames).size(), " frames but ", request.gt_depth, " has ",
+                      depth->Frames(), " depth maps"));
+  } else {
+    const ConfigReader depth_config = ConfigReader::FromFile((fs::path(request.models_dir) / "depth.yaml").string());
+    const ResnetGeneratorOptions g_options = ReadResnetGeneratorOptions(depth_config.Section("g_depth"), 3, 1);
+    ResnetGenerator g_depth(g_options);
+    LoadNet(*g_depth, g_options.Describe(), (fs::path(request.models_dir) / "g_depth.pt").string());
+    depth = std::make_unique<NetworkDepthSource>(request.frames, camera, g_depth, image_size, z_max_mm, device);
+  }
+  std::unique_ptr<EgoMotionSource> ego;
+  if (options.mode != "r") {
+    const ConfigReader pose_config = ConfigReader::FromFile((fs::path(request.models_dir) / "pose.yaml").string());
+    const PoseNetOptions pose_options = ReadPoseNetOptions(pose_config.Section("pose_net"));
+    PoseNet pose_net(pose_options);
+    LoadNet(*pose_net, pose_options.Describe(), (fs::path(request.models_dir) / "pose_net.pt").string());
+    ego = std::make_unique<PoseNetEgoMotion>(pose_net, z_max_mm, device);
+  }
+  const std::vector<double> stamps = FrameTimestamps(depth->Frames(), request.timestamps, request.frames, request.fps);
+
+  Eigen::Isometry3d initial;
+  if (!request.init_pose.empty()) {
+    const Trajectory init = ReadTumTrajectory(request.init_pose);
+    if (init.empty()) throw Error(Cat(request.init_pose, ": no poses (the first one is the first frame's)"));
+    initial = init.front().world_from_cam;
+  } else {
+    const fs::path centreline = fs::path(request.airway).parent_path() / "centerline.yaml";
+    if (!fs::exists(centreline))
+      throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline.string()));
+    Camera registration_camera;
+    const cv::Mat1f first = PrepareRegistrationDepth(depth->Depth(0), depth->DepthCamera(), options.registration,
+                                                     &registration_camera);
+    const RegistrationSummary found = InitializeAtTrachea(LoadCenterline(centreline.string()), first,
+                                                          registration_camera, renderer, options.registration);
+    LogInfo("initialisation at the trachea: " + found.BriefReport());
+    initial = found.world_from_cam;
+  }
+
+  ProgressBar bar("track", depth->Frames(), "frame");
+  cv::Mat1b mask;
+  if (!camera.mask_path.empty()) {
+    cv::Mat1b full = ReadMask(camera.mask_path);
+    const int side = std::min(full.cols, full.rows);
+    cv::resize(full(cv::Rect((full.cols - side) / 2, (full.rows - side) / 2, side, side)), mask,
+               cv::Size(image_size, image_size), 0, 0, cv::INTER_NEAREST);
+  }
+  TrackOutcome outcome;
+  outcome.summary = Track(*depth, ego.get(), renderer, initial, options, mask, [&](int i) { bar.Update(i + 1); });
+  bar.Finish(outcome.summary.BriefReport());
+
+  Trajectory estimate;
+  std::ostringstream csv;
+  csv << "timestamp,mode,ncc,registered,lost,depth_ms,ego_ms,registration_ms\n";
+  for (size_t i = 0; i < outcome.summary.frames.size(); ++i) {
+    const FrameResult& f = outcome.summary.frames[i];
+    estimate.push_back({stamps[i], f.world_from_cam});
+    csv << FormatExact(stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.registered << ',' << f.lost << ','
+        << f.depth_ms << ',' << f.ego_ms << ',' << f.registration_ms << '\n';
+  }
+  WriteTumTrajectory(request.out, estimate, Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, "\n",
+                                                outcome.summary.BriefReport()));
+  const fs::path stem = fs::path(request.out).replace_extension("");
+  outcome.csv_path = stem.string() + "_frames.csv";
+  outcome.plot_path = stem.string() + "_plot.png";
+  WriteFileAtomically(outcome.csv_path, csv.str());
+  config.SaveEffective(stem.string() + "_config.yaml");
+
+  // Ground truth for the plot and a summary, when the frames come from a simulated sequence.
+  Trajectory truth;
+  const fs::path poses = fs::path(request.frames).parent_path() / "poses.txt";
+  if (fs::is_directory(request.frames) && fs::exists(poses)) truth = ReadTumTrajectory(poses.string());
+  std::vector<Segment3d> centreline;
+  const fs::path centreline_file = fs::path(request.airway).parent_path() / "centerline.yaml";
+  if (fs::exists(centreline_file))
+    for (const Branch& b : LoadCenterline(centreline_file.string()).branches) centreline.emplace_back(b.start_mm, b.end_mm);
+  WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline));
+  if (!truth.empty() && truth.size() == estimate.size())
+    LogInfo("against " + poses.string() + ":\n" + EvaluateTrajectory(truth, estimate).Table());
+  return outcome;
+}
+
+}  // namespace ddvnb

@@ -1,0 +1,36 @@
+#pragma once
+// `ddvnb-infer track` as a library call: loads the airway, camera, frames (or true depth), nets and config, finds
+// or reads the first pose, runs the dual-loop tracker and writes the TUM trajectory, a per-frame CSV, a
+// trajectory plot and the effective config beside it.
+#include <string>
+#include <vector>
+
+#include "infer/tracker.h"
+
+namespace ddvnb {
+
+struct TrackRequest {
+  std::string config_path;
+  std::vector<std::string> overrides;
+  std::string models_dir;                // depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
+  std::string airway, camera, frames, init_pose, out;
+  std::string mode;                      // "" = the config's
+  int m = 0;                             // 0 = the config's
+  std::string depth_source = "net";      // net or gt
+  std::string gt_depth;
+  std::string timestamps;
+  double fps = 30;
+};
+
+struct TrackOutcome {
+  TrackSummary summary;
+  std::string csv_path, plot_path;
+};
+
+TrackOutcome RunTrackJob(const TrackRequest& request);
+
+// Timestamps of n frames: from `timestamps_file` if given, else DIR/../timestamps.txt beside a frames folder, else
+// index / fps. A count that differs from n is an Error naming the file.
+std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, const std::string& frames, double fps);
+
+}  // namespace ddvnb

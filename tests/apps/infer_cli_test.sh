@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# ddvnb-infer through its command line: eval on hand-made trajectories, track (registration only, true depth) on a
+# small simulated sequence, and bad inputs, each of which must exit 2 with one line naming the file and the field.
+set -u
+sim=$1
+infer=$2
+config=$3
+source "$(dirname "$0")/cli_test_lib.sh"
+
+# eval: errors 0, 3 and 12 mm -> ATE 5, SR-5 66.7 %, SR-10 66.7 %.
+printf '0 0 0 0 0 0 0 1\n1 10 0 0 0 0 0 1\n2 20 0 0 0 0 0 1\n' >"$work/gt.txt"
+printf '0 0 0 0 0 0 0 1\n1 13 0 0 0 0 0 1\n2 20 0 12 0 0 0 1\n' >"$work/est.txt"
+"$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --out "$work/eval.json" >"$work/table" 2>/dev/null || fail "eval"
+grep -q "5.000 +-" "$work/table" || fail "eval ATE: $(cat "$work/table")"
+grep -q '"sr5_percent": 66.666' "$work/eval.json" || fail "eval json: $(cat "$work/eval.json")"
+printf '0.5 0 0 0 0 0 0 1\n' >"$work/late.txt"
+expect_error "0.5" "no ground truth" -- "$infer" eval --gt "$work/gt.txt" --est "$work/late.txt"
+
+# A small sequence near the carina.
+printf 'dataset: {cases: 1, sequences_per_case: 1, seed: 4, camera: %s}\nairway: {max_generation: 4}\nmesher: {voxel_mm: 1.0}\npath: {frames: 12}\n' \
+  "$work/camera.yaml" >"$work/sim.yaml"
+printf 'width: 64\nheight: 64\nfx: 26.1\nfy: 26.1\ncx: 31.5\ncy: 31.5\n' >"$work/camera.yaml"
+"$sim" airway --seed 4 --config "$work/sim.yaml" --out "$work/airway" 2>/dev/null || fail "airway"
+"$sim" path --airway "$work/airway" --config "$work/sim.yaml" --out "$work/poses.txt" --seed 1 2>/dev/null || fail "path"
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" --out "$work/seq" --rgb 2>/dev/null || fail "render"
+track=(track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
+       --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth")
+"$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --out "$work/track.txt" >/dev/null 2>&1 || fail "track"
+[ "$(grep -vc '^#' "$work/track.txt")" -eq 12 ] || fail "track wrote not 12 poses"
+[ -f "$work/track_frames.csv" ] && [ -f "$work/track_plot.png" ] || fail "track csv/plot missing"
+"$infer" eval --gt "$work/seq/poses.txt" --est "$work/track.txt" >"$work/table" 2>/dev/null || fail "eval of track"
+
+# Bad inputs.
+printf '# nothing\n' >"$work/empty.txt"
+expect_error empty.txt "no poses" -- "$infer" "${track[@]}" --init-pose "$work/empty.txt" --out "$work/x.txt"
+printf 'solid x\nendsolid x\n' >"$work/bad.stl"
+expect_error bad.stl -- "$infer" track --config "$config" --airway "$work/bad.stl" --camera "$work/camera.yaml" \
+  --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth" --init-pose "$work/seq/poses.txt" --out "$work/x.txt"
+printf 'width: 80\nheight: 64\nfx: 26.1\nfy: 26.1\ncx: 39.5\ncy: 31.5\n' >"$work/wide.yaml"
+expect_error 000000.png "64x64" "80x64" -- "$infer" track --config "$config" --airway "$work/airway/airway.ply" --camera "$work/wide.yaml" \
+  --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth" --init-pose "$work/seq/poses.txt" --out "$work/x.txt"
+mkdir -p "$work/gap"
+cp "$work/seq/depth/000000.png" "$work/gap/000000.png"; cp "$work/seq/depth/000002.png" "$work/gap/000002.png"
+expect_error gap 000001.png -- "$infer" "${track[@]/$work\/seq\/depth/$work/gap}" --init-pose "$work/seq/poses.txt" --out "$work/x.txt"
+expect_error models -- "$infer" track --config "$config" --airway "$work/airway/airway.ply" --camera "$work/camera.yaml" \
+  --frames "$work/seq/rgb" --init-pose "$work/seq/poses.txt" --out "$work/x.txt"
+finish
