@@ -2,6 +2,7 @@
 #include <ATen/Parallel.h>
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 
 #include <opencv2/imgproc.hpp>
@@ -11,7 +12,12 @@
 #include "core/depth_metrics.h"
 #include "core/image_io.h"
 #include "core/trajectory_metrics.h"
+#include "core/progress.h"
 #include "infer/sources.h"
+#include "nets/checkpoint.h"
+#include "nets/device.h"
+#include "nets/net_config.h"
+#include "sim/sequence_writer.h"
 #include "infer/track_job.h"
 
 int main(int argc, char** argv) {
@@ -27,7 +33,38 @@ int main(int argc, char** argv) {
   depth->add_option("--model", model, "Depth net checkpoint (.pt)")->required();
   depth->add_option("--frames", depth_frames, "Frames folder")->required();
   depth->add_option("--out", depth_out, "Output folder")->required();
-  depth->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-infer depth", "issue #6"); });
+  depth->callback([&] {
+    namespace fs = std::filesystem;
+    const ddvnb::ConfigReader config = depth_config.Read();
+    const int size = config.Get<int>("image_size");
+    const double z_max_mm = config.Get<double>("z_max_mm");
+    const torch::Device device = ddvnb::ResolveDevice(config.Get<std::string>("device", "auto"), config.source());
+    const ddvnb::ResnetGeneratorOptions options = ddvnb::ReadResnetGeneratorOptions(config.Section("g_depth"), 3, 1);
+    ddvnb::ResnetGenerator g_depth(options);
+    ddvnb::LoadNet(*g_depth, options.Describe(), model);
+    // The sequence layout's camera.yaml (undistortion, mask) when there is one; else the frames are used as they are.
+    const fs::path camera_file = fs::path(depth_frames).parent_path() / "camera.yaml";
+    ddvnb::Camera camera;
+    if (fs::exists(camera_file)) {
+      camera = ddvnb::LoadCamera(camera_file.string());
+    } else {
+      const cv::Mat3b first = ddvnb::ReadColorImage(ddvnb::ListFrames(depth_frames).front());
+      camera.width = first.cols;
+      camera.height = first.rows;
+      camera.fx = camera.fy = first.cols;
+      camera.cx = (first.cols - 1) / 2.0;
+      camera.cy = (first.rows - 1) / 2.0;
+    }
+    ddvnb::NetworkDepthSource source(depth_frames, camera, g_depth, size, z_max_mm, device);
+    ddvnb::ProgressBar bar("depth", source.Frames(), "frame");
+    for (int i = 0; i < source.Frames(); ++i) {
+      ddvnb::WriteDepthPng((fs::path(depth_out) / ddvnb::FrameName(i)).string(), source.Depth(i));
+      bar.Update(i + 1);
+    }
+    bar.Finish();
+    ddvnb::SaveCamera(source.DepthCamera(), (fs::path(depth_out) / "camera.yaml").string());
+    config.SaveEffective((fs::path(depth_out) / "config.yaml").string());
+  });
 
   auto* track = app.add_subcommand("track", "Locate the bronchoscope in every frame (dual-loop tracker)");
   ddvnb::ConfigFlags track_config;

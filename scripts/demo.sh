@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The main job on built-in defaults: install and build, simulate an unseen airway and a bronchoscopy sequence in
+# it, track the sequence, print ATE / SR-5 / SR-10 / Hz and leave the trajectory plot in OUT (default out/demo).
+#
+# Until the lite weights ship (weights/lite/, issue #7) the tracker runs on the simulator's true depth with
+# registration only (--mode r --depth-source gt); with trained nets in weights/lite it runs the dual loop (er)
+# on the frames.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-out/demo}
+build=build
+
+bash scripts/install-deps.sh
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j "$(nproc)"
+sim="$build/sim/ddvnb-sim"
+infer="$build/infer/ddvnb-infer"
+
+rm -rf "$out"
+mkdir -p "$out"
+echo "== simulating an unseen airway (seed 9001) and a 300-frame sequence"
+"$sim" airway --seed 9001 --out "$out/airway"
+"$sim" path --airway "$out/airway" --out "$out/poses.txt" --seed 7 --frames 300 --fps 30
+"$sim" render --mesh "$out/airway/airway.ply" --poses "$out/poses.txt" --camera configs/camera.yaml \
+  --out "$out/sequence" --rgb --style patient --seed 9001
+
+echo "== tracking"
+if [ -f weights/lite/g_depth.pt ] && [ -f weights/lite/pose_net.pt ]; then
+  "$infer" track --config configs/lite/track.yaml --models weights/lite --airway "$out/airway/airway.ply" \
+    --camera "$out/sequence/camera.yaml" --frames "$out/sequence/rgb" --init-pose "$out/sequence/poses.txt" \
+    --out "$out/trajectory.txt"
+else
+  "$infer" track --config configs/lite/track.yaml --airway "$out/airway/airway.ply" \
+    --camera "$out/sequence/camera.yaml" --frames "$out/sequence/rgb" --mode r --depth-source gt \
+    --gt-depth "$out/sequence/depth" --init-pose "$out/sequence/poses.txt" --out "$out/trajectory.txt"
+fi
+
+echo "== accuracy against the simulator's ground truth"
+"$infer" eval --gt "$out/sequence/poses.txt" --est "$out/trajectory.txt" --out "$out/metrics.json"
+echo "trajectory plot: $out/trajectory_plot.png; frames and depth preview: $out/sequence/preview.png"
