@@ -122,6 +122,14 @@ bool ConfigReader::Has(const std::string& key) const {
   return node && !node.IsNull();
 }
 
+void ConfigReader::GetRange(const std::string& key, double* min, double* max) const {
+  if (!Has(key)) return;
+  const std::vector<double> range = Get<std::vector<double>>(key);
+  if (range.size() != 2) throw Error(Cat(WhereIs(key), ": key '", Qualified(key), "' must be a list [min, max]"));
+  *min = range[0];
+  *max = range[1];
+}
+
 ConfigReader ConfigReader::Section(const std::string& key) const {
   const YAML::Node node = Find(key);
   if (!node) throw Error(Cat(WhereIs(key), ": missing key '", Qualified(key), "'"));

@@ -38,6 +38,8 @@ class ConfigReader {
     return Convert<T>(node, key);
   }
   bool Has(const std::string& key) const;
+  // Optional [min, max] list: fills both when present; a list of another length is an Error naming the key.
+  void GetRange(const std::string& key, double* min, double* max) const;
   // A reader of the nested mapping under `key` (required), sharing this one's record of used keys.
   ConfigReader Section(const std::string& key) const;
   // The keys of this mapping, in file order.

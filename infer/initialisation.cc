@@ -23,6 +23,7 @@ RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f&
   const Eigen::Vector3d axis = trachea.Direction();
   const Eigen::Vector3d helper = std::abs(axis.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
   const Eigen::Vector3d y0 = (helper - helper.dot(axis) * axis).normalized();
+  const cv::Mat1f target = ClampDepth(depth, registration.z_max_mm);
   std::vector<std::pair<double, Eigen::Isometry3d>> scored;
   const double last = std::min(options.last_mm, trachea.Length() - 5);
   for (double s = options.first_mm; s <= last + 1e-9; s += options.step_mm)
@@ -35,11 +36,7 @@ RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f&
       pose.translation() = trachea.start_mm + s * axis;
       // NCC is blind to a depth offset, which is what a step along a straight trachea mostly is; the absolute
       // difference (DD-VNB's depth is scale-aware) tells the candidates along the axis apart.
-      const cv::Mat1f rendered = renderer.RenderDepth(camera, pose);
-      cv::Mat1f clamped = cv::min(rendered, float(registration.z_max_mm));
-      clamped.setTo(float(registration.z_max_mm), rendered <= 0);
-      cv::Mat1f target = cv::min(depth, float(registration.z_max_mm));
-      target.setTo(float(registration.z_max_mm), depth <= 0);
+      const cv::Mat1f clamped = ClampDepth(renderer.RenderDepth(camera, pose), registration.z_max_mm);
       const double difference = cv::mean(cv::abs(target - clamped))[0] / registration.z_max_mm;
       scored.emplace_back(MaskedNcc(target, clamped) - difference, pose);
     }

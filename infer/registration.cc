@@ -13,13 +13,13 @@
 #include "core/se3.h"
 
 namespace ddvnb {
-namespace {
-
 cv::Mat1f ClampDepth(const cv::Mat1f& depth_mm, double z_max_mm) {
   cv::Mat1f out = cv::min(depth_mm, float(z_max_mm));
   out.setTo(float(z_max_mm), depth_mm <= 0);
   return out;
 }
+
+namespace {
 
 nlopt::algorithm Algorithm(const std::string& name) {
   if (name == "bobyqa") return nlopt::LN_BOBYQA;

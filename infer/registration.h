@@ -54,6 +54,9 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
                              const Eigen::Isometry3d& initial_world_from_cam, const DepthRenderer& renderer,
                              const RegistrationOptions& options, const cv::Mat1b& mask = cv::Mat1b());
 
+// Depth as registration compares it: clamped to z_max, with "no surface" (0) counted as z_max.
+cv::Mat1f ClampDepth(const cv::Mat1f& depth_mm, double z_max_mm);
+
 // NCC between `estimate` and the model rendered at `world_from_cam`, both clamped as registration does.
 double RenderedNcc(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,
                    const DepthRenderer& renderer, double z_max_mm, const cv::Mat1b& mask = cv::Mat1b());

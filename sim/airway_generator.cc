@@ -183,23 +183,13 @@ void AirwayGeneratorOptions::Check(const std::string& context) const {
   CheckOption(min_wall_gap_mm >= 0, context, "min_wall_gap_mm", "must be >= 0", min_wall_gap_mm);
 }
 
-namespace {
-void ReadRange(const ConfigReader& section, const std::string& key, double* min, double* max) {
-  if (!section.Has(key)) return;
-  const std::vector<double> range = section.Get<std::vector<double>>(key);
-  if (range.size() != 2) throw Error(Cat(section.source(), ": key '", key, "' must be a list [min, max]"));
-  *min = range[0];
-  *max = range[1];
-}
-}  // namespace
-
 AirwayGeneratorOptions ReadAirwayGeneratorOptions(const ConfigReader& section) {
   AirwayGeneratorOptions o;
-  ReadRange(section, "trachea_length_mm", &o.trachea_length_min_mm, &o.trachea_length_max_mm);
-  ReadRange(section, "trachea_diameter_mm", &o.trachea_diameter_min_mm, &o.trachea_diameter_max_mm);
-  ReadRange(section, "right_main_angle_deg", &o.right_main_angle_min_deg, &o.right_main_angle_max_deg);
-  ReadRange(section, "left_main_angle_deg", &o.left_main_angle_min_deg, &o.left_main_angle_max_deg);
-  ReadRange(section, "flow_ratio", &o.flow_ratio_min, &o.flow_ratio_max);
+  section.GetRange("trachea_length_mm", &o.trachea_length_min_mm, &o.trachea_length_max_mm);
+  section.GetRange("trachea_diameter_mm", &o.trachea_diameter_min_mm, &o.trachea_diameter_max_mm);
+  section.GetRange("right_main_angle_deg", &o.right_main_angle_min_deg, &o.right_main_angle_max_deg);
+  section.GetRange("left_main_angle_deg", &o.left_main_angle_min_deg, &o.left_main_angle_max_deg);
+  section.GetRange("flow_ratio", &o.flow_ratio_min, &o.flow_ratio_max);
   o.max_generation = section.Get<int>("max_generation", o.max_generation);
   o.min_diameter_mm = section.Get<double>("min_diameter_mm", o.min_diameter_mm);
   o.kitaoka_exponent = section.Get<double>("kitaoka_exponent", o.kitaoka_exponent);

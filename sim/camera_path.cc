@@ -152,12 +152,7 @@ PathOptions ReadPathOptions(const ConfigReader& s) {
   o.fps = s.Get<double>("fps", o.fps);
   o.target_branch = s.Get<int>("target_branch", o.target_branch);
   o.side = s.Get<std::string>("side", o.side);
-  if (s.Has("speed_mm_s")) {
-    const auto range = s.Get<std::vector<double>>("speed_mm_s");
-    if (range.size() != 2) throw Error(Cat(s.source(), ": key 'speed_mm_s' must be a list [min, max]"));
-    o.speed_min_mm_s = range[0];
-    o.speed_max_mm_s = range[1];
-  }
+  s.GetRange("speed_mm_s", &o.speed_min_mm_s, &o.speed_max_mm_s);
   o.start_depth_mm = s.Get<double>("start_depth_mm", o.start_depth_mm);
   o.wall_margin_mm = s.Get<double>("wall_margin_mm", o.wall_margin_mm);
   o.scope_clearance_mm = s.Get<double>("scope_clearance_mm", o.scope_clearance_mm);
