@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
     request.fps = fps;
     const ddvnb::TrackOutcome outcome = ddvnb::RunTrackJob(request);
     std::cout << outcome.summary.BriefReport() << "\nwrote " << track_out << ", " << outcome.csv_path << ", "
-              << outcome.plot_path << "\n";
+              << outcome.plot_path << ", " << outcome.mosaic_path << "\n";
   });
 
   auto* eval = app.add_subcommand("eval", "ATE, SR-5, SR-10 and rotation error of a trajectory");

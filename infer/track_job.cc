@@ -9,6 +9,7 @@
 #include "core/atomic_file.h"
 #include "core/config.h"
 #include "core/log.h"
+#include "core/mosaic.h"
 #include "core/progress.h"
 #include "core/trajectory_metrics.h"
 #include "core/trajectory_plot.h"
@@ -153,6 +154,30 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   if (fs::exists(centreline_file))
     for (const Branch& b : LoadCenterline(centreline_file.string()).branches) centreline.emplace_back(b.start_mm, b.end_mm);
   WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline));
+
+  // Mosaic of six evenly spaced frames: frame | estimated depth | depth rendered at the estimated pose.
+  outcome.mosaic_path = stem.string() + "_mosaic.png";
+  std::vector<cv::Mat3b> tiles;
+  const Camera& depth_camera = depth->DepthCamera();
+  const std::vector<std::string> frame_files =
+      fs::is_directory(request.frames) ? ListFrames(request.frames) : std::vector<std::string>();
+  for (int k = 0; k < 6; ++k) {
+    const int i = k * (depth->Frames() - 1) / 5;
+    cv::Mat3b frame;
+    if (const auto* net = dynamic_cast<const NetworkDepthSource*>(depth.get())) {
+      frame = net->Frame(i);
+    } else if (!frame_files.empty()) {
+      const cv::Mat3b full = ReadColorImage(frame_files[i]);
+      const int side = std::min(full.cols, full.rows);
+      frame = full(cv::Rect((full.cols - side) / 2, (full.rows - side) / 2, side, side)).clone();
+    } else {
+      frame = cv::Mat3b(depth_camera.height, depth_camera.width, cv::Vec3b(0, 0, 0));
+    }
+    tiles.push_back(frame);
+    tiles.push_back(ColorizeDepth(depth->Depth(i), z_max_mm));
+    tiles.push_back(ColorizeDepth(renderer.RenderDepth(depth_camera, estimate[i].world_from_cam), z_max_mm));
+  }
+  WriteImage(outcome.mosaic_path, TileImages(tiles, 3, std::min(depth_camera.width, 160)));
   if (!truth.empty() && truth.size() == estimate.size())
     LogInfo("against " + poses.string() + ":\n" + EvaluateTrajectory(truth, estimate).Table());
   return outcome;

@@ -1,7 +1,8 @@
 #pragma once
 // `ddvnb-infer track` as a library call: loads the airway, camera, frames (or true depth), nets and config, finds
-// or reads the first pose, runs the dual-loop tracker and writes the TUM trajectory, a per-frame CSV, a
-// trajectory plot and the effective config beside it.
+// or reads the first pose, runs the dual-loop tracker and writes the TUM trajectory and, beside it, a per-frame
+// CSV, a trajectory plot, a mosaic (frame | estimated depth | depth rendered at the estimate) and the effective
+// config.
 #include <string>
 #include <vector>
 
@@ -24,7 +25,7 @@ struct TrackRequest {
 
 struct TrackOutcome {
   TrackSummary summary;
-  std::string csv_path, plot_path;
+  std::string csv_path, plot_path, mosaic_path;
 };
 
 TrackOutcome RunTrackJob(const TrackRequest& request);

@@ -27,7 +27,8 @@ track=(track --config "$config" --set image_size=64 --airway "$work/airway/airwa
        --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth")
 "$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --out "$work/track.txt" >/dev/null 2>&1 || fail "track"
 [ "$(grep -vc '^#' "$work/track.txt")" -eq 12 ] || fail "track wrote not 12 poses"
-[ -f "$work/track_frames.csv" ] && [ -f "$work/track_plot.png" ] || fail "track csv/plot missing"
+[ -f "$work/track_frames.csv" ] && [ -f "$work/track_plot.png" ] && [ -f "$work/track_mosaic.png" ] ||
+  fail "track csv/plot/mosaic missing"
 "$infer" eval --gt "$work/seq/poses.txt" --est "$work/track.txt" >"$work/table" 2>/dev/null || fail "eval of track"
 
 # Bad inputs.

@@ -83,6 +83,26 @@ TEST_F(TrackerTest, OfflineIsDeterministicRealtimeGivesOnePosePerFrame) {
   for (const FrameResult& frame : last_.frames) EXPECT_TRUE(IsValidPose(frame.world_from_cam));
 }
 
+TEST_F(TrackerTest, LossIsMarkedAndRecovered) {
+  // Frames 30-44 show something that is not the airway (a flat wall): registration cannot match them, the
+  // tracker marks them lost and keeps the ego-motion estimate; once real depth returns it recovers.
+  std::vector<cv::Mat1f> depth = scene_->depth;
+  for (int i = 30; i < 45; ++i) depth[i] = cv::Mat1f(64, 64, 20.0f);
+  for (int i = 30; i < 45; ++i)
+    for (int v = 0; v < 64; ++v) depth[i](v, 0) = 5.0f + v;  // not constant, so NCC is defined
+  testing::MemoryDepthSource source(depth, scene_->camera);
+  OracleEgoMotion oracle(scene_->truth);
+  TrackerOptions options;
+  options.m = 10;
+  const TrackSummary summary = Track(source, &oracle, *scene_->renderer, scene_->truth[0].world_from_cam, options);
+  EXPECT_TRUE(summary.frames[40].lost);
+  EXPECT_FALSE(summary.frames[89].lost);
+  EXPECT_GE(summary.recoveries, 1);
+  EXPECT_GT(summary.lost_frames, 0);
+  // While lost, the oracle ego-motion carries the pose: still on track.
+  EXPECT_LT(testing::PositionError(summary.frames[45].world_from_cam, scene_->truth[45].world_from_cam), 2.0);
+}
+
 TEST_F(TrackerTest, ModesNeedTheirSources) {
   TrackerOptions options;
   testing::MemoryDepthSource source = scene_->Source();
