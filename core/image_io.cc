@@ -1,6 +1,8 @@
 #include "core/image_io.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -88,6 +90,32 @@ cv::Mat3b ReadColorImage(const std::string& path) {
 void WriteImage(const std::string& path, const cv::Mat& image) {
   if (image.empty()) throw Error(Cat(path, ": refusing to write an empty image"));
   Encode(path, image);
+}
+
+std::string FrameName(int index) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.png", index);
+  return name;
+}
+
+std::vector<std::string> ListFrames(const std::string& dir) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw Error(Cat(dir, ": not a folder of frames"));
+  std::vector<std::pair<int, std::string>> numbered;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() == 10 && name.substr(6) == ".png" &&
+        std::all_of(name.begin(), name.begin() + 6, [](char c) { return c >= '0' && c <= '9'; }))
+      numbered.emplace_back(std::stoi(name.substr(0, 6)), entry.path().string());
+  }
+  if (numbered.empty()) throw Error(Cat(dir, ": no frames named 000000.png, 000001.png, ..."));
+  std::sort(numbered.begin(), numbered.end());
+  for (size_t i = 0; i < numbered.size(); ++i)
+    if (numbered[i].first != static_cast<int>(i))
+      throw Error(Cat(dir, ": frames have a gap: ", FrameName(int(i)), " is missing"));
+  std::vector<std::string> files;
+  for (const auto& [index, path] : numbered) files.push_back(path);
+  return files;
 }
 
 cv::Mat1b ReadMask(const std::string& path) {

@@ -3,6 +3,7 @@
 // round(depth_mm * depth_scale), 0 = invalid. In memory, colour is OpenCV's BGR (CV_8UC3) and depth is
 // camera-space z in mm (CV_32F, 0 = invalid). Writes are atomic.
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -21,6 +22,11 @@ int WriteDepthPng(const std::string& path, const cv::Mat1f& depth_mm, double dep
 cv::Mat3b ReadColorImage(const std::string& path);
 // Any 8-bit 1- or 3-channel image, encoded by the extension (PNG for frames).
 void WriteImage(const std::string& path, const cv::Mat& image);
+
+// Frame file name for index i: "000042.png".
+std::string FrameName(int index);
+// DIR/000000.png, 000001.png, ... in order; a gap in the numbering or an empty folder is an Error naming it.
+std::vector<std::string> ListFrames(const std::string& dir);
 
 // Single-channel 8-bit mask (non-zero = inside); throws when the file is unreadable.
 cv::Mat1b ReadMask(const std::string& path);

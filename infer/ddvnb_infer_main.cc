@@ -17,7 +17,6 @@
 #include "nets/checkpoint.h"
 #include "nets/device.h"
 #include "nets/net_config.h"
-#include "sim/sequence_writer.h"
 #include "infer/track_job.h"
 
 int main(int argc, char** argv) {

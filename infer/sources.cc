@@ -1,7 +1,6 @@
 #include "infer/sources.h"
 
 #include <filesystem>
-#include <regex>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -11,29 +10,9 @@
 #include "core/image_io.h"
 #include "core/se3.h"
 #include "nets/depth_encoding.h"
-#include "sim/sequence_writer.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
-
-std::vector<std::string> ListFrames(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw Error(Cat(dir, ": not a folder of frames"));
-  std::vector<std::pair<int, std::string>> numbered;
-  const std::regex pattern("([0-9]{6})\\.png");
-  for (const auto& entry : fs::directory_iterator(dir)) {
-    std::smatch match;
-    const std::string name = entry.path().filename().string();
-    if (std::regex_match(name, match, pattern)) numbered.emplace_back(std::stoi(match[1]), entry.path().string());
-  }
-  if (numbered.empty()) throw Error(Cat(dir, ": no frames named 000000.png, 000001.png, ..."));
-  std::sort(numbered.begin(), numbered.end());
-  for (size_t i = 0; i < numbered.size(); ++i)
-    if (numbered[i].first != static_cast<int>(i))
-      throw Error(Cat(dir, ": frames have a gap: ", FrameName(int(i)), " is missing"));
-  std::vector<std::string> files;
-  for (const auto& [index, path] : numbered) files.push_back(path);
-  return files;
-}
 
 namespace {
 cv::Rect CenterSquare(int width, int height) {

@@ -13,8 +13,6 @@
 
 namespace ddvnb {
 
-// Lists DIR/000000.png, 000001.png, ... in order; a gap in the numbering or an empty folder is an Error.
-std::vector<std::string> ListFrames(const std::string& dir);
 
 // The true depth maps of a sequence folder (depth/*.png), centre-cropped and resized to size x size.
 class GroundTruthDepthSource : public DepthSource {

@@ -56,10 +56,16 @@ PoseNetImpl::PoseNetImpl(PoseNetOptions options) : options_(options) {
   auto regress = nn::Conv2d(nn::Conv2dOptions(c(64), 6, 1));
   head->push_back(regress);
   head_ = register_module("head", head);
-  // Start near the identity motion: small output weights.
+  // He initialisation for LeakyReLU(0.1), as FlowNet does: activations keep their scale through the 20 layers
+  // (LibTorch's default shrinks them ~0.6x a layer, and the head then learns a thousand times slower).
   torch::NoGradGuard no_grad;
+  for (auto& module : modules(/*include_self=*/false))
+    if (auto* conv = module->as<nn::Conv2d>()) {
+      torch::nn::init::kaiming_normal_(conv->weight, 0.1, torch::kFanIn, torch::kLeakyReLU);
+      conv->bias.zero_();
+    }
+  // Start near the identity motion: small output weights.
   regress->weight.mul_(0.01);
-  regress->bias.zero_();
 }
 
 torch::Tensor PoseNetImpl::Encode(const torch::Tensor& depth) { return encoder_->forward(depth); }

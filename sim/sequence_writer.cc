@@ -18,12 +18,6 @@
 
 namespace ddvnb {
 
-std::string FrameName(int index) {
-  char name[32];
-  std::snprintf(name, sizeof(name), "%06d.png", index);
-  return name;
-}
-
 std::string SequenceSummary::BriefReport() const {
   return Cat("sequence: ", frames, " frames in ", seconds, " s (", seconds > 0 ? frames / seconds : 0.0,
              " frames/s), ", empty_frames, " empty frames, ", too_deep_pixels, " pixels beyond 655.35 mm");

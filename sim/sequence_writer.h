@@ -33,7 +33,4 @@ struct SequenceSummary {
 SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camera, const Trajectory& poses,
                               const std::string& out_dir, const SequenceOptions& options);
 
-// Frame file name for index i: "000042.png".
-std::string FrameName(int index);
-
 }  // namespace ddvnb

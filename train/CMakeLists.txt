@@ -1,3 +1,10 @@
+add_library(ddvnb_train
+  depth_sequences.cc
+  pose_trainer.cc
+)
+target_link_libraries(ddvnb_train PUBLIC ddvnb_core ddvnb_losses ddvnb_nets)
+ddvnb_use_torch(ddvnb_train)
+
 add_executable(ddvnb-train ddvnb_train_main.cc)
-target_link_libraries(ddvnb-train PRIVATE ddvnb_core)
+target_link_libraries(ddvnb-train PRIVATE ddvnb_train)
 ddvnb_use_torch(ddvnb-train)

@@ -2,7 +2,10 @@
 #include <ATen/Parallel.h>
 #include <CLI/CLI.hpp>
 
+#include <iostream>
+
 #include "core/app.h"
+#include "train/pose_trainer.h"
 
 int main(int argc, char** argv) {
   // Debian's LibTorch starts with one thread; set the budget before any tensor work.
@@ -18,7 +21,9 @@ int main(int argc, char** argv) {
   pose->add_option("--data", pose_data, "Virtual dataset root (ddvnb-sim dataset)")->required();
   pose->add_option("--out", pose_out, "Output folder (checkpoints, logs)")->required();
   pose->add_flag("--resume", pose_resume, "Continue from the last checkpoint in --out");
-  pose->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-train pose", "issue #5"); });
+  pose->callback([&] {
+    std::cout << ddvnb::TrainPoseNet(pose_config.Read(), pose_data, pose_out, pose_resume).BriefReport() << "\n";
+  });
 
   auto* depth = app.add_subcommand("depth", "Train the depth net with view- and geometry-consistency losses");
   ddvnb::ConfigFlags depth_config;

@@ -1,0 +1,78 @@
+#include "train/pose_trainer.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/image_io.h"
+#include "nets/checkpoint.h"
+#include "sim/dataset_builder.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+namespace fs = std::filesystem;
+
+const std::string kConfigs = std::string(DDVNB_SOURCE_DIR) + "/configs/";
+
+// A tiny simulated dataset: configs/sim/tiny.yaml (64x64) with `frames` frames in each of `sequences` sequences.
+std::string TinyDataset(const testing::TempDir& dir, int frames, int sequences) {
+  const ConfigReader config = ConfigReader::FromFile(
+      kConfigs + "sim/tiny.yaml", {Cat("path.frames=", frames), Cat("dataset.sequences_per_case=", sequences),
+                                   "dataset.rgb=false"});
+  BuildDataset(ReadDatasetOptions(config), dir.Path("data"), config.EffectiveYaml(), 1);
+  return dir.Path("data");
+}
+
+ConfigReader PoseConfig(std::vector<std::string> overrides) {
+  overrides.push_back("device=cpu");
+  return ConfigReader::FromFile(kConfigs + "lite/pose.yaml", overrides);
+}
+
+TEST(PoseTrainer, ResumeGivesTheSameNextStep) {
+  testing::TempDir dir;
+  const std::string data = TinyDataset(dir, 12, 2);
+  const std::vector<std::string> base = {"image_size=64", "train.pairs_per_epoch=8", "train.batch_size=4"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), base.begin(), base.end());
+    return PoseConfig(extra);
+  };
+  const PoseTrainSummary straight = TrainPoseNet(with({"train.epochs=2"}), data, dir.Path("straight"), false);
+  TrainPoseNet(with({"train.epochs=1"}), data, dir.Path("resumed"), false);
+  const PoseTrainSummary resumed = TrainPoseNet(with({"train.epochs=2"}), data, dir.Path("resumed"), true);
+  ASSERT_EQ(resumed.epochs.size(), 2u);
+  const PoseTrainOptions options = ReadPoseTrainOptions(with({"train.epochs=2"}));
+  PoseNet a(options.net), b(options.net);
+  LoadNet(*a, options.net.Describe(), dir.Path("straight/pose_net.pt"));
+  LoadNet(*b, options.net.Describe(), dir.Path("resumed/pose_net.pt"));
+  const auto pa = a->parameters(), pb = b->parameters();
+  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
+  EXPECT_EQ(straight.epochs[1].loss, resumed.epochs[1].loss);
+  EXPECT_EQ(straight.epochs[1].step, resumed.epochs[1].step);
+}
+
+TEST(PoseTrainer, LiteProfileTrainsOnTinyDataResized) {
+  testing::TempDir dir;
+  const std::string data = TinyDataset(dir, 8, 2);  // 64x64 depth, resized to the profile's 128
+  const PoseTrainSummary summary =
+      TrainPoseNet(PoseConfig({"train.epochs=1", "train.pairs_per_epoch=4", "train.batch_size=4"}), data,
+                   dir.Path("out"), false);
+  EXPECT_EQ(summary.epochs.size(), 1u);
+  EXPECT_GT(summary.epochs[0].val_translation_mm, 0);
+}
+
+TEST(PoseTrainer, BadInputFailsBeforeTraining) {
+  testing::TempDir dir;
+  fs::create_directories(dir.Path("empty"));
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(PoseConfig({}), dir.Path("empty"), dir.Path("out"), false), "empty", "no sequences");
+  const std::string data = TinyDataset(dir, 4, 1);
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(PoseConfig({}), data, dir.Path("out"), true), "checkpoint.pt", "resume");
+  // A depth map of another size than camera.yaml.
+  WriteDepthPng(data + "/case_000/seq_000/depth/000000.png", cv::Mat1f(32, 48, 10.0f));
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(PoseConfig({}), data, dir.Path("out"), false), "000000.png", "48x32", "64x64");
+  EXPECT_ERROR_MENTIONS(ReadPoseTrainOptions(PoseConfig({"train.epocs=3"})), "train.epocs");
+}
+
+}  // namespace
+}  // namespace ddvnb

@@ -1,0 +1,228 @@
+#include "train/pose_trainer.h"
+
+#include <chrono>
+#include <filesystem>
+#include <random>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/log.h"
+#include "core/progress.h"
+#include "core/se3.h"
+#include "losses/pose_loss.h"
+#include "nets/checkpoint.h"
+#include "nets/depth_encoding.h"
+#include "nets/device.h"
+#include "nets/net_config.h"
+#include "train/depth_sequences.h"
+
+namespace ddvnb {
+namespace fs = std::filesystem;
+
+void PoseTrainOptions::Check(const std::string& context) const {
+  CheckOption(image_size >= 64 && image_size % 64 == 0, context, "image_size", "must be a multiple of 64", image_size);
+  CheckOption(z_max_mm > 0 && z_max_mm < 655.35, context, "z_max_mm", "must be in (0, 655.35)", z_max_mm);
+  CheckOption(epochs >= 1, context, "train.epochs", "must be >= 1", epochs);
+  CheckOption(lr > 0, context, "train.lr", "must be > 0", lr);
+  CheckOption(batch_size >= 1, context, "train.batch_size", "must be >= 1", batch_size);
+  CheckOption(max_frame_gap >= 1, context, "train.max_frame_gap", "must be >= 1", max_frame_gap);
+  CheckOption(rotation_weight >= 0, context, "train.rotation_weight", "must be >= 0", rotation_weight);
+  CheckOption(pairs_per_epoch >= 0, context, "train.pairs_per_epoch", "must be >= 0", pairs_per_epoch);
+  CheckOption(validation_fraction >= 0 && validation_fraction < 1, context, "train.validation_fraction",
+              "must be in [0, 1)", validation_fraction);
+}
+
+PoseTrainOptions ReadPoseTrainOptions(const ConfigReader& config) {
+  PoseTrainOptions o;
+  config.Get<std::string>("profile", "");
+  o.image_size = config.Get<int>("image_size");
+  o.z_max_mm = config.Get<double>("z_max_mm");
+  o.device = config.Get<std::string>("device", o.device);
+  o.net = ReadPoseNetOptions(config.Section("pose_net"));
+  const ConfigReader train = config.Section("train");
+  o.epochs = train.Get<int>("epochs");
+  o.lr = train.Get<double>("lr");
+  o.batch_size = train.Get<int>("batch_size");
+  o.seed = train.Get<int>("seed");
+  o.max_frame_gap = train.Get<int>("max_frame_gap", o.max_frame_gap);
+  o.rotation_weight = train.Get<double>("rotation_weight", o.rotation_weight);
+  o.pairs_per_epoch = train.Get<int>("pairs_per_epoch", o.pairs_per_epoch);
+  o.validation_fraction = train.Get<double>("validation_fraction", o.validation_fraction);
+  config.CheckNoUnknownKeys();
+  o.Check(config.source());
+  return o;
+}
+
+std::string PoseTrainSummary::BriefReport() const {
+  if (epochs.empty()) return "pose training: no epochs run";
+  const PoseEpochReport& last = epochs.back();
+  return Cat("pose training: epoch ", last.epoch, ", step ", last.step, ", loss ", last.loss, ", validation ",
+             last.val_translation_mm, " mm / ", last.val_rotation_deg, " deg (frames 5 apart)");
+}
+
+namespace {
+
+struct Pair {
+  int sequence, a, b;
+};
+
+// A batch of pairs as normalised depth tensors and 6-vector targets a_from_b.
+void MakeBatch(const std::vector<DepthSequence>& sequences, const std::vector<Pair>& pairs, size_t begin, size_t end,
+               double z_max_mm, torch::Device device, torch::Tensor* depth_a, torch::Tensor* depth_b,
+               torch::Tensor* target) {
+  const int n = static_cast<int>(end - begin), size = sequences[pairs[begin].sequence].depth[0].rows;
+  torch::Tensor a = torch::empty({n, 1, size, size}), b = torch::empty({n, 1, size, size});
+  torch::Tensor t = torch::empty({n, 6}, torch::kFloat64);
+  for (int i = 0; i < n; ++i) {
+    const Pair& p = pairs[begin + i];
+    const DepthSequence& s = sequences[p.sequence];
+    std::memcpy(a[i].data_ptr<float>(), s.depth[p.a].ptr<float>(), sizeof(float) * size * size);
+    std::memcpy(b[i].data_ptr<float>(), s.depth[p.b].ptr<float>(), sizeof(float) * size * size);
+    const Vector6d v = VectorFromPose(RelativePose(s.poses[p.a].world_from_cam, s.poses[p.b].world_from_cam));
+    for (int k = 0; k < 6; ++k) t[i][k] = v[k];
+  }
+  *depth_a = NormalizeDepth(a, z_max_mm).to(device);
+  *depth_b = NormalizeDepth(b, z_max_mm).to(device);
+  *target = t.to(torch::kFloat32).to(device);
+}
+
+std::string LogCsv(const std::vector<PoseEpochReport>& epochs) {
+  std::ostringstream out;
+  out << "epoch,step,loss,val_translation_mm,val_rotation_deg,seconds\n";
+  for (const PoseEpochReport& e : epochs)
+    out << e.epoch << ',' << e.step << ',' << e.loss << ',' << e.val_translation_mm << ',' << e.val_rotation_deg << ','
+        << e.seconds << '\n';
+  return out.str();
+}
+
+}  // namespace
+
+PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& data_root, const std::string& out_dir,
+                              bool resume) {
+  const PoseTrainOptions options = ReadPoseTrainOptions(config);
+  const torch::Device device = ResolveDevice(options.device, config.source());
+  const std::string checkpoint_path = (fs::path(out_dir) / "checkpoint.pt").string();
+  if (resume && !fs::exists(checkpoint_path)) throw Error(Cat(checkpoint_path, ": nothing to resume"));
+  std::vector<DepthSequence> sequences = LoadDepthSequences(data_root, options.image_size);
+
+  // The last sequences are held out.
+  const int held_out = sequences.size() >= 2
+                           ? std::max(1, int(std::round(sequences.size() * options.validation_fraction)))
+                           : 0;
+  const int training = static_cast<int>(sequences.size()) - held_out;
+  std::vector<Pair> validation;
+  for (int s = training; s < static_cast<int>(sequences.size()); ++s)
+    for (int a = 0; a + 5 < static_cast<int>(sequences[s].depth.size()); a += 5) validation.push_back({s, a, a + 5});
+  int64_t training_frames = 0;
+  for (int s = 0; s < training; ++s) training_frames += static_cast<int64_t>(sequences[s].depth.size());
+
+  torch::manual_seed(options.seed);
+  PoseNet net(options.net);
+  net->to(device);
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(options.lr));
+  PoseTrainSummary summary;
+  int64_t step = 0;
+  int first_epoch = 0;
+  if (resume) {
+    torch::serialize::InputArchive archive;
+    LoadArchive(archive, checkpoint_path);
+    LoadNet(*net, options.net.Describe(), (fs::path(out_dir) / "pose_net.pt").string());
+    torch::serialize::InputArchive optimizer_archive;
+    archive.read("optimizer", optimizer_archive);
+    adam.load(optimizer_archive);
+    torch::Tensor state;
+    archive.read("epoch_step", state);
+    first_epoch = int(state[0].item<int64_t>());
+    step = state[1].item<int64_t>();
+    // The log up to the checkpoint.
+    std::istringstream log(ReadFile((fs::path(out_dir) / "train_log.csv").string()));
+    std::string line;
+    std::getline(log, line);
+    while (std::getline(log, line)) {
+      PoseEpochReport r;
+      char comma;
+      std::istringstream fields(line);
+      fields >> r.epoch >> comma >> r.step >> comma >> r.loss >> comma >> r.val_translation_mm >> comma >>
+          r.val_rotation_deg >> comma >> r.seconds;
+      if (r.epoch <= first_epoch) summary.epochs.push_back(r);
+    }
+    LogInfo(Cat("resuming pose training at epoch ", first_epoch + 1, ", step ", step));
+  }
+  config.SaveEffective((fs::path(out_dir) / "pose.yaml").string());
+
+  for (int epoch = first_epoch; epoch < options.epochs; ++epoch) {
+    const auto start = std::chrono::steady_clock::now();
+    // The epoch's pairs come from a generator seeded by (seed, epoch): a resumed run draws the same ones.
+    std::mt19937_64 rng(uint64_t(options.seed) * 1000003 + uint64_t(epoch));
+    const int64_t pair_count = options.pairs_per_epoch > 0 ? options.pairs_per_epoch : training_frames;
+    std::vector<Pair> pairs;
+    std::uniform_int_distribution<int> pick_sequence(0, training - 1);
+    while (static_cast<int64_t>(pairs.size()) < pair_count) {
+      const int s = pick_sequence(rng);
+      const int n = static_cast<int>(sequences[s].depth.size());
+      if (n < 2) continue;
+      const int a = std::uniform_int_distribution<int>(0, n - 1)(rng);
+      const int gap = std::uniform_int_distribution<int>(1, options.max_frame_gap)(rng) * (rng() % 2 ? 1 : -1);
+      const int b = std::clamp(a + gap, 0, n - 1);
+      if (b != a) pairs.push_back({s, a, b});
+    }
+    net->train();
+    ProgressBar bar(Cat("pose epoch ", epoch + 1, "/", options.epochs), static_cast<int64_t>(pairs.size()), "pair");
+    double loss_sum = 0;
+    int batches = 0;
+    for (size_t begin = 0; begin < pairs.size(); begin += options.batch_size) {
+      const size_t end = std::min(pairs.size(), begin + options.batch_size);
+      torch::Tensor a, b, target;
+      MakeBatch(sequences, pairs, begin, end, options.z_max_mm, device, &a, &b, &target);
+      adam.zero_grad();
+      const torch::Tensor loss = PoseLoss(net->forward(a, b), target, options.rotation_weight);
+      loss.backward();
+      adam.step();
+      ++step;
+      loss_sum += loss.item<double>();
+      ++batches;
+      bar.Update(static_cast<int64_t>(end), Cat("loss ", loss_sum / batches));
+    }
+    PoseEpochReport report;
+    report.epoch = epoch + 1;
+    report.step = step;
+    report.loss = loss_sum / std::max(1, batches);
+    if (!validation.empty()) {
+      torch::NoGradGuard no_grad;
+      net->eval();
+      double translation = 0, rotation = 0;
+      for (size_t begin = 0; begin < validation.size(); begin += 16) {
+        const size_t end = std::min(validation.size(), begin + 16);
+        torch::Tensor a, b, target;
+        MakeBatch(sequences, validation, begin, end, options.z_max_mm, device, &a, &b, &target);
+        const torch::Tensor predicted = net->forward(a, b).to(torch::kCPU).to(torch::kFloat64);
+        const torch::Tensor truth = target.to(torch::kCPU).to(torch::kFloat64);
+        for (int64_t i = 0; i < predicted.size(0); ++i) {
+          Vector6d p, t;
+          for (int k = 0; k < 6; ++k) p[k] = predicted[i][k].item<double>(), t[k] = truth[i][k].item<double>();
+          const Eigen::Isometry3d pp = PoseFromVector(p), tt = PoseFromVector(t);
+          translation += (pp.translation() - tt.translation()).norm();
+          rotation += RotationAngle(pp.linear(), tt.linear()) * 180 / M_PI;
+        }
+      }
+      report.val_translation_mm = translation / validation.size();
+      report.val_rotation_deg = rotation / validation.size();
+    }
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    bar.Finish(Cat("loss ", report.loss, ", validation ", report.val_translation_mm, " mm / ", report.val_rotation_deg,
+                   " deg"));
+    summary.epochs.push_back(report);
+
+    // Checkpoint: the net (as the tracker loads it), then optimiser and counters; the log last.
+    SaveNet(*net, options.net.Describe(), (fs::path(out_dir) / "pose_net.pt").string());
+    torch::serialize::OutputArchive archive, optimizer_archive;
+    adam.save(optimizer_archive);
+    archive.write("optimizer", optimizer_archive);
+    archive.write("epoch_step", torch::tensor({int64_t(epoch + 1), step}));
+    SaveArchive(archive, checkpoint_path);
+    WriteFileAtomically((fs::path(out_dir) / "train_log.csv").string(), LogCsv(summary.epochs));
+  }
+  return summary;
+}
+
+}  // namespace ddvnb
