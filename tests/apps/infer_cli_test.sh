@@ -31,6 +31,13 @@ track=(track --config "$config" --set image_size=64 --airway "$work/airway/airwa
   fail "track csv/plot/mosaic missing"
 "$infer" eval --gt "$work/seq/poses.txt" --est "$work/track.txt" >"$work/table" 2>/dev/null || fail "eval of track"
 
+# depth-eval: the truth against itself is perfect; against a copy with one map removed it is an error.
+"$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --config "$config" --out "$work/depth.json" >"$work/table" 2>/dev/null ||
+  fail "depth-eval"
+grep -q '"mae_mm": 0' "$work/depth.json" || fail "depth-eval json: $(cat "$work/depth.json")"
+mkdir -p "$work/fewer" && cp "$work/seq/depth/000000.png" "$work/fewer/"
+expect_error fewer "1 depth maps" -- "$infer" depth-eval --gt "$work/seq/depth" --est "$work/fewer"
+
 # Bad inputs.
 printf '# nothing\n' >"$work/empty.txt"
 expect_error empty.txt "no poses" -- "$infer" "${track[@]}" --init-pose "$work/empty.txt" --out "$work/x.txt"
