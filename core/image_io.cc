@@ -92,6 +92,14 @@ void WriteImage(const std::string& path, const cv::Mat& image) {
   Encode(path, image);
 }
 
+cv::Mat CenterSquareResize(const cv::Mat& image, int size, int interpolation) {
+  const int side = std::min(image.cols, image.rows);
+  cv::Mat resized;
+  cv::resize(image(cv::Rect((image.cols - side) / 2, (image.rows - side) / 2, side, side)), resized,
+             cv::Size(size, size), 0, 0, interpolation);
+  return resized;
+}
+
 std::string FrameName(int index) {
   char name[32];
   std::snprintf(name, sizeof(name), "%06d.png", index);

@@ -23,6 +23,11 @@ cv::Mat3b ReadColorImage(const std::string& path);
 // Any 8-bit 1- or 3-channel image, encoded by the extension (PNG for frames).
 void WriteImage(const std::string& path, const cv::Mat& image);
 
+// The network input of DESIGN.md: the centred square crop of side min(width, height), resized to size x size
+// with `interpolation` (cv::INTER_AREA for frames, cv::INTER_NEAREST for depth and masks, which must not blend
+// invalid pixels into valid ones). Camera::CenterSquare gives the matching intrinsics.
+cv::Mat CenterSquareResize(const cv::Mat& image, int size, int interpolation);
+
 // Frame file name for index i: "000042.png".
 std::string FrameName(int index);
 // DIR/000000.png, 000001.png, ... in order; a gap in the numbering or an empty folder is an Error naming it.

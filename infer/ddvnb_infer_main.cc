@@ -138,11 +138,10 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < gt_files.size(); ++i) {
       cv::Mat1f gt_depth = ddvnb::ReadDepthPng(gt_files[i]), est_depth = ddvnb::ReadDepthPng(est_files[i]);
       if (est_depth.size() != gt_depth.size()) {  // estimates at the net's size: compare on the centred square
-        const int side = std::min(gt_depth.cols, gt_depth.rows);
-        cv::Mat1f square;
-        cv::resize(gt_depth(cv::Rect((gt_depth.cols - side) / 2, (gt_depth.rows - side) / 2, side, side)), square,
-                   est_depth.size(), 0, 0, cv::INTER_NEAREST);
-        gt_depth = square;
+        if (est_depth.rows != est_depth.cols)
+          throw ddvnb::Error(ddvnb::Cat(est_files[i], ": estimate is ", est_depth.cols, "x", est_depth.rows,
+                                        ", neither the truth's size nor a square net input"));
+        gt_depth = ddvnb::CenterSquareResize(gt_depth, est_depth.cols, cv::INTER_NEAREST);
       }
       frames.push_back(ddvnb::EvaluateDepthFrame(gt_depth, est_depth, z_max_mm));
     }

@@ -10,6 +10,7 @@
 #include "core/config.h"
 #include "core/depth_metrics.h"
 #include "core/error.h"
+#include "core/image_io.h"
 #include "core/se3.h"
 
 namespace ddvnb {
@@ -67,14 +68,9 @@ cv::Mat1f PrepareRegistrationDepth(const cv::Mat1f& depth_mm, const Camera& came
   if (depth_mm.cols != camera.width || depth_mm.rows != camera.height)
     throw Error(Cat("registration: depth is ", depth_mm.cols, "x", depth_mm.rows, " but its camera is ", camera.width,
                     "x", camera.height));
-  const Camera square = camera.CenterSquare(options.size);
-  const int side = std::min(camera.width, camera.height);
-  const cv::Mat1f cropped = ClampDepth(depth_mm, options.z_max_mm)(
-      cv::Rect((camera.width - side) / 2, (camera.height - side) / 2, side, side));
-  cv::Mat1f resized;
-  cv::resize(cropped, resized, cv::Size(options.size, options.size), 0, 0, cv::INTER_AREA);
-  if (registration_camera) *registration_camera = square;
-  return resized;
+  if (registration_camera) *registration_camera = camera.CenterSquare(options.size);
+  // Area averaging of the clamped map: registration compares coarse shapes, and "no surface" is z_max already.
+  return CenterSquareResize(ClampDepth(depth_mm, options.z_max_mm), options.size, cv::INTER_AREA);
 }
 
 double RenderedNcc(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,

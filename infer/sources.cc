@@ -14,13 +14,6 @@
 namespace ddvnb {
 namespace fs = std::filesystem;
 
-namespace {
-cv::Rect CenterSquare(int width, int height) {
-  const int side = std::min(width, height);
-  return cv::Rect((width - side) / 2, (height - side) / 2, side, side);
-}
-}  // namespace
-
 GroundTruthDepthSource::GroundTruthDepthSource(const std::string& depth_dir, const Camera& camera, int size)
     : files_(ListFrames(depth_dir)), camera_(camera), square_(camera.CenterSquare(size)) {}
 
@@ -29,11 +22,7 @@ cv::Mat1f GroundTruthDepthSource::Depth(int index) {
   if (depth.cols != camera_.width || depth.rows != camera_.height)
     throw Error(Cat(files_[index], ": depth is ", depth.cols, "x", depth.rows, " but the camera is ", camera_.width,
                     "x", camera_.height));
-  cv::Mat1f resized;
-  // Nearest keeps invalid (0) pixels from blending into their neighbours.
-  cv::resize(depth(CenterSquare(depth.cols, depth.rows)), resized, cv::Size(square_.width, square_.height), 0, 0,
-             cv::INTER_NEAREST);
-  return resized;
+  return CenterSquareResize(depth, square_.width, cv::INTER_NEAREST);
 }
 
 NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& camera, ResnetGenerator g_depth,
@@ -59,9 +48,7 @@ NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& 
       image.copyTo(masked, mask);
       image = masked;
     }
-    cv::Mat3b resized;
-    cv::resize(image(CenterSquare(image.cols, image.rows)), resized, cv::Size(size, size), 0, 0, cv::INTER_AREA);
-    images_.push_back(resized);
+    images_.push_back(CenterSquareResize(image, size, cv::INTER_AREA));
   };
   if (fs::is_directory(frames)) {
     for (const std::string& file : ListFrames(frames)) prepare(ReadColorImage(file), file);

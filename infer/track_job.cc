@@ -119,10 +119,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   ProgressBar bar("track", depth->Frames(), "frame");
   cv::Mat1b mask;
   if (!camera.mask_path.empty()) {
-    cv::Mat1b full = ReadMask(camera.mask_path);
-    const int side = std::min(full.cols, full.rows);
-    cv::resize(full(cv::Rect((full.cols - side) / 2, (full.rows - side) / 2, side, side)), mask,
-               cv::Size(image_size, image_size), 0, 0, cv::INTER_NEAREST);
+    mask = CenterSquareResize(ReadMask(camera.mask_path), image_size, cv::INTER_NEAREST);
   }
   TrackOutcome outcome;
   outcome.summary = Track(*depth, ego.get(), renderer, initial, options, mask, [&](int i) { bar.Update(i + 1); });
@@ -167,9 +164,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     if (const auto* net = dynamic_cast<const NetworkDepthSource*>(depth.get())) {
       frame = net->Frame(i);
     } else if (!frame_files.empty()) {
-      const cv::Mat3b full = ReadColorImage(frame_files[i]);
-      const int side = std::min(full.cols, full.rows);
-      frame = full(cv::Rect((full.cols - side) / 2, (full.rows - side) / 2, side, side)).clone();
+      frame = CenterSquareResize(ReadColorImage(frame_files[i]), depth_camera.width, cv::INTER_AREA);
     } else {
       frame = cv::Mat3b(depth_camera.height, depth_camera.width, cv::Vec3b(0, 0, 0));
     }

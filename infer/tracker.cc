@@ -8,6 +8,7 @@
 
 #include "core/config.h"
 #include "core/error.h"
+#include "core/image_io.h"
 #include "core/log.h"
 
 namespace ddvnb {
@@ -58,11 +59,7 @@ cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const Re
   if (mask.empty()) return mask;
   if (mask.cols != camera.width || mask.rows != camera.height)
     throw Error(Cat("mask: ", mask.cols, "x", mask.rows, " but the frames' camera is ", camera.width, "x", camera.height));
-  const int side = std::min(camera.width, camera.height);
-  cv::Mat1b resized;
-  cv::resize(mask(cv::Rect((camera.width - side) / 2, (camera.height - side) / 2, side, side)), resized,
-             cv::Size(options.size, options.size), 0, 0, cv::INTER_NEAREST);
-  return resized;
+  return CenterSquareResize(mask, options.size, cv::INTER_NEAREST);
 }
 
 TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthRenderer& renderer,

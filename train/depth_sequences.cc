@@ -44,16 +44,12 @@ std::vector<DepthSequence> LoadDepthSequences(const std::string& root, int size)
   int64_t done = 0;
   for (DepthSequence& s : sequences) {
     const Camera camera = LoadCamera((fs::path(s.path) / "camera.yaml").string());
-    const int side = std::min(camera.width, camera.height);
-    const cv::Rect square((camera.width - side) / 2, (camera.height - side) / 2, side, side);
     for (const std::string& file : ListFrames((fs::path(s.path) / "depth").string())) {
       const cv::Mat1f depth = ReadDepthPng(file);
       if (depth.cols != camera.width || depth.rows != camera.height)
         throw Error(Cat(file, ": depth is ", depth.cols, "x", depth.rows, " but camera.yaml says ", camera.width, "x",
                         camera.height));
-      cv::Mat1f resized;
-      cv::resize(depth(square), resized, cv::Size(size, size), 0, 0, cv::INTER_NEAREST);
-      s.depth.push_back(resized);
+      s.depth.push_back(CenterSquareResize(depth, size, cv::INTER_NEAREST));
       bar.Update(++done);
     }
   }
