@@ -78,9 +78,10 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   if (request.depth_source == "gt") {
     if (request.gt_depth.empty()) throw Error("--depth-source gt needs --gt-depth DIR");
     depth = std::make_unique<GroundTruthDepthSource>(request.gt_depth, camera, image_size);
-    if (fs::is_directory(request.frames) && static_cast<int>(ListFrames(request.frames).size()) != depth->Frames())
-      throw Error(Cat(request.frames, ": ", ListFrames(request.frames).size(), " frames but ", request.gt_depth, " has ",
-                      depth->Frames(), " depth maps"));
+    const size_t frames = fs::is_directory(request.frames) ? ListFrames(request.frames).size() : depth->Frames();
+    if (static_cast<int>(frames) != depth->Frames())
+      throw Error(Cat(request.frames, ": ", frames, " frames but ", request.gt_depth, " has ", depth->Frames(),
+                      " depth maps"));
   } else {
     const ConfigReader depth_config = ConfigReader::FromFile((fs::path(request.models_dir) / "depth.yaml").string());
     const ResnetGeneratorOptions g_options = ReadResnetGeneratorOptions(depth_config.Section("g_depth"), 3, 1);

@@ -66,11 +66,10 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
                    const cv::Mat1b& depth_mask, const TrackCallback& callback) {
   options.Check();
-  Camera camera;
+  const Camera camera = depth.DepthCamera().CenterSquare(options.registration.size);
   const auto for_registration = [&](const cv::Mat1f& depth_mm) {
-    return PrepareRegistrationDepth(depth_mm, depth.DepthCamera(), options.registration, &camera);
+    return PrepareRegistrationDepth(depth_mm, depth.DepthCamera(), options.registration, nullptr);
   };
-  for_registration(cv::Mat1f::zeros(depth.DepthCamera().height, depth.DepthCamera().width));  // sets `camera`
   const cv::Mat1b mask = RegistrationMask(depth_mask, depth.DepthCamera(), options.registration);
   if (options.mode != "r" && !ego_motion) throw Error(Cat("tracker: mode ", options.mode, " needs an ego-motion source"));
   const int n = depth.Frames();

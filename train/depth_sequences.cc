@@ -22,6 +22,7 @@ std::vector<DepthSequence> LoadDepthSequences(const std::string& root, int size)
   std::sort(folders.begin(), folders.end());
   if (folders.empty()) throw Error(Cat(root, ": no sequences (folders with poses.txt and depth/)"));
   std::vector<DepthSequence> sequences;
+  std::vector<Camera> full_cameras;  // at the files' resolution
   // Check every sequence's layout first, so a bad one fails before minutes of decoding.
   for (const std::string& folder : folders) {
     DepthSequence s;
@@ -37,13 +38,15 @@ std::vector<DepthSequence> LoadDepthSequences(const std::string& root, int size)
       throw Error(Cat(files.front(), ": depth is ", first.cols, "x", first.rows, " but camera.yaml says ", camera.width,
                       "x", camera.height));
     sequences.push_back(std::move(s));
+    full_cameras.push_back(camera);
   }
   int64_t total = 0;
   for (const DepthSequence& s : sequences) total += static_cast<int64_t>(s.poses.size());
   ProgressBar bar("loading depth", total, "frame");
   int64_t done = 0;
-  for (DepthSequence& s : sequences) {
-    const Camera camera = LoadCamera((fs::path(s.path) / "camera.yaml").string());
+  for (size_t k = 0; k < sequences.size(); ++k) {
+    DepthSequence& s = sequences[k];
+    const Camera& camera = full_cameras[k];
     for (const std::string& file : ListFrames((fs::path(s.path) / "depth").string())) {
       const cv::Mat1f depth = ReadDepthPng(file);
       if (depth.cols != camera.width || depth.rows != camera.height)
