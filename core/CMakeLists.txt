@@ -3,6 +3,7 @@ add_library(ddvnb_core
   atomic_file.cc
   camera.cc
   depth_metrics.cc
+  frame_preparation.cc
   config.cc
   image_io.cc
   log.cc

@@ -43,8 +43,4 @@ int RunApp(CLI::App& app, int argc, char** argv) {
   }
 }
 
-void ThrowNotImplemented(const std::string& what, const std::string& issue) {
-  throw Error(Cat(what, ": not implemented yet (", issue, ")"));
-}
-
 }  // namespace ddvnb

@@ -27,7 +27,5 @@ int ConfigureThreads();
 // (ddvnb::Error, CLI11's parse errors, other exceptions).
 int RunApp(CLI::App& app, int argc, char** argv);
 
-// Throws Error("<what>: not implemented yet (<issue>)"), for contract subcommands still to come.
-[[noreturn]] void ThrowNotImplemented(const std::string& what, const std::string& issue);
 
 }  // namespace ddvnb

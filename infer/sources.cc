@@ -2,14 +2,15 @@
 
 #include <filesystem>
 
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "core/error.h"
+#include "core/frame_preparation.h"
 #include "core/image_io.h"
 #include "core/se3.h"
 #include "nets/depth_encoding.h"
+#include "nets/tensor_image.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
@@ -29,26 +30,9 @@ NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& 
                                        int size, double z_max_mm, torch::Device device)
     : square_(camera.CenterSquare(size)), g_depth_(std::move(g_depth)), z_max_mm_(z_max_mm), device_(device) {
   // Frames are decoded once: a video cannot be re-read at random, and frames are small at the net's size.
-  cv::Mat1b mask;
-  if (!camera.mask_path.empty()) mask = ReadMask(camera.mask_path);
+  const FramePreparer preparer(camera, size);
   const auto prepare = [&](const cv::Mat& frame, const std::string& name) {
-    if (frame.cols != camera.width || frame.rows != camera.height)
-      throw Error(Cat(name, ": frame is ", frame.cols, "x", frame.rows, " but the camera is ", camera.width, "x",
-                      camera.height));
-    cv::Mat image = frame;
-    if (camera.HasDistortion()) {
-      cv::Mat undistorted;
-      const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-      cv::undistort(image, undistorted, k, std::vector<double>(camera.distortion.begin(), camera.distortion.end()));
-      image = undistorted;
-    }
-    if (!mask.empty()) {
-      if (mask.size() != image.size()) throw Error(Cat(camera.mask_path, ": mask size differs from the frames"));
-      cv::Mat masked = cv::Mat::zeros(image.size(), image.type());
-      image.copyTo(masked, mask);
-      image = masked;
-    }
-    images_.push_back(CenterSquareResize(image, size, cv::INTER_AREA));
+    images_.push_back(preparer.Prepare(frame, name));
   };
   if (fs::is_directory(frames)) {
     for (const std::string& file : ListFrames(frames)) prepare(ReadColorImage(file), file);
@@ -65,16 +49,8 @@ NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& 
 
 cv::Mat1f NetworkDepthSource::Depth(int index) {
   torch::NoGradGuard no_grad;
-  const cv::Mat3b& bgr = images_.at(index);
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  const torch::Tensor image =
-      torch::from_blob(rgb.data, {1, rgb.rows, rgb.cols, 3}, torch::kUInt8).permute({0, 3, 1, 2}).to(torch::kFloat32);
-  const torch::Tensor normalized = (image / 127.5 - 1).to(device_);
-  const torch::Tensor depth = DenormalizeDepth(g_depth_->forward(normalized), z_max_mm_).to(torch::kCPU).contiguous();
-  cv::Mat1f out(bgr.rows, bgr.cols);
-  std::memcpy(out.data, depth.data_ptr<float>(), sizeof(float) * out.total());
-  return out;
+  const torch::Tensor normalized = FramesToTensor({images_.at(index)}).to(device_);
+  return TensorToDepth(DenormalizeDepth(g_depth_->forward(normalized), z_max_mm_));
 }
 
 PoseNetEgoMotion::PoseNetEgoMotion(PoseNet net, double z_max_mm, torch::Device device)

@@ -16,9 +16,8 @@
 #include "core/image_io.h"
 #include "infer/initialisation.h"
 #include "infer/sources.h"
-#include "nets/checkpoint.h"
 #include "nets/device.h"
-#include "nets/net_config.h"
+#include "nets/trained_models.h"
 #include "sim/mesh_io.h"
 #include "sim/raycast_renderer.h"
 
@@ -83,19 +82,14 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
       throw Error(Cat(request.frames, ": ", frames, " frames but ", request.gt_depth, " has ", depth->Frames(),
                       " depth maps"));
   } else {
-    const ConfigReader depth_config = ConfigReader::FromFile((fs::path(request.models_dir) / "depth.yaml").string());
-    const ResnetGeneratorOptions g_options = ReadResnetGeneratorOptions(depth_config.Section("g_depth"), 3, 1);
-    ResnetGenerator g_depth(g_options);
-    LoadNet(*g_depth, g_options.Describe(), (fs::path(request.models_dir) / "g_depth.pt").string());
-    depth = std::make_unique<NetworkDepthSource>(request.frames, camera, g_depth, image_size, z_max_mm, device);
+    depth = std::make_unique<NetworkDepthSource>(request.frames, camera,
+                                                 LoadTrainedDepthNet(request.models_dir, image_size, z_max_mm),
+                                                 image_size, z_max_mm, device);
   }
   std::unique_ptr<EgoMotionSource> ego;
   if (options.mode != "r") {
-    const ConfigReader pose_config = ConfigReader::FromFile((fs::path(request.models_dir) / "pose.yaml").string());
-    const PoseNetOptions pose_options = ReadPoseNetOptions(pose_config.Section("pose_net"));
-    PoseNet pose_net(pose_options);
-    LoadNet(*pose_net, pose_options.Describe(), (fs::path(request.models_dir) / "pose_net.pt").string());
-    ego = std::make_unique<PoseNetEgoMotion>(pose_net, z_max_mm, device);
+    ego = std::make_unique<PoseNetEgoMotion>(LoadTrainedPoseNet(request.models_dir, image_size, z_max_mm), z_max_mm,
+                                             device);
   }
   const std::vector<double> stamps = FrameTimestamps(depth->Frames(), request.timestamps, request.frames, request.fps);
 

@@ -14,6 +14,9 @@ class ImagePool {
   // (N,C,H,W) detached fakes -> (N,C,H,W) mixture of these and stored ones.
   torch::Tensor Query(const torch::Tensor& images);
   int size() const { return static_cast<int>(images_.size()); }
+  // The stored images and the generator's state, for a resumed run that swaps the same images.
+  void Save(torch::serialize::OutputArchive& archive) const;
+  void Load(torch::serialize::InputArchive& archive);
 
  private:
   int capacity_;

@@ -5,6 +5,8 @@ add_library(ddvnb_nets
   patch_discriminator.cc
   pose_net.cc
   resnet_generator.cc
+  tensor_image.cc
+  trained_models.cc
 )
 # core for its exception family and atomic writes only.
 target_link_libraries(ddvnb_nets PUBLIC ddvnb_core)

@@ -39,6 +39,8 @@ PoseNetOptions ReadPoseNetOptions(const ConfigReader& section) {
   o.correlation.stride = correlation.Get<int>("stride");
   o.translation_scale_mm = section.Get<double>("translation_scale_mm", o.translation_scale_mm);
   o.rotation_scale_rad = section.Get<double>("rotation_scale_rad", o.rotation_scale_rad);
+  o.input_gain = section.Get<double>("input_gain", o.input_gain);
+  o.batch_norm = section.Get<bool>("batch_norm", o.batch_norm);
   return Checked(o, section);
 }
 

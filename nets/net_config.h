@@ -12,7 +12,8 @@ namespace ddvnb {
 ResnetGeneratorOptions ReadResnetGeneratorOptions(const ConfigReader& section, int in_channels, int out_channels);
 // Section keys: ndf, n_layers.
 PatchDiscriminatorOptions ReadPatchDiscriminatorOptions(const ConfigReader& section, int in_channels);
-// Section keys: width, correlation {max_displacement, stride}, translation_scale_mm, rotation_scale_rad.
+// Section keys: width, correlation {max_displacement, stride}, translation_scale_mm, rotation_scale_rad,
+// input_gain, batch_norm.
 PoseNetOptions ReadPoseNetOptions(const ConfigReader& section);
 
 }  // namespace ddvnb

@@ -8,9 +8,11 @@ namespace ddvnb {
 namespace nn = torch::nn;
 
 namespace {
-// FlowNetC's unit: conv + LeakyReLU(0.1), appended to `layers`.
-void AddBlock(nn::Sequential& layers, int in, int out, int kernel, int stride) {
-  layers->push_back(nn::Conv2d(nn::Conv2dOptions(in, out, kernel).stride(stride).padding((kernel - 1) / 2)));
+// FlowNetC's unit: conv (+ batch norm, as FlowNetC-BN) + LeakyReLU(0.1), appended to `layers`.
+void AddBlock(nn::Sequential& layers, int in, int out, int kernel, int stride, bool batch_norm) {
+  layers->push_back(nn::Conv2d(
+      nn::Conv2dOptions(in, out, kernel).stride(stride).padding((kernel - 1) / 2).bias(!batch_norm)));
+  if (batch_norm) layers->push_back(nn::BatchNorm2d(out));
   layers->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(0.1).inplace(true)));
 }
 }  // namespace
@@ -19,40 +21,44 @@ void PoseNetOptions::Check() const {
   CheckOption(width > 0 && width <= 4, "pose_net", "width", "must be in (0, 4]", width);
   CheckOption(translation_scale_mm > 0, "pose_net", "translation_scale_mm", "must be > 0", translation_scale_mm);
   CheckOption(rotation_scale_rad > 0, "pose_net", "rotation_scale_rad", "must be > 0", rotation_scale_rad);
+  CheckOption(input_gain > 0, "pose_net", "input_gain", "must be > 0", input_gain);
   correlation.Check();
 }
 
 std::string PoseNetOptions::Describe() const {
-  return Cat("PoseNet(width=", width, ",corr=", correlation.max_displacement, "/", correlation.stride, ")");
+  return Cat("PoseNet(width=", width, ",corr=", correlation.max_displacement, "/", correlation.stride,
+             ",gain=", input_gain,
+             batch_norm ? ",bn" : "", ")");
 }
 
 PoseNetImpl::PoseNetImpl(PoseNetOptions options) : options_(options) {
   options_.Check();
+  const bool bn = options_.batch_norm;
   const auto c = [&](int channels) { return std::max(1, int(std::lround(channels * options_.width))); };
   nn::Sequential encoder;
-  AddBlock(encoder, 1, c(64), 7, 2);  // conv1
-  AddBlock(encoder, c(64), c(128), 5, 2);  // conv2
-  AddBlock(encoder, c(128), c(256), 5, 2);  // conv3
+  AddBlock(encoder, 1, c(64), 7, 2, bn);  // conv1
+  AddBlock(encoder, c(64), c(128), 5, 2, bn);  // conv2
+  AddBlock(encoder, c(128), c(256), 5, 2, bn);  // conv3
   encoder_ = register_module("encoder", encoder);
   correlation_ = register_module("correlation", Correlation(options_.correlation));
   nn::Sequential redirect;
-  AddBlock(redirect, c(256), c(32), 1, 1);  // conv_redir
+  AddBlock(redirect, c(256), c(32), 1, 1, bn);  // conv_redir
   redirect_ = register_module("redirect", redirect);
   nn::Sequential trunk;
-  AddBlock(trunk, c(32) + options_.correlation.OutputChannels(), c(256), 3, 1);  // conv3_1
-  AddBlock(trunk, c(256), c(512), 3, 2);   // conv4
-  AddBlock(trunk, c(512), c(512), 3, 1);   // conv4_1
-  AddBlock(trunk, c(512), c(512), 3, 2);   // conv5
-  AddBlock(trunk, c(512), c(512), 3, 1);   // conv5_1
-  AddBlock(trunk, c(512), c(1024), 3, 2);  // conv6
-  AddBlock(trunk, c(1024), c(1024), 3, 1); // conv6_1
+  AddBlock(trunk, c(32) + options_.correlation.OutputChannels(), c(256), 3, 1, bn);  // conv3_1
+  AddBlock(trunk, c(256), c(512), 3, 2, bn);   // conv4
+  AddBlock(trunk, c(512), c(512), 3, 1, bn);   // conv4_1
+  AddBlock(trunk, c(512), c(512), 3, 2, bn);   // conv5
+  AddBlock(trunk, c(512), c(512), 3, 1, bn);   // conv5_1
+  AddBlock(trunk, c(512), c(1024), 3, 2, bn);  // conv6
+  AddBlock(trunk, c(1024), c(1024), 3, 1, bn); // conv6_1
   trunk_ = register_module("trunk", trunk);
   // Five conv blocks regress the pose.
   nn::Sequential head;
-  AddBlock(head, c(1024), c(512), 3, 1);
-  AddBlock(head, c(512), c(256), 3, 1);
-  AddBlock(head, c(256), c(128), 3, 1);
-  AddBlock(head, c(128), c(64), 3, 1);
+  AddBlock(head, c(1024), c(512), 3, 1, bn);
+  AddBlock(head, c(512), c(256), 3, 1, bn);
+  AddBlock(head, c(256), c(128), 3, 1, bn);
+  AddBlock(head, c(128), c(64), 3, 1, bn);
   auto regress = nn::Conv2d(nn::Conv2dOptions(c(64), 6, 1));
   head->push_back(regress);
   head_ = register_module("head", head);
@@ -62,7 +68,7 @@ PoseNetImpl::PoseNetImpl(PoseNetOptions options) : options_(options) {
   for (auto& module : modules(/*include_self=*/false))
     if (auto* conv = module->as<nn::Conv2d>()) {
       torch::nn::init::kaiming_normal_(conv->weight, 0.1, torch::kFanIn, torch::kLeakyReLU);
-      conv->bias.zero_();
+      if (conv->bias.defined()) conv->bias.zero_();
     }
   // Start near the identity motion: small output weights.
   regress->weight.mul_(0.01);
@@ -75,7 +81,9 @@ torch::Tensor PoseNetImpl::forward(const torch::Tensor& depth_a, const torch::Te
               "pose net expects two (N,1,H,W) depth maps of one shape, got ", depth_a.sizes(), " and ", depth_b.sizes());
   TORCH_CHECK(depth_a.size(2) % 64 == 0 && depth_a.size(3) % 64 == 0, "pose net needs sides divisible by 64, got ",
               depth_a.sizes());
-  const torch::Tensor features_a = Encode(depth_a), features_b = Encode(depth_b);
+  const torch::Tensor center = (depth_a.mean({1, 2, 3}, true) + depth_b.mean({1, 2, 3}, true)) / 2;
+  const double gain = options_.input_gain;
+  const torch::Tensor features_a = Encode((depth_a - center) * gain), features_b = Encode((depth_b - center) * gain);
   torch::Tensor corr = torch::leaky_relu(correlation_->forward(features_a, features_b), 0.1);
   torch::Tensor x = torch::cat({redirect_->forward(features_a), corr}, 1);
   x = head_->forward(trunk_->forward(x)).mean({2, 3});  // (N,6)

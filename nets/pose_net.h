@@ -3,6 +3,10 @@
 // and redirect conv, FlowNetC's later encoder convs, then five conv blocks that regress the 6-vector
 // a_from_b = (tx, ty, tz, rx, ry, rz) (mm, rad; DESIGN.md) from PoseNet(z_a, z_b). Depth inputs are normalised
 // to [-1, 1] by z_max. `width` scales every channel count (1 = FlowNetC's widths).
+//
+// Inside the net each pair is centred on its own mean depth and multiplied by `input_gain`: airway depth sits in
+// the bottom tenth of [-1, 1], and the uncentred offset swamps the first convs (measured: a handful of pairs then
+// overfits ~3x slower and the loss stalls). Differences between the maps, which carry the motion, are kept.
 #include <string>
 
 #include <torch/torch.h>
@@ -16,6 +20,8 @@ struct PoseNetOptions {
   CorrelationOptions correlation;          // paper: 20 / 2 -> 21x21 displacements
   double translation_scale_mm = 10.0;      // the head's raw outputs are scaled to physical units
   double rotation_scale_rad = 0.2;
+  bool batch_norm = false;                 // FlowNetC-BN: batch norm after every conv but the regressor
+  double input_gain = 5.0;                 // centred normalised depth x gain: z / 15 mm at z_max 150 mm
   void Check() const;
   std::string Describe() const;
 };

@@ -1,5 +1,7 @@
 add_library(ddvnb_train
   depth_sequences.cc
+  depth_trainer.cc
+  frame_sequences.cc
   pose_trainer.cc
 )
 target_link_libraries(ddvnb_train PUBLIC ddvnb_core ddvnb_losses ddvnb_nets)

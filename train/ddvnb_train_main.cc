@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "core/app.h"
+#include "train/depth_trainer.h"
 #include "train/pose_trainer.h"
 
 int main(int argc, char** argv) {
@@ -27,15 +28,21 @@ int main(int argc, char** argv) {
 
   auto* depth = app.add_subcommand("depth", "Train the depth net with view- and geometry-consistency losses");
   ddvnb::ConfigFlags depth_config;
-  std::string real, virtual_data, pose_net, depth_out;
-  bool depth_resume = false;
+  ddvnb::DepthTrainRequest request;
   ddvnb::AddConfigFlags(depth, &depth_config);
-  depth->add_option("--real", real, "Real-domain frames (sequence layout; depth and poses never read)")->required();
-  depth->add_option("--virtual", virtual_data, "Virtual dataset root (depth + poses)")->required();
-  depth->add_option("--pose-net", pose_net, "Trained ego-motion net checkpoint (.pt)")->required();
-  depth->add_option("--out", depth_out, "Output folder (checkpoints, logs)")->required();
-  depth->add_flag("--resume", depth_resume, "Continue from the last checkpoint in --out");
-  depth->callback([&] { ddvnb::ThrowNotImplemented("ddvnb-train depth", "issue #5"); });
+  depth->add_option("--real", request.real_root, "Real-domain frames (sequence layout; depth and poses never read)")
+      ->required();
+  depth->add_option("--virtual", request.virtual_root, "Virtual dataset root (ddvnb-sim dataset: depth/)")->required();
+  depth->add_option("--pose-net", request.pose_net_dir,
+                    "Trained ego-motion net: folder with pose.yaml + pose_net.pt (needed unless tau1 = tau2 = eta = 0)");
+  depth->add_option("--validation", request.validation_root,
+                    "Held-out real-style sequences with true depth/, scored every epoch");
+  depth->add_option("--out", request.out_dir, "Output folder (checkpoints, logs, mosaics)")->required();
+  depth->add_flag("--resume", request.resume, "Continue from the last checkpoint in --out");
+  depth->callback([&] {
+    request.threads = at::get_num_threads();
+    std::cout << ddvnb::TrainDepthNet(depth_config.Read(), request).BriefReport() << "\n";
+  });
 
   return ddvnb::RunApp(app, argc, argv);
 }

@@ -1,6 +1,7 @@
 #include "train/pose_trainer.h"
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <random>
 #include <sstream>
@@ -24,6 +25,7 @@ void PoseTrainOptions::Check(const std::string& context) const {
   CheckOption(z_max_mm > 0 && z_max_mm < 655.35, context, "z_max_mm", "must be in (0, 655.35)", z_max_mm);
   CheckOption(epochs >= 1, context, "train.epochs", "must be >= 1", epochs);
   CheckOption(lr > 0, context, "train.lr", "must be > 0", lr);
+  CheckOption(lr_decay > 0 && lr_decay <= 1, context, "train.lr_decay", "must be in (0, 1]", lr_decay);
   CheckOption(batch_size >= 1, context, "train.batch_size", "must be >= 1", batch_size);
   CheckOption(max_frame_gap >= 1, context, "train.max_frame_gap", "must be >= 1", max_frame_gap);
   CheckOption(rotation_weight >= 0, context, "train.rotation_weight", "must be >= 0", rotation_weight);
@@ -42,6 +44,7 @@ PoseTrainOptions ReadPoseTrainOptions(const ConfigReader& config) {
   const ConfigReader train = config.Section("train");
   o.epochs = train.Get<int>("epochs");
   o.lr = train.Get<double>("lr");
+  o.lr_decay = train.Get<double>("lr_decay", o.lr_decay);
   o.batch_size = train.Get<int>("batch_size");
   o.seed = train.Get<int>("seed");
   o.max_frame_gap = train.Get<int>("max_frame_gap", o.max_frame_gap);
@@ -166,6 +169,8 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& dat
       const int b = std::clamp(a + gap, 0, n - 1);
       if (b != a) pairs.push_back({s, a, b});
     }
+    static_cast<torch::optim::AdamOptions&>(adam.param_groups()[0].options())
+        .lr(options.lr * std::pow(options.lr_decay, epoch));
     net->train();
     ProgressBar bar(Cat("pose epoch ", epoch + 1, "/", options.epochs), static_cast<int64_t>(pairs.size()), "pair");
     double loss_sum = 0;

@@ -19,6 +19,7 @@ struct PoseTrainOptions {
   PoseNetOptions net;
   int epochs = 20;
   double lr = 2e-4;
+  double lr_decay = 1.0;            // lr x lr_decay^epoch: settles the norm loss, which Adam otherwise rattles in
   int batch_size = 8;
   int seed = 1;
   int max_frame_gap = 10;

@@ -14,13 +14,15 @@ losses:
   tau1: 0            # L_rec_xhat, after warmup
   tau2: 0            # L_rec_x, after warmup
   eta: 0            # L_gc, after warmup
-  warmup_epochs: 10    # tau1 = tau2 = eta = 0 before
+  warmup_epochs: 3     # tau1 = tau2 = eta = 0 before (paper: 10 of 110 epochs; lite: 3 of 12)
   pose_gradients: false  # P^ detached: the pose net stays frozen
 train:
-  epochs: 30
-  lr: 1.0e-4
+  epochs: 12
+  lr: 2.0e-4             # CycleGAN's rate (paper: 1e-4 over 110 epochs; lite has 12 short ones)
   betas: [0.5, 0.999]
   batch_size: 1
   seed: 1
   max_frame_gap: 5
   image_pool: 50
+  pairs_per_epoch: 200   # ~0.4 s a pair at 128x128 on 2 CPU cores: ~15 min in all
+  validation_frames: 32

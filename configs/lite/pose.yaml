@@ -10,8 +10,10 @@ pose_net:
   translation_scale_mm: 10
   rotation_scale_rad: 0.2
 train:
-  epochs: 20
-  lr: 2.0e-4
+  epochs: 24
+  lr: 3.0e-4
+  lr_decay: 0.9          # per epoch
+  pairs_per_epoch: 2000
   batch_size: 8
   seed: 1
   max_frame_gap: 10        # pairs (a, b) with |b - a| <= g frames; covers the tracker's m = 10

@@ -7,27 +7,16 @@
 
 #include "core/image_io.h"
 #include "nets/checkpoint.h"
-#include "sim/dataset_builder.h"
-#include "tests/test_util.h"
+#include "tests/train/tiny_data.h"
 
 namespace ddvnb {
 namespace {
 namespace fs = std::filesystem;
 
-const std::string kConfigs = std::string(DDVNB_SOURCE_DIR) + "/configs/";
-
-// A tiny simulated dataset: configs/sim/tiny.yaml (64x64) with `frames` frames in each of `sequences` sequences.
-std::string TinyDataset(const testing::TempDir& dir, int frames, int sequences) {
-  const ConfigReader config = ConfigReader::FromFile(
-      kConfigs + "sim/tiny.yaml", {Cat("path.frames=", frames), Cat("dataset.sequences_per_case=", sequences),
-                                   "dataset.rgb=false"});
-  BuildDataset(ReadDatasetOptions(config), dir.Path("data"), config.EffectiveYaml(), 1);
-  return dir.Path("data");
-}
+using testing::TinyDataset;
 
 ConfigReader PoseConfig(std::vector<std::string> overrides) {
-  overrides.push_back("device=cpu");
-  return ConfigReader::FromFile(kConfigs + "lite/pose.yaml", overrides);
+  return testing::ProfileConfig("lite/pose.yaml", std::move(overrides));
 }
 
 TEST(PoseTrainer, ResumeGivesTheSameNextStep) {

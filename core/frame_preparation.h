@@ -1,0 +1,29 @@
+#pragma once
+// How every net input frame is made from a camera frame (DESIGN.md): undistorted with the camera's model, pixels
+// outside the scope mask zeroed, then centre-cropped and resized to the square input. One implementation for
+// training and inference, so the nets see the same frames in both.
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "core/camera.h"
+
+namespace ddvnb {
+
+class FramePreparer {
+ public:
+  // Reads camera.mask_path when set; throws Error naming it when its size differs from the camera.
+  FramePreparer(const Camera& camera, int size);
+  // A BGR frame at the camera's size -> size x size; `name` (file, or video and frame) goes into errors.
+  cv::Mat3b Prepare(const cv::Mat& frame_bgr, const std::string& name) const;
+  const Camera& SquareCamera() const { return square_; }
+  // size x size, 255 inside the scope image; empty when the camera has no mask.
+  const cv::Mat1b& SquareMask() const { return square_mask_; }
+
+ private:
+  Camera camera_, square_;
+  cv::Mat1b mask_, square_mask_;
+  int size_;
+};
+
+}  // namespace ddvnb

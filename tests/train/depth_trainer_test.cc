@@ -1,0 +1,164 @@
+#include "train/depth_trainer.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "core/image_io.h"
+#include "nets/checkpoint.h"
+#include "nets/tensor_image.h"
+#include "nets/trained_models.h"
+#include "tests/train/tiny_data.h"
+#include "train/frame_sequences.h"
+#include "train/pose_trainer.h"
+
+namespace ddvnb {
+namespace {
+namespace fs = std::filesystem;
+
+using testing::ProfileConfig;
+using testing::TempDir;
+using testing::TinyDataset;
+
+// The lite depth profile at 64x64 with few pairs an epoch.
+ConfigReader DepthConfig(const std::string& profile, std::vector<std::string> overrides) {
+  for (const char* o : {"image_size=64", "train.pairs_per_epoch=6", "train.validation_frames=4"}) overrides.push_back(o);
+  return ProfileConfig(profile, overrides);
+}
+
+// A pose net of the same (64x64) profile, briefly trained.
+std::string TinyPoseNet(const TempDir& dir, const std::string& data) {
+  TrainPoseNet(ProfileConfig("lite/pose.yaml", {"image_size=64", "train.epochs=1", "train.pairs_per_epoch=4",
+                                                "train.batch_size=4"}),
+               data, dir.Path("pose"), false);
+  return dir.Path("pose");
+}
+
+class DepthTrainerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    data_ = TinyDataset(dir_, 12, 2, /*rgb=*/true);
+    pose_ = TinyPoseNet(dir_, data_);
+  }
+  DepthTrainRequest Request(const std::string& out) const {
+    DepthTrainRequest r;
+    r.real_root = r.virtual_root = r.validation_root = data_;
+    r.pose_net_dir = pose_;
+    r.out_dir = dir_.Path(out);
+    return r;
+  }
+  TempDir dir_;
+  std::string data_, pose_;
+};
+
+TEST_F(DepthTrainerTest, StepsLowerTheGeneratorLosses) {
+  const DepthTrainSummary summary =
+      TrainDepthNet(DepthConfig("lite/depth.yaml", {"train.epochs=4", "losses.warmup_epochs=1"}), Request("out"));
+  ASSERT_EQ(summary.epochs.size(), 4u);
+  const DepthEpochReport &first = summary.epochs[0], &second = summary.epochs[1], &last = summary.epochs[3];
+  EXPECT_LT(last.cycle, first.cycle);
+  EXPECT_LT(last.identity, first.identity);
+  // Consistency terms exist only after the warm-up, and fall with it.
+  EXPECT_EQ(first.rec_x, 0);
+  EXPECT_GT(second.rec_x, 0);
+  EXPECT_LT(last.rec_x, second.rec_x);
+  EXPECT_LT(last.rec_xhat, second.rec_xhat);
+  EXPECT_LT(last.gc, second.gc);
+  ASSERT_TRUE(last.validated);
+  EXPECT_GT(last.validation.frames, 0);
+  for (const char* file : {"g_depth.pt", "g_image.pt", "d_depth.pt", "d_image.pt", "checkpoint.pt", "depth.yaml",
+                           "train_log.csv", "mosaics/epoch_004.png"})
+    EXPECT_TRUE(fs::exists(dir_.Path("out/") + file)) << file;
+  // The tracker's loader takes what the trainer leaves.
+  EXPECT_NO_THROW(LoadTrainedDepthNet(dir_.Path("out"), 64, 150));
+}
+
+TEST_F(DepthTrainerTest, ResumeGivesTheSameNextStep) {
+  const auto config = [&](int epochs) {
+    return DepthConfig("lite/depth.yaml", {Cat("train.epochs=", epochs), "losses.warmup_epochs=1"});
+  };
+  const DepthTrainSummary straight = TrainDepthNet(config(2), Request("straight"));
+  TrainDepthNet(config(1), Request("resumed"));
+  DepthTrainRequest resume = Request("resumed");
+  resume.resume = true;
+  const DepthTrainSummary resumed = TrainDepthNet(config(2), resume);
+  ASSERT_EQ(resumed.epochs.size(), 2u);
+  EXPECT_EQ(straight.epochs[1].generator, resumed.epochs[1].generator);
+  EXPECT_EQ(straight.epochs[1].d_depth, resumed.epochs[1].d_depth);
+  EXPECT_EQ(straight.epochs[1].step, resumed.epochs[1].step);
+  const ResnetGenerator a = LoadTrainedDepthNet(dir_.Path("straight"), 64, 150);
+  const ResnetGenerator b = LoadTrainedDepthNet(dir_.Path("resumed"), 64, 150);
+  const auto pa = a->parameters(), pb = b->parameters();
+  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
+}
+
+TEST_F(DepthTrainerTest, RealFramesNeverNeedTheirDepthOrPoses) {
+  // A copy of the real set whose depth and poses are garbage or gone trains exactly as the original.
+  fs::copy(data_, dir_.Path("real"), fs::copy_options::recursive);
+  const std::string real_sequence = dir_.Path("real/case_000/seq_000");
+  fs::remove_all(real_sequence + "/depth");
+  std::ofstream(real_sequence + "/poses.txt") << "not a trajectory\n";
+  fs::remove(dir_.Path("real/case_000/seq_001/poses.txt"));
+  for (const std::string& file : ListFrames(dir_.Path("real/case_000/seq_001/depth"))) std::ofstream(file) << "x";
+
+  const std::vector<FrameSequence> loaded = LoadFrameSequences(dir_.Path("real"), 64, 1);
+  ASSERT_EQ(loaded.size(), 2u);
+  EXPECT_EQ(loaded[0].frames.size(), 12u);
+  const cv::Mat3b original = ReadColorImage(data_ + "/case_000/seq_000/rgb/000003.png");
+  EXPECT_EQ(cv::norm(loaded[0].frames[3], original, cv::NORM_INF), 0);  // 64x64 already: no resampling
+
+  const ConfigReader config = DepthConfig("lite/depth.yaml", {"train.epochs=2", "losses.warmup_epochs=1"});
+  DepthTrainRequest with_truth = Request("a"), without = Request("b");
+  with_truth.validation_root = without.validation_root = "";
+  without.real_root = dir_.Path("real");
+  const DepthTrainSummary a = TrainDepthNet(config, with_truth), b = TrainDepthNet(config, without);
+  EXPECT_EQ(a.epochs[1].generator, b.epochs[1].generator);
+  EXPECT_FALSE(b.epochs[1].validated);
+}
+
+TEST_F(DepthTrainerTest, LiteProfileTrainsOnTinyDataResized) {
+  // 64x64 frames and depth, resized to the profile's 128; a cyclegan config needs no pose net.
+  DepthTrainRequest request = Request("out");
+  request.pose_net_dir = "";
+  const DepthTrainSummary summary =
+      TrainDepthNet(ProfileConfig("lite/cyclegan.yaml", {"train.epochs=1", "train.pairs_per_epoch=1",
+                                                         "train.validation_frames=2"}),
+                    request);
+  ASSERT_EQ(summary.epochs.size(), 1u);
+  EXPECT_EQ(summary.epochs[0].validation.frames, 2);
+  EXPECT_EQ(ReadColorImage(dir_.Path("out/mosaics/epoch_001.png")).cols, 4 * 128 + 3 * 2);
+}
+
+TEST_F(DepthTrainerTest, BadInputFailsBeforeTraining) {
+  const ConfigReader config = DepthConfig("lite/depth.yaml", {"train.epochs=1"});
+  DepthTrainRequest request = Request("out");
+  fs::create_directories(dir_.Path("empty"));
+  request.real_root = dir_.Path("empty");
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config, request), "empty", "no sequences");
+  // A pose net of another profile: the 128x128 lite pose.yaml for a 64x64 depth run.
+  request = Request("out");
+  fs::copy(pose_, dir_.Path("pose128"), fs::copy_options::recursive);
+  const ConfigReader pose128 = ProfileConfig("lite/pose.yaml", {});
+  pose128.SaveEffective(dir_.Path("pose128/pose.yaml"));
+  request.pose_net_dir = dir_.Path("pose128");
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config, request), "pose.yaml", "image_size", "128", "64");
+  // A pose net of another architecture under the right profile.
+  const ConfigReader wider = ProfileConfig("lite/pose.yaml", {"image_size=64", "pose_net.width=0.25"});
+  wider.SaveEffective(dir_.Path("pose128/pose.yaml"));
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config, request), "pose_net.pt", "width=0.25");
+  // Consistency weights without a pose net.
+  request.pose_net_dir = "";
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config, request), "--pose-net");
+  // A frame of another size than its camera.yaml.
+  request = Request("out");
+  WriteImage(data_ + "/case_000/seq_001/rgb/000005.png", cv::Mat3b(32, 48, cv::Vec3b(10, 20, 30)));
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config, request), "000005.png", "48x32", "64x64");
+  EXPECT_FALSE(fs::exists(dir_.Path("out/checkpoint.pt")));
+  EXPECT_ERROR_MENTIONS(ReadDepthTrainOptions(DepthConfig("lite/depth.yaml", {"losses.tua1=1"})), "losses.tua1");
+  request.resume = true;
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config, request), "checkpoint.pt", "resume");
+}
+
+}  // namespace
+}  // namespace ddvnb

@@ -1,0 +1,445 @@
+#include "train/depth_trainer.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <sstream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/atomic_file.h"
+#include "core/image_io.h"
+#include "core/log.h"
+#include "core/mosaic.h"
+#include "core/progress.h"
+#include "losses/consistency_losses.h"
+#include "losses/gan_losses.h"
+#include "losses/image_pool.h"
+#include "losses/inverse_warp.h"
+#include "losses/pose_conversion.h"
+#include "nets/checkpoint.h"
+#include "nets/depth_encoding.h"
+#include "nets/device.h"
+#include "nets/net_config.h"
+#include "nets/tensor_image.h"
+#include "nets/trained_models.h"
+#include "train/depth_sequences.h"
+#include "train/frame_sequences.h"
+
+namespace ddvnb {
+namespace fs = std::filesystem;
+
+void DepthTrainOptions::Check(const std::string& context) const {
+  CheckOption(image_size >= 64 && image_size % 64 == 0, context, "image_size", "must be a multiple of 64", image_size);
+  CheckOption(z_max_mm > 0 && z_max_mm < 655.35, context, "z_max_mm", "must be in (0, 655.35)", z_max_mm);
+  for (const auto& [name, value] : {std::pair{"losses.beta", losses.beta}, {"losses.gamma", losses.gamma},
+                                    {"losses.delta", losses.delta}, {"losses.tau1", losses.tau1},
+                                    {"losses.tau2", losses.tau2}, {"losses.eta", losses.eta}})
+    CheckOption(value >= 0, context, name, "must be >= 0", value);
+  CheckOption(losses.warmup_epochs >= 0, context, "losses.warmup_epochs", "must be >= 0", losses.warmup_epochs);
+  CheckOption(epochs >= 1, context, "train.epochs", "must be >= 1", epochs);
+  CheckOption(lr > 0, context, "train.lr", "must be > 0", lr);
+  CheckOption(beta1 >= 0 && beta1 < 1 && beta2 >= 0 && beta2 < 1, context, "train.betas", "must be in [0, 1)", beta1);
+  CheckOption(batch_size >= 1, context, "train.batch_size", "must be >= 1", batch_size);
+  CheckOption(max_frame_gap >= 1, context, "train.max_frame_gap", "must be >= 1", max_frame_gap);
+  CheckOption(image_pool >= 0, context, "train.image_pool", "must be >= 0", image_pool);
+  CheckOption(pairs_per_epoch >= 0, context, "train.pairs_per_epoch", "must be >= 0", pairs_per_epoch);
+  CheckOption(validation_frames >= 1, context, "train.validation_frames", "must be >= 1", validation_frames);
+}
+
+DepthTrainOptions ReadDepthTrainOptions(const ConfigReader& config) {
+  DepthTrainOptions o;
+  config.Get<std::string>("profile", "");
+  o.image_size = config.Get<int>("image_size");
+  o.z_max_mm = config.Get<double>("z_max_mm");
+  o.device = config.Get<std::string>("device", o.device);
+  o.g_depth = ReadResnetGeneratorOptions(config.Section("g_depth"), 3, 1);
+  o.g_image = ReadResnetGeneratorOptions(config.Section("g_image"), 1, 3);
+  o.d_depth = ReadPatchDiscriminatorOptions(config.Section("d_depth"), 1);
+  o.d_image = ReadPatchDiscriminatorOptions(config.Section("d_image"), 3);
+  const ConfigReader losses = config.Section("losses");
+  o.losses.beta = losses.Get<double>("beta");
+  o.losses.gamma = losses.Get<double>("gamma");
+  o.losses.delta = losses.Get<double>("delta");
+  o.losses.tau1 = losses.Get<double>("tau1");
+  o.losses.tau2 = losses.Get<double>("tau2");
+  o.losses.eta = losses.Get<double>("eta");
+  o.losses.warmup_epochs = losses.Get<int>("warmup_epochs");
+  o.losses.pose_gradients = losses.Get<bool>("pose_gradients", o.losses.pose_gradients);
+  const ConfigReader train = config.Section("train");
+  o.epochs = train.Get<int>("epochs");
+  o.lr = train.Get<double>("lr");
+  train.GetRange("betas", &o.beta1, &o.beta2);
+  o.batch_size = train.Get<int>("batch_size");
+  o.seed = train.Get<int>("seed");
+  o.max_frame_gap = train.Get<int>("max_frame_gap", o.max_frame_gap);
+  o.image_pool = train.Get<int>("image_pool", o.image_pool);
+  o.pairs_per_epoch = train.Get<int>("pairs_per_epoch", o.pairs_per_epoch);
+  o.validation_frames = train.Get<int>("validation_frames", o.validation_frames);
+  config.CheckNoUnknownKeys();
+  o.Check(config.source());
+  return o;
+}
+
+std::string DepthTrainSummary::BriefReport() const {
+  if (epochs.empty()) return "depth training: no epochs run";
+  const DepthEpochReport& last = epochs.back();
+  std::string report = Cat("depth training: epoch ", last.epoch, ", step ", last.step, ", G ", last.generator, ", D ",
+                           last.d_depth + last.d_image);
+  if (last.validated)
+    report += Cat(", validation RMSE ", last.validation.rmse_mean_mm, " mm, MAE ", last.validation.mae_mean_mm,
+                  " mm, NCC ", last.validation.ncc_mean, ", SSIM ", last.validation.ssim_mean, ", scale drift ",
+                  last.validation.scale_drift_mean);
+  return report;
+}
+
+namespace {
+
+constexpr const char* kLogHeader =
+    "epoch,step,generator,adversarial,cycle,identity,rec_xhat,rec_x,gc,d_depth,d_image,val_ssim,val_ncc,val_mae_mm,"
+    "val_rmse_mm,val_scale_drift,seconds";
+
+std::string LogCsv(const std::vector<DepthEpochReport>& epochs) {
+  std::ostringstream out;
+  out << kLogHeader << '\n';
+  for (const DepthEpochReport& e : epochs) {
+    out << e.epoch << ',' << e.step << ',' << e.generator << ',' << e.adversarial << ',' << e.cycle << ','
+        << e.identity << ',' << e.rec_xhat << ',' << e.rec_x << ',' << e.gc << ',' << e.d_depth << ',' << e.d_image;
+    if (e.validated)
+      out << ',' << e.validation.ssim_mean << ',' << e.validation.ncc_mean << ',' << e.validation.mae_mean_mm << ','
+          << e.validation.rmse_mean_mm << ',' << e.validation.scale_drift_mean;
+    else
+      out << ",,,,,";
+    out << ',' << e.seconds << '\n';
+  }
+  return out.str();
+}
+
+// The log of a run up to (and including) `last_epoch`, for a resumed run's summary.
+std::vector<DepthEpochReport> ReadLog(const std::string& path, int last_epoch) {
+  std::istringstream log(ReadFile(path));
+  std::string line;
+  std::getline(log, line);
+  if (line != kLogHeader) throw Error(Cat(path, ": not a depth training log (header ", line, ")"));
+  std::vector<DepthEpochReport> epochs;
+  while (std::getline(log, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) f.push_back(field);
+    if (f.size() != 17) throw Error(Cat(path, ": a line with ", f.size(), " fields, not 17"));
+    DepthEpochReport r;
+    r.epoch = std::stoi(f[0]);
+    r.step = std::stoll(f[1]);
+    double* values[] = {&r.generator, &r.adversarial, &r.cycle, &r.identity, &r.rec_xhat,
+                        &r.rec_x,     &r.gc,          &r.d_depth, &r.d_image};
+    for (int k = 0; k < 9; ++k) *values[k] = std::stod(f[2 + k]);
+    r.validated = !f[11].empty();
+    if (r.validated) {
+      r.validation.ssim_mean = std::stod(f[11]);
+      r.validation.ncc_mean = std::stod(f[12]);
+      r.validation.mae_mean_mm = std::stod(f[13]);
+      r.validation.rmse_mean_mm = std::stod(f[14]);
+      r.validation.scale_drift_mean = std::stod(f[15]);
+    }
+    r.seconds = std::stod(f[16]);
+    if (r.epoch <= last_epoch) epochs.push_back(r);
+  }
+  return epochs;
+}
+
+// A pool's state as tensors, so a resumed run swaps the same fakes.
+void SavePool(const ImagePool& pool, const std::string& key, torch::serialize::OutputArchive& archive) {
+  torch::serialize::OutputArchive sub;
+  pool.Save(sub);
+  archive.write(key, sub);
+}
+void LoadPool(ImagePool& pool, const std::string& key, torch::serialize::InputArchive& archive) {
+  torch::serialize::InputArchive sub;
+  archive.read(key, sub);
+  pool.Load(sub);
+}
+
+struct RealPair {
+  int sequence, previous, current;  // frames t - n and t
+};
+
+// Held-out frames with their true depth (mm, at the profile's size).
+struct ValidationSet {
+  std::vector<cv::Mat3b> frames;
+  std::vector<cv::Mat1f> depth;
+  std::vector<cv::Mat1b> masks;
+};
+
+ValidationSet LoadValidation(const std::string& root, int size, int count, int threads) {
+  ValidationSet set;
+  if (root.empty()) return set;
+  const std::vector<FrameSequence> sequences = LoadFrameSequences(root, size, threads);
+  int64_t total = 0;
+  for (const FrameSequence& s : sequences) total += static_cast<int64_t>(s.frames.size());
+  // Evenly spaced frames over all sequences.
+  const int64_t step = std::max<int64_t>(1, total / count);
+  int64_t index = 0;
+  for (const FrameSequence& s : sequences) {
+    const std::vector<std::string> depth_files = ListFrames((fs::path(s.path) / "depth").string());
+    if (depth_files.size() != s.frames.size())
+      throw Error(Cat(s.path, ": ", s.frames.size(), " frames but ", depth_files.size(), " depth maps (validation)"));
+    const Camera full = LoadCamera((fs::path(s.path) / "camera.yaml").string());
+    for (size_t i = 0; i < s.frames.size(); ++i, ++index) {
+      if (index % step != 0 || static_cast<int>(set.frames.size()) >= count) continue;
+      const cv::Mat1f depth = ReadDepthPng(depth_files[i]);
+      if (depth.cols != full.width || depth.rows != full.height)
+        throw Error(Cat(depth_files[i], ": depth is ", depth.cols, "x", depth.rows, " but camera.yaml says ",
+                        full.width, "x", full.height));
+      set.frames.push_back(s.frames[i]);
+      set.depth.push_back(CenterSquareResize(depth, size, cv::INTER_NEAREST));
+      set.masks.push_back(s.mask);
+    }
+  }
+  return set;
+}
+
+}  // namespace
+
+DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequest& request) {
+  const DepthTrainOptions options = ReadDepthTrainOptions(config);
+  const DepthLossWeights& w = options.losses;
+  const torch::Device device = ResolveDevice(options.device, config.source());
+  const fs::path out(request.out_dir);
+  const std::string checkpoint_path = (out / "checkpoint.pt").string();
+  if (request.resume && !fs::exists(checkpoint_path)) throw Error(Cat(checkpoint_path, ": nothing to resume"));
+
+  // Everything that can fail on bad input fails here, before any training.
+  PoseNet pose_net{nullptr};
+  if (w.NeedsPoseNet()) {
+    if (request.pose_net_dir.empty())
+      throw Error(Cat(config.source(), ": losses.tau1/tau2/eta > 0 need a trained pose net (--pose-net DIR)"));
+    pose_net = LoadTrainedPoseNet(request.pose_net_dir, options.image_size, options.z_max_mm);
+    pose_net->to(device);
+    pose_net->eval();
+    for (torch::Tensor& p : pose_net->parameters()) p.set_requires_grad(false);
+  }
+  const std::vector<FrameSequence> real = LoadFrameSequences(request.real_root, options.image_size, request.threads);
+  const std::vector<DepthSequence> virtual_depth = LoadDepthSequences(request.virtual_root, options.image_size);
+  const ValidationSet validation =
+      LoadValidation(request.validation_root, options.image_size, options.validation_frames, request.threads);
+  std::vector<int64_t> virtual_offsets = {0};
+  for (const DepthSequence& s : virtual_depth) virtual_offsets.push_back(virtual_offsets.back() + s.depth.size());
+  int64_t real_frames = 0;
+  for (const FrameSequence& s : real) real_frames += static_cast<int64_t>(s.frames.size());
+
+  torch::manual_seed(options.seed);
+  ResnetGenerator g_depth(options.g_depth), g_image(options.g_image);
+  PatchDiscriminator d_depth(options.d_depth), d_image(options.d_image);
+  const std::vector<std::pair<std::string, torch::nn::Module*>> nets = {
+      {"g_depth", g_depth.get()}, {"g_image", g_image.get()}, {"d_depth", d_depth.get()}, {"d_image", d_image.get()}};
+  for (const auto& [name, net] : nets) {
+    InitNormal(*net);
+    net->to(device);
+  }
+  std::vector<torch::Tensor> g_parameters = g_depth->parameters(), d_parameters = d_depth->parameters();
+  for (const torch::Tensor& p : g_image->parameters()) g_parameters.push_back(p);
+  for (const torch::Tensor& p : d_image->parameters()) d_parameters.push_back(p);
+  const auto adam_options = torch::optim::AdamOptions(options.lr).betas({options.beta1, options.beta2});
+  torch::optim::Adam g_adam(g_parameters, adam_options), d_adam(d_parameters, adam_options);
+  ImagePool depth_pool(options.image_pool, uint64_t(options.seed) * 2 + 1);
+  ImagePool image_pool(options.image_pool, uint64_t(options.seed) * 2 + 2);
+
+  const std::vector<std::string> architectures = {options.g_depth.Describe(), options.g_image.Describe(),
+                                                  options.d_depth.Describe(), options.d_image.Describe()};
+  DepthTrainSummary summary;
+  int64_t step = 0;
+  int first_epoch = 0;
+  if (request.resume) {
+    for (size_t k = 0; k < nets.size(); ++k)
+      LoadNet(*nets[k].second, architectures[k], (out / (nets[k].first + ".pt")).string());
+    torch::serialize::InputArchive archive, g_archive, d_archive;
+    LoadArchive(archive, checkpoint_path);
+    archive.read("g_optimizer", g_archive);
+    archive.read("d_optimizer", d_archive);
+    g_adam.load(g_archive);
+    d_adam.load(d_archive);
+    LoadPool(depth_pool, "depth_pool", archive);
+    LoadPool(image_pool, "image_pool", archive);
+    torch::Tensor state;
+    archive.read("epoch_step", state);
+    first_epoch = int(state[0].item<int64_t>());
+    step = state[1].item<int64_t>();
+    summary.epochs = ReadLog((out / "train_log.csv").string(), first_epoch);
+    LogInfo(Cat("resuming depth training at epoch ", first_epoch + 1, ", step ", step));
+  }
+  fs::create_directories(out / "mosaics");
+  config.SaveEffective((out / "depth.yaml").string());
+
+  const double z_max = options.z_max_mm;
+  for (int epoch = first_epoch; epoch < options.epochs; ++epoch) {
+    const auto start = std::chrono::steady_clock::now();
+    const bool consistency = epoch >= w.warmup_epochs && w.NeedsPoseNet();
+    // The epoch's draws come from (seed, epoch): a resumed run makes the same ones.
+    std::mt19937_64 rng(uint64_t(options.seed) * 1000003 + uint64_t(epoch));
+    const int64_t pair_count = options.pairs_per_epoch > 0 ? options.pairs_per_epoch : real_frames;
+    std::vector<RealPair> pairs;
+    std::vector<std::pair<int, int>> virtual_draws;
+    std::uniform_int_distribution<int64_t> pick_real(0, real_frames - 1), pick_virtual(0, virtual_offsets.back() - 1);
+    while (static_cast<int64_t>(pairs.size()) < pair_count) {
+      // A frame uniformly over all real frames, then n in [1, g] back within its sequence.
+      int64_t index = pick_real(rng);
+      int s = 0;
+      while (index >= static_cast<int64_t>(real[s].frames.size())) index -= real[s++].frames.size();
+      const int n = std::uniform_int_distribution<int>(1, options.max_frame_gap)(rng);
+      const int current = std::max(int(index), std::min(n, int(real[s].frames.size()) - 1));
+      pairs.push_back({s, current - std::min(n, current), current});
+      for (int k = 0; k < 2; ++k) {
+        int64_t v = pick_virtual(rng);
+        const int vs = int(std::upper_bound(virtual_offsets.begin(), virtual_offsets.end(), v) - virtual_offsets.begin()) - 1;
+        virtual_draws.push_back({vs, int(v - virtual_offsets[vs])});
+      }
+    }
+    for (const auto& [name, net] : nets) net->train();
+    ProgressBar bar(Cat("depth epoch ", epoch + 1, "/", options.epochs, consistency ? "" : " (warm-up)"), pair_count,
+                    "pair");
+    DepthEpochReport report;
+    int batches = 0;
+    for (int64_t begin = 0; begin < pair_count; begin += options.batch_size) {
+      const int64_t end = std::min<int64_t>(pair_count, begin + options.batch_size);
+      const int b = int(end - begin);
+      std::vector<cv::Mat3b> frames(2 * b);
+      std::vector<cv::Mat1f> virtual_maps(2 * b);
+      std::vector<torch::Tensor> intrinsics, masks;
+      for (int i = 0; i < b; ++i) {
+        const RealPair& p = pairs[begin + i];
+        const FrameSequence& s = real[p.sequence];
+        frames[i] = s.frames[p.previous];
+        frames[b + i] = s.frames[p.current];
+        intrinsics.push_back(IntrinsicsTensor(s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy));
+        masks.push_back(s.mask.empty() ? torch::ones({1, options.image_size, options.image_size})
+                                       : DepthToTensor({cv::Mat1f(s.mask) / 255.0f})[0]);
+      }
+      for (int i = 0; i < 2 * b; ++i) {
+        const auto& [vs, vf] = virtual_draws[2 * begin + i];
+        virtual_maps[i] = virtual_depth[vs].depth[vf];
+      }
+      const torch::Tensor x = FramesToTensor(frames).to(device);                         // (2b,3,S,S) prev | cur
+      const torch::Tensor z = NormalizeDepth(DepthToTensor(virtual_maps), z_max).to(device);  // (2b,1,S,S)
+      const torch::Tensor K = torch::stack(intrinsics).to(torch::kFloat32).to(device);
+      const torch::Tensor mask = torch::stack(masks).to(device);
+
+      // Generators.
+      const torch::Tensor z_hat = g_depth->forward(x), x_cycle = g_image->forward(z_hat);
+      const torch::Tensor x_hat = g_image->forward(z), z_cycle = g_depth->forward(x_hat);
+      const torch::Tensor adversarial =
+          LsganGeneratorLoss(d_depth->forward(z_hat)) + LsganGeneratorLoss(d_image->forward(x_hat));
+      const torch::Tensor cycle = L1Loss(x_cycle, x) + L1Loss(z_cycle, z);
+      const torch::Tensor identity =
+          L1Loss(g_depth->forward(DepthAsImage(z)), z) + L1Loss(g_image->forward(ImageAsDepth(x)), x);
+      torch::Tensor generator = w.delta * adversarial + w.beta * cycle + w.gamma * identity;
+      if (consistency) {
+        const torch::Tensor z_prev = z_hat.slice(0, 0, b), z_cur = z_hat.slice(0, b);
+        // P^ = PoseNet(z_(t-n), z_t) = (t-n)_from_t: the source_from_target of the inverse warp.
+        torch::Tensor pose;
+        if (w.pose_gradients) {
+          pose = pose_net->forward(z_prev, z_cur);
+        } else {
+          torch::NoGradGuard no_grad;
+          pose = pose_net->forward(z_prev.detach(), z_cur.detach());
+        }
+        const torch::Tensor prev_from_cur = PoseVectorToMatrix(pose);
+        const torch::Tensor prev_mm = DenormalizeDepth(z_prev, z_max), cur_mm = DenormalizeDepth(z_cur, z_max);
+        const WarpResult real_warp = InverseWarp(x.slice(0, 0, b), cur_mm, prev_from_cur, K, prev_mm);
+        const WarpResult generated_warp = InverseWarp(x_cycle.slice(0, 0, b), cur_mm, prev_from_cur, K);
+        const torch::Tensor rec_x = ViewConsistencyLoss(real_warp, x.slice(0, b), mask);
+        const torch::Tensor rec_xhat = ViewConsistencyLoss(generated_warp, x_cycle.slice(0, b), mask);
+        const torch::Tensor gc = GeometryConsistencyLoss(real_warp, mask);
+        generator = generator + w.tau1 * rec_xhat + w.tau2 * rec_x + w.eta * gc;
+        report.rec_xhat += rec_xhat.item<double>();
+        report.rec_x += rec_x.item<double>();
+        report.gc += gc.item<double>();
+      }
+      g_adam.zero_grad();
+      generator.backward();
+      g_adam.step();
+
+      // Discriminators, on pooled fakes.
+      const torch::Tensor d_depth_loss =
+          LsganDiscriminatorLoss(d_depth->forward(z), d_depth->forward(depth_pool.Query(z_hat.detach())));
+      const torch::Tensor d_image_loss =
+          LsganDiscriminatorLoss(d_image->forward(x), d_image->forward(image_pool.Query(x_hat.detach())));
+      d_adam.zero_grad();
+      (d_depth_loss + d_image_loss).backward();
+      d_adam.step();
+
+      ++step;
+      ++batches;
+      report.generator += generator.item<double>();
+      report.adversarial += adversarial.item<double>();
+      report.cycle += cycle.item<double>();
+      report.identity += identity.item<double>();
+      report.d_depth += d_depth_loss.item<double>();
+      report.d_image += d_image_loss.item<double>();
+      bar.Update(end, Cat("G ", report.generator / batches, " D ", (report.d_depth + report.d_image) / batches));
+    }
+    for (double* v : {&report.generator, &report.adversarial, &report.cycle, &report.identity, &report.rec_xhat,
+                      &report.rec_x, &report.gc, &report.d_depth, &report.d_image})
+      *v /= std::max(1, batches);
+    report.epoch = epoch + 1;
+    report.step = step;
+
+    // Validation and the epoch's mosaic: frame | predicted depth | true depth | |error| (0-20 mm).
+    {
+      torch::NoGradGuard no_grad;
+      g_depth->eval();
+      std::vector<cv::Mat3b> tiles;
+      const bool have_truth = !validation.frames.empty();
+      const std::vector<cv::Mat3b>& shown = have_truth ? validation.frames : real.front().frames;
+      std::vector<DepthFrameMetrics> metrics;
+      const int count = have_truth ? int(shown.size()) : std::min<int>(4, shown.size());
+      for (int i = 0; i < count; ++i) {
+        const cv::Mat1f predicted =
+            TensorToDepth(DenormalizeDepth(g_depth->forward(FramesToTensor({shown[i]}).to(device)), z_max));
+        if (have_truth) metrics.push_back(EvaluateDepthFrame(validation.depth[i], predicted, z_max, validation.masks[i]));
+        if (i >= 4) continue;
+        tiles.push_back(shown[i]);
+        tiles.push_back(ColorizeDepth(predicted, z_max));
+        if (have_truth) {
+          tiles.push_back(ColorizeDepth(validation.depth[i], z_max));
+          cv::Mat1f error = cv::abs(predicted - cv::min(validation.depth[i], float(z_max)));
+          error.setTo(0, validation.depth[i] <= 0);
+          cv::Mat3b heat;
+          cv::Mat1b scaled;
+          error.convertTo(scaled, CV_8U, 255.0 / 20.0);
+          cv::applyColorMap(scaled, heat, cv::COLORMAP_INFERNO);
+          tiles.push_back(heat);
+        }
+      }
+      if (have_truth) {
+        report.validated = true;
+        report.validation = SummarizeDepth(metrics);
+      }
+      char name[32];
+      std::snprintf(name, sizeof(name), "epoch_%03d.png", epoch + 1);
+      WriteImage((out / "mosaics" / name).string(), TileImages(tiles, have_truth ? 4 : 2, 128));
+    }
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    bar.Finish(report.validated ? Cat("G ", report.generator, ", validation RMSE ", report.validation.rmse_mean_mm,
+                                      " mm, scale drift ", report.validation.scale_drift_mean)
+                                : Cat("G ", report.generator));
+    summary.epochs.push_back(report);
+
+    // Checkpoint: the nets (g_depth as the tracker loads it), then optimisers, pools and counters; the log last.
+    for (size_t k = 0; k < nets.size(); ++k)
+      SaveNet(*nets[k].second, architectures[k], (out / (nets[k].first + ".pt")).string());
+    torch::serialize::OutputArchive archive, g_archive, d_archive;
+    g_adam.save(g_archive);
+    d_adam.save(d_archive);
+    archive.write("g_optimizer", g_archive);
+    archive.write("d_optimizer", d_archive);
+    SavePool(depth_pool, "depth_pool", archive);
+    SavePool(image_pool, "image_pool", archive);
+    archive.write("epoch_step", torch::tensor({int64_t(epoch + 1), step}));
+    SaveArchive(archive, checkpoint_path);
+    WriteFileAtomically((out / "train_log.csv").string(), LogCsv(summary.epochs));
+  }
+  return summary;
+}
+
+}  // namespace ddvnb
