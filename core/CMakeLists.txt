@@ -2,6 +2,7 @@ add_library(ddvnb_core
   app.cc
   atomic_file.cc
   camera.cc
+  curve_plot.cc
   depth_metrics.cc
   frame_preparation.cc
   config.cc

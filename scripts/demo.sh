@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # The main job on built-in defaults: install and build, simulate an unseen airway and a bronchoscopy sequence in
-# it, track the sequence, print ATE / SR-5 / SR-10 / Hz and leave the trajectory plot in OUT (default out/demo).
-#
-# Until the lite weights ship (weights/lite/, issue #7) the tracker runs on the simulator's true depth with
-# registration only (--mode r --depth-source gt); with trained nets in weights/lite it runs the dual loop (er)
-# on the frames.
+# it, track the sequence with the shipped lite weights (weights/lite/, dual loop er on the frames), print
+# ATE / SR-5 / SR-10 / Hz and leave the trajectory plot and the depth mosaic in OUT (default out/demo).
+# Without weights/lite (a checkout that removed them) the tracker runs on the simulator's true depth with
+# registration only (--mode r --depth-source gt).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/demo}
@@ -37,4 +36,4 @@ fi
 
 echo "== accuracy against the simulator's ground truth"
 "$infer" eval --gt "$out/sequence/poses.txt" --est "$out/trajectory.txt" --out "$out/metrics.json"
-echo "trajectory plot: $out/trajectory_plot.png; frames and depth preview: $out/sequence/preview.png"
+echo "trajectory plot: $out/trajectory_plot.png; frame | estimated depth | rendered depth: $out/trajectory_mosaic.png"

@@ -40,8 +40,12 @@ echo "== copying to weights/lite"
 mkdir -p weights/lite
 cp "$work/pose/pose_net.pt" "$work/pose/pose.yaml" weights/lite/
 cp "$work/pose/train_log.csv" weights/lite/pose_train_log.csv
-cp "$work/depth/g_depth.pt" "$work/depth/depth.yaml" weights/lite/
+# The epoch that scored best on the unseen validation airway (GAN training wanders between epochs).
+cp "$work/depth/g_depth_best.pt" weights/lite/g_depth.pt
+cp "$work/depth/depth.yaml" weights/lite/
 cp "$work/depth/train_log.csv" weights/lite/depth_train_log.csv
+cp "$work/pose/train_log.png" weights/lite/pose_train_log.png
+cp "$work/depth/train_log.png" weights/lite/depth_train_log.png
 last=$(ls "$work/depth/mosaics" | tail -1)
 cp "$work/depth/mosaics/$last" weights/lite/depth_mosaic.png
 ls -l weights/lite

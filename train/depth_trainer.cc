@@ -3,12 +3,14 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
 
 #include "core/atomic_file.h"
+#include "core/curve_plot.h"
 #include "core/image_io.h"
 #include "core/log.h"
 #include "core/mosaic.h"
@@ -40,6 +42,7 @@ void DepthTrainOptions::Check(const std::string& context) const {
   CheckOption(losses.warmup_epochs >= 0, context, "losses.warmup_epochs", "must be >= 0", losses.warmup_epochs);
   CheckOption(epochs >= 1, context, "train.epochs", "must be >= 1", epochs);
   CheckOption(lr > 0, context, "train.lr", "must be > 0", lr);
+  CheckOption(decay_epochs >= 0, context, "train.decay_epochs", "must be >= 0", decay_epochs);
   CheckOption(beta1 >= 0 && beta1 < 1 && beta2 >= 0 && beta2 < 1, context, "train.betas", "must be in [0, 1)", beta1);
   CheckOption(batch_size >= 1, context, "train.batch_size", "must be >= 1", batch_size);
   CheckOption(max_frame_gap >= 1, context, "train.max_frame_gap", "must be >= 1", max_frame_gap);
@@ -70,6 +73,7 @@ DepthTrainOptions ReadDepthTrainOptions(const ConfigReader& config) {
   const ConfigReader train = config.Section("train");
   o.epochs = train.Get<int>("epochs");
   o.lr = train.Get<double>("lr");
+  o.decay_epochs = train.Get<int>("decay_epochs", o.decay_epochs);
   train.GetRange("betas", &o.beta1, &o.beta2);
   o.batch_size = train.Get<int>("batch_size");
   o.seed = train.Get<int>("seed");
@@ -146,6 +150,29 @@ std::vector<DepthEpochReport> ReadLog(const std::string& path, int last_epoch) {
     if (r.epoch <= last_epoch) epochs.push_back(r);
   }
   return epochs;
+}
+
+cv::Mat3b PlotLog(const std::vector<DepthEpochReport>& epochs) {
+  std::vector<CurveSeries> generator = {{"cycle", {}, {}}, {"identity", {}, {}}, {"adversarial", {}, {}}};
+  std::vector<CurveSeries> consistency = {{"rec_xhat", {}, {}}, {"rec_x", {}, {}}, {"gc", {}, {}}};
+  std::vector<CurveSeries> discriminators = {{"D_depth", {}, {}}, {"D_image", {}, {}}};
+  std::vector<CurveSeries> validation = {{"RMSE (mm)", {}, {}}, {"MAE (mm)", {}, {}}};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const DepthEpochReport& e : epochs) {
+    const bool warm_up = e.rec_x == 0 && e.rec_xhat == 0 && e.gc == 0;
+    const double values[] = {e.cycle, e.identity, e.adversarial, warm_up ? nan : e.rec_xhat, warm_up ? nan : e.rec_x,
+                             warm_up ? nan : e.gc, e.d_depth, e.d_image,
+                             e.validated ? e.validation.rmse_mean_mm : nan, e.validated ? e.validation.mae_mean_mm : nan};
+    int k = 0;
+    for (std::vector<CurveSeries>* group : {&generator, &consistency, &discriminators, &validation})
+      for (CurveSeries& s : *group) {
+        s.x.push_back(e.epoch);
+        s.y.push_back(values[k++]);
+      }
+  }
+  return PlotCurves({{"generator terms", generator}, {"consistency terms (unweighted)", consistency},
+                     {"discriminators", discriminators}, {"validation (held-out, true depth)", validation}},
+                    "epoch");
 }
 
 // A pool's state as tensors, so a resumed run swaps the same fakes.
@@ -250,6 +277,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   DepthTrainSummary summary;
   int64_t step = 0;
   int first_epoch = 0;
+  double best_rmse_mm = std::numeric_limits<double>::infinity();  // of g_depth_best.pt
   if (request.resume) {
     for (size_t k = 0; k < nets.size(); ++k)
       LoadNet(*nets[k].second, architectures[k], (out / (nets[k].first + ".pt")).string());
@@ -265,7 +293,10 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     archive.read("epoch_step", state);
     first_epoch = int(state[0].item<int64_t>());
     step = state[1].item<int64_t>();
+    torch::Tensor best;
+    if (archive.try_read("best_rmse_mm", best)) best_rmse_mm = best.item<double>();
     summary.epochs = ReadLog((out / "train_log.csv").string(), first_epoch);
+    WriteImage((out / "train_log.png").string(), PlotLog(summary.epochs));
     LogInfo(Cat("resuming depth training at epoch ", first_epoch + 1, ", step ", step));
   }
   fs::create_directories(out / "mosaics");
@@ -295,6 +326,11 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
         virtual_draws.push_back({vs, int(v - virtual_offsets[vs])});
       }
     }
+    // CycleGAN's schedule: constant, then linearly towards 0 over the last decay_epochs.
+    const double lr = options.lr * (1 - std::max(0, epoch + 1 - (options.epochs - options.decay_epochs)) /
+                                            double(options.decay_epochs + 1));
+    for (torch::optim::Adam* adam : {&g_adam, &d_adam})
+      static_cast<torch::optim::AdamOptions&>(adam->param_groups()[0].options()).lr(lr);
     for (const auto& [name, net] : nets) net->train();
     ProgressBar bar(Cat("depth epoch ", epoch + 1, "/", options.epochs, consistency ? "" : " (warm-up)"), pair_count,
                     "pair");
@@ -428,6 +464,11 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     // Checkpoint: the nets (g_depth as the tracker loads it), then optimisers, pools and counters; the log last.
     for (size_t k = 0; k < nets.size(); ++k)
       SaveNet(*nets[k].second, architectures[k], (out / (nets[k].first + ".pt")).string());
+    // GAN training wanders from epoch to epoch: keep the G_depth that scored best on the held-out set too.
+    if (report.validated && report.validation.rmse_mean_mm < best_rmse_mm) {
+      best_rmse_mm = report.validation.rmse_mean_mm;
+      SaveNet(*g_depth, options.g_depth.Describe(), (out / "g_depth_best.pt").string());
+    }
     torch::serialize::OutputArchive archive, g_archive, d_archive;
     g_adam.save(g_archive);
     d_adam.save(d_archive);
@@ -436,8 +477,10 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     SavePool(depth_pool, "depth_pool", archive);
     SavePool(image_pool, "image_pool", archive);
     archive.write("epoch_step", torch::tensor({int64_t(epoch + 1), step}));
+    archive.write("best_rmse_mm", torch::tensor(best_rmse_mm, torch::kFloat64));
     SaveArchive(archive, checkpoint_path);
     WriteFileAtomically((out / "train_log.csv").string(), LogCsv(summary.epochs));
+    WriteImage((out / "train_log.png").string(), PlotLog(summary.epochs));
   }
   return summary;
 }

@@ -35,6 +35,7 @@ struct DepthTrainOptions {
   DepthLossWeights losses;
   int epochs = 30;
   double lr = 1e-4, beta1 = 0.5, beta2 = 0.999;
+  int decay_epochs = 0;      // the last ones, lr falling linearly towards 0 (CycleGAN); 0 = constant (paper)
   int batch_size = 1;        // pairs per step (2 x batch_size real frames)
   int seed = 1;
   int max_frame_gap = 5;     // n in [1, g]
@@ -72,8 +73,10 @@ struct DepthTrainRequest {
   int threads = 1;              // for decoding
 };
 
-// Writes OUT/g_depth.pt (as the tracker loads it, with OUT/depth.yaml), g_image.pt, d_depth.pt, d_image.pt,
-// checkpoint.pt (optimisers, pools, counters), train_log.csv and mosaics/epoch_NNN.png, all atomically.
+// Writes OUT/g_depth.pt (as the tracker loads it, with OUT/depth.yaml), g_depth_best.pt (the epoch of lowest
+// validation RMSE, when there is a validation set), g_image.pt, d_depth.pt, d_image.pt,
+// checkpoint.pt (optimisers, pools, counters), train_log.csv, train_log.png (learning curves) and
+// mosaics/epoch_NNN.png, all atomically.
 DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequest& request);
 
 }  // namespace ddvnb

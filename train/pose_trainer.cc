@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/curve_plot.h"
+#include "core/image_io.h"
 #include "core/log.h"
 #include "core/progress.h"
 #include "core/se3.h"
@@ -98,6 +100,17 @@ std::string LogCsv(const std::vector<PoseEpochReport>& epochs) {
   return out.str();
 }
 
+cv::Mat3b PlotLog(const std::vector<PoseEpochReport>& epochs) {
+  CurveSeries loss{"training loss", {}, {}}, translation{"translation (mm)", {}, {}}, rotation{"rotation (deg)", {}, {}};
+  for (const PoseEpochReport& e : epochs) {
+    for (CurveSeries* s : {&loss, &translation, &rotation}) s->x.push_back(e.epoch);
+    loss.y.push_back(e.loss);
+    translation.y.push_back(e.val_translation_mm);
+    rotation.y.push_back(e.val_rotation_deg);
+  }
+  return PlotCurves({{"pose loss", {loss}}, {"validation error, frames 5 apart", {translation, rotation}}}, "epoch");
+}
+
 }  // namespace
 
 PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& data_root, const std::string& out_dir,
@@ -149,6 +162,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& dat
           r.val_rotation_deg >> comma >> r.seconds;
       if (r.epoch <= first_epoch) summary.epochs.push_back(r);
     }
+    WriteImage((fs::path(out_dir) / "train_log.png").string(), PlotLog(summary.epochs));
     LogInfo(Cat("resuming pose training at epoch ", first_epoch + 1, ", step ", step));
   }
   config.SaveEffective((fs::path(out_dir) / "pose.yaml").string());
@@ -226,6 +240,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& dat
     archive.write("epoch_step", torch::tensor({int64_t(epoch + 1), step}));
     SaveArchive(archive, checkpoint_path);
     WriteFileAtomically((fs::path(out_dir) / "train_log.csv").string(), LogCsv(summary.epochs));
+    WriteImage((fs::path(out_dir) / "train_log.png").string(), PlotLog(summary.epochs));
   }
   return summary;
 }

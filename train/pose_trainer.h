@@ -43,7 +43,7 @@ struct PoseTrainSummary {
 };
 
 // Writes OUT/pose_net.pt (the net, as the tracker loads it), OUT/pose.yaml (the effective config),
-// OUT/checkpoint.pt and OUT/train_log.csv.
+// OUT/checkpoint.pt, OUT/train_log.csv and OUT/train_log.png (learning curves).
 PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& data_root, const std::string& out_dir,
                               bool resume);
 

@@ -23,7 +23,8 @@ using testing::TinyDataset;
 
 // The lite depth profile at 64x64 with few pairs an epoch.
 ConfigReader DepthConfig(const std::string& profile, std::vector<std::string> overrides) {
-  for (const char* o : {"image_size=64", "train.pairs_per_epoch=6", "train.validation_frames=4"}) overrides.push_back(o);
+  for (const char* o : {"image_size=64", "train.pairs_per_epoch=6", "train.validation_frames=4", "train.decay_epochs=0"})
+    overrides.push_back(o);
   return ProfileConfig(profile, overrides);
 }
 
@@ -68,7 +69,7 @@ TEST_F(DepthTrainerTest, StepsLowerTheGeneratorLosses) {
   ASSERT_TRUE(last.validated);
   EXPECT_GT(last.validation.frames, 0);
   for (const char* file : {"g_depth.pt", "g_image.pt", "d_depth.pt", "d_image.pt", "checkpoint.pt", "depth.yaml",
-                           "train_log.csv", "mosaics/epoch_004.png"})
+                           "train_log.csv", "train_log.png", "mosaics/epoch_004.png", "g_depth_best.pt"})
     EXPECT_TRUE(fs::exists(dir_.Path("out/") + file)) << file;
   // The tracker's loader takes what the trainer leaves.
   EXPECT_NO_THROW(LoadTrainedDepthNet(dir_.Path("out"), 64, 150));

@@ -1,0 +1,185 @@
+#!/usr/bin/env bash
+# Reproduces the paper's tables on simulated data and writes them to docs/results.md (WORK/results.md first).
+#   scripts/reproduce.sh [WORK_DIR]          (default out/reproduce)
+# Environment:
+#   PROTOCOLS  "patient phantom-style phantom" (default: all three)
+#     patient       train on 6 patient-style airways (the lite training set), test on 3 unseen ones
+#     phantom-style the same airways rendered in the phantom style
+#     phantom       the paper's phantom protocol: one airway, right-lung sequences to train, left-lung ones to test
+#   VARIANTS   depth-net variants to train and test (default "ours no_rec no_rec_xhat cyclegan"); they are
+#              configs/lite/depth.yaml with overrides and configs/lite/cyclegan.yaml, never code forks
+#   FRAMES     frames per test sequence (default 300)
+# The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
+# protocol's "ours" is weights/lite's depth net when weights/lite exists. Every training step resumes.
+# Cost on 2 CPU cores: ~15 min per depth-net variant and protocol, ~1 min per tracked sequence.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+work=${1:-out/reproduce}
+build=${BUILD_DIR:-build}
+protocols=${PROTOCOLS:-patient phantom-style phantom}
+variants=${VARIANTS:-ours no_rec no_rec_xhat cyclegan}
+frames=${FRAMES:-300}
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build" -j "$(nproc)"
+sim="$build/sim/ddvnb-sim"
+train="$build/train/ddvnb-train"
+infer="$build/infer/ddvnb-infer"
+[ -f weights/lite/pose_net.pt ] || { echo "reproduce.sh: weights/lite/pose_net.pt missing (scripts/train-lite.sh)"; exit 2; }
+mkdir -p "$work"
+json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\).*/\1/p" "$1"; }
+resume_flag() { [ -f "$1/checkpoint.pt" ] && echo --resume || true; }
+
+variant_config() {  # the depth config and overrides of a variant
+  case $1 in
+    ours) echo "--config configs/lite/depth.yaml" ;;
+    no_rec) echo "--config configs/lite/depth.yaml --set losses.tau1=0 --set losses.tau2=0" ;;
+    no_rec_xhat) echo "--config configs/lite/depth.yaml --set losses.tau1=0" ;;
+    cyclegan) echo "--config configs/lite/cyclegan.yaml" ;;
+  esac
+}
+
+simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test}
+  local p=$1 dir="$work/$1"
+  mkdir -p "$dir"
+  local common="--set dataset.image_size=128"
+  case $p in
+    patient) train_args="--config configs/sim/patient.yaml --set dataset.cases=6 $common"
+             test_args="--config configs/sim/patient.yaml --set dataset.cases=3 --set dataset.sequences_per_case=1 --set dataset.seed=7000 --set path.frames=$frames $common" ;;
+    phantom-style) train_args="--config configs/sim/patient.yaml --set dataset.cases=6 --set dataset.style=phantom $common"
+             test_args="--config configs/sim/patient.yaml --set dataset.cases=3 --set dataset.sequences_per_case=1 --set dataset.seed=7000 --set dataset.style=phantom --set path.frames=$frames $common" ;;
+    phantom) train_args="--config configs/sim/phantom.yaml --set dataset.sequences_per_case=6 $common"
+             test_args="--config configs/sim/phantom.yaml --set path.side=left --set dataset.sequences_per_case=3 --set path.frames=$frames $common" ;;
+  esac
+  [ -f "$dir/train/dataset.yaml" ] || { rm -rf "$dir/train"; "$sim" dataset $train_args --out "$dir/train"; }
+  [ -f "$dir/test/dataset.yaml" ] || { rm -rf "$dir/test"; "$sim" dataset $test_args --out "$dir/test"; }
+}
+
+models_of() {  # PROTOCOL VARIANT -> a models folder (depth.yaml, g_depth.pt, pose.yaml, pose_net.pt)
+  local p=$1 v=$2 dir="$work/$1/models/$2"
+  if [ "$p" = patient ] && [ "$v" = ours ] && [ -f weights/lite/g_depth.pt ]; then echo weights/lite; return; fi
+  mkdir -p "$dir"
+  if [ ! -f "$dir/.done" ]; then
+    "$train" depth $(variant_config "$v") --real "$work/$p/train" --virtual "$work/$p/train" \
+      --pose-net weights/lite --out "$dir" $(resume_flag "$dir") >&2
+    cp weights/lite/pose_net.pt weights/lite/pose.yaml "$dir/"
+    touch "$dir/.done"
+  fi
+  echo "$dir"
+}
+
+sequences_of() { find "$work/$1/test" -name poses.txt -printf '%h\n' | sort; }
+
+track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq>.json, .hz
+  local p=$1 name=$2 seq=$3; shift 3
+  local id; id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
+  local out="$work/$p/runs/$name/$id"
+  mkdir -p "$(dirname "$out")"
+  if [ ! -f "$out.json" ]; then
+    local case_dir; case_dir=$(dirname "$seq")
+    "$infer" track --config configs/lite/track.yaml --airway "$case_dir/airway.ply" --camera "$seq/camera.yaml" \
+      --frames "$seq/rgb" --init-pose "$seq/poses.txt" --out "$out.txt" "$@" >/dev/null 2>&1
+    "$infer" eval --gt "$seq/poses.txt" --est "$out.txt" --out "$out.json" >/dev/null
+    sed -n 's/.*(\([0-9.e+]*\) Hz).*/\1/p' "$out.txt" | head -1 > "$out.hz"
+  fi
+}
+
+mean_of() {  # FILES... KEY -> mean
+  local key=${*: -1}
+  for f in "${@:1:$#-1}"; do json "$f" "$key"; done | awk '{s += $1; n++} END {printf "%.2f", n ? s / n : 0}'
+}
+
+{
+echo "# Results on simulated data"
+echo
+echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$protocols\", VARIANTS=\"$variants\","
+echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
+echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
+echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test). Nets:"
+echo "\`configs/lite/*.yaml\` (seed 1). Means over the test sequences."
+} > "$work/results.md"
+
+for p in $protocols; do
+  echo "== protocol $p" >&2
+  simulate "$p"
+  mapfile -t seqs < <(sequences_of "$p")
+  {
+    echo
+    echo "## Protocol: $p"
+    echo
+    echo "### Depth (paper Table II)"
+    echo
+    echo "| method | SSIM | NCC | MAE (mm) | RMSE (mm) | scale drift |"
+    echo "|---|---|---|---|---|---|"
+  } >> "$work/results.md"
+  for v in $variants; do
+    models=$(models_of "$p" "$v")
+    reports=()
+    for seq in "${seqs[@]}"; do
+      id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
+      est="$work/$p/depth/$v/$id"
+      if [ ! -f "$est.json" ]; then
+        "$infer" depth --config "$models/depth.yaml" --model "$models/g_depth.pt" --frames "$seq/rgb" --out "$est" \
+          >/dev/null 2>&1
+        "$infer" depth-eval --config "$models/depth.yaml" --gt "$seq/depth" --est "$est" --out "$est.json" >/dev/null
+      fi
+      reports+=("$est.json")
+    done
+    echo "| $v | $(mean_of "${reports[@]}" ssim) | $(mean_of "${reports[@]}" ncc) | $(mean_of "${reports[@]}" mae_mm) |" \
+         "$(mean_of "${reports[@]}" rmse_mm) | $(mean_of "${reports[@]}" scale_drift) |" >> "$work/results.md"
+  done
+  {
+    echo
+    echo "### Localisation (paper Tables III/IV)"
+    echo
+    echo "| method | ATE (mm) | SR-5 (%) | SR-10 (%) | Hz (offline, incl. depth net) |"
+    echo "|---|---|---|---|---|"
+  } >> "$work/results.md"
+  rows=("true depth + R|gt|r")
+  for v in $variants; do
+    case $v in
+      ours) rows+=("ours w/o R|ours|e" "ours w/o E|ours|r" "ours|ours|er") ;;
+      cyclegan) rows+=("CycleGAN+R|cyclegan|r" "CycleGAN+E|cyclegan|e" "CycleGAN+E+R|cyclegan|er") ;;
+    esac
+  done
+  for row in "${rows[@]}"; do
+    IFS='|' read -r label v mode <<< "$row"
+    name="${v}_$mode"
+    for seq in "${seqs[@]}"; do
+      if [ "$v" = gt ]; then
+        track "$p" "$name" "$seq" --mode r --depth-source gt --gt-depth "$seq/depth"
+      else
+        track "$p" "$name" "$seq" --mode "$mode" --models "$(models_of "$p" "$v")"
+      fi
+    done
+    runs=("$work/$p/runs/$name"/*.json)
+    hz=$(cat "$work/$p/runs/$name"/*.hz | awk '{s += $1; n++} END {printf "%.1f", n ? s / n : 0}')
+    echo "| $label | $(mean_of "${runs[@]}" ate_mean_mm) | $(mean_of "${runs[@]}" sr5_percent) |" \
+         "$(mean_of "${runs[@]}" sr10_percent) | $hz |" >> "$work/results.md"
+  done
+done
+cat >> "$work/results.md" <<'PAPER'
+
+## The paper's own figures (for comparison; not reproduced here)
+
+Real silicone phantom and in-vivo patient data, NVIDIA RTX 3090, paper profile (256x256, full-width nets), Powell
+registration; the paper's Tables II-IV. EndoSLAM is not reproduced in this project.
+
+| depth (Table II) | phantom SSIM | NCC | RMSE (mm) | scale drift | patient SSIM | NCC | RMSE (mm) | scale drift |
+|---|---|---|---|---|---|---|---|---|
+| EndoSLAM* (scale aligned) | 0.918 | 0.822 | 7.832 | - | 0.796 | 0.738 | 9.919 | - |
+| CycleGAN | 0.914 | 0.911 | 7.038 | -0.256 | 0.786 | 0.846 | 13.260 | -0.789 |
+| Ours w/o L_rec | 0.916 | 0.919 | 6.171 | -0.278 | 0.832 | 0.847 | 9.936 | -0.475 |
+| Ours w/o L_rec_xhat | 0.923 | 0.899 | 6.014 | -0.152 | 0.851 | 0.828 | 8.549 | -0.276 |
+| Ours | 0.931 | 0.901 | 5.727 | -0.160 | 0.862 | 0.830 | 7.631 | -0.034 |
+
+| localisation (Tables III/IV) | phantom ATE (mm) | SR-5 | SR-10 | Hz | patient ATE (mm) | SR-5 | SR-10 | Hz |
+|---|---|---|---|---|---|---|---|---|
+| EndoSLAM* | 16.68 | 6.1 % | 30.6 % | 141 | 12.48 | 5.7 % | 29.0 % | 141 |
+| CycleGAN+R | 12.28 | 52.8 % | 73.5 % | 3.8 | 15.13 | 21.7 % | 54.5 % | 3.8 |
+| CycleGAN+E | 9.08 | 11.4 % | 47.0 % | 43 | 15.58 | 12.2 % | 58.0 % | 43 |
+| CycleGAN+E+R | 7.45 | 42.0 % | 79.6 % | 33.9 | 30.8 | 8.5 % | 21.0 % | 12.2 |
+| Ours w/o R | 9.65 | 9.8 % | 61.6 % | 43 | 11.13 | 2.8 % | 38.0 % | 43 |
+| Ours w/o E | 7.35 | 50.2 % | 70.2 % | 3.8 | 15.97 | 26.3 % | 53.8 % | 3.8 |
+| Ours | 4.7 | 59.2 % | 88.7 % | 33.9 | 6.49 | 47.1 % | 85.0 % | 12.2 |
+PAPER
+cat "$work/results.md"
