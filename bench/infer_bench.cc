@@ -1,10 +1,11 @@
-// Localisation benchmarks, lite profile: one registration (64x64, true depth, 3 mm / 5 deg from the truth), and the
+// Localisation benchmarks, lite profile: masked NCC, one registration (64x64, true depth, 3 mm / 5 deg from the truth), and the
 // tracker's output rate in the realtime schedule (er, m = 10, frames as fast as they can be processed) with true
 // depth and the ego-motion net's lite architecture (untrained weights: the cost, not the accuracy).
 #include <ATen/Parallel.h>
 #include <benchmark/benchmark.h>
 
 #include "core/config.h"
+#include "core/depth_metrics.h"
 #include "core/se3.h"
 #include "infer/sources.h"
 #include "nets/net_config.h"
@@ -37,6 +38,18 @@ void BM_Registration(benchmark::State& state) {
   state.counters["renders"] = double(renders) / runs;
 }
 BENCHMARK(BM_Registration)->Unit(benchmark::kMillisecond);
+
+// The registration's similarity on its own: masked NCC of two depth maps (size x size), the cost of every render.
+void BM_MaskedNcc(benchmark::State& state) {
+  const testing::TrackingCase& scene = Scene();
+  const int size = int(state.range(0));
+  cv::Mat1f a, b;
+  cv::resize(scene.depth[0], a, {size, size}, 0, 0, cv::INTER_NEAREST);
+  cv::resize(scene.depth[5], b, {size, size}, 0, 0, cv::INTER_NEAREST);
+  double sum = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(sum += MaskedNcc(a, b));
+}
+BENCHMARK(BM_MaskedNcc)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
 
 void BM_TrackerRealtime(benchmark::State& state) {
   const testing::TrackingCase& scene = Scene();

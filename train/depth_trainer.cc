@@ -332,7 +332,8 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     for (torch::optim::Adam* adam : {&g_adam, &d_adam})
       static_cast<torch::optim::AdamOptions&>(adam->param_groups()[0].options()).lr(lr);
     for (const auto& [name, net] : nets) net->train();
-    ProgressBar bar(Cat("depth epoch ", epoch + 1, "/", options.epochs, consistency ? "" : " (warm-up)"), pair_count,
+    const bool warm_up = w.NeedsPoseNet() && !consistency;
+    ProgressBar bar(Cat("depth epoch ", epoch + 1, "/", options.epochs, warm_up ? " (warm-up)" : ""), pair_count,
                     "pair");
     DepthEpochReport report;
     int batches = 0;
