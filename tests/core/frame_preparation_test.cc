@@ -1,0 +1,72 @@
+#include "core/frame_preparation.h"
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include "core/image_io.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+
+Camera TestCamera() {
+  Camera c;
+  c.width = 80;
+  c.height = 60;
+  c.fx = c.fy = 50;
+  c.cx = 39.5;
+  c.cy = 29.5;
+  return c;
+}
+
+cv::Mat3b Gradient(int width, int height) {
+  cv::Mat3b image(height, width);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) image(y, x) = cv::Vec3b(uchar(3 * x), uchar(4 * y), uchar(100));
+  return image;
+}
+
+TEST(FramePreparer, MaskThenCentreSquareAsAHandMadeReference) {
+  testing::TempDir dir;
+  Camera camera = TestCamera();
+  cv::Mat1b mask(60, 80, uchar(0));
+  cv::circle(mask, {40, 30}, 25, 255, cv::FILLED);
+  camera.mask_path = dir.Path("mask.png");
+  WriteImage(camera.mask_path, mask);
+  const FramePreparer preparer(camera, 32);
+  const cv::Mat3b frame = Gradient(80, 60);
+  cv::Mat3b masked(60, 80, cv::Vec3b(0, 0, 0));
+  frame.copyTo(masked, mask);
+  const cv::Mat reference = CenterSquareResize(masked, 32, cv::INTER_AREA);
+  const cv::Mat3b prepared = preparer.Prepare(frame, "frame.png");
+  ASSERT_EQ(prepared.size(), cv::Size(32, 32));
+  EXPECT_EQ(cv::norm(prepared, reference, cv::NORM_INF), 0);
+  EXPECT_EQ(prepared(0, 0), cv::Vec3b(0, 0, 0));  // outside the circle
+  EXPECT_EQ(preparer.SquareMask().size(), cv::Size(32, 32));
+  EXPECT_EQ(preparer.SquareMask()(16, 16), 255);
+  EXPECT_EQ(preparer.SquareCamera().width, 32);
+}
+
+TEST(FramePreparer, DistortionMovesTheBorderNotThePrincipalPoint) {
+  Camera camera = TestCamera();
+  const cv::Mat3b frame = Gradient(80, 60);
+  const cv::Mat3b plain = FramePreparer(camera, 60).Prepare(frame, "f");
+  camera.distortion = {-0.3, 0, 0, 0, 0};
+  const cv::Mat3b undistorted = FramePreparer(camera, 60).Prepare(frame, "f");
+  // The centre square's middle is the principal point: a pure radial model leaves it (almost) in place.
+  EXPECT_LE(cv::norm(undistorted(cv::Rect(29, 29, 2, 2)), plain(cv::Rect(29, 29, 2, 2)), cv::NORM_INF), 4);
+  EXPECT_GT(cv::norm(undistorted.row(2), plain.row(2), cv::NORM_INF), 20);
+}
+
+TEST(FramePreparer, WrongSizesAreNamed) {
+  testing::TempDir dir;
+  Camera camera = TestCamera();
+  EXPECT_ERROR_MENTIONS(FramePreparer(camera, 32).Prepare(Gradient(64, 48), "000007.png"), "000007.png", "64x48",
+                        "80x60");
+  camera.mask_path = dir.Path("small_mask.png");
+  WriteImage(camera.mask_path, cv::Mat1b(30, 40, uchar(255)));
+  EXPECT_ERROR_MENTIONS(FramePreparer(camera, 32), "small_mask.png", "40x30", "80x60");
+}
+
+}  // namespace
+}  // namespace ddvnb
