@@ -106,6 +106,34 @@ std::string FrameName(int index) {
   return name;
 }
 
+std::vector<std::string> FindSequenceFolders(const std::string& root, const std::vector<std::string>& entries) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(root)) throw Error(Cat(root, ": not a folder of sequences"));
+  const auto holds_all = [&](const fs::path& folder) {
+    return std::all_of(entries.begin(), entries.end(), [&](const std::string& entry) {
+      return entry.back() == '/' ? fs::is_directory(folder / entry.substr(0, entry.size() - 1))
+                                 : fs::exists(folder / entry);
+    });
+  };
+  std::vector<std::string> folders;
+  for (const auto& entry : fs::recursive_directory_iterator(root))
+    if (entry.is_directory() && holds_all(entry.path())) folders.push_back(entry.path().string());
+  std::sort(folders.begin(), folders.end());
+  if (folders.empty()) {
+    std::string wanted;
+    for (const std::string& entry : entries) wanted += (wanted.empty() ? "" : " and ") + entry;
+    throw Error(Cat(root, ": no sequences (folders with ", wanted, ")"));
+  }
+  return folders;
+}
+
+cv::Mat1f ReadDepthPngOfSize(const std::string& path, int width, int height) {
+  cv::Mat1f depth = ReadDepthPng(path);
+  if (depth.cols != width || depth.rows != height)
+    throw Error(Cat(path, ": depth is ", depth.cols, "x", depth.rows, " but the camera is ", width, "x", height));
+  return depth;
+}
+
 std::vector<std::string> ListFrames(const std::string& dir) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) throw Error(Cat(dir, ": not a folder of frames"));

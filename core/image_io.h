@@ -14,6 +14,8 @@ inline constexpr double kMaxStorableDepthMm = 65535 / kDepthScale;  // 655.35 mm
 
 // Throws Error naming the path when the file is missing, truncated or not a 16-bit one-channel PNG.
 cv::Mat1f ReadDepthPng(const std::string& path, double depth_scale = kDepthScale);
+// ReadDepthPng that also throws, naming the path and both sizes, when the map is not width x height.
+cv::Mat1f ReadDepthPngOfSize(const std::string& path, int width, int height);
 // Pixels deeper than the 16-bit range are written as 0 (invalid); returns how many. Non-finite or
 // non-positive depths are written as 0 too (they are invalid already).
 int WriteDepthPng(const std::string& path, const cv::Mat1f& depth_mm, double depth_scale = kDepthScale);
@@ -32,6 +34,10 @@ cv::Mat CenterSquareResize(const cv::Mat& image, int size, int interpolation);
 std::string FrameName(int index);
 // DIR/000000.png, 000001.png, ... in order; a gap in the numbering or an empty folder is an Error naming it.
 std::vector<std::string> ListFrames(const std::string& dir);
+// The sequence folders (DESIGN.md's layout) below `root`, sorted: those holding every entry of
+// `entries` (a trailing '/' asks for a folder, e.g. {"rgb/", "camera.yaml"}). Throws naming the root when it is
+// not a folder or holds no such sequence.
+std::vector<std::string> FindSequenceFolders(const std::string& root, const std::vector<std::string>& entries);
 
 // Single-channel 8-bit mask (non-zero = inside); throws when the file is unreadable.
 cv::Mat1b ReadMask(const std::string& path);

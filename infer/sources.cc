@@ -19,11 +19,8 @@ GroundTruthDepthSource::GroundTruthDepthSource(const std::string& depth_dir, con
     : files_(ListFrames(depth_dir)), camera_(camera), square_(camera.CenterSquare(size)) {}
 
 cv::Mat1f GroundTruthDepthSource::Depth(int index) {
-  const cv::Mat1f depth = ReadDepthPng(files_.at(index));
-  if (depth.cols != camera_.width || depth.rows != camera_.height)
-    throw Error(Cat(files_[index], ": depth is ", depth.cols, "x", depth.rows, " but the camera is ", camera_.width,
-                    "x", camera_.height));
-  return CenterSquareResize(depth, square_.width, cv::INTER_NEAREST);
+  return CenterSquareResize(ReadDepthPngOfSize(files_.at(index), camera_.width, camera_.height), square_.width,
+                            cv::INTER_NEAREST);
 }
 
 NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& camera, ResnetGenerator g_depth,

@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/config.h"
+#include "core/frame_preparation.h"
 #include "core/log.h"
 #include "core/mosaic.h"
 #include "core/progress.h"
@@ -112,10 +113,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   }
 
   ProgressBar bar("track", depth->Frames(), "frame");
-  cv::Mat1b mask;
-  if (!camera.mask_path.empty()) {
-    mask = CenterSquareResize(ReadMask(camera.mask_path), image_size, cv::INTER_NEAREST);
-  }
+  const cv::Mat1b mask = FramePreparer(camera, image_size).SquareMask();  // the scope mask at the depth maps' size
   TrackOutcome outcome;
   outcome.summary = Track(*depth, ego.get(), renderer, initial, options, mask, [&](int i) { bar.Update(i + 1); });
   bar.Finish(outcome.summary.BriefReport());

@@ -211,13 +211,9 @@ ValidationSet LoadValidation(const std::string& root, int size, int count, int t
     const std::vector<std::string> depth_files = ListFrames((fs::path(s.path) / "depth").string());
     if (depth_files.size() != s.frames.size())
       throw Error(Cat(s.path, ": ", s.frames.size(), " frames but ", depth_files.size(), " depth maps (validation)"));
-    const Camera full = LoadCamera((fs::path(s.path) / "camera.yaml").string());
     for (size_t i = 0; i < s.frames.size(); ++i, ++index) {
       if (index % step != 0 || static_cast<int>(set.frames.size()) >= count) continue;
-      const cv::Mat1f depth = ReadDepthPng(depth_files[i]);
-      if (depth.cols != full.width || depth.rows != full.height)
-        throw Error(Cat(depth_files[i], ": depth is ", depth.cols, "x", depth.rows, " but camera.yaml says ",
-                        full.width, "x", full.height));
+      const cv::Mat1f depth = ReadDepthPngOfSize(depth_files[i], s.source_size.width, s.source_size.height);
       set.frames.push_back(s.frames[i]);
       set.depth.push_back(CenterSquareResize(depth, size, cv::INTER_NEAREST));
       set.masks.push_back(s.mask);
@@ -253,7 +249,14 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   std::vector<int64_t> virtual_offsets = {0};
   for (const DepthSequence& s : virtual_depth) virtual_offsets.push_back(virtual_offsets.back() + s.depth.size());
   int64_t real_frames = 0;
-  for (const FrameSequence& s : real) real_frames += static_cast<int64_t>(s.frames.size());
+  // Per real sequence, once: its intrinsics and scope mask (1 inside) as the losses take them.
+  std::vector<torch::Tensor> real_intrinsics, real_masks;
+  for (const FrameSequence& s : real) {
+    real_frames += static_cast<int64_t>(s.frames.size());
+    real_intrinsics.push_back(IntrinsicsTensor(s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy));
+    real_masks.push_back(s.mask.empty() ? torch::ones({1, options.image_size, options.image_size})
+                                        : DepthToTensor({cv::Mat1f(s.mask) / 255.0f})[0]);
+  }
 
   torch::manual_seed(options.seed);
   ResnetGenerator g_depth(options.g_depth), g_image(options.g_image);
@@ -348,9 +351,8 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
         const FrameSequence& s = real[p.sequence];
         frames[i] = s.frames[p.previous];
         frames[b + i] = s.frames[p.current];
-        intrinsics.push_back(IntrinsicsTensor(s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy));
-        masks.push_back(s.mask.empty() ? torch::ones({1, options.image_size, options.image_size})
-                                       : DepthToTensor({cv::Mat1f(s.mask) / 255.0f})[0]);
+        intrinsics.push_back(real_intrinsics[p.sequence]);
+        masks.push_back(real_masks[p.sequence]);
       }
       for (int i = 0; i < 2 * b; ++i) {
         const auto& [vs, vf] = virtual_draws[2 * begin + i];

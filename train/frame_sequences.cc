@@ -14,13 +14,7 @@ namespace ddvnb {
 namespace fs = std::filesystem;
 
 std::vector<FrameSequence> LoadFrameSequences(const std::string& root, int size, int threads) {
-  if (!fs::is_directory(root)) throw Error(Cat(root, ": not a frames folder"));
-  std::vector<std::string> folders;
-  for (const auto& entry : fs::recursive_directory_iterator(root))
-    if (entry.is_directory() && fs::is_directory(entry.path() / "rgb") && fs::exists(entry.path() / "camera.yaml"))
-      folders.push_back(entry.path().string());
-  std::sort(folders.begin(), folders.end());
-  if (folders.empty()) throw Error(Cat(root, ": no sequences (folders with rgb/ and camera.yaml)"));
+  const std::vector<std::string> folders = FindSequenceFolders(root, {"rgb/", "camera.yaml"});
 
   std::vector<FrameSequence> sequences;
   std::vector<FramePreparer> preparers;
@@ -36,6 +30,7 @@ std::vector<FrameSequence> LoadFrameSequences(const std::string& root, int size,
     FrameSequence s;
     s.path = folder;
     s.camera = preparers.back().SquareCamera();
+    s.source_size = cv::Size(camera.width, camera.height);
     s.mask = preparers.back().SquareMask();
     s.frames.resize(files.back().size());
     total += static_cast<int64_t>(files.back().size());

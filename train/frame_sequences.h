@@ -16,6 +16,7 @@ namespace ddvnb {
 struct FrameSequence {
   std::string path;
   Camera camera;                   // at the profile's size
+  cv::Size source_size;            // of the files, as camera.yaml gives it
   cv::Mat1b mask;                  // size x size, 255 = scope image; empty when the camera has none
   std::vector<cv::Mat3b> frames;   // BGR, size x size
 };

@@ -17,6 +17,7 @@
 #include "nets/depth_encoding.h"
 #include "nets/device.h"
 #include "nets/net_config.h"
+#include "nets/tensor_image.h"
 #include "train/depth_sequences.h"
 
 namespace ddvnb {
@@ -75,17 +76,18 @@ struct Pair {
 void MakeBatch(const std::vector<DepthSequence>& sequences, const std::vector<Pair>& pairs, size_t begin, size_t end,
                double z_max_mm, torch::Device device, torch::Tensor* depth_a, torch::Tensor* depth_b,
                torch::Tensor* target) {
-  const int n = static_cast<int>(end - begin), size = sequences[pairs[begin].sequence].depth[0].rows;
-  torch::Tensor a = torch::empty({n, 1, size, size}), b = torch::empty({n, 1, size, size});
+  const int n = static_cast<int>(end - begin);
+  std::vector<cv::Mat1f> maps_a, maps_b;
   torch::Tensor t = torch::empty({n, 6}, torch::kFloat64);
   for (int i = 0; i < n; ++i) {
     const Pair& p = pairs[begin + i];
     const DepthSequence& s = sequences[p.sequence];
-    std::memcpy(a[i].data_ptr<float>(), s.depth[p.a].ptr<float>(), sizeof(float) * size * size);
-    std::memcpy(b[i].data_ptr<float>(), s.depth[p.b].ptr<float>(), sizeof(float) * size * size);
+    maps_a.push_back(s.depth[p.a]);
+    maps_b.push_back(s.depth[p.b]);
     const Vector6d v = VectorFromPose(RelativePose(s.poses[p.a].world_from_cam, s.poses[p.b].world_from_cam));
     for (int k = 0; k < 6; ++k) t[i][k] = v[k];
   }
+  const torch::Tensor a = DepthToTensor(maps_a), b = DepthToTensor(maps_b);
   *depth_a = NormalizeDepth(a, z_max_mm).to(device);
   *depth_b = NormalizeDepth(b, z_max_mm).to(device);
   *target = t.to(torch::kFloat32).to(device);

@@ -80,5 +80,26 @@ TEST(ImageIo, WritesLeaveNoTemporaryBehind) {
   EXPECT_EQ(files, 1);
 }
 
+TEST(ImageIo, SequenceFoldersHoldEveryEntryWithFoldersAsFolders) {
+  testing::TempDir dir;
+  namespace fs = std::filesystem;
+  for (const char* d : {"a/seq_1/rgb", "a/seq_0/rgb", "b/seq_2/rgb", "c/seq_3"}) fs::create_directories(dir.Path(d));
+  for (const char* f : {"a/seq_1/camera.yaml", "a/seq_0/camera.yaml", "c/seq_3/camera.yaml", "c/seq_3/rgb"})
+    std::ofstream(dir.Path(f)) << "x";
+  // b/seq_2 has no camera.yaml; c/seq_3's rgb is a file, not a folder.
+  EXPECT_EQ(FindSequenceFolders(dir.Path(), {"rgb/", "camera.yaml"}),
+            (std::vector<std::string>{dir.Path("a/seq_0"), dir.Path("a/seq_1")}));
+  EXPECT_ERROR_MENTIONS(FindSequenceFolders(dir.Path("b"), {"rgb/", "camera.yaml"}), "no sequences",
+                        "rgb/ and camera.yaml");
+  EXPECT_ERROR_MENTIONS(FindSequenceFolders(dir.Path("missing"), {"rgb/"}), "missing", "not a folder");
+}
+
+TEST(ImageIo, DepthOfTheWrongSizeIsNamed) {
+  testing::TempDir dir;
+  WriteDepthPng(dir.Path("000000.png"), cv::Mat1f(32, 48, 10.0f));
+  EXPECT_EQ(ReadDepthPngOfSize(dir.Path("000000.png"), 48, 32).size(), cv::Size(48, 32));
+  EXPECT_ERROR_MENTIONS(ReadDepthPngOfSize(dir.Path("000000.png"), 64, 64), "000000.png", "48x32", "64x64");
+}
+
 }  // namespace
 }  // namespace ddvnb

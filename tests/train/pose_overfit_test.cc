@@ -6,6 +6,7 @@
 #include "losses/pose_loss.h"
 #include "nets/depth_encoding.h"
 #include "nets/net_config.h"
+#include "nets/tensor_image.h"
 #include "tests/train/tiny_data.h"
 #include "train/depth_sequences.h"
 
@@ -19,15 +20,16 @@ TEST(PoseNetOverfit, AHandfulOfPairsToNearZeroError) {
   // Forward and backward pairs, 5 frames apart: the net has to tell the order of the two maps.
   const std::vector<std::pair<int, int>> pairs = {{0, 5}, {2, 7}, {6, 1}, {9, 4}};
   const int n = static_cast<int>(pairs.size());
-  torch::Tensor a = torch::empty({n, 1, size, size}), b = torch::empty({n, 1, size, size});
+  std::vector<cv::Mat1f> maps_a, maps_b;
   torch::Tensor target = torch::empty({n, 6});
   for (int i = 0; i < n; ++i) {
-    std::memcpy(a[i].data_ptr<float>(), sequence.depth[pairs[i].first].ptr<float>(), sizeof(float) * size * size);
-    std::memcpy(b[i].data_ptr<float>(), sequence.depth[pairs[i].second].ptr<float>(), sizeof(float) * size * size);
+    maps_a.push_back(sequence.depth[pairs[i].first]);
+    maps_b.push_back(sequence.depth[pairs[i].second]);
     const Vector6d v = VectorFromPose(RelativePose(sequence.poses[pairs[i].first].world_from_cam,
                                                    sequence.poses[pairs[i].second].world_from_cam));
     for (int k = 0; k < 6; ++k) target[i][k] = float(v[k]);
   }
+  torch::Tensor a = DepthToTensor(maps_a), b = DepthToTensor(maps_b);
   a = NormalizeDepth(a, 150);
   b = NormalizeDepth(b, 150);
 
