@@ -64,6 +64,13 @@ double RotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(Eigen::Quaterniond(a.transpose() * b).normalized()).angle();
 }
 
+ViewAndRoll SplitViewAndRoll(const Eigen::Matrix3d& cam_rotation) {
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ(), turned = cam_rotation * axis;
+  // Of q = q_swing * q_twist, w = cos(swing/2) cos(twist/2) and z = cos(swing/2) sin(twist/2).
+  const Eigen::Quaterniond q = Eigen::Quaterniond(cam_rotation).normalized();
+  return {std::atan2(axis.cross(turned).norm(), axis.dot(turned)), 2 * std::atan2(std::abs(q.z()), std::abs(q.w()))};
+}
+
 bool IsValidPose(const Eigen::Isometry3d& pose, double tolerance) {
   if (!pose.matrix().allFinite()) return false;
   const Eigen::Matrix3d r = pose.linear();

@@ -25,6 +25,15 @@ Eigen::Isometry3d InterpolatePose(const Eigen::Isometry3d& a, const Eigen::Isome
 // Angle of the rotation a^T b, in radians, in [0, pi].
 double RotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b);
 
+// A camera rotation error split the way a bronchoscopist sees it: how far the optical axis (camera z) points
+// off (swing), and the roll about the optical axis left after that (twist). For R = swing * twist with swing
+// about an axis perpendicular to z and twist about z, this returns exactly (swing angle, twist angle), in [0, pi].
+struct ViewAndRoll {
+  double view_direction_rad = 0;
+  double roll_rad = 0;
+};
+ViewAndRoll SplitViewAndRoll(const Eigen::Matrix3d& cam_rotation);
+
 // True when every entry is finite and the linear part is a rotation within `tolerance`.
 bool IsValidPose(const Eigen::Isometry3d& pose, double tolerance = 1e-6);
 

@@ -10,6 +10,12 @@
 
 namespace ddvnb {
 namespace {
+double Mean(const std::vector<double>& values) {
+  return values.empty() ? 0 : std::accumulate(values.begin(), values.end(), 0.0) / values.size();
+}
+
+double Degrees(double rad) { return rad * 180 / M_PI; }
+
 double Median(std::vector<double> values) {
   if (values.empty()) return 0;
   const size_t mid = values.size() / 2;
@@ -43,14 +49,44 @@ std::vector<std::pair<StampedPose, StampedPose>> AssociateByTimestamp(const Traj
   return pairs;
 }
 
-TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, double max_dt_s) {
-  const auto pairs = AssociateByTimestamp(gt, est, max_dt_s);
+void TrajectoryEvalOptions::Check() const {
+  CheckOption(max_dt_s > 0, "eval", "max_dt_s", "must be > 0", max_dt_s);
+  CheckOption(rpe_frames >= 1, "eval", "rpe_frames", "must be >= 1", rpe_frames);
+}
+
+TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est,
+                                     const TrajectoryEvalOptions& options) {
+  options.Check();
+  auto pairs = AssociateByTimestamp(gt, est, options.max_dt_s);
+  std::sort(pairs.begin(), pairs.end(),
+            [](const auto& a, const auto& b) { return a.first.timestamp_s < b.first.timestamp_s; });
   TrajectoryMetrics m;
   m.frames = static_cast<int>(pairs.size());
+  std::vector<double> view_deg, roll_deg;
   for (const auto& [g, e] : pairs) {
     m.position_errors_mm.push_back((e.world_from_cam.translation() - g.world_from_cam.translation()).norm());
-    m.rotation_errors_deg.push_back(RotationAngle(g.world_from_cam.linear(), e.world_from_cam.linear()) * 180 / M_PI);
+    m.rotation_errors_deg.push_back(Degrees(RotationAngle(g.world_from_cam.linear(), e.world_from_cam.linear())));
+    const ViewAndRoll split = SplitViewAndRoll(g.world_from_cam.linear().transpose() * e.world_from_cam.linear());
+    view_deg.push_back(Degrees(split.view_direction_rad));
+    roll_deg.push_back(Degrees(split.roll_rad));
   }
+  m.view_direction_mean_deg = Mean(view_deg);
+  m.roll_mean_deg = Mean(roll_deg);
+  m.rpe_frames = options.rpe_frames;
+  std::vector<double> rpe_mm, rpe_deg, rpe_roll_deg;
+  for (size_t i = 0; i + options.rpe_frames < pairs.size(); ++i) {
+    const auto& [g0, e0] = pairs[i];
+    const auto& [g1, e1] = pairs[i + options.rpe_frames];
+    const Eigen::Isometry3d error = RelativePose(RelativePose(g0.world_from_cam, g1.world_from_cam),
+                                                 RelativePose(e0.world_from_cam, e1.world_from_cam));
+    rpe_mm.push_back(error.translation().norm());
+    rpe_deg.push_back(Degrees(RotationAngle(Eigen::Matrix3d::Identity(), error.linear())));
+    rpe_roll_deg.push_back(Degrees(SplitViewAndRoll(error.linear()).roll_rad));
+  }
+  m.rpe_pairs = static_cast<int>(rpe_mm.size());
+  m.rpe_translation_mean_mm = Mean(rpe_mm);
+  m.rpe_rotation_mean_deg = Mean(rpe_deg);
+  m.rpe_roll_mean_deg = Mean(rpe_roll_deg);
   const std::vector<double>& err = m.position_errors_mm;
   const double n = err.size();
   m.ate_mean_mm = std::accumulate(err.begin(), err.end(), 0.0) / n;
@@ -65,7 +101,7 @@ TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est
   m.ate_max_mm = *std::max_element(err.begin(), err.end());
   m.sr5_percent = 100.0 * std::count_if(err.begin(), err.end(), [](double x) { return x < 5; }) / n;
   m.sr10_percent = 100.0 * std::count_if(err.begin(), err.end(), [](double x) { return x < 10; }) / n;
-  m.rotation_mean_deg = std::accumulate(m.rotation_errors_deg.begin(), m.rotation_errors_deg.end(), 0.0) / n;
+  m.rotation_mean_deg = Mean(m.rotation_errors_deg);
   m.rotation_median_deg = Median(m.rotation_errors_deg);
   return m;
 }
@@ -74,9 +110,12 @@ std::string TrajectoryMetrics::Table() const {
   char buffer[512];
   std::snprintf(buffer, sizeof(buffer),
                 "frames          %d\nATE (mm)        %.3f +- %.3f  (RMSE %.3f, median %.3f, max %.3f)\n"
-                "SR-5 / SR-10    %.1f %% / %.1f %%\nrotation (deg)  mean %.3f, median %.3f\n",
+                "SR-5 / SR-10    %.1f %% / %.1f %%\n"
+                "rotation (deg)  mean %.3f, median %.3f  (optical axis %.3f, roll %.3f)\n"
+                "RPE (%d frames) %.3f mm, %.3f deg (roll %.3f), %d pairs\n",
                 frames, ate_mean_mm, ate_std_mm, ate_rmse_mm, ate_median_mm, ate_max_mm, sr5_percent, sr10_percent,
-                rotation_mean_deg, rotation_median_deg);
+                rotation_mean_deg, rotation_median_deg, view_direction_mean_deg, roll_mean_deg, rpe_frames,
+                rpe_translation_mean_mm, rpe_rotation_mean_deg, rpe_roll_mean_deg, rpe_pairs);
   return buffer;
 }
 
@@ -87,7 +126,12 @@ std::string TrajectoryMetrics::Json() const {
       << ",\n  \"ate_rmse_mm\": " << ate_rmse_mm << ",\n  \"ate_median_mm\": " << ate_median_mm
       << ",\n  \"ate_max_mm\": " << ate_max_mm << ",\n  \"sr5_percent\": " << sr5_percent
       << ",\n  \"sr10_percent\": " << sr10_percent << ",\n  \"rotation_mean_deg\": " << rotation_mean_deg
-      << ",\n  \"rotation_median_deg\": " << rotation_median_deg << "\n}\n";
+      << ",\n  \"rotation_median_deg\": " << rotation_median_deg
+      << ",\n  \"view_direction_mean_deg\": " << view_direction_mean_deg << ",\n  \"roll_mean_deg\": " << roll_mean_deg
+      << ",\n  \"rpe_frames\": " << rpe_frames << ",\n  \"rpe_pairs\": " << rpe_pairs
+      << ",\n  \"rpe_translation_mean_mm\": " << rpe_translation_mean_mm
+      << ",\n  \"rpe_rotation_mean_deg\": " << rpe_rotation_mean_deg << ",\n  \"rpe_roll_mean_deg\": " << rpe_roll_mean_deg
+      << "\n}\n";
   return out.str();
 }
 

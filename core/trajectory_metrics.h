@@ -1,7 +1,9 @@
 #pragma once
 // Localisation metrics of DESIGN.md: per-frame position error e = |t_est - t_gt| (mm, no alignment: both live
 // in the CT frame); ATE = mean +- std of e, RMSE, median; SR-5 / SR-10 = % of frames with e < 5 / < 10 mm;
-// rotation error = angle of R_gt^T R_est (deg).
+// rotation error = angle of R_gt^T R_est (deg), split into the optical axis' direction error and the roll about
+// it (SplitViewAndRoll). RPE (relative pose error over `rpe_frames` frames, as in the TUM benchmark) measures the
+// drift of the motion itself: of (G_i^-1 G_i+d)^-1 (E_i^-1 E_i+d), translation (mm), angle and roll (deg).
 #include <string>
 #include <vector>
 
@@ -13,7 +15,9 @@ struct TrajectoryMetrics {
   int frames = 0;
   double ate_mean_mm = 0, ate_std_mm = 0, ate_rmse_mm = 0, ate_median_mm = 0, ate_max_mm = 0;
   double sr5_percent = 0, sr10_percent = 0;
-  double rotation_mean_deg = 0, rotation_median_deg = 0;
+  double rotation_mean_deg = 0, rotation_median_deg = 0, view_direction_mean_deg = 0, roll_mean_deg = 0;
+  int rpe_frames = 0, rpe_pairs = 0;
+  double rpe_translation_mean_mm = 0, rpe_rotation_mean_deg = 0, rpe_roll_mean_deg = 0;
   std::vector<double> position_errors_mm, rotation_errors_deg;  // per associated frame
   std::string Table() const;  // a human-readable table
   std::string Json() const;
@@ -24,6 +28,13 @@ struct TrajectoryMetrics {
 std::vector<std::pair<StampedPose, StampedPose>> AssociateByTimestamp(const Trajectory& gt, const Trajectory& est,
                                                                       double max_dt_s = 1e-3);
 
-TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est, double max_dt_s = 1e-3);
+struct TrajectoryEvalOptions {
+  double max_dt_s = 1e-3;  // the most two timestamps of one frame may differ
+  int rpe_frames = 1;      // the frame gap of the relative pose error
+  void Check() const;
+};
+
+TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est,
+                                     const TrajectoryEvalOptions& options = {});
 
 }  // namespace ddvnb

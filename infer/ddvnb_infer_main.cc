@@ -17,6 +17,7 @@
 #include "nets/checkpoint.h"
 #include "nets/device.h"
 #include "nets/net_config.h"
+#include "nets/trained_models.h"
 #include "infer/track_job.h"
 
 int main(int argc, char** argv) {
@@ -25,34 +26,52 @@ int main(int argc, char** argv) {
   CLI::App app("Depth inference, dual-loop localisation and evaluation", "ddvnb-infer");
   app.require_subcommand(1);
 
-  auto* depth = app.add_subcommand("depth", "Estimate depth maps (16-bit PNG) for a folder of frames");
+  auto* depth = app.add_subcommand("depth", "Estimate depth maps (16-bit PNG) for a frames folder or a video");
   ddvnb::ConfigFlags depth_config;
-  std::string model, depth_frames, depth_out;
-  ddvnb::AddConfigFlags(depth, &depth_config);
-  depth->add_option("--model", model, "Depth net checkpoint (.pt)")->required();
-  depth->add_option("--frames", depth_frames, "Frames folder")->required();
+  std::string depth_models, model, depth_frames, depth_camera, depth_out;
+  ddvnb::AddConfigFlags(depth, &depth_config, /*required=*/false);
+  depth->add_option("--models", depth_models, "Folder of trained nets (depth.yaml + g_depth.pt); its depth.yaml is "
+                                               "the config unless --config is given");
+  depth->add_option("--model", model, "Depth net checkpoint (.pt), with --config, instead of --models");
+  depth->add_option("--frames", depth_frames, "Frames folder or video file")->required();
+  depth->add_option("--camera", depth_camera, "Camera YAML (default: camera.yaml beside the frames)");
   depth->add_option("--out", depth_out, "Output folder")->required();
   depth->callback([&] {
     namespace fs = std::filesystem;
+    if (depth_models.empty() == model.empty())
+      throw ddvnb::Error("depth: give either --models DIR or --config FILE with --model FILE");
+    if (depth_config.path.empty()) {
+      if (depth_models.empty()) throw ddvnb::Error("depth: --model needs --config (the net's depth.yaml)");
+      depth_config.path = (fs::path(depth_models) / "depth.yaml").string();
+    }
     const ddvnb::ConfigReader config = depth_config.Read();
     const int size = config.Get<int>("image_size");
     const double z_max_mm = config.Get<double>("z_max_mm");
     const torch::Device device = ddvnb::ResolveDevice(config.Get<std::string>("device", "auto"), config.source());
-    const ddvnb::ResnetGeneratorOptions options = ddvnb::ReadResnetGeneratorOptions(config.Section("g_depth"), 3, 1);
-    ddvnb::ResnetGenerator g_depth(options);
-    ddvnb::LoadNet(*g_depth, options.Describe(), model);
-    // The sequence layout's camera.yaml (undistortion, mask) when there is one; else the frames are used as they are.
-    const fs::path camera_file = fs::path(depth_frames).parent_path() / "camera.yaml";
-    ddvnb::Camera camera;
-    if (fs::exists(camera_file)) {
-      camera = ddvnb::LoadCamera(camera_file.string());
+    ddvnb::ResnetGenerator g_depth = nullptr;
+    if (!depth_models.empty()) {
+      g_depth = ddvnb::LoadTrainedDepthNet(depth_models, size, z_max_mm);
     } else {
+      const auto options = ddvnb::ReadResnetGeneratorOptions(config.Section("g_depth"), 3, 1);
+      g_depth = ddvnb::ResnetGenerator(options);
+      ddvnb::LoadNet(*g_depth, options.Describe(), model);
+    }
+    // The camera (undistortion, mask) of the sequence layout when there is one; else a folder's frames are used
+    // as they are. A video carries no size a camera could be guessed from before decoding, so it needs one.
+    const fs::path beside = fs::path(depth_frames).parent_path() / "camera.yaml";
+    if (depth_camera.empty() && fs::exists(beside)) depth_camera = beside.string();
+    ddvnb::Camera camera;
+    if (!depth_camera.empty()) {
+      camera = ddvnb::LoadCamera(depth_camera);
+    } else if (fs::is_directory(depth_frames)) {
       const cv::Mat3b first = ddvnb::ReadColorImage(ddvnb::ListFrames(depth_frames).front());
       camera.width = first.cols;
       camera.height = first.rows;
       camera.fx = camera.fy = first.cols;
       camera.cx = (first.cols - 1) / 2.0;
       camera.cy = (first.rows - 1) / 2.0;
+    } else {
+      throw ddvnb::Error(ddvnb::Cat(depth_frames, ": a video needs --camera (no camera.yaml beside it)"));
     }
     ddvnb::NetworkDepthSource source(depth_frames, camera, g_depth, size, z_max_mm, device);
     ddvnb::ProgressBar bar("depth", source.Frames(), "frame");
@@ -111,9 +130,11 @@ int main(int argc, char** argv) {
   eval->add_option("--gt", gt, "Ground-truth TUM trajectory")->required();
   eval->add_option("--est", est, "Estimated TUM trajectory")->required();
   eval->add_option("--out", eval_out, "JSON report");
+  ddvnb::TrajectoryEvalOptions eval_options;
+  eval->add_option("--rpe-frames", eval_options.rpe_frames, "Frame gap of the relative pose error");
   eval->callback([&] {
     const ddvnb::TrajectoryMetrics metrics =
-        ddvnb::EvaluateTrajectory(ddvnb::ReadTumTrajectory(gt), ddvnb::ReadTumTrajectory(est));
+        ddvnb::EvaluateTrajectory(ddvnb::ReadTumTrajectory(gt), ddvnb::ReadTumTrajectory(est), eval_options);
     std::cout << metrics.Table();
     if (!eval_out.empty()) ddvnb::WriteFileAtomically(eval_out, metrics.Json());
   });

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -34,7 +35,11 @@ NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& 
   if (fs::is_directory(frames)) {
     for (const std::string& file : ListFrames(frames)) prepare(ReadColorImage(file), file);
   } else {
+    if (!fs::exists(frames)) throw Error(Cat(frames, ": no such frames folder or video"));
+    // OpenCV logs its backends' failures over several lines; the Error below is the one line the user gets.
+    const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     cv::VideoCapture video(frames);
+    cv::utils::logging::setLogLevel(log_level);
     if (!video.isOpened()) throw Error(Cat(frames, ": cannot open as a frames folder or a video"));
     cv::Mat frame;
     while (video.read(frame)) prepare(frame, Cat(frames, " frame ", images_.size()));

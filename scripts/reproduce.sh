@@ -9,6 +9,8 @@
 #   VARIANTS   depth-net variants to train and test (default "ours no_rec no_rec_xhat cyclegan"); they are
 #              configs/lite/depth.yaml with overrides and configs/lite/cyclegan.yaml, never code forks
 #   FRAMES     frames per test sequence (default 300)
+#   REPORT_ONLY=1  train, simulate and track nothing: write the tables from what earlier runs left in WORK_DIR,
+#              with "not run" where a variant or protocol has not been run
 # The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
 # protocol's "ours" is weights/lite's depth net when weights/lite exists. Every training step resumes.
 # Cost on 2 CPU cores: ~15 min per depth-net variant and protocol, ~1 min per tracked sequence.
@@ -19,6 +21,7 @@ build=${BUILD_DIR:-build}
 protocols=${PROTOCOLS:-patient phantom-style phantom}
 variants=${VARIANTS:-ours no_rec no_rec_xhat cyclegan}
 frames=${FRAMES:-300}
+report_only=${REPORT_ONLY:-0}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)"
 sim="$build/sim/ddvnb-sim"
@@ -50,37 +53,43 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test}
     phantom) train_args="--config configs/sim/phantom.yaml --set dataset.sequences_per_case=6 $common"
              test_args="--config configs/sim/phantom.yaml --set path.side=left --set dataset.sequences_per_case=3 --set path.frames=$frames $common" ;;
   esac
+  [ "$report_only" = 1 ] && return 0
   [ -f "$dir/train/dataset.yaml" ] || { rm -rf "$dir/train"; "$sim" dataset $train_args --out "$dir/train"; }
   [ -f "$dir/test/dataset.yaml" ] || { rm -rf "$dir/test"; "$sim" dataset $test_args --out "$dir/test"; }
 }
 
-models_of() {  # PROTOCOL VARIANT -> a models folder (depth.yaml, g_depth.pt, pose.yaml, pose_net.pt)
+find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
   local p=$1 v=$2 dir="$work/$1/models/$2"
-  if [ "$p" = patient ] && [ "$v" = ours ] && [ -f weights/lite/g_depth.pt ]; then echo weights/lite; return; fi
+  models=$dir
+  if [ "$p" = patient ] && [ "$v" = ours ] && [ -f weights/lite/g_depth.pt ]; then models=weights/lite; return 0; fi
+  [ -f "$dir/.done" ] && return 0
+  [ "$report_only" = 1 ] && return 1
   mkdir -p "$dir"
-  if [ ! -f "$dir/.done" ]; then
-    "$train" depth $(variant_config "$v") --real "$work/$p/train" --virtual "$work/$p/train" \
-      --pose-net weights/lite --out "$dir" $(resume_flag "$dir") >&2
-    cp weights/lite/pose_net.pt weights/lite/pose.yaml "$dir/"
-    touch "$dir/.done"
-  fi
-  echo "$dir"
+  "$train" depth $(variant_config "$v") --real "$work/$p/train" --virtual "$work/$p/train" \
+    --pose-net weights/lite --out "$dir" $(resume_flag "$dir") >&2 || { echo "reproduce.sh: training $dir failed" >&2; exit 1; }
+  cp weights/lite/pose_net.pt weights/lite/pose.yaml "$dir/"
+  touch "$dir/.done"
 }
 
 sequences_of() { find "$work/$1/test" -name poses.txt -printf '%h\n' | sort; }
 
-track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq>.json, .hz
+track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq>.{txt,hz,json}
   local p=$1 name=$2 seq=$3; shift 3
   local id; id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
   local out="$work/$p/runs/$name/$id"
-  mkdir -p "$(dirname "$out")"
-  if [ ! -f "$out.json" ]; then
+  if [ ! -f "$out.txt" ]; then
+    [ "$report_only" = 1 ] && return 1
+    mkdir -p "$(dirname "$out")"
     local case_dir; case_dir=$(dirname "$seq")
     "$infer" track --config configs/lite/track.yaml --airway "$case_dir/airway.ply" --camera "$seq/camera.yaml" \
-      --frames "$seq/rgb" --init-pose "$seq/poses.txt" --out "$out.txt" "$@" >/dev/null 2>&1
-    "$infer" eval --gt "$seq/poses.txt" --est "$out.txt" --out "$out.json" >/dev/null
-    sed -n 's/.*(\([0-9.e+]*\) Hz).*/\1/p' "$out.txt" | head -1 > "$out.hz"
+      --frames "$seq/rgb" --init-pose "$seq/poses.txt" --out "$out.txt" "$@" >/dev/null 2>"$out.log" ||
+      { echo "reproduce.sh: tracking failed, see $out.log" >&2; exit 1; }
   fi
+  [ -f "$out.hz" ] || sed -n 's/.*(\([0-9.e+]*\) Hz).*/\1/p' "$out.txt" | head -1 > "$out.hz"
+  # Evaluated again when the report predates a metric (the trajectory is what costs).
+  grep -q rpe_translation_mean_mm "$out.json" 2>/dev/null ||
+    "$infer" eval --gt "$seq/poses.txt" --est "$out.txt" --out "$out.json" >/dev/null ||
+    { echo "reproduce.sh: evaluating $out.txt failed" >&2; exit 1; }
 }
 
 mean_of() {  # FILES... KEY -> mean
@@ -95,13 +104,16 @@ echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$
 echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
 echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
 echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test). Nets:"
-echo "\`configs/lite/*.yaml\` (seed 1). Means over the test sequences."
+echo "\`configs/lite/*.yaml\` (seed 1). Means over the test sequences. Rotation: mean angle of R_gt^T R_est, and"
+echo "the part of it that is roll about the optical axis; RPE: relative pose error over one frame (the motion's drift)."
 } > "$work/results.md"
+
+not_run() { echo "| $1 |$(printf ' not run |%.0s' $(seq "$2"))"; }
 
 for p in $protocols; do
   echo "== protocol $p" >&2
   simulate "$p"
-  mapfile -t seqs < <(sequences_of "$p")
+  mapfile -t seqs < <(sequences_of "$p" 2>/dev/null)
   {
     echo
     echo "## Protocol: $p"
@@ -112,18 +124,19 @@ for p in $protocols; do
     echo "|---|---|---|---|---|---|"
   } >> "$work/results.md"
   for v in $variants; do
-    models=$(models_of "$p" "$v")
     reports=()
-    for seq in "${seqs[@]}"; do
-      id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
-      est="$work/$p/depth/$v/$id"
-      if [ ! -f "$est.json" ]; then
-        "$infer" depth --config "$models/depth.yaml" --model "$models/g_depth.pt" --frames "$seq/rgb" --out "$est" \
-          >/dev/null 2>&1
-        "$infer" depth-eval --config "$models/depth.yaml" --gt "$seq/depth" --est "$est" --out "$est.json" >/dev/null
-      fi
-      reports+=("$est.json")
-    done
+    if find_models "$p" "$v" && [ ${#seqs[@]} -gt 0 ]; then
+      for seq in "${seqs[@]}"; do
+        id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
+        est="$work/$p/depth/$v/$id"
+        if [ ! -f "$est.json" ] && [ "$report_only" != 1 ]; then
+          "$infer" depth --models "$models" --frames "$seq/rgb" --out "$est" >/dev/null 2>&1
+          "$infer" depth-eval --config "$models/depth.yaml" --gt "$seq/depth" --est "$est" --out "$est.json" >/dev/null
+        fi
+        [ -f "$est.json" ] && reports+=("$est.json")
+      done
+    fi
+    if [ ${#reports[@]} -eq 0 ] || [ ${#reports[@]} -lt ${#seqs[@]} ]; then not_run "$v" 5 >> "$work/results.md"; continue; fi
     echo "| $v | $(mean_of "${reports[@]}" ssim) | $(mean_of "${reports[@]}" ncc) | $(mean_of "${reports[@]}" mae_mm) |" \
          "$(mean_of "${reports[@]}" rmse_mm) | $(mean_of "${reports[@]}" scale_drift) |" >> "$work/results.md"
   done
@@ -131,8 +144,8 @@ for p in $protocols; do
     echo
     echo "### Localisation (paper Tables III/IV)"
     echo
-    echo "| method | ATE (mm) | SR-5 (%) | SR-10 (%) | Hz (offline, incl. depth net) |"
-    echo "|---|---|---|---|---|"
+    echo "| method | ATE (mm) | SR-5 (%) | SR-10 (%) | rotation (deg) | roll (deg) | RPE (mm / deg per frame) | Hz (offline, incl. depth net) |"
+    echo "|---|---|---|---|---|---|---|---|"
   } >> "$work/results.md"
   rows=("true depth + R|gt|r")
   for v in $variants; do
@@ -144,17 +157,25 @@ for p in $protocols; do
   for row in "${rows[@]}"; do
     IFS='|' read -r label v mode <<< "$row"
     name="${v}_$mode"
+    runs=()
     for seq in "${seqs[@]}"; do
       if [ "$v" = gt ]; then
-        track "$p" "$name" "$seq" --mode r --depth-source gt --gt-depth "$seq/depth"
+        track "$p" "$name" "$seq" --mode r --depth-source gt --gt-depth "$seq/depth" || continue
       else
-        track "$p" "$name" "$seq" --mode "$mode" --models "$(models_of "$p" "$v")"
+        find_models "$p" "$v" || continue
+        track "$p" "$name" "$seq" --mode "$mode" --models "$models" || continue
       fi
+      runs+=("$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")")
     done
-    runs=("$work/$p/runs/$name"/*.json)
-    hz=$(cat "$work/$p/runs/$name"/*.hz | awk '{s += $1; n++} END {printf "%.1f", n ? s / n : 0}')
+    if [ ${#runs[@]} -eq 0 ] || [ ${#runs[@]} -lt ${#seqs[@]} ]; then not_run "$label" 7 >> "$work/results.md"; continue; fi
+    runs=("${runs[@]/#/$work/$p/runs/$name/}")
+    hz=$(cat "${runs[@]/%/.hz}" | awk '{s += $1; n++} END {printf "%.1f", n ? s / n : 0}')
+    runs=("${runs[@]/%/.json}")
     echo "| $label | $(mean_of "${runs[@]}" ate_mean_mm) | $(mean_of "${runs[@]}" sr5_percent) |" \
-         "$(mean_of "${runs[@]}" sr10_percent) | $hz |" >> "$work/results.md"
+         "$(mean_of "${runs[@]}" sr10_percent) | $(mean_of "${runs[@]}" rotation_mean_deg) |" \
+         "$(mean_of "${runs[@]}" roll_mean_deg) |" \
+         "$(mean_of "${runs[@]}" rpe_translation_mean_mm) / $(mean_of "${runs[@]}" rpe_rotation_mean_deg) | $hz |" \
+         >> "$work/results.md"
   done
 done
 cat >> "$work/results.md" <<'PAPER'

@@ -18,5 +18,6 @@ endif()
 add_test(NAME ddvnb-sim.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:ddvnb-sim>)
 if(DDVNB_WITH_TORCH)
   add_test(NAME ddvnb-infer.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/infer_cli_test.sh $<TARGET_FILE:ddvnb-sim>
-                                        $<TARGET_FILE:ddvnb-infer> ${PROJECT_SOURCE_DIR}/configs/lite/track.yaml)
+                                        $<TARGET_FILE:ddvnb-infer> ${PROJECT_SOURCE_DIR}/configs/lite/track.yaml
+                                        ${PROJECT_SOURCE_DIR}/weights/lite)
 endif()

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# ddvnb-infer through its command line: eval on hand-made trajectories, track (registration only, true depth) on a
-# small simulated sequence, and bad inputs, each of which must exit 2 with one line naming the file and the field.
+# ddvnb-infer through its command line: eval on hand-made trajectories, track (registration only, true depth) and
+# depth (the shipped lite net) on a small simulated sequence, and bad inputs, each of which must exit 2 with one
+# line naming the file and the field.
 set -u
 sim=$1
 infer=$2
 config=$3
+models=$4
 source "$(dirname "$0")/cli_test_lib.sh"
 
 # eval: errors 0, 3 and 12 mm -> ATE 5, SR-5 66.7 %, SR-10 66.7 %.
@@ -13,6 +15,9 @@ printf '0 0 0 0 0 0 0 1\n1 13 0 0 0 0 0 1\n2 20 0 12 0 0 0 1\n' >"$work/est.txt"
 "$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --out "$work/eval.json" >"$work/table" 2>/dev/null || fail "eval"
 grep -q "5.000 +-" "$work/table" || fail "eval ATE: $(cat "$work/table")"
 grep -q '"sr5_percent": 66.666' "$work/eval.json" || fail "eval json: $(cat "$work/eval.json")"
+# RPE over one frame: 3 mm, then |(7, 0, 12) - (10, 0, 0)| = 12.369 mm -> mean 7.685.
+grep -q '"rpe_translation_mean_mm": 7.684' "$work/eval.json" || fail "eval rpe: $(cat "$work/eval.json")"
+expect_error "rpe_frames" -- "$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --rpe-frames 0
 printf '0.5 0 0 0 0 0 0 1\n' >"$work/late.txt"
 expect_error "0.5" "no ground truth" -- "$infer" eval --gt "$work/gt.txt" --est "$work/late.txt"
 
@@ -37,6 +42,19 @@ track=(track --config "$config" --set image_size=64 --airway "$work/airway/airwa
 grep -q '"mae_mm": 0' "$work/depth.json" || fail "depth-eval json: $(cat "$work/depth.json")"
 mkdir -p "$work/fewer" && cp "$work/seq/depth/000000.png" "$work/fewer/"
 expect_error fewer "1 depth maps" -- "$infer" depth-eval --gt "$work/seq/depth" --est "$work/fewer"
+
+# depth with a models folder: one map per frame at the net's size, camera.yaml beside the frames found.
+"$infer" depth --models "$models" --frames "$work/seq/rgb" --out "$work/est_depth" >/dev/null 2>&1 || fail "depth --models"
+[ "$(ls "$work/est_depth"/*.png | wc -l)" -eq 12 ] || fail "depth wrote not 12 maps"
+"$infer" depth-eval --gt "$work/seq/depth" --est "$work/est_depth" --config "$models/depth.yaml" >/dev/null 2>&1 ||
+  fail "depth-eval of the net's maps"
+expect_error "either --models" -- "$infer" depth --models "$models" --model "$models/g_depth.pt" --frames "$work/seq/rgb" --out "$work/x"
+mkdir -p "$work/no_models"
+expect_error depth.yaml -- "$infer" depth --models "$work/no_models" --frames "$work/seq/rgb" --out "$work/x"
+mkdir -p "$work/videos" && : >"$work/videos/clip.avi"
+expect_error clip.avi "--camera" -- "$infer" depth --models "$models" --frames "$work/videos/clip.avi" --out "$work/x"
+expect_error clip.avi "cannot open" -- "$infer" depth --models "$models" --frames "$work/videos/clip.avi" \
+  --camera "$work/camera.yaml" --out "$work/x"
 
 # Bad inputs.
 printf '# nothing\n' >"$work/empty.txt"

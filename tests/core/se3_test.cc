@@ -107,6 +107,27 @@ TEST(Se3, RotationAngle) {
   EXPECT_NEAR(RotationAngle(a, c), M_PI - 1e-6, 1e-9);
 }
 
+TEST(Se3, ViewAndRollOfASwingAfterATwist) {
+  const auto about = [](double angle, const Eigen::Vector3d& axis) {
+    return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  };
+  const ViewAndRoll pure_roll = SplitViewAndRoll(about(-0.4, Eigen::Vector3d::UnitZ()));
+  EXPECT_NEAR(pure_roll.view_direction_rad, 0.0, 1e-12);
+  EXPECT_NEAR(pure_roll.roll_rad, 0.4, 1e-12);
+  const ViewAndRoll pure_tilt = SplitViewAndRoll(about(0.3, {1, 2, 0}));
+  EXPECT_NEAR(pure_tilt.view_direction_rad, 0.3, 1e-12);
+  EXPECT_NEAR(pure_tilt.roll_rad, 0.0, 1e-12);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> angle(0.01, 3.1), direction(-M_PI, M_PI);
+  for (int trial = 0; trial < 50; ++trial) {
+    const double swing = angle(rng), twist = angle(rng), heading = direction(rng);
+    const Eigen::Vector3d swing_axis(std::cos(heading), std::sin(heading), 0);
+    const ViewAndRoll split = SplitViewAndRoll(about(swing, swing_axis) * about(twist, Eigen::Vector3d::UnitZ()));
+    EXPECT_NEAR(split.view_direction_rad, swing, 1e-9) << "trial " << trial;
+    EXPECT_NEAR(split.roll_rad, twist, 1e-9) << "trial " << trial;
+  }
+}
+
 TEST(Se3, ValidPose) {
   Eigen::Isometry3d pose = PoseFromVector((Vector6d() << 1, 2, 3, 0.1, 0.2, 0.3).finished());
   EXPECT_TRUE(IsValidPose(pose));

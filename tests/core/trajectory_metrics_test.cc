@@ -40,5 +40,48 @@ TEST(TrajectoryMetrics, TimestampsAreAssociatedOrRejected) {
   EXPECT_ERROR_MENTIONS(EvaluateTrajectory({}, est), "ground-truth", "no poses");
 }
 
+TEST(TrajectoryMetrics, RollAndViewDirectionSplitTheRotationError) {
+  const Trajectory gt = {At(0, 0, 0, 0), At(1, 10, 0, 0)};
+  Trajectory est = gt;
+  est[0].world_from_cam.rotate(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()));  // roll about the optical axis
+  est[1].world_from_cam.rotate(Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitX()));  // tilt of the optical axis
+  const TrajectoryMetrics m = EvaluateTrajectory(gt, est);
+  EXPECT_NEAR(m.roll_mean_deg, 0.1 * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(m.view_direction_mean_deg, 0.05 * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(m.rotation_mean_deg, 0.15 * 180 / M_PI, 1e-9);
+}
+
+TEST(TrajectoryMetrics, RelativePoseErrorSeesDriftNotOffset) {
+  Trajectory gt, offset, drifting;
+  const Eigen::Isometry3d step_bias(Eigen::Translation3d(0.5, 0, 0) *
+                                    Eigen::AngleAxisd(0.02, Eigen::Vector3d::UnitZ()));
+  for (int i = 0; i < 20; ++i) {
+    gt.push_back(At(0.1 * i, 0, 0, 2.0 * i, 0.05 * i));
+    offset.push_back(gt.back());
+    offset.back().world_from_cam.pretranslate(Eigen::Vector3d(3, 4, 0));  // a constant 5 mm in the CT frame
+    // Every frame's motion is the true one followed by a fixed bias in the camera frame.
+    drifting.push_back({gt.back().timestamp_s, i == 0 ? gt[0].world_from_cam
+                                                      : drifting.back().world_from_cam *
+                                                            RelativePose(gt[i - 1].world_from_cam,
+                                                                         gt[i].world_from_cam) * step_bias});
+  }
+  const TrajectoryMetrics still = EvaluateTrajectory(gt, offset);
+  EXPECT_NEAR(still.ate_mean_mm, 5.0, 1e-9);
+  EXPECT_NEAR(still.rpe_translation_mean_mm, 0.0, 1e-9);
+  EXPECT_EQ(still.rpe_pairs, 19);
+  // Over one frame the error is the bias itself; over 3 frames the biases compose.
+  const TrajectoryMetrics one = EvaluateTrajectory(gt, drifting);
+  EXPECT_NEAR(one.rpe_translation_mean_mm, 0.5, 1e-9);
+  EXPECT_NEAR(one.rpe_rotation_mean_deg, 0.02 * 180 / M_PI, 1e-9);
+  EXPECT_NEAR(one.rpe_roll_mean_deg, 0.02 * 180 / M_PI, 1e-9);
+  TrajectoryEvalOptions three;
+  three.rpe_frames = 3;
+  const TrajectoryMetrics m = EvaluateTrajectory(gt, drifting, three);
+  EXPECT_EQ(m.rpe_pairs, 17);
+  EXPECT_NEAR(m.rpe_rotation_mean_deg, 0.06 * 180 / M_PI, 1e-6);
+  three.rpe_frames = 0;
+  EXPECT_ERROR_MENTIONS(EvaluateTrajectory(gt, drifting, three), "rpe_frames");
+}
+
 }  // namespace
 }  // namespace ddvnb

@@ -1,0 +1,99 @@
+#include "infer/sources.h"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "core/image_io.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+
+constexpr int kSide = 64, kFrames = 6;
+
+Camera SquareCamera() {
+  Camera camera;
+  camera.width = camera.height = kSide;
+  camera.fx = camera.fy = 26.1;
+  camera.cx = camera.cy = (kSide - 1) / 2.0;
+  return camera;
+}
+
+// Frame i: a lumen-like dark disc that moves to the right on a textured wall; frames are far apart in content.
+cv::Mat3b SyntheticFrame(int i) {
+  cv::Mat3b frame(kSide, kSide);
+  for (int y = 0; y < kSide; ++y)
+    for (int x = 0; x < kSide; ++x)
+      frame(y, x) = cv::Vec3b(60 + 2 * x, 80 + y, 150 + ((x / 8 + y / 8) % 2) * 40);
+  cv::circle(frame, {12 + 8 * i, kSide / 2}, 10, cv::Scalar(10, 10, 30), cv::FILLED, cv::LINE_AA);
+  return frame;
+}
+
+ResnetGenerator NarrowDepthNet() {
+  torch::manual_seed(3);
+  ResnetGeneratorOptions options;
+  options.ngf = 4;
+  options.n_blocks = 1;
+  return ResnetGenerator(options);
+}
+
+double MeanAbsDifference(const cv::Mat& a, const cv::Mat& b) { return cv::mean(cv::abs(a - b))[0]; }
+
+TEST(NetworkDepthSource, AVideoGivesTheFramesAndDepthOfTheSameFramesFolder) {
+  const testing::TempDir dir;
+  const std::string video_path = dir.Path("clip.avi");
+  cv::VideoWriter video(video_path, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30,
+                        {kSide, kSide}, {cv::VIDEOWRITER_PROP_QUALITY, 100});
+  ASSERT_TRUE(video.isOpened());
+  std::filesystem::create_directories(dir.Path("rgb"));
+  for (int i = 0; i < kFrames; ++i) {
+    WriteImage(dir.Path("rgb/" + FrameName(i)), SyntheticFrame(i));
+    video.write(SyntheticFrame(i));
+  }
+  video.release();
+
+  const ResnetGenerator net = NarrowDepthNet();
+  NetworkDepthSource from_folder(dir.Path("rgb"), SquareCamera(), net, kSide, 150, torch::kCPU);
+  NetworkDepthSource from_video(video_path, SquareCamera(), net, kSide, 150, torch::kCPU);
+  ASSERT_EQ(from_video.Frames(), kFrames);
+  ASSERT_EQ(from_folder.Frames(), kFrames);
+  for (int i = 0; i < kFrames; ++i) {
+    // JPEG at quality 100 is close, and frame i of the video is frame i of the folder, not a neighbour; so is
+    // its depth map (a random net magnifies JPEG's small changes, so nearest, not equal).
+    const double same = MeanAbsDifference(from_video.Frame(i), from_folder.Frame(i));
+    const cv::Mat1f video_depth = from_video.Depth(i);
+    const double same_depth = MeanAbsDifference(video_depth, from_folder.Depth(i));
+    EXPECT_LT(same, 3.0) << "frame " << i;
+    for (int j : {i - 1, i + 1}) {
+      if (j < 0 || j >= kFrames) continue;
+      EXPECT_GT(MeanAbsDifference(from_video.Frame(i), from_folder.Frame(j)), 2 * same) << i << " vs " << j;
+      EXPECT_GT(MeanAbsDifference(video_depth, from_folder.Depth(j)), same_depth) << i << " vs " << j;
+    }
+  }
+}
+
+TEST(NetworkDepthSource, AVideoOfAnotherSizeOrNoneIsAnErrorNamingIt) {
+  const testing::TempDir dir;
+  const std::string video_path = dir.Path("wide.avi");
+  cv::VideoWriter video(video_path, cv::CAP_OPENCV_MJPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 30,
+                        {kSide + 16, kSide});
+  ASSERT_TRUE(video.isOpened());
+  video.write(cv::Mat3b(kSide, kSide + 16, cv::Vec3b(90, 90, 90)));
+  video.release();
+  EXPECT_ERROR_MENTIONS(NetworkDepthSource(video_path, SquareCamera(), NarrowDepthNet(), kSide, 150, torch::kCPU),
+                        "wide.avi frame 0", "80x64", "64x64");
+  EXPECT_ERROR_MENTIONS(
+      NetworkDepthSource(dir.Path("missing.avi"), SquareCamera(), NarrowDepthNet(), kSide, 150, torch::kCPU),
+      "missing.avi", "no such");
+  std::ofstream(dir.Path("empty.avi")).flush();
+  EXPECT_ERROR_MENTIONS(
+      NetworkDepthSource(dir.Path("empty.avi"), SquareCamera(), NarrowDepthNet(), kSide, 150, torch::kCPU),
+      "empty.avi", "cannot open");
+}
+
+}  // namespace
+}  // namespace ddvnb
