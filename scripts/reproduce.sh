@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Reproduces the paper's tables on simulated data and writes them to docs/results.md (WORK/results.md first).
+# Reproduces the paper's tables on simulated data in WORK_DIR/results.md (docs/results.md is that file with a
+# reading of it added by hand).
 #   scripts/reproduce.sh [WORK_DIR]          (default out/reproduce)
 # Environment:
 #   PROTOCOLS  "patient phantom-style phantom" (default: all three)
@@ -9,11 +10,14 @@
 #   VARIANTS   depth-net variants to train and test (default "ours no_rec no_rec_xhat cyclegan"); they are
 #              configs/lite/depth.yaml with overrides and configs/lite/cyclegan.yaml, never code forks
 #   FRAMES     frames per test sequence (default 300)
+#   JOBS       depth-net variants trained side by side, one thread each (default 1: one at a time on every core).
+#              On 2 cores JOBS=2 trains two variants in ~30 min where one after the other takes ~45 min: one
+#              LibTorch process on two threads scales worse than two on one.
 #   REPORT_ONLY=1  train, simulate and track nothing: write the tables from what earlier runs left in WORK_DIR,
 #              with "not run" where a variant or protocol has not been run
 # The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
 # protocol's "ours" is weights/lite's depth net when weights/lite exists. Every training step resumes.
-# Cost on 2 CPU cores: ~15 min per depth-net variant and protocol, ~1 min per tracked sequence.
+# Cost on 2 CPU cores: ~22 min per depth-net variant and protocol (JOBS=1), ~10 s per tracked sequence.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-out/reproduce}
@@ -22,6 +26,7 @@ protocols=${PROTOCOLS:-patient phantom-style phantom}
 variants=${VARIANTS:-ours no_rec no_rec_xhat cyclegan}
 frames=${FRAMES:-300}
 report_only=${REPORT_ONLY:-0}
+jobs=${JOBS:-1}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)"
 sim="$build/sim/ddvnb-sim"
@@ -58,10 +63,12 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test}
   [ -f "$dir/test/dataset.yaml" ] || { rm -rf "$dir/test"; "$sim" dataset $test_args --out "$dir/test"; }
 }
 
+shipped() { [ "$1" = patient ] && [ "$2" = ours ] && [ -f weights/lite/g_depth.pt ]; }  # PROTOCOL VARIANT
+
 find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
   local p=$1 v=$2 dir="$work/$1/models/$2"
   models=$dir
-  if [ "$p" = patient ] && [ "$v" = ours ] && [ -f weights/lite/g_depth.pt ]; then models=weights/lite; return 0; fi
+  if shipped "$p" "$v"; then models=weights/lite; return 0; fi
   [ -f "$dir/.done" ] && return 0
   [ "$report_only" = 1 ] && return 1
   mkdir -p "$dir"
@@ -69,6 +76,25 @@ find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.
     --pose-net weights/lite --out "$dir" $(resume_flag "$dir") >&2 || { echo "reproduce.sh: training $dir failed" >&2; exit 1; }
   cp weights/lite/pose_net.pt weights/lite/pose.yaml "$dir/"
   touch "$dir/.done"
+}
+
+train_variants() {  # PROTOCOL: trains the variants not trained yet, JOBS at a time
+  local p=$1 v pids=() logs=()
+  [ "$report_only" = 1 ] && return 0
+  for v in $variants; do
+    if [ "$jobs" -le 1 ]; then find_models "$p" "$v"; continue; fi
+    if shipped "$p" "$v" || [ -f "$work/$p/models/$v/.done" ]; then continue; fi
+    mkdir -p "$work/$p/models/$v"
+    logs+=("$work/$p/models/$v/train.log")
+    echo "training $p/$v (log: ${logs[-1]})" >&2
+    ( export DDVNB_THREADS=1; find_models "$p" "$v" ) 2>"${logs[-1]}" &
+    pids+=($!)
+    if [ ${#pids[@]} -ge "$jobs" ]; then
+      for i in "${!pids[@]}"; do wait "${pids[$i]}" || { echo "reproduce.sh: see ${logs[$i]}" >&2; exit 1; }; done
+      pids=() logs=()
+    fi
+  done
+  for i in "${!pids[@]}"; do wait "${pids[$i]}" || { echo "reproduce.sh: see ${logs[$i]}" >&2; exit 1; }; done
 }
 
 sequences_of() { find "$work/$1/test" -name poses.txt -printf '%h\n' | sort; }
@@ -113,6 +139,7 @@ not_run() { echo "| $1 |$(printf ' not run |%.0s' $(seq "$2"))"; }
 for p in $protocols; do
   echo "== protocol $p" >&2
   simulate "$p"
+  train_variants "$p"
   mapfile -t seqs < <(sequences_of "$p" 2>/dev/null)
   {
     echo

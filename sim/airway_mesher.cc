@@ -51,6 +51,11 @@ Grid SampleDistanceField(const AirwayTree& tree, const AirwayMesherOptions& opti
   grid.value.assign(size_t(grid.nx) * grid.ny * grid.nz, band);
   const float k = float(options.blend_mm);
   for (const Branch& b : tree.branches) {
+    // The flattened trachea is its capsule intersected with the half-space in front of the posterior wall.
+    const bool flat_back = b.parent < 0 && options.trachea_flattening > 0;
+    const Eigen::Vector3d axis = b.Direction();
+    const Eigen::Vector3d posterior = (Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY().dot(axis) * axis).normalized();
+    const double wall_mm = (1 - options.trachea_flattening) * b.radius_mm;
     const double reach = b.radius_mm + band;
     Eigen::AlignedBox3d box(b.start_mm.cwiseMin(b.end_mm), b.start_mm.cwiseMax(b.end_mm));
     box.min().array() -= reach;
@@ -64,7 +69,10 @@ Grid SampleDistanceField(const AirwayTree& tree, const AirwayMesherOptions& opti
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int x = lo.x(); x <= hi.x(); ++x) {
-          const float d = float(DistanceToSegment(grid.Point(x, y, z), b.start_mm, b.end_mm) - b.radius_mm);
+          const Eigen::Vector3d p = grid.Point(x, y, z);
+          double distance = DistanceToSegment(p, b.start_mm, b.end_mm) - b.radius_mm;
+          if (flat_back) distance = std::max(distance, posterior.dot(p - b.start_mm) - wall_mm);
+          const float d = float(distance);
           if (d > band) continue;
           float& v = grid.value[grid.Index(x, y, z)];
           v = SmoothMin(v, d, k);
@@ -199,6 +207,8 @@ void AirwayMesherOptions::Check(const std::string& context) const {
   CheckOption(blend_mm >= 0, context, "blend_mm", "must be >= 0", blend_mm);
   CheckOption(simplify_error_mm >= 0 && simplify_error_mm <= voxel_mm, context, "simplify_error_mm",
               "must be in [0, voxel_mm]", simplify_error_mm);
+  CheckOption(trachea_flattening >= 0 && trachea_flattening <= 0.5, context, "trachea_flattening",
+              "must be in [0, 0.5]", trachea_flattening);
 }
 
 AirwayMesherOptions ReadAirwayMesherOptions(const ConfigReader& section) {
@@ -206,6 +216,7 @@ AirwayMesherOptions ReadAirwayMesherOptions(const ConfigReader& section) {
   o.voxel_mm = section.Get<double>("voxel_mm", o.voxel_mm);
   o.blend_mm = section.Get<double>("blend_mm", o.blend_mm);
   o.simplify_error_mm = section.Get<double>("simplify_error_mm", o.simplify_error_mm);
+  o.trachea_flattening = section.Get<double>("trachea_flattening", o.trachea_flattening);
   o.Check(section.source());
   return o;
 }

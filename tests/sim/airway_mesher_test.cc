@@ -47,6 +47,40 @@ TEST(AirwayMesher, SingleBranchSurfaceLiesAtItsRadius) {
   EXPECT_EQ(AnalyzeTopology(mesh).euler_characteristic, 2);
 }
 
+TEST(AirwayMesher, FlattenedTracheaHasAFlatPosteriorWall) {
+  // A trachea of radius 6 flattened by 0.25: a capsule cut by the plane y = 4.5 (posterior = +y). Every vertex
+  // lies on the capsule in front of the plane or on the plane inside the capsule.
+  AirwayTree tree;
+  Branch b;
+  b.start_mm = Eigen::Vector3d(0, 0, 0);
+  b.end_mm = Eigen::Vector3d(0, 0, -40);
+  b.radius_mm = 6;
+  b.lobe = "trachea";
+  tree.branches.push_back(b);
+  AirwayMesherOptions options;
+  options.voxel_mm = 0.5;
+  options.simplify_error_mm = 0;
+  options.trachea_flattening = 0.25;
+  const TriangleMesh mesh = MeshAirway(tree, options);
+  int on_wall = 0;
+  double worst = 0, deepest = -1e9, front = 1e9;
+  for (const Eigen::Vector3f& v : mesh.vertices) {
+    const double to_capsule = DistanceToSegment(v.cast<double>(), b.start_mm, b.end_mm) - b.radius_mm;
+    const double to_wall = v.y() - 4.5;
+    worst = std::max(worst, std::min(std::abs(to_capsule), std::abs(to_wall)));
+    deepest = std::max(deepest, double(v.y()));
+    front = std::min(front, double(v.y()));
+    if (std::abs(to_wall) < 0.01 && to_capsule < -1) ++on_wall;
+  }
+  EXPECT_LT(worst, 0.25 * options.voxel_mm);
+  EXPECT_NEAR(deepest, 4.5, 0.05);
+  EXPECT_NEAR(front, -6.0, 0.05);
+  EXPECT_GT(on_wall, 100);
+  EXPECT_EQ(AnalyzeTopology(mesh).euler_characteristic, 2);
+  options.trachea_flattening = 0.6;
+  EXPECT_ERROR_MENTIONS(MeshAirway(tree, options), "trachea_flattening");
+}
+
 TEST(AirwayMesher, BifurcationsAreSmoothNotSlit) {
   // Every surface vertex lies on the capsule union's wall, pulled inwards at most by the smooth union's k/4
   // (plus the linear interpolation error of the field: ~h^2 / 8r on thin branches, up to ~h/2 across the creases
