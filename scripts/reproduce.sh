@@ -28,7 +28,7 @@ frames=${FRAMES:-300}
 report_only=${REPORT_ONLY:-0}
 jobs=${JOBS:-1}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$build" -j "$(nproc)"
+cmake --build "$build" -j "$(nproc)" >&2
 sim="$build/sim/ddvnb-sim"
 train="$build/train/ddvnb-train"
 infer="$build/infer/ddvnb-infer"
