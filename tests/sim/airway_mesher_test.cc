@@ -14,6 +14,18 @@ AirwayTree SmallTree(uint64_t seed) {
   return GenerateAirwayTree(options, seed);
 }
 
+// One straight branch of radius 6 mm from the origin down to z = -40 mm.
+AirwayTree LoneTrachea() {
+  AirwayTree tree;
+  Branch b;
+  b.start_mm = Eigen::Vector3d(0, 0, 0);
+  b.end_mm = Eigen::Vector3d(0, 0, -40);
+  b.radius_mm = 6;
+  b.lobe = "trachea";
+  tree.branches.push_back(b);
+  return tree;
+}
+
 TEST(AirwayMesher, GeneratedAirwayIsWatertightAndManifold) {
   AirwayMesherOptions options;
   options.voxel_mm = 1.0;
@@ -29,13 +41,8 @@ TEST(AirwayMesher, GeneratedAirwayIsWatertightAndManifold) {
 TEST(AirwayMesher, SingleBranchSurfaceLiesAtItsRadius) {
   // A lone straight branch meshes to a capsule: every vertex at distance R from the axis segment (within the
   // linear interpolation error of the field, far below a voxel).
-  AirwayTree tree;
-  Branch b;
-  b.start_mm = Eigen::Vector3d(0, 0, 0);
-  b.end_mm = Eigen::Vector3d(0, 0, -40);
-  b.radius_mm = 6;
-  b.lobe = "trachea";
-  tree.branches.push_back(b);
+  const AirwayTree tree = LoneTrachea();
+  const Branch& b = tree.branches[0];
   AirwayMesherOptions options;
   options.voxel_mm = 0.5;
   options.simplify_error_mm = 0;  // the marched surface itself (mesh_simplifier_test bounds the simplification)
@@ -50,13 +57,8 @@ TEST(AirwayMesher, SingleBranchSurfaceLiesAtItsRadius) {
 TEST(AirwayMesher, FlattenedTracheaHasAFlatPosteriorWall) {
   // A trachea of radius 6 flattened by 0.25: a capsule cut by the plane y = 4.5 (posterior = +y). Every vertex
   // lies on the capsule in front of the plane or on the plane inside the capsule.
-  AirwayTree tree;
-  Branch b;
-  b.start_mm = Eigen::Vector3d(0, 0, 0);
-  b.end_mm = Eigen::Vector3d(0, 0, -40);
-  b.radius_mm = 6;
-  b.lobe = "trachea";
-  tree.branches.push_back(b);
+  const AirwayTree tree = LoneTrachea();
+  const Branch& b = tree.branches[0];
   AirwayMesherOptions options;
   options.voxel_mm = 0.5;
   options.simplify_error_mm = 0;
