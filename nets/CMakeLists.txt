@@ -6,6 +6,7 @@ add_library(ddvnb_nets
   pose_net.cc
   resnet_generator.cc
   tensor_image.cc
+  weight_average.cc
   trained_models.cc
 )
 # core for its exception family and atomic writes only.

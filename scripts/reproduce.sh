@@ -16,7 +16,9 @@
 #   REPORT_ONLY=1  train, simulate and track nothing: write the tables from what earlier runs left in WORK_DIR,
 #              with "not run" where a variant or protocol has not been run
 # The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
-# protocol's "ours" is weights/lite's depth net when weights/lite exists. Every training step resumes.
+# protocol's "ours" is weights/lite's depth net when weights/lite exists. Every variant is tested at its epoch of
+# lowest RMSE on one unseen validation airway (seed 4242, the protocol's style), as weights/lite is chosen.
+# Every training step resumes.
 # Cost on 2 CPU cores: ~22 min per depth-net variant and protocol (JOBS=1), ~10 s per tracked sequence.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -46,7 +48,7 @@ variant_config() {  # the depth config and overrides of a variant
   esac
 }
 
-simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test}
+simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
   local p=$1 dir="$work/$1"
   mkdir -p "$dir"
   local common="--set dataset.image_size=128"
@@ -58,7 +60,11 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test}
     phantom) train_args="--config configs/sim/phantom.yaml --set dataset.sequences_per_case=6 $common"
              test_args="--config configs/sim/phantom.yaml --set path.side=left --set dataset.sequences_per_case=3 --set path.frames=$frames $common" ;;
   esac
+  # Model selection for every variant alike: one unseen airway of the protocol's style (scripts/train-lite.sh's).
+  local style=patient; [ "$p" = patient ] || style=phantom
+  validation_args="--config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1 --set path.frames=200 --set dataset.seed=4242 --set dataset.style=$style $common"
   [ "$report_only" = 1 ] && return 0
+  [ -f "$dir/validation/dataset.yaml" ] || { rm -rf "$dir/validation"; "$sim" dataset $validation_args --out "$dir/validation"; }
   [ -f "$dir/train/dataset.yaml" ] || { rm -rf "$dir/train"; "$sim" dataset $train_args --out "$dir/train"; }
   [ -f "$dir/test/dataset.yaml" ] || { rm -rf "$dir/test"; "$sim" dataset $test_args --out "$dir/test"; }
 }
@@ -67,14 +73,17 @@ shipped() { [ "$1" = patient ] && [ "$2" = ours ] && [ -f weights/lite/g_depth.p
 
 find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
   local p=$1 v=$2 dir="$work/$1/models/$2"
-  models=$dir
+  models=$dir/selected  # the epoch of lowest validation RMSE, as scripts/train-lite.sh ships
   if shipped "$p" "$v"; then models=weights/lite; return 0; fi
   [ -f "$dir/.done" ] && return 0
   [ "$report_only" = 1 ] && return 1
   mkdir -p "$dir"
   "$train" depth $(variant_config "$v") --real "$work/$p/train" --virtual "$work/$p/train" \
-    --pose-net weights/lite --out "$dir" $(resume_flag "$dir") >&2 || { echo "reproduce.sh: training $dir failed" >&2; exit 1; }
-  cp weights/lite/pose_net.pt weights/lite/pose.yaml "$dir/"
+    --validation "$work/$p/validation" --pose-net weights/lite --out "$dir" $(resume_flag "$dir") >&2 ||
+    { echo "reproduce.sh: training $dir failed" >&2; exit 1; }
+  mkdir -p "$models"
+  cp "$dir/depth.yaml" weights/lite/pose_net.pt weights/lite/pose.yaml "$models/"
+  cp "$dir/g_depth_best.pt" "$models/g_depth.pt"
   touch "$dir/.done"
 }
 

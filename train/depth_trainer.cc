@@ -26,6 +26,7 @@
 #include "nets/net_config.h"
 #include "nets/tensor_image.h"
 #include "nets/trained_models.h"
+#include "nets/weight_average.h"
 #include "train/depth_sequences.h"
 #include "train/frame_sequences.h"
 
@@ -49,6 +50,7 @@ void DepthTrainOptions::Check(const std::string& context) const {
   CheckOption(image_pool >= 0, context, "train.image_pool", "must be >= 0", image_pool);
   CheckOption(pairs_per_epoch >= 0, context, "train.pairs_per_epoch", "must be >= 0", pairs_per_epoch);
   CheckOption(validation_frames >= 1, context, "train.validation_frames", "must be >= 1", validation_frames);
+  CheckOption(ema_decay >= 0 && ema_decay < 1, context, "train.ema_decay", "must be in [0, 1)", ema_decay);
 }
 
 DepthTrainOptions ReadDepthTrainOptions(const ConfigReader& config) {
@@ -81,6 +83,7 @@ DepthTrainOptions ReadDepthTrainOptions(const ConfigReader& config) {
   o.image_pool = train.Get<int>("image_pool", o.image_pool);
   o.pairs_per_epoch = train.Get<int>("pairs_per_epoch", o.pairs_per_epoch);
   o.validation_frames = train.Get<int>("validation_frames", o.validation_frames);
+  o.ema_decay = train.Get<double>("ema_decay", o.ema_decay);
   config.CheckNoUnknownKeys();
   o.Check(config.source());
   return o;
@@ -261,12 +264,25 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   torch::manual_seed(options.seed);
   ResnetGenerator g_depth(options.g_depth), g_image(options.g_image);
   PatchDiscriminator d_depth(options.d_depth), d_image(options.d_image);
-  const std::vector<std::pair<std::string, torch::nn::Module*>> nets = {
-      {"g_depth", g_depth.get()}, {"g_image", g_image.get()}, {"d_depth", d_depth.get()}, {"d_image", d_image.get()}};
+  const bool averaging = options.ema_decay > 0;
+  // The G_depth that is validated and shipped: the weight average when there is one.
+  ResnetGenerator g_depth_shipped = averaging ? ResnetGenerator(options.g_depth) : g_depth;
+  // File names: g_depth.pt is always the shipped net; checkpoint order = architectures' order.
+  std::vector<std::pair<std::string, torch::nn::Module*>> nets = {{averaging ? "g_depth_training" : "g_depth", g_depth.get()},
+                                                                  {"g_image", g_image.get()},
+                                                                  {"d_depth", d_depth.get()},
+                                                                  {"d_image", d_image.get()}};
+  std::vector<std::string> architectures = {options.g_depth.Describe(), options.g_image.Describe(),
+                                            options.d_depth.Describe(), options.d_image.Describe()};
+  if (averaging) {
+    nets.push_back({"g_depth", g_depth_shipped.get()});
+    architectures.push_back(options.g_depth.Describe());
+  }
   for (const auto& [name, net] : nets) {
     InitNormal(*net);
     net->to(device);
   }
+  if (averaging) CopyWeights(*g_depth, *g_depth_shipped);
   std::vector<torch::Tensor> g_parameters = g_depth->parameters(), d_parameters = d_depth->parameters();
   for (const torch::Tensor& p : g_image->parameters()) g_parameters.push_back(p);
   for (const torch::Tensor& p : d_image->parameters()) d_parameters.push_back(p);
@@ -275,13 +291,17 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   ImagePool depth_pool(options.image_pool, uint64_t(options.seed) * 2 + 1);
   ImagePool image_pool(options.image_pool, uint64_t(options.seed) * 2 + 2);
 
-  const std::vector<std::string> architectures = {options.g_depth.Describe(), options.g_image.Describe(),
-                                                  options.d_depth.Describe(), options.d_image.Describe()};
   DepthTrainSummary summary;
   int64_t step = 0;
   int first_epoch = 0;
   double best_rmse_mm = std::numeric_limits<double>::infinity();  // of g_depth_best.pt
   if (request.resume) {
+    // With averaging, g_depth.pt is the average: resuming across a change of train.ema_decay would train on it.
+    const fs::path training_weights = out / "g_depth_training.pt";
+    if (averaging != fs::exists(training_weights))
+      throw Error(Cat(training_weights.string(), averaging ? ": missing, so" : ": present, so",
+                      " the run in ", out.string(), " was started ", averaging ? "without" : "with",
+                      " train.ema_decay and cannot resume ", averaging ? "with" : "without", " it"));
     for (size_t k = 0; k < nets.size(); ++k)
       LoadNet(*nets[k].second, architectures[k], (out / (nets[k].first + ".pt")).string());
     torch::serialize::InputArchive archive, g_archive, d_archive;
@@ -397,6 +417,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       g_adam.zero_grad();
       generator.backward();
       g_adam.step();
+      if (averaging) UpdateWeightAverage(*g_depth_shipped, *g_depth, options.ema_decay);
 
       // Discriminators, on pooled fakes.
       const torch::Tensor d_depth_loss =
@@ -427,15 +448,21 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     {
       torch::NoGradGuard no_grad;
       g_depth->eval();
+      g_depth_shipped->eval();
+      const auto predict = [&](ResnetGenerator& net, const cv::Mat3b& frame) {
+        return TensorToDepth(DenormalizeDepth(net->forward(FramesToTensor({frame}).to(device)), z_max));
+      };
       std::vector<cv::Mat3b> tiles;
       const bool have_truth = !validation.frames.empty();
       const std::vector<cv::Mat3b>& shown = have_truth ? validation.frames : real.front().frames;
-      std::vector<DepthFrameMetrics> metrics;
+      std::vector<DepthFrameMetrics> metrics, training_metrics;
       const int count = have_truth ? int(shown.size()) : std::min<int>(4, shown.size());
       for (int i = 0; i < count; ++i) {
-        const cv::Mat1f predicted =
-            TensorToDepth(DenormalizeDepth(g_depth->forward(FramesToTensor({shown[i]}).to(device)), z_max));
+        const cv::Mat1f predicted = predict(g_depth_shipped, shown[i]);
         if (have_truth) metrics.push_back(EvaluateDepthFrame(validation.depth[i], predicted, z_max, validation.masks[i]));
+        if (have_truth && averaging)  // how much the average gains over the weights being trained
+          training_metrics.push_back(
+              EvaluateDepthFrame(validation.depth[i], predict(g_depth, shown[i]), z_max, validation.masks[i]));
         if (i >= 4) continue;
         tiles.push_back(shown[i]);
         tiles.push_back(ColorizeDepth(predicted, z_max));
@@ -453,6 +480,9 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       if (have_truth) {
         report.validated = true;
         report.validation = SummarizeDepth(metrics);
+        if (averaging)
+          LogInfo(Cat("epoch ", epoch + 1, " validation RMSE: average ", report.validation.rmse_mean_mm,
+                      " mm, weights being trained ", SummarizeDepth(training_metrics).rmse_mean_mm, " mm"));
       }
       char name[32];
       std::snprintf(name, sizeof(name), "epoch_%03d.png", epoch + 1);
@@ -470,7 +500,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     // GAN training wanders from epoch to epoch: keep the G_depth that scored best on the held-out set too.
     if (report.validated && report.validation.rmse_mean_mm < best_rmse_mm) {
       best_rmse_mm = report.validation.rmse_mean_mm;
-      SaveNet(*g_depth, options.g_depth.Describe(), (out / "g_depth_best.pt").string());
+      SaveNet(*g_depth_shipped, options.g_depth.Describe(), (out / "g_depth_best.pt").string());
     }
     torch::serialize::OutputArchive archive, g_archive, d_archive;
     g_adam.save(g_archive);

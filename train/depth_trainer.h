@@ -42,6 +42,9 @@ struct DepthTrainOptions {
   int image_pool = 50;
   int pairs_per_epoch = 0;   // 0: one pair per real frame
   int validation_frames = 64;
+  // > 0: G_depth's weights are also averaged over the steps (exponential moving average with this decay per
+  // step); validation, the mosaics, g_depth.pt and g_depth_best.pt are the average. 0 = off (the paper).
+  double ema_decay = 0;
   void Check(const std::string& context = "depth config") const;
 };
 
@@ -73,8 +76,9 @@ struct DepthTrainRequest {
   int threads = 1;              // for decoding
 };
 
-// Writes OUT/g_depth.pt (as the tracker loads it, with OUT/depth.yaml), g_depth_best.pt (the epoch of lowest
-// validation RMSE, when there is a validation set), g_image.pt, d_depth.pt, d_image.pt,
+// Writes OUT/g_depth.pt (as the tracker loads it, with OUT/depth.yaml; with train.ema_decay the weight average,
+// and the weights being trained in g_depth_training.pt), g_depth_best.pt (the epoch of lowest validation RMSE,
+// when there is a validation set), g_image.pt, d_depth.pt, d_image.pt,
 // checkpoint.pt (optimisers, pools, counters), train_log.csv, train_log.png (learning curves) and
 // mosaics/epoch_NNN.png, all atomically.
 DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequest& request);

@@ -27,3 +27,4 @@ train:
   image_pool: 50
   pairs_per_epoch: 200   # ~0.4 s a pair at 128x128 on 2 CPU cores: ~20 min in all
   validation_frames: 32
+  ema_decay: 0.998       # G_depth averaged over ~500 steps: steadier than the last step (docs/performance.md)

@@ -7,6 +7,7 @@
 
 #include "core/image_io.h"
 #include "nets/checkpoint.h"
+#include "nets/depth_encoding.h"
 #include "nets/tensor_image.h"
 #include "nets/trained_models.h"
 #include "tests/train/tiny_data.h"
@@ -92,6 +93,59 @@ TEST_F(DepthTrainerTest, ResumeGivesTheSameNextStep) {
   const ResnetGenerator b = LoadTrainedDepthNet(dir_.Path("resumed"), 64, 150);
   const auto pa = a->parameters(), pb = b->parameters();
   for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
+}
+
+TEST_F(DepthTrainerTest, WeightAverageIsWhatShipsAndSurvivesAResume) {
+  const auto config = [&](int epochs, const char* decay) {
+    return DepthConfig("lite/depth.yaml",
+                       {Cat("train.epochs=", epochs), "losses.warmup_epochs=1", Cat("train.ema_decay=", decay)});
+  };
+  const auto weights = [&](const std::string& file) {
+    ResnetGenerator net(ReadDepthTrainOptions(config(1, "0.5")).g_depth);
+    LoadNet(*net, net->options().Describe(), dir_.Path(file));
+    return net->parameters();
+  };
+  const auto max_difference = [](const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+    double d = 0;
+    for (size_t i = 0; i < a.size(); ++i) d = std::max(d, (a[i] - b[i]).abs().max().item<double>());
+    return d;
+  };
+  // A decay near 0 averages over one step: the shipped net is the trained one.
+  TrainDepthNet(config(1, "1e-9"), Request("short"));
+  EXPECT_LT(max_difference(weights("short/g_depth.pt"), weights("short/g_depth_training.pt")), 1e-6);
+  // A long average lags the trained weights, is what validation scored, and resumes to the same weights.
+  const DepthTrainSummary straight = TrainDepthNet(config(2, "0.9"), Request("straight"));
+  EXPECT_GT(max_difference(weights("straight/g_depth.pt"), weights("straight/g_depth_training.pt")), 1e-4);
+  TrainDepthNet(config(1, "0.9"), Request("resumed"));
+  DepthTrainRequest resume = Request("resumed");
+  resume.resume = true;
+  TrainDepthNet(config(2, "0.9"), resume);
+  EXPECT_EQ(max_difference(weights("straight/g_depth.pt"), weights("resumed/g_depth.pt")), 0);
+  EXPECT_EQ(max_difference(weights("straight/g_depth_training.pt"), weights("resumed/g_depth_training.pt")), 0);
+  // Resuming across a change of the setting would continue from the wrong weights.
+  DepthTrainRequest resume_plain = Request("straight");
+  resume_plain.resume = true;
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config(3, "0"), resume_plain), "g_depth_training.pt", "present", "without");
+  TrainDepthNet(config(1, "0"), Request("plain"));
+  resume_plain.out_dir = dir_.Path("plain");
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config(2, "0.9"), resume_plain), "g_depth_training.pt", "missing", "with");
+  // The validation figure is the shipped net's, recomputed here from the file the tracker loads.
+  ResnetGenerator shipped = LoadTrainedDepthNet(dir_.Path("straight"), 64, 150);
+  const std::vector<FrameSequence> held_out = LoadFrameSequences(data_, 64, 1);
+  torch::NoGradGuard no_grad;
+  shipped->eval();
+  // LoadValidation's pick of 4 of the 2 x 12 frames: every 6th, frames 0 and 6 of each sequence.
+  std::vector<DepthFrameMetrics> recomputed;
+  for (int sequence : {0, 1})
+    for (int frame : {0, 6}) {
+      const cv::Mat1f truth = ReadDepthPng(Cat(held_out[sequence].path, "/depth/", FrameName(frame)));
+      const cv::Mat1f predicted = TensorToDepth(
+          DenormalizeDepth(shipped->forward(FramesToTensor({held_out[sequence].frames[frame]})), 150));
+      recomputed.push_back(EvaluateDepthFrame(truth, predicted, 150));
+    }
+  const DepthMetrics& logged = straight.epochs[1].validation;
+  ASSERT_EQ(logged.frames, 4);
+  EXPECT_NEAR(SummarizeDepth(recomputed).rmse_mean_mm, logged.rmse_mean_mm, 1e-4);
 }
 
 TEST_F(DepthTrainerTest, RealFramesNeverNeedTheirDepthOrPoses) {

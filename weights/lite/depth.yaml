@@ -26,3 +26,4 @@ train:
   image_pool: 50
   pairs_per_epoch: 200
   validation_frames: 32
+  ema_decay: 0.998
