@@ -268,10 +268,11 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   // The G_depth that is validated and shipped: the weight average when there is one.
   ResnetGenerator g_depth_shipped = averaging ? ResnetGenerator(options.g_depth) : g_depth;
   // File names: g_depth.pt is always the shipped net; checkpoint order = architectures' order.
-  std::vector<std::pair<std::string, torch::nn::Module*>> nets = {{averaging ? "g_depth_training" : "g_depth", g_depth.get()},
-                                                                  {"g_image", g_image.get()},
-                                                                  {"d_depth", d_depth.get()},
-                                                                  {"d_image", d_image.get()}};
+  std::vector<std::pair<std::string, torch::nn::Module*>> nets = {
+      {averaging ? "g_depth_training" : "g_depth", g_depth.get()},
+      {"g_image", g_image.get()},
+      {"d_depth", d_depth.get()},
+      {"d_image", d_image.get()}};
   std::vector<std::string> architectures = {options.g_depth.Describe(), options.g_image.Describe(),
                                             options.d_depth.Describe(), options.d_image.Describe()};
   if (averaging) {
