@@ -23,7 +23,12 @@ void UpdateWeightAverage(torch::nn::Module& average, const torch::nn::Module& ne
   torch::NoGradGuard no_grad;
   const std::vector<torch::Tensor> averaged = average.parameters(), current = net.parameters();
   CheckSameShapes(averaged, current, "parameters");
-  for (size_t i = 0; i < averaged.size(); ++i) averaged[i].mul_(decay).add_(current[i], 1 - decay);
+  // decay 0 copies: 0 * average would keep a NaN or inf that the destination held.
+  for (size_t i = 0; i < averaged.size(); ++i)
+    if (decay == 0)
+      averaged[i].copy_(current[i]);
+    else
+      averaged[i].mul_(decay).add_(current[i], 1 - decay);
   const std::vector<torch::Tensor> averaged_buffers = average.buffers(), buffers = net.buffers();
   CheckSameShapes(averaged_buffers, buffers, "buffers");
   for (size_t i = 0; i < buffers.size(); ++i) averaged_buffers[i].copy_(buffers[i]);

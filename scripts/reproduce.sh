@@ -62,7 +62,8 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
   esac
   # Model selection for every variant alike: one unseen airway of the protocol's style (scripts/train-lite.sh's).
   local style=patient; [ "$p" = patient ] || style=phantom
-  validation_args="--config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1 --set path.frames=200 --set dataset.seed=4242 --set dataset.style=$style $common"
+  validation_args="--config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1
+    --set path.frames=200 --set dataset.seed=4242 --set dataset.style=$style $common"
   [ "$report_only" = 1 ] && return 0
   [ -f "$dir/validation/dataset.yaml" ] || { rm -rf "$dir/validation"; "$sim" dataset $validation_args --out "$dir/validation"; }
   [ -f "$dir/train/dataset.yaml" ] || { rm -rf "$dir/train"; "$sim" dataset $train_args --out "$dir/train"; }

@@ -267,23 +267,26 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   const bool averaging = options.ema_decay > 0;
   // The G_depth that is validated and shipped: the weight average when there is one.
   ResnetGenerator g_depth_shipped = averaging ? ResnetGenerator(options.g_depth) : g_depth;
-  // File names: g_depth.pt is always the shipped net; checkpoint order = architectures' order.
-  std::vector<std::pair<std::string, torch::nn::Module*>> nets = {
-      {averaging ? "g_depth_training" : "g_depth", g_depth.get()},
-      {"g_image", g_image.get()},
-      {"d_depth", d_depth.get()},
-      {"d_image", d_image.get()}};
-  std::vector<std::string> architectures = {options.g_depth.Describe(), options.g_image.Describe(),
-                                            options.d_depth.Describe(), options.d_image.Describe()};
-  if (averaging) {
-    nets.push_back({"g_depth", g_depth_shipped.get()});
-    architectures.push_back(options.g_depth.Describe());
+  // What a checkpoint saves and a resume loads; g_depth.pt is always the shipped net.
+  struct CheckpointedNet {
+    std::string file;
+    torch::nn::Module* net;
+    std::string architecture;
+  };
+  std::vector<CheckpointedNet> nets = {
+      {averaging ? "g_depth_training.pt" : "g_depth.pt", g_depth.get(), options.g_depth.Describe()},
+      {"g_image.pt", g_image.get(), options.g_image.Describe()},
+      {"d_depth.pt", d_depth.get(), options.d_depth.Describe()},
+      {"d_image.pt", d_image.get(), options.d_image.Describe()}};
+  for (const CheckpointedNet& n : nets) {
+    InitNormal(*n.net);
+    n.net->to(device);
   }
-  for (const auto& [name, net] : nets) {
-    InitNormal(*net);
-    net->to(device);
+  if (averaging) {  // starts as the initial G_depth
+    g_depth_shipped->to(device);
+    CopyWeights(*g_depth, *g_depth_shipped);
+    nets.push_back({"g_depth.pt", g_depth_shipped.get(), options.g_depth.Describe()});
   }
-  if (averaging) CopyWeights(*g_depth, *g_depth_shipped);
   std::vector<torch::Tensor> g_parameters = g_depth->parameters(), d_parameters = d_depth->parameters();
   for (const torch::Tensor& p : g_image->parameters()) g_parameters.push_back(p);
   for (const torch::Tensor& p : d_image->parameters()) d_parameters.push_back(p);
@@ -303,8 +306,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       throw Error(Cat(training_weights.string(), averaging ? ": missing, so" : ": present, so",
                       " the run in ", out.string(), " was started ", averaging ? "without" : "with",
                       " train.ema_decay and cannot resume ", averaging ? "with" : "without", " it"));
-    for (size_t k = 0; k < nets.size(); ++k)
-      LoadNet(*nets[k].second, architectures[k], (out / (nets[k].first + ".pt")).string());
+    for (const CheckpointedNet& n : nets) LoadNet(*n.net, n.architecture, (out / n.file).string());
     torch::serialize::InputArchive archive, g_archive, d_archive;
     LoadArchive(archive, checkpoint_path);
     archive.read("g_optimizer", g_archive);
@@ -355,7 +357,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
                                             double(options.decay_epochs + 1));
     for (torch::optim::Adam* adam : {&g_adam, &d_adam})
       static_cast<torch::optim::AdamOptions&>(adam->param_groups()[0].options()).lr(lr);
-    for (const auto& [name, net] : nets) net->train();
+    for (const CheckpointedNet& n : nets) n.net->train();
     const bool warm_up = w.NeedsPoseNet() && !consistency;
     ProgressBar bar(Cat("depth epoch ", epoch + 1, "/", options.epochs, warm_up ? " (warm-up)" : ""), pair_count,
                     "pair");
@@ -496,8 +498,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     summary.epochs.push_back(report);
 
     // Checkpoint: the nets (g_depth as the tracker loads it), then optimisers, pools and counters; the log last.
-    for (size_t k = 0; k < nets.size(); ++k)
-      SaveNet(*nets[k].second, architectures[k], (out / (nets[k].first + ".pt")).string());
+    for (const CheckpointedNet& n : nets) SaveNet(*n.net, n.architecture, (out / n.file).string());
     // GAN training wanders from epoch to epoch: keep the G_depth that scored best on the held-out set too.
     if (report.validated && report.validation.rmse_mean_mm < best_rmse_mm) {
       best_rmse_mm = report.validation.rmse_mean_mm;

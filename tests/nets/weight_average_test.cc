@@ -49,6 +49,10 @@ TEST(WeightAverage, MatchesTheClosedFormOfRepeatedUpdates) {
 TEST(WeightAverage, CopyMakesTheSameOutputs) {
   torch::manual_seed(4);
   SmallNet a, b;
+  {  // whatever the destination held, a NaN included, a copy leaves none of it
+    torch::NoGradGuard no_grad;
+    for (torch::Tensor& p : b->parameters()) p.fill_(std::nan(""));
+  }
   CopyWeights(*a, *b);
   a->eval();
   b->eval();
