@@ -1,5 +1,6 @@
 #include "core/depth_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -53,13 +54,36 @@ double Ssim(const cv::Mat1f& x, const cv::Mat1f& y, const cv::Mat1f& weight) {
 }
 }  // namespace
 
+std::vector<double> DefaultDepthRangeEdges(double z_max_mm) {
+  std::vector<double> edges;
+  for (double edge : {0.0, 10.0, 20.0, 40.0, 80.0})
+    if (edge < z_max_mm) edges.push_back(edge);
+  edges.push_back(z_max_mm);
+  return edges;
+}
+
 DepthFrameMetrics EvaluateDepthFrame(const cv::Mat1f& gt_mm, const cv::Mat1f& est_mm, double z_max_mm,
-                                     const cv::Mat1b& mask) {
+                                     const cv::Mat1b& mask, const std::vector<double>& range_edges_mm) {
   if (gt_mm.size() != est_mm.size())
     throw Error(Cat("depth-eval: sizes differ (gt ", gt_mm.cols, "x", gt_mm.rows, ", estimate ", est_mm.cols, "x",
                     est_mm.rows, ")"));
   if (!mask.empty() && mask.size() != gt_mm.size()) throw Error("depth-eval: mask size differs from the depth maps");
+  if (range_edges_mm.size() == 1) throw Error("depth-eval: depth ranges need at least two edges");
   DepthFrameMetrics m;
+  for (size_t k = 0; k + 1 < range_edges_mm.size(); ++k) {
+    if (!(range_edges_mm[k] < range_edges_mm[k + 1]))
+      throw Error(Cat("depth-eval: depth range edges must increase (", range_edges_mm[k], " then ",
+                      range_edges_mm[k + 1], ")"));
+    m.ranges.emplace_back();
+    m.ranges.back().from_mm = range_edges_mm[k];
+    m.ranges.back().to_mm = range_edges_mm[k + 1];
+  }
+  const auto range_of = [&](double z) -> DepthRangeError* {
+    if (m.ranges.empty() || z < m.ranges.front().from_mm || z > m.ranges.back().to_mm) return nullptr;
+    const auto after = std::upper_bound(range_edges_mm.begin(), range_edges_mm.end(), z);
+    const size_t k = std::min<size_t>(after - range_edges_mm.begin() - 1, m.ranges.size() - 1);
+    return &m.ranges[k];
+  };
   cv::Mat1f gt = cv::min(gt_mm, float(z_max_mm)), est = cv::min(cv::max(est_mm, 0.0f), float(z_max_mm));
   cv::Mat1f weight(gt.size(), 0.0f);
   double abs_sum = 0, sq_sum = 0, gt_sum = 0, est_sum = 0;
@@ -73,6 +97,12 @@ DepthFrameMetrics EvaluateDepthFrame(const cv::Mat1f& gt_mm, const cv::Mat1f& es
       gt_sum += gt(v, u);
       est_sum += est(v, u);
       ++m.valid_pixels;
+      if (DepthRangeError* range = range_of(gt(v, u))) {
+        ++range->pixels;
+        range->error_sum_mm += d;
+        range->abs_error_sum_mm += std::abs(d);
+        range->ratio_sum += est(v, u) / gt(v, u);
+      }
     }
   if (m.valid_pixels == 0) return m;
   m.mae_mm = abs_sum / m.valid_pixels;
@@ -90,6 +120,20 @@ DepthMetrics SummarizeDepth(const std::vector<DepthFrameMetrics>& frames) {
   s.per_frame = frames;
   s.frames = static_cast<int>(frames.size());
   if (frames.empty()) return s;
+  s.ranges = frames.front().ranges;
+  for (size_t i = 1; i < frames.size(); ++i) {
+    if (frames[i].ranges.size() != s.ranges.size()) throw Error("depth-eval: frames broken down by different ranges");
+    for (size_t k = 0; k < s.ranges.size(); ++k) {
+      const DepthRangeError& add = frames[i].ranges[k];
+      DepthRangeError& sum = s.ranges[k];
+      if (add.from_mm != sum.from_mm || add.to_mm != sum.to_mm)
+        throw Error("depth-eval: frames broken down by different ranges");
+      sum.pixels += add.pixels;
+      sum.error_sum_mm += add.error_sum_mm;
+      sum.abs_error_sum_mm += add.abs_error_sum_mm;
+      sum.ratio_sum += add.ratio_sum;
+    }
+  }
   const auto stats = [&](double DepthFrameMetrics::*field, double* mean, double* stddev) {
     double sum = 0, sq = 0;
     for (const auto& f : frames) sum += f.*field;
@@ -112,7 +156,14 @@ std::string DepthMetrics::Table() const {
                 "RMSE (mm)     %.3f +- %.3f\nscale drift   %.3f +- %.3f\n",
                 frames, ssim_mean, ncc_mean, mae_mean_mm, mae_std_mm, rmse_mean_mm, rmse_std_mm, scale_drift_mean,
                 scale_drift_std);
-  return buffer;
+  std::string table = buffer;
+  if (!ranges.empty()) table += "by true depth (mm)  pixels     mean error (mm)  mean |error| (mm)  est / true\n";
+  for (const DepthRangeError& r : ranges) {
+    std::snprintf(buffer, sizeof(buffer), "%6.1f - %6.1f     %-10ld %+15.2f  %17.2f  %10.3f\n", r.from_mm, r.to_mm,
+                  r.pixels, r.MeanErrorMm(), r.MeanAbsErrorMm(), r.MeanRatio());
+    table += buffer;
+  }
+  return table;
 }
 
 std::string DepthMetrics::Json() const {
@@ -121,7 +172,15 @@ std::string DepthMetrics::Json() const {
   out << "{\n  \"frames\": " << frames << ",\n  \"ssim\": " << ssim_mean << ",\n  \"ncc\": " << ncc_mean
       << ",\n  \"mae_mm\": " << mae_mean_mm << ",\n  \"mae_std_mm\": " << mae_std_mm << ",\n  \"rmse_mm\": " << rmse_mean_mm
       << ",\n  \"rmse_std_mm\": " << rmse_std_mm << ",\n  \"scale_drift\": " << scale_drift_mean
-      << ",\n  \"scale_drift_std\": " << scale_drift_std << "\n}\n";
+      << ",\n  \"scale_drift_std\": " << scale_drift_std << ",\n  \"by_true_depth\": [";
+  // Key names unlike the summary's: scripts read those with a line-wise match.
+  for (size_t k = 0; k < ranges.size(); ++k) {
+    const DepthRangeError& r = ranges[k];
+    out << (k ? "," : "") << "\n    {\"from_mm\": " << r.from_mm << ", \"to_mm\": " << r.to_mm << ", \"pixels\": " << r.pixels
+        << ", \"mean_error_mm\": " << r.MeanErrorMm() << ", \"mean_abs_error_mm\": " << r.MeanAbsErrorMm()
+        << ", \"est_over_true\": " << r.MeanRatio() << "}";
+  }
+  out << (ranges.empty() ? "]\n}\n" : "\n  ]\n}\n");
   return out.str();
 }
 

@@ -139,19 +139,24 @@ int main(int argc, char** argv) {
     if (!eval_out.empty()) ddvnb::WriteFileAtomically(eval_out, metrics.Json());
   });
 
-  auto* depth_eval = app.add_subcommand("depth-eval", "MAE, RMSE, NCC, SSIM and scale drift of depth maps");
+  auto* depth_eval = app.add_subcommand("depth-eval", "MAE, RMSE, NCC, SSIM and scale drift of depth maps, and the "
+                                                     "error by range of true depth");
   ddvnb::ConfigFlags depth_eval_config;
   std::string gt_dir, est_dir, depth_eval_out;
+  std::vector<double> range_edges_mm;
   depth_eval->add_option("--gt", gt_dir, "Ground-truth depth folder")->required();
   depth_eval->add_option("--est", est_dir, "Estimated depth folder")->required();
   ddvnb::AddConfigFlags(depth_eval, &depth_eval_config, /*required=*/false);
   depth_eval->add_option("--out", depth_eval_out, "JSON report");
+  depth_eval->add_option("--range-edges", range_edges_mm,
+                         "Increasing true-depth edges (mm) of the error breakdown (default: 0 10 20 40 80 z_max)");
   depth_eval->callback([&] {
     double z_max_mm = 150;
     if (!depth_eval_config.path.empty()) {
       const ddvnb::ConfigReader config = depth_eval_config.Read();
       z_max_mm = config.Get<double>("z_max_mm");
     }
+    if (range_edges_mm.empty()) range_edges_mm = ddvnb::DefaultDepthRangeEdges(z_max_mm);
     const std::vector<std::string> gt_files = ddvnb::ListFrames(gt_dir), est_files = ddvnb::ListFrames(est_dir);
     if (gt_files.size() != est_files.size())
       throw ddvnb::Error(ddvnb::Cat(est_dir, ": ", est_files.size(), " depth maps but ", gt_dir, " has ", gt_files.size()));
@@ -164,7 +169,7 @@ int main(int argc, char** argv) {
                                         ", neither the truth's size nor a square net input"));
         gt_depth = ddvnb::CenterSquareResize(gt_depth, est_depth.cols, cv::INTER_NEAREST);
       }
-      frames.push_back(ddvnb::EvaluateDepthFrame(gt_depth, est_depth, z_max_mm));
+      frames.push_back(ddvnb::EvaluateDepthFrame(gt_depth, est_depth, z_max_mm, cv::Mat1b(), range_edges_mm));
     }
     const ddvnb::DepthMetrics metrics = ddvnb::SummarizeDepth(frames);
     std::cout << metrics.Table();

@@ -128,6 +128,12 @@ track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq
     { echo "reproduce.sh: evaluating $out.txt failed" >&2; exit 1; }
 }
 
+ratio_of() {  # FROM_MM FILES... -> mean est / true over the depth-eval range starting at FROM_MM
+  local from=$1; shift
+  for f in "$@"; do sed -n "s/.*\"from_mm\": $from,.*\"est_over_true\": \([-0-9.e+naif]*\)}.*/\1/p" "$f"; done |
+    awk '{s += $1; n++} END {printf "%.2f", n ? s / n : 0}'
+}
+
 mean_of() {  # FILES... KEY -> mean
   local key=${*: -1}
   for f in "${@:1:$#-1}"; do json "$f" "$key"; done | awk '{s += $1; n++} END {printf "%.2f", n ? s / n : 0}'
@@ -157,8 +163,8 @@ for p in $protocols; do
     echo
     echo "### Depth (paper Table II)"
     echo
-    echo "| method | SSIM | NCC | MAE (mm) | RMSE (mm) | scale drift |"
-    echo "|---|---|---|---|---|---|"
+    echo "| method | SSIM | NCC | MAE (mm) | RMSE (mm) | scale drift | est / true, 40-80 mm | est / true, >= 80 mm |"
+    echo "|---|---|---|---|---|---|---|---|"
   } >> "$work/results.md"
   for v in $variants; do
     reports=()
@@ -166,16 +172,20 @@ for p in $protocols; do
       for seq in "${seqs[@]}"; do
         id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
         est="$work/$p/depth/$v/$id"
-        if [ ! -f "$est.json" ] && [ "$report_only" != 1 ]; then
+        if [ ! -d "$est" ] && [ "$report_only" != 1 ]; then
           "$infer" depth --models "$models" --frames "$seq/rgb" --out "$est" >/dev/null 2>&1
+        fi
+        # Evaluated again when the report predates a metric (the depth maps are what costs).
+        if [ -d "$est" ] && ! grep -q by_true_depth "$est.json" 2>/dev/null; then
           "$infer" depth-eval --config "$models/depth.yaml" --gt "$seq/depth" --est "$est" --out "$est.json" >/dev/null
         fi
         [ -f "$est.json" ] && reports+=("$est.json")
       done
     fi
-    if [ ${#reports[@]} -eq 0 ] || [ ${#reports[@]} -lt ${#seqs[@]} ]; then not_run "$v" 5 >> "$work/results.md"; continue; fi
+    if [ ${#reports[@]} -eq 0 ] || [ ${#reports[@]} -lt ${#seqs[@]} ]; then not_run "$v" 7 >> "$work/results.md"; continue; fi
     echo "| $v | $(mean_of "${reports[@]}" ssim) | $(mean_of "${reports[@]}" ncc) | $(mean_of "${reports[@]}" mae_mm) |" \
-         "$(mean_of "${reports[@]}" rmse_mm) | $(mean_of "${reports[@]}" scale_drift) |" >> "$work/results.md"
+         "$(mean_of "${reports[@]}" rmse_mm) | $(mean_of "${reports[@]}" scale_drift) |" \
+         "$(ratio_of 40 "${reports[@]}") | $(ratio_of 80 "${reports[@]}") |" >> "$work/results.md"
   done
   {
     echo

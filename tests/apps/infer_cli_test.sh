@@ -40,6 +40,11 @@ track=(track --config "$config" --set image_size=64 --airway "$work/airway/airwa
 "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --config "$config" --out "$work/depth.json" >"$work/table" 2>/dev/null ||
   fail "depth-eval"
 grep -q '"mae_mm": 0' "$work/depth.json" || fail "depth-eval json: $(cat "$work/depth.json")"
+# The breakdown by true depth: every range the edges ask for, each with est / true = 1 against itself.
+"$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --range-edges 0 20 1000 --out "$work/ranges.json" \
+  >/dev/null 2>&1 || fail "depth-eval --range-edges"
+[ "$(grep -c '"est_over_true": 1}' "$work/ranges.json")" -eq 2 ] || fail "depth-eval ranges: $(cat "$work/ranges.json")"
+expect_error "must increase" -- "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --range-edges 0 40 20
 mkdir -p "$work/fewer" && cp "$work/seq/depth/000000.png" "$work/fewer/"
 expect_error fewer "1 depth maps" -- "$infer" depth-eval --gt "$work/seq/depth" --est "$work/fewer"
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/error.h"
+
 namespace ddvnb {
 namespace {
 
@@ -56,6 +58,65 @@ TEST(DepthMetrics, MaskedNccAgainstTheFormula) {
   }
   EXPECT_NEAR(MaskedNcc(a, b, cv::Mat1b(), 4), cov / std::sqrt(va * vb), 1e-9);
   EXPECT_EQ(MaskedNcc(a, cv::Mat1f(4, 4, 3.0f), cv::Mat1b(), 4), 0.0);  // constant: no correlation defined
+}
+
+TEST(DepthMetrics, ErrorByTrueDepthRange) {
+  // Truth 10..101 mm; the estimate is 1 mm deep below 40 mm and half the truth from 40 mm on.
+  const cv::Mat1f gt = Ramp(4, 46, 10);  // 10 + u + 2 v
+  cv::Mat1f est = gt.clone();
+  for (float& z : est) z = z < 40 ? z + 1 : z / 2;
+  const DepthFrameMetrics m = EvaluateDepthFrame(gt, est, 150, cv::Mat1b(), {0, 10, 40, 150});
+  ASSERT_EQ(m.ranges.size(), 3u);
+  EXPECT_EQ(m.ranges[0].pixels, 0);
+  EXPECT_EQ(m.ranges[0].MeanRatio(), 0);  // empty ranges report 0, not NaN
+  // A naive count and mean of the far half, against the breakdown.
+  long near = 0, far = 0;
+  double far_sum = 0, near_ratio = 0;
+  for (float z : gt) {
+    if (z < 40) ++near, near_ratio += (z + 1) / z;
+    else ++far, far_sum += z;
+  }
+  EXPECT_EQ(m.ranges[1].pixels, near);
+  EXPECT_EQ(m.ranges[2].pixels, far);
+  EXPECT_EQ(near + far, m.valid_pixels);
+  EXPECT_NEAR(m.ranges[1].MeanErrorMm(), 1, 1e-5);
+  EXPECT_NEAR(m.ranges[1].MeanRatio(), near_ratio / near, 1e-6);
+  EXPECT_NEAR(m.ranges[2].MeanRatio(), 0.5, 1e-6);
+  EXPECT_NEAR(m.ranges[2].MeanErrorMm(), -far_sum / far / 2, 1e-4);
+  EXPECT_NEAR(m.ranges[2].MeanAbsErrorMm(), far_sum / far / 2, 1e-4);
+  // Truth at z_max (clamped) falls in the last range, which includes its upper edge.
+  cv::Mat1f deep(2, 2, 400.0f);
+  EXPECT_EQ(EvaluateDepthFrame(deep, deep, 150, cv::Mat1b(), {0, 80, 150}).ranges[1].pixels, 4);
+  EXPECT_THROW(EvaluateDepthFrame(gt, est, 150, cv::Mat1b(), {0, 40, 40}), Error);
+  EXPECT_THROW(EvaluateDepthFrame(gt, est, 150, cv::Mat1b(), {10}), Error);
+  EXPECT_TRUE(EvaluateDepthFrame(gt, est, 150).ranges.empty());
+}
+
+TEST(DepthMetrics, RangesSumOverFramesByPixel) {
+  const std::vector<double> edges = DefaultDepthRangeEdges(150);
+  EXPECT_EQ(edges, (std::vector<double>{0, 10, 20, 40, 80, 150}));
+  EXPECT_EQ(DefaultDepthRangeEdges(30), (std::vector<double>{0, 10, 20, 30}));
+  // Frame a: 4 pixels 2 mm deep at 50 mm; frame b: 12 pixels 2 mm shallow at 60 mm. Pixel-weighted mean: -1.
+  const cv::Mat1f a(2, 2, 50.0f), b(3, 4, 60.0f);
+  const DepthMetrics s = SummarizeDepth({EvaluateDepthFrame(a, a + 2, 150, cv::Mat1b(), edges),
+                                         EvaluateDepthFrame(b, b - 2, 150, cv::Mat1b(), edges)});
+  ASSERT_EQ(s.ranges.size(), 5u);
+  EXPECT_EQ(s.ranges[3].pixels, 16);
+  EXPECT_NEAR(s.ranges[3].MeanErrorMm(), (4 * 2.0 - 12 * 2.0) / 16, 1e-6);
+  EXPECT_NEAR(s.ranges[3].MeanAbsErrorMm(), 2, 1e-6);
+  EXPECT_THROW(SummarizeDepth({EvaluateDepthFrame(a, a, 150, cv::Mat1b(), edges), EvaluateDepthFrame(a, a, 150)}),
+               Error);
+  // The JSON keeps the summary keys once each (scripts read them line by line) and lists every range.
+  const std::string json = s.Json();
+  const auto count = [&](const std::string& key) {
+    size_t n = 0;
+    for (size_t at = json.find(key); at != std::string::npos; at = json.find(key, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("\"mae_mm\":"), 1u);
+  EXPECT_EQ(count("\"rmse_mm\":"), 1u);
+  EXPECT_EQ(count("\"from_mm\":"), 5u);
+  EXPECT_NE(s.Table().find("est / true"), std::string::npos);
 }
 
 }  // namespace
