@@ -128,15 +128,18 @@ track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq
     { echo "reproduce.sh: evaluating $out.txt failed" >&2; exit 1; }
 }
 
+average() {  # [DECIMALS]: the mean of the numbers on stdin, one a line (0 when none)
+  awk -v d="${1:-2}" '{s += $1; n++} END {printf "%." d "f", n ? s / n : 0}'
+}
+
 ratio_of() {  # FROM_MM FILES... -> mean est / true over the depth-eval range starting at FROM_MM
   local from=$1; shift
-  for f in "$@"; do sed -n "s/.*\"from_mm\": $from,.*\"est_over_true\": \([-0-9.e+naif]*\)}.*/\1/p" "$f"; done |
-    awk '{s += $1; n++} END {printf "%.2f", n ? s / n : 0}'
+  for f in "$@"; do sed -n "s/.*\"from_mm\": $from,.*\"est_over_true\": \([-0-9.e+naif]*\)}.*/\1/p" "$f"; done | average
 }
 
 mean_of() {  # FILES... KEY -> mean
   local key=${*: -1}
-  for f in "${@:1:$#-1}"; do json "$f" "$key"; done | awk '{s += $1; n++} END {printf "%.2f", n ? s / n : 0}'
+  for f in "${@:1:$#-1}"; do json "$f" "$key"; done | average
 }
 
 {
@@ -216,7 +219,7 @@ for p in $protocols; do
     done
     if [ ${#runs[@]} -eq 0 ] || [ ${#runs[@]} -lt ${#seqs[@]} ]; then not_run "$label" 7 >> "$work/results.md"; continue; fi
     runs=("${runs[@]/#/$work/$p/runs/$name/}")
-    hz=$(cat "${runs[@]/%/.hz}" | awk '{s += $1; n++} END {printf "%.1f", n ? s / n : 0}')
+    hz=$(cat "${runs[@]/%/.hz}" | average 1)
     runs=("${runs[@]/%/.json}")
     echo "| $label | $(mean_of "${runs[@]}" ate_mean_mm) | $(mean_of "${runs[@]}" sr5_percent) |" \
          "$(mean_of "${runs[@]}" sr10_percent) | $(mean_of "${runs[@]}" rotation_mean_deg) |" \
