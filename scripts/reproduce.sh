@@ -34,6 +34,7 @@ cmake --build "$build" -j "$(nproc)" >&2
 sim="$build/sim/ddvnb-sim"
 train="$build/train/ddvnb-train"
 infer="$build/infer/ddvnb-infer"
+source scripts/datasets.sh
 [ -f weights/lite/pose_net.pt ] || { echo "reproduce.sh: weights/lite/pose_net.pt missing (scripts/train-lite.sh)"; exit 2; }
 mkdir -p "$work"
 json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\).*/\1/p" "$1"; }
@@ -64,10 +65,22 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
   local style=patient; [ "$p" = patient ] || style=phantom
   validation_args="--config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1
     --set path.frames=200 --set dataset.seed=4242 --set dataset.style=$style $common"
-  [ "$report_only" = 1 ] && return 0
-  [ -f "$dir/validation/dataset.yaml" ] || { rm -rf "$dir/validation"; "$sim" dataset $validation_args --out "$dir/validation"; }
-  [ -f "$dir/train/dataset.yaml" ] || { rm -rf "$dir/train"; "$sim" dataset $train_args --out "$dir/train"; }
-  [ -f "$dir/test/dataset.yaml" ] || { rm -rf "$dir/test"; "$sim" dataset $test_args --out "$dir/test"; }
+  if [ "$report_only" != 1 ]; then
+    [ -f "$dir/validation/dataset.yaml" ] || { rm -rf "$dir/validation"; "$sim" dataset $validation_args --out "$dir/validation"; }
+    [ -f "$dir/train/dataset.yaml" ] || { rm -rf "$dir/train"; "$sim" dataset $train_args --out "$dir/train"; }
+    [ -f "$dir/test/dataset.yaml" ] || { rm -rf "$dir/test"; "$sim" dataset $test_args --out "$dir/test"; }
+  fi
+  # Outputs from an older simulator are never trained on or tested again; a report of them says so.
+  stale=""
+  local d
+  for d in validation train test; do
+    [ -f "$dir/$d/dataset.yaml" ] && stale=$(dataset_staleness "$sim" "$dir/$d") && [ -n "$stale" ] && break
+  done
+  if [ -n "$stale" ] && [ "$report_only" != 1 ]; then
+    echo "reproduce.sh: $stale: move $dir away to run $p again (REPORT_ONLY=1 reports it as it is)" >&2
+    exit 2
+  fi
+  return 0
 }
 
 shipped() { [ "$1" = patient ] && [ "$2" = ours ] && [ -f weights/lite/g_depth.pt ]; }  # PROTOCOL VARIANT
@@ -164,6 +177,7 @@ for p in $protocols; do
     echo
     echo "## Protocol: $p"
     echo
+    [ -z "$stale" ] || { echo "**Stale:** $stale; its tables are from that simulator."; echo; }
     echo "### Depth (paper Table II)"
     echo
     echo "| method | SSIM | NCC | MAE (mm) | RMSE (mm) | scale drift | est / true, 40-80 mm | est / true, >= 80 mm |"

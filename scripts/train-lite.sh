@@ -12,6 +12,7 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)"
 sim="$build/sim/ddvnb-sim"
 train="$build/train/ddvnb-train"
+source scripts/datasets.sh
 mkdir -p "$work"
 
 if [ ! -f "$work/train/dataset.yaml" ]; then
@@ -26,6 +27,12 @@ if [ ! -f "$work/validation/dataset.yaml" ]; then
   "$sim" dataset --config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1 \
     --set path.frames=200 --set dataset.seed=4242 --set dataset.image_size=128 --out "$work/validation"
 fi
+
+# Nets trained on an older simulator's data are not extended with a newer one's.
+for data in "$work/train" "$work/validation"; do
+  stale=$(dataset_staleness "$sim" "$data")
+  [ -z "$stale" ] || { echo "train-lite.sh: $stale: move $work away (its nets were trained on it) or pass another WORK_DIR" >&2; exit 2; }
+done
 
 # A finished run is extended (or left alone) with --resume; a fresh one starts when there is no checkpoint.
 resume_flag() { [ -f "$1/checkpoint.pt" ] && echo --resume || true; }

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   const int threads = ddvnb::ConfigureThreads();
   CLI::App app("Virtual bronchoscopy simulator: airways, paths, renderers, datasets", "ddvnb-sim");
   app.require_subcommand(1);
+  // The version the datasets record (generator_version): scripts compare the two before they reuse a dataset.
+  app.set_version_flag("--version", ddvnb::kGeneratorVersion, "Print the generator version datasets record, and exit");
 
   auto* airway = app.add_subcommand("airway", "Make an airway model: DIR/airway.ply + DIR/centerline.yaml");
   int64_t airway_seed = 0;

@@ -160,9 +160,11 @@ cv::Mat3b ShadeFrame(const SurfaceView& surface, const Camera& camera, const Eig
         const double ring = m.ring_contrast * RingStrength(p, rings, m.ring_pitch_mm);
         albedo = albedo * float(1 - ring) + m.ring_rgb * float(ring);
       }
-      // Light at the camera: diffuse + Blinn-Phong with the half vector along the view ray, both 1/d^2.
+      // Light at the camera: diffuse + Blinn-Phong with the half vector along the view ray, all 1/d^2. The
+      // ambient (inter-reflected) light comes from the same source, so it falls off too: a constant floor would
+      // make every far wall equally bright and take away the frame's only cue to the depth of the far lumen.
       const double falloff = (kReferenceMm * kReferenceMm) / (distance * distance);
-      const double diffuse = m.ambient + cos_theta * falloff;
+      const double diffuse = (m.ambient + cos_theta) * falloff;
       const double specular = m.specular * std::pow(cos_theta, m.shininess) * falloff;
       cv::Vec3f color = albedo * float(diffuse) + cv::Vec3f::all(float(specular));
       linear(v, u) = color;

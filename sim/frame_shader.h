@@ -26,7 +26,7 @@ struct Material {
   double ring_contrast = 0.3;     // 0 = no rings
   double ring_pitch_mm = 4;
   double specular = 0.4, shininess = 20;
-  double ambient = 0.03;
+  double ambient = 0.03;          // inter-reflected light, orientation-free, falling off with distance
   double vignetting = 0.35;       // brightness loss at the image corner
   double noise_sigma = 0.01;      // additive sensor noise, fraction of full scale
   double blur_sigma_px = 0;       // at 256 px; scaled with the image

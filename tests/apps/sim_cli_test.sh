@@ -22,6 +22,11 @@ for f in seq/rgb/000004.png seq/depth/000004.png seq/poses.txt seq/timestamps.tx
   [ -f "$work/$f" ] || fail "missing $f"
 done
 [ "$(grep -vc '^#' "$work/poses.txt")" -eq 5 ] || fail "path has not 5 poses"
+# A dataset records the version --version prints (what the scripts compare before they reuse one).
+"$sim" dataset --config "$work/sim.yaml" --out "$work/data" 2>/dev/null || fail "dataset"
+version=$("$sim" --version) || fail "--version"
+[ -n "$version" ] && grep -qxF "generator_version: $version" "$work/data/dataset.yaml" ||
+  fail "--version '$version' is not the dataset's generator_version"
 
 # Bad inputs.
 printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n' >"$work/no_faces.ply"

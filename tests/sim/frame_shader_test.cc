@@ -46,6 +46,29 @@ TEST(FrameShader, LightFallsOffWithDistanceAndAngle) {
   EXPECT_GT(frame(15, 15)[2], frame(15, 15)[1]);
 }
 
+TEST(FrameShader, AmbientLightFallsOffWithDistanceToo) {
+  // Walls seen edge-on (normal across the ray) get no direct light, only the ambient: the left half at 10 mm,
+  // the right half at 30 mm. The inter-reflected light comes from the scope's own light, so it falls with 1/d^2
+  // like the rest: in linear light the far half is 9x darker (a constant floor would make both halves equal).
+  const Camera camera = Camera32();
+  SurfaceView view;
+  view.depth_mm = cv::Mat1f(32, 32);
+  view.normal_cam = cv::Mat3f(32, 32);
+  for (int v = 0; v < 32; ++v)
+    for (int u = 0; u < 32; ++u) {
+      view.depth_mm(v, u) = u < 16 ? 10.0f : 30.0f;
+      const Eigen::Vector3d across = camera.Ray({double(u), double(v)}).cross(Eigen::Vector3d::UnitY()).normalized();
+      view.normal_cam(v, u) = cv::Vec3f(float(across.x()), float(across.y()), float(across.z()));
+    }
+  Material m = Plain();
+  m.ambient = 0.05;
+  const cv::Mat3b frame = ShadeFrame(view, camera, Eigen::Isometry3d::Identity(), m, {}, 0);
+  // Pixels 8 and 23 sit symmetrically about cx = 15.5: the same ray length, so only z differs.
+  const auto linear = [&](int u) { return std::pow(frame(15, u)[2] / 255.0, 2.2); };
+  ASSERT_GT(frame(15, 23)[2], 20);  // far enough from black for the quantisation to stay small
+  EXPECT_NEAR(linear(8) / linear(23), 9.0, 0.5);
+}
+
 TEST(FrameShader, InvalidDepthIsBlackAndNoiseIsSeeded) {
   SurfaceView view = Wall(15);
   view.depth_mm(3, 4) = 0;
