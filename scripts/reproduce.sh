@@ -16,8 +16,10 @@
 #   REPORT_ONLY=1  train, simulate and track nothing: write the tables from what earlier runs left in WORK_DIR,
 #              with "not run" where a variant or protocol has not been run
 # The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
-# protocol's "ours" is weights/lite's depth net when weights/lite exists. Every variant is tested at its epoch of
-# lowest RMSE on one unseen validation airway (seed 4242, the protocol's style), as weights/lite is chosen.
+# protocol's "ours" is weights/lite's depth net when weights/lite was trained on this simulator version
+# (weights/lite/generator_version; otherwise it is trained like the other variants). Every variant is tested at
+# its epoch of lowest RMSE on one unseen validation airway (seed 4242, the protocol's style), as weights/lite is
+# chosen.
 # Every training step resumes.
 # Cost on 2 CPU cores: ~22 min per depth-net variant and protocol (JOBS=1), ~10 s per tracked sequence.
 set -euo pipefail
@@ -83,7 +85,11 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
   return 0
 }
 
-shipped() { [ "$1" = patient ] && [ "$2" = ours ] && [ -f weights/lite/g_depth.pt ]; }  # PROTOCOL VARIANT
+# The patient "ours" is weights/lite's depth net, when it was trained on frames of this simulator version.
+shipped() {  # PROTOCOL VARIANT
+  [ "$1" = patient ] && [ "$2" = ours ] && [ -f weights/lite/g_depth.pt ] &&
+    [ "$(cat weights/lite/generator_version 2>/dev/null)" = "$("$sim" --version)" ]
+}
 
 find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
   local p=$1 v=$2 dir="$work/$1/models/$2"

@@ -55,4 +55,6 @@ cp "$work/pose/train_log.png" weights/lite/pose_train_log.png
 cp "$work/depth/train_log.png" weights/lite/depth_train_log.png
 last=$(ls "$work/depth/mosaics" | tail -1)
 cp "$work/depth/mosaics/$last" weights/lite/depth_mosaic.png
+# The simulator the nets were trained on (reproduce.sh uses these weights only with data of the same version).
+sed -n 's/^generator_version: //p' "$work/train/dataset.yaml" > weights/lite/generator_version
 ls -l weights/lite

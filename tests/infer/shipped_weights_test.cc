@@ -107,5 +107,13 @@ TEST_F(ShippedWeightsTest, EgoMotionNetBeatsNoMotion) {
   EXPECT_LT(net_error / pairs, motion / pairs) << "mean translation error vs mean motion, mm, frames 5 apart";
 }
 
+// A simulator change (other airways, paths or shading) must come with weights retrained on its frames: the guard
+// above simulates with this build, and reproduce.sh uses the weights only on data of the version they record.
+TEST(ShippedWeights, TrainedOnThisSimulatorVersion) {
+  std::string recorded = ReadFile(kWeights + "/generator_version");
+  recorded.erase(recorded.find_last_not_of("\n") + 1);
+  EXPECT_EQ(recorded, kGeneratorVersion) << "weights/lite/generator_version: retrain with scripts/train-lite.sh";
+}
+
 }  // namespace
 }  // namespace ddvnb
