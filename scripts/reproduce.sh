@@ -37,6 +37,7 @@ sim="$build/sim/ddvnb-sim"
 train="$build/train/ddvnb-train"
 infer="$build/infer/ddvnb-infer"
 source scripts/datasets.sh
+sim_version=$("$sim" --version)
 [ -f weights/lite/pose_net.pt ] || { echo "reproduce.sh: weights/lite/pose_net.pt missing (scripts/train-lite.sh)"; exit 2; }
 mkdir -p "$work"
 json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\).*/\1/p" "$1"; }
@@ -67,28 +68,27 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
   local style=patient; [ "$p" = patient ] || style=phantom
   validation_args="--config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1
     --set path.frames=200 --set dataset.seed=4242 --set dataset.style=$style $common"
-  if [ "$report_only" != 1 ]; then
-    [ -f "$dir/validation/dataset.yaml" ] || { rm -rf "$dir/validation"; "$sim" dataset $validation_args --out "$dir/validation"; }
-    [ -f "$dir/train/dataset.yaml" ] || { rm -rf "$dir/train"; "$sim" dataset $train_args --out "$dir/train"; }
-    [ -f "$dir/test/dataset.yaml" ] || { rm -rf "$dir/test"; "$sim" dataset $test_args --out "$dir/test"; }
-  fi
-  # Outputs from an older simulator are never trained on or tested again; a report of them says so.
+  # Outputs from an older simulator are never trained on or tested again (checked before anything is added to
+  # them); a report of them says so.
   stale=""
   local d
   for d in validation train test; do
-    [ -f "$dir/$d/dataset.yaml" ] && stale=$(dataset_staleness "$sim" "$dir/$d") && [ -n "$stale" ] && break
+    [ -f "$dir/$d/dataset.yaml" ] && stale=$(dataset_staleness "$sim_version" "$dir/$d") && [ -n "$stale" ] && break
   done
-  if [ -n "$stale" ] && [ "$report_only" != 1 ]; then
+  [ "$report_only" = 1 ] && return 0
+  if [ -n "$stale" ]; then
     echo "reproduce.sh: $stale: move $dir away to run $p again (REPORT_ONLY=1 reports it as it is)" >&2
     exit 2
   fi
-  return 0
+  [ -f "$dir/validation/dataset.yaml" ] || { rm -rf "$dir/validation"; "$sim" dataset $validation_args --out "$dir/validation"; }
+  [ -f "$dir/train/dataset.yaml" ] || { rm -rf "$dir/train"; "$sim" dataset $train_args --out "$dir/train"; }
+  [ -f "$dir/test/dataset.yaml" ] || { rm -rf "$dir/test"; "$sim" dataset $test_args --out "$dir/test"; }
 }
 
 # The patient "ours" is weights/lite's depth net, when it was trained on frames of this simulator version.
 shipped() {  # PROTOCOL VARIANT
   [ "$1" = patient ] && [ "$2" = ours ] && [ -f weights/lite/g_depth.pt ] &&
-    [ "$(cat weights/lite/generator_version 2>/dev/null)" = "$("$sim" --version)" ]
+    [ "$(cat weights/lite/generator_version 2>/dev/null)" = "$sim_version" ]
 }
 
 find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.pt, pose.yaml, pose_net.pt

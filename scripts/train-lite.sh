@@ -30,7 +30,7 @@ fi
 
 # Nets trained on an older simulator's data are not extended with a newer one's.
 for data in "$work/train" "$work/validation"; do
-  stale=$(dataset_staleness "$sim" "$data")
+  stale=$(dataset_staleness "$("$sim" --version)" "$data")
   [ -z "$stale" ] || { echo "train-lite.sh: $stale: move $work away (its nets were trained on it) or pass another WORK_DIR" >&2; exit 2; }
 done
 
@@ -56,5 +56,5 @@ cp "$work/depth/train_log.png" weights/lite/depth_train_log.png
 last=$(ls "$work/depth/mosaics" | tail -1)
 cp "$work/depth/mosaics/$last" weights/lite/depth_mosaic.png
 # The simulator the nets were trained on (reproduce.sh uses these weights only with data of the same version).
-sed -n 's/^generator_version: //p' "$work/train/dataset.yaml" > weights/lite/generator_version
+dataset_version "$work/train" > weights/lite/generator_version
 ls -l weights/lite
