@@ -29,6 +29,7 @@
 #include "nets/weight_average.h"
 #include "train/depth_sequences.h"
 #include "train/frame_sequences.h"
+#include "train/training_data.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
@@ -260,6 +261,11 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     real_masks.push_back(s.mask.empty() ? torch::ones({1, options.image_size, options.image_size})
                                         : DepthToTensor({cv::Mat1f(s.mask) / 255.0f})[0]);
   }
+  std::vector<TrainingDataSource> data = {{"real", request.real_root, real_frames},
+                                          {"virtual", request.virtual_root, virtual_offsets.back()}};
+  if (!request.validation_root.empty())
+    data.push_back({"validation", request.validation_root, static_cast<int64_t>(validation.frames.size())});
+  RecordTrainingData(request.out_dir, data, request.resume);
 
   torch::manual_seed(options.seed);
   ResnetGenerator g_depth(options.g_depth), g_image(options.g_image);

@@ -19,6 +19,7 @@
 #include "nets/net_config.h"
 #include "nets/tensor_image.h"
 #include "train/depth_sequences.h"
+#include "train/training_data.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
@@ -133,6 +134,9 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& dat
     for (int a = 0; a + 5 < static_cast<int>(sequences[s].depth.size()); a += 5) validation.push_back({s, a, a + 5});
   int64_t training_frames = 0;
   for (int s = 0; s < training; ++s) training_frames += static_cast<int64_t>(sequences[s].depth.size());
+  int64_t frames = 0;
+  for (const DepthSequence& s : sequences) frames += static_cast<int64_t>(s.depth.size());
+  RecordTrainingData(out_dir, {{"data", data_root, frames}}, resume);
 
   torch::manual_seed(options.seed);
   PoseNet net(options.net);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.h"
 #include "core/image_io.h"
 #include "nets/checkpoint.h"
 #include "tests/train/tiny_data.h"
@@ -39,6 +40,24 @@ TEST(PoseTrainer, ResumeGivesTheSameNextStep) {
   for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
   EXPECT_EQ(straight.epochs[1].loss, resumed.epochs[1].loss);
   EXPECT_EQ(straight.epochs[1].step, resumed.epochs[1].step);
+}
+
+TEST(PoseTrainer, ResumeOnOtherDataIsRefused) {
+  testing::TempDir dir;
+  const std::string data = TinyDataset(dir, 8, 2);
+  const ConfigReader config = PoseConfig({"image_size=64", "train.epochs=2", "train.pairs_per_epoch=4",
+                                          "train.batch_size=4"});
+  TrainPoseNet(config, data, dir.Path("out"), false);
+  const std::string other = TinyDataset(dir, 6, 2, false, "other");
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(config, other, dir.Path("out"), true), "training_data.yaml", "data.frames is 16",
+                        "gives 12");
+  // The same frames from another simulator version.
+  std::string meta = ReadFile(data + "/dataset.yaml");
+  const std::string version = ConfigReader::FromFile(data + "/dataset.yaml").Get<std::string>("generator_version");
+  meta.replace(meta.find(version), version.size(), "ddvnb-sim 0.0");
+  WriteFileAtomically(data + "/dataset.yaml", meta);
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(config, data, dir.Path("out"), true), "training_data.yaml",
+                        "data.generator_version is '" + version + "'", "'ddvnb-sim 0.0'");
 }
 
 TEST(PoseTrainer, LiteProfileTrainsOnTinyDataResized) {

@@ -1,0 +1,64 @@
+#include "train/training_data.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "core/atomic_file.h"
+#include "core/config.h"
+#include "tests/test_util.h"
+
+namespace ddvnb {
+namespace {
+namespace fs = std::filesystem;
+
+TEST(TrainingData, GeneratorVersionIsFoundFromADatasetItsCasesAndItsSequences) {
+  testing::TempDir dir;
+  WriteFileAtomically(dir.Path("ds/dataset.yaml"), "generator_version: sim A\ncases: 1\n");
+  fs::create_directories(dir.Path("ds/case_000/seq_000"));
+  EXPECT_EQ(DatasetGeneratorVersion(dir.Path("ds")), "sim A");
+  EXPECT_EQ(DatasetGeneratorVersion(dir.Path("ds/")), "sim A");
+  EXPECT_EQ(DatasetGeneratorVersion(dir.Path("ds/case_000")), "sim A");
+  EXPECT_EQ(DatasetGeneratorVersion(dir.Path("ds/case_000/seq_000")), "sim A");
+  WriteFileAtomically(dir.Path("old/dataset.yaml"), "cases: 1\n");
+  EXPECT_EQ(DatasetGeneratorVersion(dir.Path("old")), "unrecorded");
+  fs::create_directories(dir.Path("videos/patient_1"));
+  EXPECT_EQ(DatasetGeneratorVersion(dir.Path("videos/patient_1")), "none");
+}
+
+TEST(TrainingData, AResumeOnOtherDataIsRefusedNamingTheField) {
+  testing::TempDir dir;
+  WriteFileAtomically(dir.Path("sim/dataset.yaml"), "generator_version: sim A\n");
+  fs::create_directories(dir.Path("videos"));
+  const std::vector<TrainingDataSource> data = {{"real", dir.Path("videos"), 40}, {"virtual", dir.Path("sim"), 60}};
+  RecordTrainingData(dir.Path("run"), data, false);
+  const ConfigReader record = ConfigReader::FromFile(dir.Path("run/training_data.yaml"));
+  EXPECT_EQ(record.Get<std::string>("real.generator_version"), "none");
+  EXPECT_EQ(record.Get<std::string>("virtual.generator_version"), "sim A");
+  EXPECT_EQ(record.Get<int64_t>("virtual.frames"), 60);
+  EXPECT_EQ(record.Get<std::string>("virtual.root"), dir.Path("sim"));
+
+  EXPECT_NO_THROW(RecordTrainingData(dir.Path("run"), data, true));
+  std::vector<TrainingDataSource> fewer_frames = data;
+  fewer_frames[1].frames = 59;
+  EXPECT_ERROR_MENTIONS(RecordTrainingData(dir.Path("run"), fewer_frames, true), "training_data.yaml",
+                        "virtual.frames is 60", "gives 59", "new --out");
+  std::vector<TrainingDataSource> with_validation = data;
+  with_validation.push_back({"validation", dir.Path("sim"), 10});
+  EXPECT_ERROR_MENTIONS(RecordTrainingData(dir.Path("run"), with_validation, true), "training_data.yaml",
+                        "no validation data recorded");
+  EXPECT_ERROR_MENTIONS(RecordTrainingData(dir.Path("run"), {data[1]}, true), "training_data.yaml",
+                        "real is recorded");
+  WriteFileAtomically(dir.Path("sim/dataset.yaml"), "generator_version: sim B\n");
+  EXPECT_ERROR_MENTIONS(RecordTrainingData(dir.Path("run"), data, true), "training_data.yaml",
+                        "virtual.generator_version is 'sim A'", "'sim B'");
+
+  // A run from before records: the resume records what it trains on from then on.
+  fs::remove(dir.Path("run/training_data.yaml"));
+  RecordTrainingData(dir.Path("run"), data, true);
+  EXPECT_EQ(ConfigReader::FromFile(dir.Path("run/training_data.yaml")).Get<std::string>("virtual.generator_version"),
+            "sim B");
+}
+
+}  // namespace
+}  // namespace ddvnb

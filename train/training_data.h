@@ -1,0 +1,27 @@
+#pragma once
+// What a training run was trained on, recorded as OUT/training_data.yaml beside its checkpoint, so that a resume
+// on other data (another simulator version, another dataset) is refused instead of silently training one net on
+// two datasets.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ddvnb {
+
+struct TrainingDataSource {
+  std::string role;    // the trainer's name for it: "real", "virtual", "validation", "data"
+  std::string root;    // as the user gave it (recorded for people, not compared: data may move)
+  int64_t frames = 0;  // frames the trainer took from it
+};
+
+// The generator_version of the ddvnb-sim dataset holding `root` (the dataset.yaml in root or up to two folders
+// above it: a dataset, a case or a sequence), "unrecorded" for a dataset from before versions were recorded, and
+// "none" when there is no dataset.yaml (e.g. real videos).
+std::string DatasetGeneratorVersion(const std::string& root);
+
+// A fresh run writes OUT/training_data.yaml (atomically). A resumed run compares its data with the record, role
+// by role (the roles, each one's generator version and frame count), and throws an Error naming the file and the
+// field that differ; a resumed run started before records existed gets one, with a warning.
+void RecordTrainingData(const std::string& out_dir, const std::vector<TrainingDataSource>& sources, bool resume);
+
+}  // namespace ddvnb
