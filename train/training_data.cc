@@ -16,11 +16,10 @@ namespace fs = std::filesystem;
 std::string DatasetGeneratorVersion(const std::string& root) {
   fs::path folder = fs::absolute(root).lexically_normal();
   if (!folder.has_filename()) folder = folder.parent_path();  // "data/" -> "data"
-  for (int up = 0; up <= 2 && !folder.empty(); ++up, folder = folder.parent_path()) {
+  for (int up = 0; up <= 2; ++up, folder = folder.parent_path()) {  // the parent of "/" is "/"
     const fs::path meta = folder / "dataset.yaml";
     if (fs::exists(meta))
       return ConfigReader::FromFile(meta.string()).Get<std::string>("generator_version", "unrecorded");
-    if (folder == folder.root_path()) break;
   }
   return "none";
 }
