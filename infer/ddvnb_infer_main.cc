@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
   auto* track = app.add_subcommand("track", "Locate the bronchoscope in every frame (dual-loop tracker)");
   ddvnb::ConfigFlags track_config;
   std::string models, airway, camera, frames, init_pose, track_out, mode = "er", depth_source = "net", gt_depth,
-      timestamps;
+      ego_motion_source = "net", gt_poses, timestamps;
   int m = 0;
   double fps = 30.0;
   ddvnb::AddConfigFlags(track, &track_config);
@@ -102,6 +102,10 @@ int main(int argc, char** argv) {
   track->add_option("--m", m, "Frames between registrations (default: the config's)");
   track->add_option("--depth-source", depth_source, "net or gt")->check(CLI::IsMember({"net", "gt"}));
   track->add_option("--gt-depth", gt_depth, "True depth folder (with --depth-source gt)");
+  track->add_option("--ego-motion-source", ego_motion_source,
+                    "net, or gt: the true relative poses of --gt-poses (an upper bound of the ego-motion loop)")
+      ->check(CLI::IsMember({"net", "gt"}));
+  track->add_option("--gt-poses", gt_poses, "True TUM trajectory, one pose per frame (with --ego-motion-source gt)");
   track->add_option("--timestamps", timestamps, "Frame timestamps file");
   track->add_option("--fps", fps, "Frame rate when no timestamps are given");
   track->callback([&] {
@@ -118,6 +122,8 @@ int main(int argc, char** argv) {
     request.m = m;
     request.depth_source = depth_source;
     request.gt_depth = gt_depth;
+    request.ego_motion_source = ego_motion_source;
+    request.gt_poses = gt_poses;
     request.timestamps = timestamps;
     request.fps = fps;
     const ddvnb::TrackOutcome outcome = ddvnb::RunTrackJob(request);

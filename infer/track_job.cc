@@ -70,9 +70,10 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   const Camera camera = LoadCamera(request.camera);
   const TriangleMesh mesh = LoadMesh(request.airway);
   const RaycastRenderer renderer(mesh);
-  const bool need_models = request.depth_source == "net" || options.mode != "r";
-  if (need_models && request.models_dir.empty())
-    throw Error(Cat("--models is needed with --depth-source ", request.depth_source, " --mode ", options.mode));
+  const bool ego_motion_net = options.mode != "r" && request.ego_motion_source == "net";
+  if ((request.depth_source == "net" || ego_motion_net) && request.models_dir.empty())
+    throw Error(Cat("--models is needed with --depth-source ", request.depth_source, " --mode ", options.mode,
+                    " --ego-motion-source ", request.ego_motion_source));
 
   std::unique_ptr<DepthSource> depth;
   if (request.depth_source == "gt") {
@@ -88,9 +89,15 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
                                                  image_size, z_max_mm, device);
   }
   std::unique_ptr<EgoMotionSource> ego;
-  if (options.mode != "r") {
+  if (ego_motion_net) {
     ego = std::make_unique<PoseNetEgoMotion>(LoadTrainedPoseNet(request.models_dir, image_size, z_max_mm), z_max_mm,
                                              device);
+  } else if (options.mode != "r") {
+    if (request.gt_poses.empty()) throw Error("--ego-motion-source gt needs --gt-poses FILE");
+    Trajectory truth = ReadTumTrajectory(request.gt_poses);
+    if (static_cast<int>(truth.size()) != depth->Frames())
+      throw Error(Cat(request.gt_poses, ": ", truth.size(), " poses but ", depth->Frames(), " frames"));
+    ego = std::make_unique<OracleEgoMotion>(std::move(truth));
   }
   const std::vector<double> stamps = FrameTimestamps(depth->Frames(), request.timestamps, request.frames, request.fps);
 
@@ -127,8 +134,10 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     csv << FormatExact(stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.registered << ',' << f.lost << ','
         << f.depth_ms << ',' << f.ego_ms << ',' << f.registration_ms << '\n';
   }
-  WriteTumTrajectory(request.out, estimate, Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, "\n",
-                                                outcome.summary.BriefReport()));
+  WriteTumTrajectory(request.out, estimate,
+                     Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,
+                         ", ego-motion ", options.mode == "r" ? "none" : request.ego_motion_source, "\n",
+                         outcome.summary.BriefReport()));
   const fs::path stem = fs::path(request.out).replace_extension("");
   outcome.csv_path = stem.string() + "_frames.csv";
   outcome.plot_path = stem.string() + "_plot.png";

@@ -19,6 +19,8 @@ struct TrackRequest {
   int m = 0;                             // 0 = the config's
   std::string depth_source = "net";      // net or gt
   std::string gt_depth;
+  std::string ego_motion_source = "net";  // net, or gt: the true relative poses of gt_poses (an upper bound)
+  std::string gt_poses;                    // TUM, one pose per frame
   std::string timestamps;
   double fps = 30;
 };

@@ -17,9 +17,11 @@
 #              with "not run" where a variant or protocol has not been run
 # The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
 # protocol's "ours" is weights/lite's depth net when weights/lite was trained on this simulator version
-# (weights/lite/generator_version; otherwise it is trained like the other variants). Every variant is tested at
+# (every generator_version in weights/lite/depth_training_data.yaml; otherwise it is trained like the other variants). Every variant is tested at
 # its epoch of lowest RMSE on one unseen validation airway (seed 4242, the protocol's style), as weights/lite is
 # chosen.
+# Besides the issue's rows, the localisation tables carry two bounds: "true depth + R" (registration on the true
+# depth) and "ours, true ego-motion" (ours' depth registered, the true relative poses in the ego-motion loop).
 # Every training step resumes.
 # Cost on 2 CPU cores: ~22 min per depth-net variant and protocol (JOBS=1), ~10 s per tracked sequence.
 set -euo pipefail
@@ -88,7 +90,7 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
 # The patient "ours" is weights/lite's depth net, when it was trained on frames of this simulator version.
 shipped() {  # PROTOCOL VARIANT
   [ "$1" = patient ] && [ "$2" = ours ] && [ -f weights/lite/g_depth.pt ] &&
-    [ "$(cat weights/lite/generator_version 2>/dev/null)" = "$sim_version" ]
+    [ "$(sed -n 's/^  generator_version: //p' weights/lite/depth_training_data.yaml 2>/dev/null | sort -u)" = "$sim_version" ]
 }
 
 find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
@@ -214,37 +216,41 @@ for p in $protocols; do
     echo
     echo "### Localisation (paper Tables III/IV)"
     echo
-    echo "| method | ATE (mm) | SR-5 (%) | SR-10 (%) | rotation (deg) | roll (deg) | RPE (mm / deg per frame) | Hz (offline, incl. depth net) |"
-    echo "|---|---|---|---|---|---|---|---|"
+    echo "| method | ATE (mm) | SR-5 (%) | SR-10 (%) | rotation (deg) | roll (deg) | RPE (mm / deg per frame) | Hz (offline, incl. depth net) | ATE by sequence (mm) |"
+    echo "|---|---|---|---|---|---|---|---|---|"
   } >> "$work/results.md"
   rows=("true depth + R|gt|r")
   for v in $variants; do
     case $v in
-      ours) rows+=("ours w/o R|ours|e" "ours w/o E|ours|r" "ours|ours|er") ;;
+      ours) rows+=("ours w/o R|ours|e" "ours w/o E|ours|r" "ours|ours|er" "ours, true ego-motion|ours|er|true_ego") ;;
       cyclegan) rows+=("CycleGAN+R|cyclegan|r" "CycleGAN+E|cyclegan|e" "CycleGAN+E+R|cyclegan|er") ;;
     esac
   done
   for row in "${rows[@]}"; do
-    IFS='|' read -r label v mode <<< "$row"
-    name="${v}_$mode"
+    IFS='|' read -r label v mode ego <<< "$row"
+    name="${v}_$mode${ego:+_$ego}"
     runs=()
     for seq in "${seqs[@]}"; do
       if [ "$v" = gt ]; then
         track "$p" "$name" "$seq" --mode r --depth-source gt --gt-depth "$seq/depth" || continue
       else
         find_models "$p" "$v" || continue
-        track "$p" "$name" "$seq" --mode "$mode" --models "$models" || continue
+        ego_args=()
+        [ -z "$ego" ] || ego_args=(--ego-motion-source gt --gt-poses "$seq/poses.txt")
+        track "$p" "$name" "$seq" --mode "$mode" --models "$models" "${ego_args[@]}" || continue
       fi
       runs+=("$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")")
     done
-    if [ ${#runs[@]} -eq 0 ] || [ ${#runs[@]} -lt ${#seqs[@]} ]; then not_run "$label" 7 >> "$work/results.md"; continue; fi
+    if [ ${#runs[@]} -eq 0 ] || [ ${#runs[@]} -lt ${#seqs[@]} ]; then not_run "$label" 8 >> "$work/results.md"; continue; fi
     runs=("${runs[@]/#/$work/$p/runs/$name/}")
     hz=$(cat "${runs[@]/%/.hz}" | average 1)
     runs=("${runs[@]/%/.json}")
+    by_sequence=$(for f in "${runs[@]}"; do json "$f" ate_mean_mm; done | awk '{printf "%s%.2f", (NR > 1 ? " / " : ""), $1}')
     echo "| $label | $(mean_of "${runs[@]}" ate_mean_mm) | $(mean_of "${runs[@]}" sr5_percent) |" \
          "$(mean_of "${runs[@]}" sr10_percent) | $(mean_of "${runs[@]}" rotation_mean_deg) |" \
          "$(mean_of "${runs[@]}" roll_mean_deg) |" \
          "$(mean_of "${runs[@]}" rpe_translation_mean_mm) / $(mean_of "${runs[@]}" rpe_rotation_mean_deg) | $hz |" \
+         "$by_sequence |" \
          >> "$work/results.md"
   done
 done

@@ -55,6 +55,9 @@ cp "$work/pose/train_log.png" weights/lite/pose_train_log.png
 cp "$work/depth/train_log.png" weights/lite/depth_train_log.png
 last=$(ls "$work/depth/mosaics" | tail -1)
 cp "$work/depth/mosaics/$last" weights/lite/depth_mosaic.png
-# The simulator the nets were trained on (reproduce.sh uses these weights only with data of the same version).
-dataset_version "$work/train" > weights/lite/generator_version
+# What each net was trained on, the simulator's version included (reproduce.sh uses these weights only with data of
+# the same version; ShippedWeights.TrainedOnThisSimulatorVersion checks it).
+cp "$work/pose/training_data.yaml" weights/lite/pose_training_data.yaml
+cp "$work/depth/training_data.yaml" weights/lite/depth_training_data.yaml
+rm -f weights/lite/generator_version  # what the records above replaced
 ls -l weights/lite

@@ -36,6 +36,23 @@ track=(track --config "$config" --set image_size=64 --airway "$work/airway/airwa
   fail "track csv/plot/mosaic missing"
 "$infer" eval --gt "$work/seq/poses.txt" --est "$work/track.txt" >"$work/table" 2>/dev/null || fail "eval of track"
 
+# The ego-motion loop on the true relative poses and true depth, no nets: the trajectory is the truth's.
+"$infer" track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml" \
+  --frames "$work/seq/rgb" --mode e --depth-source gt --gt-depth "$work/seq/depth" --ego-motion-source gt \
+  --gt-poses "$work/seq/poses.txt" --init-pose "$work/seq/poses.txt" --out "$work/oracle.txt" >/dev/null 2>&1 ||
+  fail "track --ego-motion-source gt"
+grep -q "^# .*depth gt, ego-motion gt" "$work/oracle.txt" || fail "the trajectory does not say what its sources were"
+"$infer" eval --gt "$work/seq/poses.txt" --est "$work/oracle.txt" --out "$work/oracle.json" >/dev/null 2>&1 ||
+  fail "eval of the oracle track"
+oracle_ate=$(sed -n 's/.*"ate_mean_mm": \([-0-9.e+]*\).*/\1/p' "$work/oracle.json")
+awk -v ate="$oracle_ate" 'BEGIN {exit !(ate != "" && ate < 1e-6)}' || fail "oracle track is not the truth: ATE '$oracle_ate' mm"
+oracle=(track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
+        --frames "$work/seq/rgb" --mode e --depth-source gt --gt-depth "$work/seq/depth" --init-pose "$work/seq/poses.txt"
+        --out "$work/x.txt" --ego-motion-source gt)
+expect_error "gt-poses" -- "$infer" "${oracle[@]}"
+head -5 "$work/seq/poses.txt" >"$work/short_poses.txt"
+expect_error short_poses.txt "poses but 12 frames" -- "$infer" "${oracle[@]}" --gt-poses "$work/short_poses.txt"
+
 # depth-eval: the truth against itself is perfect; against a copy with one map removed it is an error.
 "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --config "$config" --out "$work/depth.json" >"$work/table" 2>/dev/null ||
   fail "depth-eval"

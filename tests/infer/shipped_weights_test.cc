@@ -109,10 +109,17 @@ TEST_F(ShippedWeightsTest, EgoMotionNetBeatsNoMotion) {
 
 // A simulator change (other airways, paths or shading) must come with weights retrained on its frames: the guard
 // above simulates with this build, and reproduce.sh uses the weights only on data of the version they record.
+// Every input of both nets is recorded (train/training_data.h), each with this simulator's version.
 TEST(ShippedWeights, TrainedOnThisSimulatorVersion) {
-  std::string recorded = ReadFile(kWeights + "/generator_version");
-  recorded.erase(recorded.find_last_not_of("\n") + 1);
-  EXPECT_EQ(recorded, kGeneratorVersion) << "weights/lite/generator_version: retrain with scripts/train-lite.sh";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> records = {
+      {"pose_training_data.yaml", {"data"}}, {"depth_training_data.yaml", {"real", "virtual", "validation"}}};
+  for (const auto& [file, roles] : records) {
+    const ConfigReader record = ConfigReader::FromFile(kWeights + "/" + file);
+    EXPECT_EQ(record.Keys(), roles) << file;
+    for (const std::string& role : record.Keys())
+      EXPECT_EQ(record.Section(role).Get<std::string>("generator_version"), kGeneratorVersion)
+          << "weights/lite/" << file << ": " << role << " is from another simulator; retrain with scripts/train-lite.sh";
+  }
 }
 
 }  // namespace
