@@ -13,6 +13,9 @@
 #   JOBS       depth-net variants trained side by side, one thread each (default 1: one at a time on every core).
 #              On 2 cores JOBS=2 trains two variants in ~30 min where one after the other takes ~45 min: one
 #              LibTorch process on two threads scales worse than two on one.
+#   SEED       the depth nets' training seed (default 1, the configs'); another seed trains the patient "ours" too
+#              instead of taking weights/lite's (seed 1). Give it its own WORK_DIR; symbolic links to another
+#              WORK_DIR's PROTOCOL/{train,test,validation} reuse its datasets.
 #   REPORT_ONLY=1  train, simulate and track nothing: write the tables from what earlier runs left in WORK_DIR,
 #              with "not run" where a variant or protocol has not been run
 # The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
@@ -33,6 +36,7 @@ variants=${VARIANTS:-ours no_rec no_rec_xhat cyclegan}
 frames=${FRAMES:-300}
 report_only=${REPORT_ONLY:-0}
 jobs=${JOBS:-1}
+seed=${SEED:-1}
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)" >&2
 sim="$build/sim/ddvnb-sim"
@@ -46,6 +50,7 @@ json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\).*/\1/p" "$1"; }
 resume_flag() { [ -f "$1/checkpoint.pt" ] && echo --resume || true; }
 
 variant_config() {  # the depth config and overrides of a variant
+  [ "$seed" = 1 ] || printf -- '--set train.seed=%s ' "$seed"
   case $1 in
     ours) echo "--config configs/lite/depth.yaml" ;;
     no_rec) echo "--config configs/lite/depth.yaml --set losses.tau1=0 --set losses.tau2=0" ;;
@@ -89,7 +94,7 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
 
 # The patient "ours" is weights/lite's depth net, when it was trained on frames of this simulator version.
 shipped() {  # PROTOCOL VARIANT
-  [ "$1" = patient ] && [ "$2" = ours ] && [ -f weights/lite/g_depth.pt ] &&
+  [ "$1" = patient ] && [ "$2" = ours ] && [ "$seed" = 1 ] && [ -f weights/lite/g_depth.pt ] &&
     [ "$(sed -n 's/^  generator_version: //p' weights/lite/depth_training_data.yaml 2>/dev/null | sort -u)" = "$sim_version" ]
 }
 
@@ -128,7 +133,7 @@ train_variants() {  # PROTOCOL: trains the variants not trained yet, JOBS at a t
   for i in "${!pids[@]}"; do wait "${pids[$i]}" || { echo "reproduce.sh: see ${logs[$i]}" >&2; exit 1; }; done
 }
 
-sequences_of() { find "$work/$1/test" -name poses.txt -printf '%h\n' | sort; }
+sequences_of() { find "$work/$1/test/" -name poses.txt -printf '%h\n' | sort; }
 
 track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq>.{txt,hz,json}
   local p=$1 name=$2 seq=$3; shift 3
@@ -170,7 +175,7 @@ echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$
 echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
 echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
 echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test). Nets:"
-echo "\`configs/lite/*.yaml\` (seed 1). Means over the test sequences. Rotation: mean angle of R_gt^T R_est, and"
+echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's). Means over the test sequences. Rotation: mean angle of R_gt^T R_est, and"
 echo "the part of it that is roll about the optical axis; RPE: relative pose error over one frame (the motion's drift)."
 } > "$work/results.md"
 
