@@ -85,6 +85,7 @@ DepthTrainOptions ReadDepthTrainOptions(const ConfigReader& config) {
   o.pairs_per_epoch = train.Get<int>("pairs_per_epoch", o.pairs_per_epoch);
   o.validation_frames = train.Get<int>("validation_frames", o.validation_frames);
   o.ema_decay = train.Get<double>("ema_decay", o.ema_decay);
+  o.keep_epoch_weights = train.Get<bool>("keep_epoch_weights", o.keep_epoch_weights);
   config.CheckNoUnknownKeys();
   o.Check(config.source());
   return o;
@@ -509,6 +510,12 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     if (report.validated && report.validation.rmse_mean_mm < best_rmse_mm) {
       best_rmse_mm = report.validation.rmse_mean_mm;
       SaveNet(*g_depth_shipped, options.g_depth.Describe(), (out / "g_depth_best.pt").string());
+    }
+    if (options.keep_epoch_weights) {
+      fs::create_directories(out / "epochs");
+      char name[32];
+      std::snprintf(name, sizeof(name), "g_depth_%03d.pt", epoch + 1);
+      SaveNet(*g_depth_shipped, options.g_depth.Describe(), (out / "epochs" / name).string());
     }
     torch::serialize::OutputArchive archive, g_archive, d_archive;
     g_adam.save(g_archive);

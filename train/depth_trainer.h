@@ -45,6 +45,9 @@ struct DepthTrainOptions {
   // > 0: G_depth's weights are also averaged over the steps (exponential moving average with this decay per
   // step); validation, the mosaics, g_depth.pt and g_depth_best.pt are the average. 0 = off (the paper).
   double ema_decay = 0;
+  // Also keep every epoch's G_depth (as g_depth.pt is then) in OUT/epochs/g_depth_NNN.pt, for choosing an epoch by
+  // another measure than the validation RMSE (e.g. tracking the validation airway).
+  bool keep_epoch_weights = false;
   void Check(const std::string& context = "depth config") const;
 };
 
@@ -78,7 +81,7 @@ struct DepthTrainRequest {
 
 // Writes OUT/g_depth.pt (as the tracker loads it, with OUT/depth.yaml; with train.ema_decay the weight average,
 // and the weights being trained in g_depth_training.pt), g_depth_best.pt (the epoch of lowest validation RMSE,
-// when there is a validation set), g_image.pt, d_depth.pt, d_image.pt,
+// when there is a validation set), epochs/g_depth_NNN.pt (with train.keep_epoch_weights), g_image.pt, d_depth.pt, d_image.pt,
 // checkpoint.pt (optimisers, pools, counters), train_log.csv, train_log.png (learning curves) and
 // mosaics/epoch_NNN.png, all atomically.
 DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequest& request);

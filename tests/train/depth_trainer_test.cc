@@ -55,8 +55,9 @@ class DepthTrainerTest : public ::testing::Test {
 };
 
 TEST_F(DepthTrainerTest, StepsLowerTheGeneratorLosses) {
-  const DepthTrainSummary summary =
-      TrainDepthNet(DepthConfig("lite/depth.yaml", {"train.epochs=4", "losses.warmup_epochs=1"}), Request("out"));
+  const DepthTrainSummary summary = TrainDepthNet(
+      DepthConfig("lite/depth.yaml", {"train.epochs=4", "losses.warmup_epochs=1", "train.keep_epoch_weights=true"}),
+      Request("out"));
   ASSERT_EQ(summary.epochs.size(), 4u);
   const DepthEpochReport &first = summary.epochs[0], &second = summary.epochs[1], &last = summary.epochs[3];
   EXPECT_LT(last.cycle, first.cycle);
@@ -74,6 +75,25 @@ TEST_F(DepthTrainerTest, StepsLowerTheGeneratorLosses) {
     EXPECT_TRUE(fs::exists(dir_.Path("out/") + file)) << file;
   // The tracker's loader takes what the trainer leaves.
   EXPECT_NO_THROW(LoadTrainedDepthNet(dir_.Path("out"), 64, 150));
+  // Every epoch's G_depth is kept: the last is g_depth.pt, the one of lowest validation RMSE g_depth_best.pt.
+  size_t best = 0;
+  for (size_t e = 0; e < summary.epochs.size(); ++e)
+    if (summary.epochs[e].validation.rmse_mean_mm < summary.epochs[best].validation.rmse_mean_mm) best = e;
+  const auto epoch_file = [&](size_t e) { return dir_.Path(Cat("out/epochs/g_depth_00", e + 1, ".pt")); };
+  const auto same_weights = [&](const std::string& a, const std::string& b) {
+    ResnetGenerator net_a = LoadTrainedDepthNet(dir_.Path("out"), 64, 150);
+    ResnetGenerator net_b = LoadTrainedDepthNet(dir_.Path("out"), 64, 150);
+    LoadNet(*net_a, CheckpointArchitecture(a), a);
+    LoadNet(*net_b, CheckpointArchitecture(b), b);
+    const auto pa = net_a->parameters(), pb = net_b->parameters();
+    for (size_t i = 0; i < pa.size(); ++i)
+      if (!torch::equal(pa[i], pb[i])) return false;
+    return true;
+  };
+  for (size_t e = 0; e < summary.epochs.size(); ++e) ASSERT_TRUE(fs::exists(epoch_file(e))) << epoch_file(e);
+  EXPECT_TRUE(same_weights(epoch_file(3), dir_.Path("out/g_depth.pt")));
+  EXPECT_TRUE(same_weights(epoch_file(best), dir_.Path("out/g_depth_best.pt"))) << "best epoch " << best + 1;
+  EXPECT_FALSE(same_weights(epoch_file(0), epoch_file(3)));  // the comparison can fail
 }
 
 TEST_F(DepthTrainerTest, ResumeGivesTheSameNextStep) {
