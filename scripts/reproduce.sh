@@ -20,9 +20,9 @@
 #              with "not run" where a variant or protocol has not been run
 # The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
 # protocol's "ours" is weights/lite's depth net when weights/lite was trained on this simulator version
-# (every generator_version in weights/lite/depth_training_data.yaml; otherwise it is trained like the other variants). Every variant is tested at
-# its epoch of lowest RMSE on one unseen validation airway (seed 4242, the protocol's style), as weights/lite is
-# chosen.
+# (every generator_version in weights/lite/depth_training_data.yaml; otherwise it is trained like the other
+# variants). Every variant is tested at its epoch of lowest RMSE on one unseen validation airway (seed 4242, the
+# protocol's style), as weights/lite is chosen.
 # Besides the issue's rows, the localisation tables carry two bounds: "true depth + R" (registration on the true
 # depth) and "ours, true ego-motion" (ours' depth registered, the true relative poses in the ego-motion loop).
 # Every training step resumes.
@@ -175,8 +175,9 @@ echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$
 echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
 echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
 echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test). Nets:"
-echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's). Means over the test sequences. Rotation: mean angle of R_gt^T R_est, and"
-echo "the part of it that is roll about the optical axis; RPE: relative pose error over one frame (the motion's drift)."
+echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's). Means over the test"
+echo "sequences. Rotation: mean angle of R_gt^T R_est, and the part of it that is roll about the optical axis; RPE:"
+echo "relative pose error over one frame (the motion's drift)."
 } > "$work/results.md"
 
 not_run() { echo "| $1 |$(printf ' not run |%.0s' $(seq "$2"))"; }

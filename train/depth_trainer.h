@@ -81,8 +81,8 @@ struct DepthTrainRequest {
 
 // Writes OUT/g_depth.pt (as the tracker loads it, with OUT/depth.yaml; with train.ema_decay the weight average,
 // and the weights being trained in g_depth_training.pt), g_depth_best.pt (the epoch of lowest validation RMSE,
-// when there is a validation set), epochs/g_depth_NNN.pt (with train.keep_epoch_weights), g_image.pt, d_depth.pt, d_image.pt,
-// checkpoint.pt (optimisers, pools, counters), train_log.csv, train_log.png (learning curves) and
+// when there is a validation set), epochs/g_depth_NNN.pt (with train.keep_epoch_weights), g_image.pt, d_depth.pt,
+// d_image.pt, checkpoint.pt (optimisers, pools, counters), train_log.csv, train_log.png (learning curves) and
 // mosaics/epoch_NNN.png, all atomically.
 DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequest& request);
 

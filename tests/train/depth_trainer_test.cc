@@ -19,6 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 
 using testing::ProfileConfig;
+using testing::SameParameters;
 using testing::TempDir;
 using testing::TinyDataset;
 
@@ -85,10 +86,7 @@ TEST_F(DepthTrainerTest, StepsLowerTheGeneratorLosses) {
     ResnetGenerator net_b = LoadTrainedDepthNet(dir_.Path("out"), 64, 150);
     LoadNet(*net_a, CheckpointArchitecture(a), a);
     LoadNet(*net_b, CheckpointArchitecture(b), b);
-    const auto pa = net_a->parameters(), pb = net_b->parameters();
-    for (size_t i = 0; i < pa.size(); ++i)
-      if (!torch::equal(pa[i], pb[i])) return false;
-    return true;
+    return SameParameters(*net_a, *net_b);
   };
   for (size_t e = 0; e < summary.epochs.size(); ++e) ASSERT_TRUE(fs::exists(epoch_file(e))) << epoch_file(e);
   EXPECT_TRUE(same_weights(epoch_file(3), dir_.Path("out/g_depth.pt")));
@@ -111,8 +109,7 @@ TEST_F(DepthTrainerTest, ResumeGivesTheSameNextStep) {
   EXPECT_EQ(straight.epochs[1].step, resumed.epochs[1].step);
   const ResnetGenerator a = LoadTrainedDepthNet(dir_.Path("straight"), 64, 150);
   const ResnetGenerator b = LoadTrainedDepthNet(dir_.Path("resumed"), 64, 150);
-  const auto pa = a->parameters(), pb = b->parameters();
-  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
+  EXPECT_TRUE(SameParameters(*a, *b));
 }
 
 TEST_F(DepthTrainerTest, WeightAverageIsWhatShipsAndSurvivesAResume) {

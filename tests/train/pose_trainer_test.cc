@@ -14,6 +14,7 @@ namespace ddvnb {
 namespace {
 namespace fs = std::filesystem;
 
+using testing::SameParameters;
 using testing::TinyDataset;
 
 ConfigReader PoseConfig(std::vector<std::string> overrides) {
@@ -36,8 +37,7 @@ TEST(PoseTrainer, ResumeGivesTheSameNextStep) {
   PoseNet a(options.net), b(options.net);
   LoadNet(*a, options.net.Describe(), dir.Path("straight/pose_net.pt"));
   LoadNet(*b, options.net.Describe(), dir.Path("resumed/pose_net.pt"));
-  const auto pa = a->parameters(), pb = b->parameters();
-  for (size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
+  EXPECT_TRUE(SameParameters(*a, *b));
   EXPECT_EQ(straight.epochs[1].loss, resumed.epochs[1].loss);
   EXPECT_EQ(straight.epochs[1].step, resumed.epochs[1].step);
 }
