@@ -16,14 +16,17 @@ int main(int argc, char** argv) {
 
   auto* pose = app.add_subcommand("pose", "Train the FlowNetC-based ego-motion net on virtual depth pairs");
   ddvnb::ConfigFlags pose_config;
-  std::string pose_data, pose_out;
-  bool pose_resume = false;
+  ddvnb::PoseTrainRequest pose_request;
   ddvnb::AddConfigFlags(pose, &pose_config);
-  pose->add_option("--data", pose_data, "Virtual dataset root (ddvnb-sim dataset)")->required();
-  pose->add_option("--out", pose_out, "Output folder (checkpoints, logs)")->required();
-  pose->add_flag("--resume", pose_resume, "Continue from the last checkpoint in --out");
+  pose->add_option("--data", pose_request.data_root, "Virtual dataset root (ddvnb-sim dataset)")->required();
+  pose->add_option("--depth-net", pose_request.depth_net_dir,
+                   "Train on this depth net's depth of the rgb/ frames (folder with depth.yaml + g_depth.pt) instead "
+                   "of the true depth/: the depth the tracker will feed the net");
+  pose->add_option("--out", pose_request.out_dir, "Output folder (checkpoints, logs)")->required();
+  pose->add_flag("--resume", pose_request.resume, "Continue from the last checkpoint in --out");
   pose->callback([&] {
-    std::cout << ddvnb::TrainPoseNet(pose_config.Read(), pose_data, pose_out, pose_resume).BriefReport() << "\n";
+    pose_request.threads = at::get_num_threads();
+    std::cout << ddvnb::TrainPoseNet(pose_config.Read(), pose_request).BriefReport() << "\n";
   });
 
   auto* depth = app.add_subcommand("depth", "Train the depth net with view- and geometry-consistency losses");

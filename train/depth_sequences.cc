@@ -9,6 +9,9 @@
 #include "core/image_io.h"
 #include "core/log.h"
 #include "core/progress.h"
+#include "nets/depth_encoding.h"
+#include "nets/tensor_image.h"
+#include "train/frame_sequences.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
@@ -42,6 +45,45 @@ std::vector<DepthSequence> LoadDepthSequences(const std::string& root, int size)
       sequences[k].depth.push_back(CenterSquareResize(depth, size, cv::INTER_NEAREST));
       bar.Update(++done);
     }
+  bar.Finish();
+  return sequences;
+}
+
+std::vector<DepthSequence> LoadEstimatedDepthSequences(const std::string& root, int size, ResnetGenerator g_depth,
+                                                       double z_max_mm, torch::Device device, int threads) {
+  const std::vector<FrameSequence> videos = LoadFrameSequences(root, size, threads);
+  std::vector<DepthSequence> sequences;
+  int64_t total = 0;
+  for (const FrameSequence& video : videos) {
+    DepthSequence s;
+    s.path = video.path;
+    s.camera = video.camera;
+    const std::string poses = (fs::path(video.path) / "poses.txt").string();
+    if (!fs::exists(poses)) throw Error(Cat(poses, ": missing (training on estimated depth needs the true poses)"));
+    s.poses = ReadTumTrajectory(poses);
+    if (s.poses.size() != video.frames.size())
+      throw Error(Cat(poses, ": ", s.poses.size(), " poses but rgb/ has ", video.frames.size(), " frames"));
+    total += static_cast<int64_t>(video.frames.size());
+    sequences.push_back(std::move(s));
+  }
+  torch::NoGradGuard no_grad;
+  g_depth->to(device);
+  g_depth->eval();
+  ProgressBar bar("estimating depth", total, "frame");
+  int64_t done = 0;
+  constexpr size_t kBatch = 16;
+  for (size_t k = 0; k < videos.size(); ++k) {
+    const std::vector<cv::Mat3b>& frames = videos[k].frames;
+    for (size_t begin = 0; begin < frames.size(); begin += kBatch) {
+      const size_t end = std::min(frames.size(), begin + kBatch);
+      const std::vector<cv::Mat3b> batch(frames.begin() + begin, frames.begin() + end);
+      const torch::Tensor depth =
+          DenormalizeDepth(g_depth->forward(FramesToTensor(batch).to(device)), z_max_mm).to(torch::kCPU);
+      for (int64_t i = 0; i < depth.size(0); ++i) sequences[k].depth.push_back(TensorToDepth(depth[i]));
+      done += static_cast<int64_t>(batch.size());
+      bar.Update(done);
+    }
+  }
   bar.Finish();
   return sequences;
 }

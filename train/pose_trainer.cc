@@ -18,6 +18,7 @@
 #include "nets/device.h"
 #include "nets/net_config.h"
 #include "nets/tensor_image.h"
+#include "nets/trained_models.h"
 #include "train/depth_sequences.h"
 #include "train/training_data.h"
 
@@ -116,13 +117,20 @@ cv::Mat3b PlotLog(const std::vector<PoseEpochReport>& epochs) {
 
 }  // namespace
 
-PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& data_root, const std::string& out_dir,
-                              bool resume) {
+PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest& request) {
   const PoseTrainOptions options = ReadPoseTrainOptions(config);
   const torch::Device device = ResolveDevice(options.device, config.source());
+  const std::string& out_dir = request.out_dir;
+  const bool resume = request.resume;
   const std::string checkpoint_path = (fs::path(out_dir) / "checkpoint.pt").string();
   if (resume && !fs::exists(checkpoint_path)) throw Error(Cat(checkpoint_path, ": nothing to resume"));
-  std::vector<DepthSequence> sequences = LoadDepthSequences(data_root, options.image_size);
+  const bool estimated = !request.depth_net_dir.empty();
+  const std::vector<DepthSequence> sequences =
+      estimated ? LoadEstimatedDepthSequences(request.data_root, options.image_size,
+                                              LoadTrainedDepthNet(request.depth_net_dir, options.image_size,
+                                                                  options.z_max_mm),
+                                              options.z_max_mm, device, request.threads)
+                : LoadDepthSequences(request.data_root, options.image_size);
 
   // The last sequences are held out.
   const int held_out = sequences.size() >= 2
@@ -136,7 +144,9 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& dat
   for (int s = 0; s < training; ++s) training_frames += static_cast<int64_t>(sequences[s].depth.size());
   int64_t frames = 0;
   for (const DepthSequence& s : sequences) frames += static_cast<int64_t>(s.depth.size());
-  RecordTrainingData(out_dir, {{"data", data_root, frames}}, resume);
+  std::vector<TrainingDataSource> sources = {{"data", request.data_root, frames}};
+  if (estimated) sources.push_back({"depth_net", request.depth_net_dir, frames});
+  RecordTrainingData(out_dir, sources, resume);
 
   torch::manual_seed(options.seed);
   PoseNet net(options.net);

@@ -1,9 +1,10 @@
 #pragma once
-// `ddvnb-train pose`: the ego-motion net on virtual depth pairs (z_a, z_b), b - a drawn from [-g, g] \ {0}, target
-// a_from_b as the 6-vector of DESIGN.md, Adam, the paper's loss ||T - T^|| + w ||r - r^||. The last sequences of
-// the dataset are held out for validation (mean translation and rotation error between frames 5 apart). Every
-// epoch writes an atomic checkpoint (net, optimiser, epoch, config); --resume continues from it bit-identically,
-// and a larger train.epochs extends a finished run.
+// `ddvnb-train pose`: the ego-motion net on depth pairs (z_a, z_b), b - a drawn from [-g, g] \ {0}, target
+// a_from_b as the 6-vector of DESIGN.md, Adam, the paper's loss ||T - T^|| + w ||r - r^||. The depth maps are the
+// true ones (the paper) or, given a depth net, that net's depth of the rgb/ frames: what the tracker will feed it.
+// The last sequences of the dataset are held out for validation (mean translation and rotation error between
+// frames 5 apart). Every epoch writes an atomic checkpoint (net, optimiser, epoch, config); --resume continues
+// from it bit-identically, and a larger train.epochs extends a finished run.
 #include <string>
 #include <vector>
 
@@ -42,9 +43,16 @@ struct PoseTrainSummary {
   std::string BriefReport() const;
 };
 
+struct PoseTrainRequest {
+  std::string data_root;      // ddvnb-sim dataset: poses.txt with depth/ (or rgb/ with a depth net)
+  std::string depth_net_dir;  // optional: depth.yaml + g_depth.pt; train on its depth of rgb/ instead of depth/
+  std::string out_dir;
+  bool resume = false;
+  int threads = 1;            // for decoding frames
+};
+
 // Writes OUT/pose_net.pt (the net, as the tracker loads it), OUT/pose.yaml (the effective config),
-// OUT/checkpoint.pt, OUT/train_log.csv and OUT/train_log.png (learning curves).
-PoseTrainSummary TrainPoseNet(const ConfigReader& config, const std::string& data_root, const std::string& out_dir,
-                              bool resume);
+// OUT/checkpoint.pt, OUT/training_data.yaml, OUT/train_log.csv and OUT/train_log.png (learning curves).
+PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest& request);
 
 }  // namespace ddvnb

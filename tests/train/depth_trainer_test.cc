@@ -34,7 +34,7 @@ ConfigReader DepthConfig(const std::string& profile, std::vector<std::string> ov
 std::string TinyPoseNet(const TempDir& dir, const std::string& data) {
   TrainPoseNet(ProfileConfig("lite/pose.yaml", {"image_size=64", "train.epochs=1", "train.pairs_per_epoch=4",
                                                 "train.batch_size=4"}),
-               data, dir.Path("pose"), false);
+               PoseTrainRequest{data, /*depth_net_dir=*/"", dir.Path("pose")});
   return dir.Path("pose");
 }
 

@@ -17,6 +17,14 @@ namespace fs = std::filesystem;
 using testing::SameParameters;
 using testing::TinyDataset;
 
+PoseTrainRequest Request(const std::string& data, const std::string& out, bool resume) {
+  PoseTrainRequest request;
+  request.data_root = data;
+  request.out_dir = out;
+  request.resume = resume;
+  return request;
+}
+
 ConfigReader PoseConfig(std::vector<std::string> overrides) {
   return testing::ProfileConfig("lite/pose.yaml", std::move(overrides));
 }
@@ -29,9 +37,9 @@ TEST(PoseTrainer, ResumeGivesTheSameNextStep) {
     extra.insert(extra.end(), base.begin(), base.end());
     return PoseConfig(extra);
   };
-  const PoseTrainSummary straight = TrainPoseNet(with({"train.epochs=2"}), data, dir.Path("straight"), false);
-  TrainPoseNet(with({"train.epochs=1"}), data, dir.Path("resumed"), false);
-  const PoseTrainSummary resumed = TrainPoseNet(with({"train.epochs=2"}), data, dir.Path("resumed"), true);
+  const PoseTrainSummary straight = TrainPoseNet(with({"train.epochs=2"}), Request(data, dir.Path("straight"), false));
+  TrainPoseNet(with({"train.epochs=1"}), Request(data, dir.Path("resumed"), false));
+  const PoseTrainSummary resumed = TrainPoseNet(with({"train.epochs=2"}), Request(data, dir.Path("resumed"), true));
   ASSERT_EQ(resumed.epochs.size(), 2u);
   const PoseTrainOptions options = ReadPoseTrainOptions(with({"train.epochs=2"}));
   PoseNet a(options.net), b(options.net);
@@ -47,16 +55,16 @@ TEST(PoseTrainer, ResumeOnOtherDataIsRefused) {
   const std::string data = TinyDataset(dir, 8, 2);
   const ConfigReader config = PoseConfig({"image_size=64", "train.epochs=2", "train.pairs_per_epoch=4",
                                           "train.batch_size=4"});
-  TrainPoseNet(config, data, dir.Path("out"), false);
+  TrainPoseNet(config, Request(data, dir.Path("out"), false));
   const std::string other = TinyDataset(dir, 6, 2, false, "other");
-  EXPECT_ERROR_MENTIONS(TrainPoseNet(config, other, dir.Path("out"), true), "training_data.yaml", "data.frames is 16",
-                        "gives 12");
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(config, Request(other, dir.Path("out"), true)), "training_data.yaml",
+                        "data.frames is 16", "gives 12");
   // The same frames from another simulator version.
   std::string meta = ReadFile(data + "/dataset.yaml");
   const std::string version = ConfigReader::FromFile(data + "/dataset.yaml").Get<std::string>("generator_version");
   meta.replace(meta.find(version), version.size(), "ddvnb-sim 0.0");
   WriteFileAtomically(data + "/dataset.yaml", meta);
-  EXPECT_ERROR_MENTIONS(TrainPoseNet(config, data, dir.Path("out"), true), "training_data.yaml",
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(config, Request(data, dir.Path("out"), true)), "training_data.yaml",
                         "data.generator_version is '" + version + "'", "'ddvnb-sim 0.0'");
 }
 
@@ -64,21 +72,45 @@ TEST(PoseTrainer, LiteProfileTrainsOnTinyDataResized) {
   testing::TempDir dir;
   const std::string data = TinyDataset(dir, 8, 2);  // 64x64 depth, resized to the profile's 128
   const PoseTrainSummary summary =
-      TrainPoseNet(PoseConfig({"train.epochs=1", "train.pairs_per_epoch=4", "train.batch_size=4"}), data,
-                   dir.Path("out"), false);
+      TrainPoseNet(PoseConfig({"train.epochs=1", "train.pairs_per_epoch=4", "train.batch_size=4"}),
+                   Request(data, dir.Path("out"), false));
   EXPECT_EQ(summary.epochs.size(), 1u);
   EXPECT_GT(summary.epochs[0].val_translation_mm, 0);
+}
+
+TEST(PoseTrainer, TrainsOnADepthNetsEstimatesWhenGivenOne) {
+  testing::TempDir dir;
+  const std::string data = TinyDataset(dir, 6, 2, /*rgb=*/true);
+  const ConfigReader config = PoseConfig({"train.epochs=1", "train.pairs_per_epoch=4", "train.batch_size=4"});
+  PoseTrainRequest request = Request(data, dir.Path("estimated"), false);
+  request.depth_net_dir = std::string(DDVNB_SOURCE_DIR) + "/weights/lite";
+  const PoseTrainSummary estimated = TrainPoseNet(config, request);
+  const PoseTrainSummary virtual_depth = TrainPoseNet(config, Request(data, dir.Path("virtual"), false));
+  // Same seed, same pairs: only the depth differs, so the first epoch's loss does too.
+  ASSERT_EQ(estimated.epochs.size(), 1u);
+  EXPECT_NE(estimated.epochs[0].loss, virtual_depth.epochs[0].loss);
+  const ConfigReader record = ConfigReader::FromFile(dir.Path("estimated/training_data.yaml"));
+  EXPECT_EQ(record.Section("depth_net").Get<int64_t>("frames"), 12);
+  // What the net was trained on includes the depth net: resuming on the true depth is refused.
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(config, Request(data, dir.Path("estimated"), true)), "training_data.yaml",
+                        "depth_net is recorded");
+  // A dataset without frames for the depth net.
+  request.data_root = TinyDataset(dir, 4, 1, /*rgb=*/false, "depth_only");
+  request.out_dir = dir.Path("depth_only_out");
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(config, request), "depth_only", "rgb/");
 }
 
 TEST(PoseTrainer, BadInputFailsBeforeTraining) {
   testing::TempDir dir;
   fs::create_directories(dir.Path("empty"));
-  EXPECT_ERROR_MENTIONS(TrainPoseNet(PoseConfig({}), dir.Path("empty"), dir.Path("out"), false), "empty", "no sequences");
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(PoseConfig({}), Request(dir.Path("empty"), dir.Path("out"), false)), "empty",
+                        "no sequences");
   const std::string data = TinyDataset(dir, 4, 1);
-  EXPECT_ERROR_MENTIONS(TrainPoseNet(PoseConfig({}), data, dir.Path("out"), true), "checkpoint.pt", "resume");
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(PoseConfig({}), Request(data, dir.Path("out"), true)), "checkpoint.pt", "resume");
   // A depth map of another size than camera.yaml.
   WriteDepthPng(data + "/case_000/seq_000/depth/000000.png", cv::Mat1f(32, 48, 10.0f));
-  EXPECT_ERROR_MENTIONS(TrainPoseNet(PoseConfig({}), data, dir.Path("out"), false), "000000.png", "48x32", "64x64");
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(PoseConfig({}), Request(data, dir.Path("out"), false)), "000000.png", "48x32",
+                        "64x64");
   EXPECT_ERROR_MENTIONS(ReadPoseTrainOptions(PoseConfig({"train.epocs=3"})), "train.epocs");
 }
 

@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# Chooses a depth net's epoch by how well the dual-loop tracker does with it instead of by its depth RMSE
+# (docs/results.md, "Choosing the depth net's epoch by tracking"). Every RUN_DIR/epochs/g_depth_NNN.pt of a
+# `ddvnb-train depth --set train.keep_epoch_weights=true` run, with the ego-motion net of POSE_DIR, tracks every
+# simulated sequence under the DATASET roots; the epoch of lowest mean ATE goes, with its configs, to
+# RUN_DIR/chosen_by_tracking/ (a models folder for `ddvnb-infer track --models`), the table of all epochs to
+# RUN_DIR/epoch_tracking.md. Choose on airways that are neither training nor test airways. Resumes: tracked
+# sequences are kept in RUN_DIR/epoch_tracking/.
+#   scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET...
+# Environment: FIRST_EPOCH (default 3; the lite profile's epochs 1-2 are no depth nets yet), TRACK_CONFIG
+# (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build). Cost: ~8 s per 300-frame sequence and epoch on 2
+# CPU cores.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+[ $# -ge 3 ] || { echo "usage: scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET..." >&2; exit 2; }
+run=$1 pose=$2; shift 2
+first=${FIRST_EPOCH:-3}
+track_config=${TRACK_CONFIG:-configs/lite/track.yaml}
+infer=${INFER:-${BUILD_DIR:-build}/infer/ddvnb-infer}
+fail() { echo "choose-epoch.sh: $*" >&2; exit 2; }
+[ -x "$infer" ] || fail "$infer: not built (cmake --build build)"
+[ -f "$run/depth.yaml" ] || fail "$run/depth.yaml: missing (not a ddvnb-train depth output folder)"
+for f in pose.yaml pose_net.pt; do [ -f "$pose/$f" ] || fail "$pose/$f: missing (not an ego-motion net folder)"; done
+mapfile -t epochs < <(ls "$run"/epochs/g_depth_[0-9][0-9][0-9].pt 2>/dev/null |
+                      awk -v first="$first" '{n = $0; sub(/.*g_depth_/, "", n); sub(/\.pt$/, "", n)} n + 0 >= first')
+[ ${#epochs[@]} -gt 0 ] ||
+  fail "$run/epochs: no g_depth_NNN.pt from epoch $first on (train with --set train.keep_epoch_weights=true)"
+sequences=() ids=()  # ids: ROOTNAME_case_NNN_seq_NNN
+for root in "$@"; do
+  [ -d "$root" ] || fail "$root: no such dataset folder"
+  mapfile -t found < <(find "$root/" -name poses.txt -printf '%P\n' | sed 's|/\?poses.txt$||' | sort)
+  [ ${#found[@]} -gt 0 ] || fail "$root: no sequences (folders with poses.txt)"
+  for rel in "${found[@]}"; do
+    sequences+=("$root/$rel")
+    ids+=("$(basename "$root")${rel:+_${rel//\//_}}")
+  done
+done
+
+json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\).*/\1/p" "$1"; }
+# The validation RMSE of an epoch from the run's log (blank without a validation set).
+rmse_of() {
+  awk -F, -v e="$1" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "val_rmse_mm") c = i; next}
+                     c && $1 == e {print $c}' "$run/train_log.csv" 2>/dev/null || true
+}
+
+mean() {  # KEY: its mean over the reports
+  for r in "${reports[@]}"; do json "$r" "$1"; done | awk '{s += $1; n++} END {printf "%.2f", s / n}'
+}
+
+rows=()
+for file in "${epochs[@]}"; do
+  epoch=$(basename "$file" .pt | sed 's/g_depth_//')
+  models="$run/epoch_tracking/$epoch/models"
+  mkdir -p "$models"
+  cp "$run/depth.yaml" "$pose/pose.yaml" "$pose/pose_net.pt" "$models/"
+  cp "$file" "$models/g_depth.pt"
+  reports=()
+  for i in "${!sequences[@]}"; do
+    seq=${sequences[$i]}
+    out="$run/epoch_tracking/$epoch/${ids[$i]}"
+    if [ ! -f "$out.json" ]; then
+      "$infer" track --config "$track_config" --models "$models" --airway "$(dirname "$seq")/airway.ply" \
+        --camera "$seq/camera.yaml" --frames "$seq/rgb" --init-pose "$seq/poses.txt" --out "$out.txt" \
+        >/dev/null 2>"$out.log" || fail "tracking $seq with epoch $epoch failed, see $out.log"
+      "$infer" eval --gt "$seq/poses.txt" --est "$out.txt" --out "$out.json.tmp" >/dev/null ||
+        fail "evaluating $out.txt failed"
+      mv "$out.json.tmp" "$out.json"
+    fi
+    reports+=("$out.json")
+  done
+  rows+=("$((10#$epoch)) $(mean ate_mean_mm) $(mean sr5_percent) $(mean sr10_percent) $(rmse_of "$((10#$epoch))")")
+  echo "epoch $((10#$epoch)): mean ATE $(mean ate_mean_mm) mm over ${#reports[@]} sequences" >&2
+done
+
+# The lowest mean ATE; the earliest epoch on a tie.
+best=$(printf '%s\n' "${rows[@]}" | sort -s -g -k2,2 | head -1 | cut -d' ' -f1)
+chosen="$run/chosen_by_tracking"
+rm -rf "$chosen.tmp"
+cp -r "$run/epoch_tracking/$(printf '%03d' "$best")/models" "$chosen.tmp"
+rm -rf "$chosen"
+mv "$chosen.tmp" "$chosen"
+{
+  echo "# Epochs of $run by tracking"
+  echo
+  echo "Ego-motion net $pose, $track_config, ${#sequences[@]} sequences under: $*. Chosen: epoch $best" \
+       "(lowest mean ATE), in $chosen/."
+  echo
+  echo "| epoch | ATE (mm) | SR-5 (%) | SR-10 (%) | validation RMSE (mm) |"
+  echo "|---|---|---|---|---|"
+  printf '%s\n' "${rows[@]}" | awk -v best="$best" \
+    '{e = ($1 == best) ? $1 " (chosen)" : $1; printf "| %s | %s | %s | %s | %s |\n", e, $2, $3, $4, $5}'
+} > "$run/epoch_tracking.md.tmp"
+mv "$run/epoch_tracking.md.tmp" "$run/epoch_tracking.md"
+echo "$best"

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# scripts/choose-epoch.sh on a tiny sequence: of three kept epochs, two barely trained and the shipped lite net
+# between them, it must choose the shipped one (neither the first nor the last), skip epochs before FIRST_EPOCH,
+# leave a models folder the tracker loads, and meet a run without kept epochs or a missing dataset with one line.
+set -u
+sim=$1
+train=$2
+infer=$3
+source_dir=$4
+source "$(dirname "$0")/cli_test_lib.sh"
+choose=("$source_dir/scripts/choose-epoch.sh")
+export INFER=$infer
+
+"$sim" dataset --config "$source_dir/configs/sim/tiny.yaml" --out "$work/data" 2>/dev/null || fail "dataset"
+# Two epochs of a barely trained depth net of the lite profile (kept weights, no averaging).
+"$train" depth --config "$source_dir/configs/lite/depth.yaml" --set device=cpu --set train.epochs=2 \
+  --set train.pairs_per_epoch=2 --set train.decay_epochs=0 --set train.ema_decay=0 \
+  --set train.keep_epoch_weights=true --real "$work/data" --virtual "$work/data" \
+  --pose-net "$source_dir/weights/lite" --out "$work/trained" >/dev/null 2>&1 || fail "depth training"
+run=$work/run
+mkdir -p "$run/epochs"
+cp "$source_dir/weights/lite/depth.yaml" "$run/"
+cp "$work/trained/epochs/g_depth_001.pt" "$run/epochs/g_depth_003.pt"
+cp "$source_dir/weights/lite/g_depth.pt" "$run/epochs/g_depth_004.pt"
+cp "$work/trained/epochs/g_depth_002.pt" "$run/epochs/g_depth_005.pt"
+cp "$source_dir/weights/lite/g_depth.pt" "$run/epochs/g_depth_001.pt"  # before FIRST_EPOCH: never chosen
+
+chosen=$("${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" 2>"$work/log") ||
+  fail "choose-epoch.sh: $(cat "$work/log")"
+[ "$chosen" = 4 ] || fail "chose epoch '$chosen', not 4 (the trained net): $(cat "$run/epoch_tracking.md")"
+[ "$(grep -c '^| [0-9]' "$run/epoch_tracking.md")" -eq 3 ] || fail "table rows: $(cat "$run/epoch_tracking.md")"
+grep -q '^| 4 (chosen) |' "$run/epoch_tracking.md" || fail "table: $(cat "$run/epoch_tracking.md")"
+cmp -s "$run/chosen_by_tracking/g_depth.pt" "$run/epochs/g_depth_004.pt" || fail "chosen_by_tracking holds another net"
+seq=$work/data/case_000/seq_000
+"$infer" track --config "$source_dir/configs/lite/track.yaml" --models "$run/chosen_by_tracking" \
+  --airway "$work/data/case_000/airway.ply" --camera "$seq/camera.yaml" --frames "$seq/rgb" \
+  --init-pose "$seq/poses.txt" --out "$work/track.txt" >/dev/null 2>&1 || fail "tracking with chosen_by_tracking"
+
+mkdir -p "$work/no_epochs"
+cp "$source_dir/weights/lite/depth.yaml" "$work/no_epochs/"
+expect_error "no_epochs/epochs" "keep_epoch_weights" -- "${choose[@]}" "$work/no_epochs" "$source_dir/weights/lite" \
+  "$work/data"
+expect_error "nowhere" "no such dataset" -- "${choose[@]}" "$run" "$source_dir/weights/lite" "$work/nowhere"
+finish
