@@ -8,8 +8,8 @@
 # sequences are kept in RUN_DIR/epoch_tracking/.
 #   scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET...
 # Environment: FIRST_EPOCH (default 3; the lite profile's epochs 1-2 are no depth nets yet), TRACK_CONFIG
-# (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build). Cost: ~8 s per 300-frame sequence and epoch on 2
-# CPU cores.
+# (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build).
+# Cost: ~8 s per 300-frame sequence and epoch on 2 CPU cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -ge 3 ] || { echo "usage: scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET..." >&2; exit 2; }
@@ -68,8 +68,9 @@ for file in "${epochs[@]}"; do
     fi
     reports+=("$out.json")
   done
-  rows+=("$((10#$epoch)) $(mean ate_mean_mm) $(mean sr5_percent) $(mean sr10_percent) $(rmse_of "$((10#$epoch))")")
-  echo "epoch $((10#$epoch)): mean ATE $(mean ate_mean_mm) mm over ${#reports[@]} sequences" >&2
+  ate=$(mean ate_mean_mm)
+  rows+=("$((10#$epoch)) $ate $(mean sr5_percent) $(mean sr10_percent) $(rmse_of "$((10#$epoch))")")
+  echo "epoch $((10#$epoch)): mean ATE $ate mm over ${#reports[@]} sequences" >&2
 done
 
 # The lowest mean ATE; the earliest epoch on a tie.
