@@ -2,10 +2,10 @@
 # Chooses a depth net's epoch by how well the dual-loop tracker does with it instead of by its depth RMSE
 # (docs/results.md, "Choosing the depth net's epoch by tracking"). Every RUN_DIR/epochs/g_depth_NNN.pt of a
 # `ddvnb-train depth --set train.keep_epoch_weights=true` run, with the ego-motion net of POSE_DIR, tracks every
-# simulated sequence under the DATASET roots; the epoch of lowest mean ATE goes, with its configs, to
-# RUN_DIR/chosen_by_tracking/ (a models folder for `ddvnb-infer track --models`), the table of all epochs to
-# RUN_DIR/epoch_tracking.md. Choose on airways that are neither training nor test airways. Resumes: tracked
-# sequences are kept in RUN_DIR/epoch_tracking/.
+# simulated sequence under the DATASET roots; the epoch of lowest mean ATE goes, with its configs and a record of
+# the choice (chosen_epoch.yaml), to RUN_DIR/chosen_by_tracking/ (a models folder for `ddvnb-infer track
+# --models`), the table of all epochs to RUN_DIR/epoch_tracking.md and beside the record. Choose on airways that
+# are neither training nor test airways. Resumes: tracked sequences are kept in RUN_DIR/epoch_tracking/.
 #   scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET...
 # Environment: FIRST_EPOCH (default 3; the lite profile's epochs 1-2 are no depth nets yet), TRACK_CONFIG
 # (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build).
@@ -36,7 +36,7 @@ for root in "$@"; do
   done
 done
 
-json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\).*/\1/p" "$1"; }
+source scripts/tracking.sh
 # The validation RMSE of an epoch from the run's log (blank without a validation set).
 rmse_of() {
   awk -F, -v e="$1" 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "val_rmse_mm") c = i; next}
@@ -58,14 +58,8 @@ for file in "${epochs[@]}"; do
   for i in "${!sequences[@]}"; do
     seq=${sequences[$i]}
     out="$run/epoch_tracking/$epoch/${ids[$i]}"
-    if [ ! -f "$out.json" ]; then
-      "$infer" track --config "$track_config" --models "$models" --airway "$(dirname "$seq")/airway.ply" \
-        --camera "$seq/camera.yaml" --frames "$seq/rgb" --init-pose "$seq/poses.txt" --out "$out.txt" \
-        >/dev/null 2>"$out.log" || fail "tracking $seq with epoch $epoch failed, see $out.log"
-      "$infer" eval --gt "$seq/poses.txt" --est "$out.txt" --out "$out.json.tmp" >/dev/null ||
-        fail "evaluating $out.txt failed"
-      mv "$out.json.tmp" "$out.json"
-    fi
+    [ -f "$out.json" ] || track_sequence "$infer" "$track_config" "$seq" "$out" --models "$models" ||
+      fail "epoch $epoch: see above"
     reports+=("$out.json")
   done
   ate=$(mean ate_mean_mm)
@@ -74,12 +68,9 @@ for file in "${epochs[@]}"; do
 done
 
 # The lowest mean ATE; the earliest epoch on a tie.
-best=$(printf '%s\n' "${rows[@]}" | sort -s -g -k2,2 | head -1 | cut -d' ' -f1)
+best_row=$(printf '%s\n' "${rows[@]}" | sort -s -g -k2,2 | head -1)
+read -r best best_ate best_sr5 best_sr10 best_rmse <<< "$best_row"
 chosen="$run/chosen_by_tracking"
-rm -rf "$chosen.tmp"
-cp -r "$run/epoch_tracking/$(printf '%03d' "$best")/models" "$chosen.tmp"
-rm -rf "$chosen"
-mv "$chosen.tmp" "$chosen"
 {
   echo "# Epochs of $run by tracking"
   echo
@@ -91,5 +82,20 @@ mv "$chosen.tmp" "$chosen"
   printf '%s\n' "${rows[@]}" | awk -v best="$best" \
     '{e = ($1 == best) ? $1 " (chosen)" : $1; printf "| %s | %s | %s | %s | %s |\n", e, $2, $3, $4, $5}'
 } > "$run/epoch_tracking.md.tmp"
+rm -rf "$chosen.tmp"
+cp -r "$run/epoch_tracking/$(printf '%03d' "$best")/models" "$chosen.tmp"
+# What the models folder is, for whoever ships it (weights/lite's regression guard reads the epoch).
+cat > "$chosen.tmp/chosen_epoch.yaml" <<YAML
+epoch: $best
+chosen_by: lowest mean ATE of the dual-loop tracker over ${#sequences[@]} sequences
+datasets: [$(printf '%s\n' "$@" | paste -sd, | sed 's/,/, /g')]
+mean_ate_mm: $best_ate
+mean_sr5_percent: $best_sr5
+mean_sr10_percent: $best_sr10
+validation_rmse_mm: ${best_rmse:-null}
+YAML
+cp "$run/epoch_tracking.md.tmp" "$chosen.tmp/epoch_tracking.md"
+rm -rf "$chosen"
+mv "$chosen.tmp" "$chosen"
 mv "$run/epoch_tracking.md.tmp" "$run/epoch_tracking.md"
 echo "$best"

@@ -8,3 +8,16 @@ dataset_staleness() {
   local made; made=$(dataset_version "$2")
   [ "$made" = "$1" ] || echo "$2 was simulated by '${made:-an unknown version}', this build simulates '$1'"
 }
+# The unseen airways every depth net is chosen on, in a style (patient or phantom), as `ddvnb-sim dataset`
+# arguments; scripts/train-lite.sh and scripts/reproduce.sh simulate them alike, so weights/lite is chosen as
+# reproduce.sh chooses its variants. Their seeds are neither training (2024, 77) nor test (7000) seeds.
+# validation_args STYLE: one airway, 200 frames; its RMSE is logged every epoch of a depth training.
+validation_args() {
+  echo "--config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1" \
+       "--set path.frames=200 --set dataset.seed=4242 --set dataset.style=$1 --set dataset.image_size=128"
+}
+# selection_args STYLE: 11 airways, 300 frames each, tracked with every kept epoch by scripts/choose-epoch.sh.
+selection_args() {
+  echo "--config configs/sim/patient.yaml --set dataset.cases=11 --set dataset.sequences_per_case=1" \
+       "--set path.frames=300 --set dataset.seed=9100 --set dataset.style=$1 --set dataset.image_size=128"
+}

@@ -21,12 +21,14 @@
 # The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
 # protocol's "ours" is weights/lite's depth net when weights/lite was trained on this simulator version
 # (every generator_version in weights/lite/depth_training_data.yaml; otherwise it is trained like the other
-# variants). Every variant is tested at its epoch of lowest RMSE on one unseen validation airway (seed 4242, the
-# protocol's style), as weights/lite is chosen.
+# variants). Every variant keeps every epoch's weights and is tested at the epoch that tracks 11 unseen selection
+# airways of the protocol's style best (scripts/choose-epoch.sh on scripts/datasets.sh's selection_args, seed 9100),
+# as weights/lite is chosen; the validation airway (seed 4242) gives the RMSE logged per epoch.
 # Besides the issue's rows, the localisation tables carry two bounds: "true depth + R" (registration on the true
 # depth) and "ours, true ego-motion" (ours' depth registered, the true relative poses in the ego-motion loop).
 # Every training step resumes.
-# Cost on 2 CPU cores: ~22 min per depth-net variant and protocol (JOBS=1), ~10 s per tracked sequence.
+# Cost on 2 CPU cores: ~22 min of training and ~20 min of choosing per depth-net variant and protocol (JOBS=1),
+# ~10 s per tracked test sequence.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-out/reproduce}
@@ -43,10 +45,10 @@ sim="$build/sim/ddvnb-sim"
 train="$build/train/ddvnb-train"
 infer="$build/infer/ddvnb-infer"
 source scripts/datasets.sh
+source scripts/tracking.sh
 sim_version=$("$sim" --version)
 [ -f weights/lite/pose_net.pt ] || { echo "reproduce.sh: weights/lite/pose_net.pt missing (scripts/train-lite.sh)"; exit 2; }
 mkdir -p "$work"
-json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\).*/\1/p" "$1"; }
 resume_flag() { [ -f "$1/checkpoint.pt" ] && echo --resume || true; }
 
 variant_config() {  # the depth config and overrides of a variant
@@ -59,7 +61,7 @@ variant_config() {  # the depth config and overrides of a variant
   esac
 }
 
-simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
+simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation,selection}
   local p=$1 dir="$work/$1"
   mkdir -p "$dir"
   local common="--set dataset.image_size=128"
@@ -71,15 +73,13 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
     phantom) train_args="--config configs/sim/phantom.yaml --set dataset.sequences_per_case=6 $common"
              test_args="--config configs/sim/phantom.yaml --set path.side=left --set dataset.sequences_per_case=3 --set path.frames=$frames $common" ;;
   esac
-  # Model selection for every variant alike: one unseen airway of the protocol's style (scripts/train-lite.sh's).
+  # Model selection for every variant alike, on unseen airways of the protocol's style (scripts/train-lite.sh's).
   local style=patient; [ "$p" = patient ] || style=phantom
-  validation_args="--config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1
-    --set path.frames=200 --set dataset.seed=4242 --set dataset.style=$style $common"
   # Outputs from an older simulator are never trained on or tested again (checked before anything is added to
   # them); a report of them says so.
   stale=""
   local d
-  for d in validation train test; do
+  for d in validation selection train test; do
     [ -f "$dir/$d/dataset.yaml" ] && stale=$(dataset_staleness "$sim_version" "$dir/$d") && [ -n "$stale" ] && break
   done
   [ "$report_only" = 1 ] && return 0
@@ -87,30 +87,34 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation}
     echo "reproduce.sh: $stale: move $dir away to run $p again (REPORT_ONLY=1 reports it as it is)" >&2
     exit 2
   fi
-  [ -f "$dir/validation/dataset.yaml" ] || { rm -rf "$dir/validation"; "$sim" dataset $validation_args --out "$dir/validation"; }
+  [ -f "$dir/validation/dataset.yaml" ] ||
+    { rm -rf "$dir/validation"; "$sim" dataset $(validation_args $style) --out "$dir/validation"; }
+  [ -f "$dir/selection/dataset.yaml" ] ||
+    { rm -rf "$dir/selection"; "$sim" dataset $(selection_args $style) --out "$dir/selection"; }
   [ -f "$dir/train/dataset.yaml" ] || { rm -rf "$dir/train"; "$sim" dataset $train_args --out "$dir/train"; }
   [ -f "$dir/test/dataset.yaml" ] || { rm -rf "$dir/test"; "$sim" dataset $test_args --out "$dir/test"; }
 }
 
-# The patient "ours" is weights/lite's depth net, when it was trained on frames of this simulator version.
+# The patient "ours" is weights/lite's depth net, when it was trained on frames of this simulator version and
+# chosen by tracking as the variants are.
 shipped() {  # PROTOCOL VARIANT
   [ "$1" = patient ] && [ "$2" = ours ] && [ "$seed" = 1 ] && [ -f weights/lite/g_depth.pt ] &&
+    [ -f weights/lite/depth_chosen_epoch.yaml ] &&
     [ "$(sed -n 's/^  generator_version: //p' weights/lite/depth_training_data.yaml 2>/dev/null | sort -u)" = "$sim_version" ]
 }
 
 find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
   local p=$1 v=$2 dir="$work/$1/models/$2"
-  models=$dir/selected  # the epoch of lowest validation RMSE, as scripts/train-lite.sh ships
+  models=$dir/chosen_by_tracking  # the epoch that tracks the selection airways best, as scripts/train-lite.sh ships
   if shipped "$p" "$v"; then models=weights/lite; return 0; fi
   [ -f "$dir/.done" ] && return 0
   [ "$report_only" = 1 ] && return 1
   mkdir -p "$dir"
-  "$train" depth $(variant_config "$v") --real "$work/$p/train" --virtual "$work/$p/train" \
-    --validation "$work/$p/validation" --pose-net weights/lite --out "$dir" $(resume_flag "$dir") >&2 ||
-    { echo "reproduce.sh: training $dir failed" >&2; exit 1; }
-  mkdir -p "$models"
-  cp "$dir/depth.yaml" weights/lite/pose_net.pt weights/lite/pose.yaml "$models/"
-  cp "$dir/g_depth_best.pt" "$models/g_depth.pt"
+  "$train" depth $(variant_config "$v") --set train.keep_epoch_weights=true --real "$work/$p/train" \
+    --virtual "$work/$p/train" --validation "$work/$p/validation" --pose-net weights/lite --out "$dir" \
+    $(resume_flag "$dir") >&2 || { echo "reproduce.sh: training $dir failed" >&2; exit 1; }
+  INFER=$infer scripts/choose-epoch.sh "$dir" weights/lite "$work/$p/selection" >&2 ||
+    { echo "reproduce.sh: choosing an epoch of $dir failed" >&2; exit 1; }
   touch "$dir/.done"
 }
 
@@ -139,19 +143,14 @@ track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq
   local p=$1 name=$2 seq=$3; shift 3
   local id; id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
   local out="$work/$p/runs/$name/$id"
-  if [ ! -f "$out.txt" ]; then
+  if [ ! -f "$out.json" ]; then
     [ "$report_only" = 1 ] && return 1
     mkdir -p "$(dirname "$out")"
-    local case_dir; case_dir=$(dirname "$seq")
-    "$infer" track --config configs/lite/track.yaml --airway "$case_dir/airway.ply" --camera "$seq/camera.yaml" \
-      --frames "$seq/rgb" --init-pose "$seq/poses.txt" --out "$out.txt" "$@" >/dev/null 2>"$out.log" ||
-      { echo "reproduce.sh: tracking failed, see $out.log" >&2; exit 1; }
+    track_sequence "$infer" configs/lite/track.yaml "$seq" "$out" "$@" || exit 1
   fi
   [ -f "$out.hz" ] || sed -n 's/.*(\([0-9.e+]*\) Hz).*/\1/p' "$out.txt" | head -1 > "$out.hz"
   # Evaluated again when the report predates a metric (the trajectory is what costs).
-  grep -q rpe_translation_mean_mm "$out.json" 2>/dev/null ||
-    "$infer" eval --gt "$seq/poses.txt" --est "$out.txt" --out "$out.json" >/dev/null ||
-    { echo "reproduce.sh: evaluating $out.txt failed" >&2; exit 1; }
+  grep -q rpe_translation_mean_mm "$out.json" || evaluate_track "$infer" "$seq" "$out" || exit 1
 }
 
 average() {  # [DECIMALS]: the mean of the numbers on stdin, one a line (0 when none)
@@ -175,7 +174,9 @@ echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$
 echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
 echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
 echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test). Nets:"
-echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's). Means over the test"
+echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's); every depth net at the"
+echo "epoch that tracks 11 unseen selection airways of the protocol's style best (dataset.seed 9100;"
+echo "\`scripts/choose-epoch.sh\`, the table of epochs in MODELS_DIR/epoch_tracking.md). Means over the test"
 echo "sequences. Rotation: mean angle of R_gt^T R_est, and the part of it that is roll about the optical axis; RPE:"
 echo "relative pose error over one frame (the motion's drift)."
 } > "$work/results.md"

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Trains the shipped lite weights from simulated data and copies them, with their configs and logs, to
 # weights/lite/ (what scripts/demo.sh and the tracker load). Every step resumes: run it again after an interruption.
-#   scripts/train-lite.sh [WORK_DIR]        (default out/train-lite; ~35 min on 2 CPU cores)
+#   scripts/train-lite.sh [WORK_DIR]        (default out/train-lite; ~60 min on 2 CPU cores)
 # Steps: 6 patient-style airways x 2 sequences x 400 frames at 128x128 (RGB + depth; the last airway is the pose
-# net's held-out validation), an unseen airway for the depth net's validation, the ego-motion net, the depth net.
+# net's held-out validation), an unseen airway for the depth net's validation RMSE, 11 unseen airways to choose
+# its epoch on (scripts/datasets.sh), the ego-motion net, the depth net (every epoch kept), the epoch that tracks
+# the 11 airways best (scripts/choose-epoch.sh, ~20 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-out/train-lite}
@@ -24,12 +26,16 @@ fi
 if [ ! -f "$work/validation/dataset.yaml" ]; then
   echo "== simulating an unseen validation airway"
   rm -rf "$work/validation"
-  "$sim" dataset --config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1 \
-    --set path.frames=200 --set dataset.seed=4242 --set dataset.image_size=128 --out "$work/validation"
+  "$sim" dataset $(validation_args patient) --out "$work/validation"
+fi
+if [ ! -f "$work/selection/dataset.yaml" ]; then
+  echo "== simulating 11 unseen airways to choose the depth net's epoch on"
+  rm -rf "$work/selection"
+  "$sim" dataset $(selection_args patient) --out "$work/selection"
 fi
 
 # Nets trained on an older simulator's data are not extended with a newer one's.
-for data in "$work/train" "$work/validation"; do
+for data in "$work/train" "$work/validation" "$work/selection"; do
   stale=$(dataset_staleness "$("$sim" --version)" "$data")
   [ -z "$stale" ] || { echo "train-lite.sh: $stale: move $work away (its nets were trained on it) or pass another WORK_DIR" >&2; exit 2; }
 done
@@ -41,20 +47,24 @@ echo "== training the ego-motion net (configs/lite/pose.yaml)"
 "$train" pose --config configs/lite/pose.yaml --data "$work/train" --out "$work/pose" $(resume_flag "$work/pose")
 echo "== training the depth net (configs/lite/depth.yaml)"
 "$train" depth --config configs/lite/depth.yaml --real "$work/train" --virtual "$work/train" --pose-net "$work/pose" \
-  --validation "$work/validation" --out "$work/depth" $(resume_flag "$work/depth")
+  --validation "$work/validation" --set train.keep_epoch_weights=true --out "$work/depth" $(resume_flag "$work/depth")
+# GAN training wanders between epochs, and the epoch of lowest depth RMSE is not the one that tracks best
+# (docs/results.md): every kept epoch tracks the selection airways with the ego-motion net, the best is shipped.
+echo "== choosing the depth net's epoch by tracking 11 unseen airways (scripts/choose-epoch.sh)"
+epoch=$(scripts/choose-epoch.sh "$work/depth" "$work/pose" "$work/selection")
 
 echo "== copying to weights/lite"
 mkdir -p weights/lite
 cp "$work/pose/pose_net.pt" "$work/pose/pose.yaml" weights/lite/
 cp "$work/pose/train_log.csv" weights/lite/pose_train_log.csv
-# The epoch that scored best on the unseen validation airway (GAN training wanders between epochs).
-cp "$work/depth/g_depth_best.pt" weights/lite/g_depth.pt
+cp "$work/depth/chosen_by_tracking/g_depth.pt" weights/lite/g_depth.pt
+cp "$work/depth/chosen_by_tracking/chosen_epoch.yaml" weights/lite/depth_chosen_epoch.yaml
+cp "$work/depth/epoch_tracking.md" weights/lite/depth_epoch_tracking.md
 cp "$work/depth/depth.yaml" weights/lite/
 cp "$work/depth/train_log.csv" weights/lite/depth_train_log.csv
 cp "$work/pose/train_log.png" weights/lite/pose_train_log.png
 cp "$work/depth/train_log.png" weights/lite/depth_train_log.png
-last=$(ls "$work/depth/mosaics" | tail -1)
-cp "$work/depth/mosaics/$last" weights/lite/depth_mosaic.png
+cp "$work/depth/mosaics/epoch_$(printf '%03d' "$epoch").png" weights/lite/depth_mosaic.png
 # What each net was trained on, the simulator's version included (reproduce.sh uses these weights only with data of
 # the same version; ShippedWeights.TrainedOnThisSimulatorVersion checks it).
 cp "$work/pose/training_data.yaml" weights/lite/pose_training_data.yaml

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # scripts/choose-epoch.sh on a tiny sequence: of three kept epochs, two barely trained and the shipped lite net
 # between them, it must choose the shipped one (neither the first nor the last), skip epochs before FIRST_EPOCH,
-# leave a models folder the tracker loads, and meet a run without kept epochs or a missing dataset with one line.
+# leave a models folder the tracker loads with a record of the choice, and meet a run without kept epochs or a missing dataset with one line.
 set -u
 sim=$1
 train=$2
@@ -31,6 +31,8 @@ chosen=$("${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" 2>"$work/
 [ "$(grep -c '^| [0-9]' "$run/epoch_tracking.md")" -eq 3 ] || fail "table rows: $(cat "$run/epoch_tracking.md")"
 grep -q '^| 4 (chosen) |' "$run/epoch_tracking.md" || fail "table: $(cat "$run/epoch_tracking.md")"
 cmp -s "$run/chosen_by_tracking/g_depth.pt" "$run/epochs/g_depth_004.pt" || fail "chosen_by_tracking holds another net"
+grep -q '^epoch: 4$' "$run/chosen_by_tracking/chosen_epoch.yaml" ||
+  fail "chosen_epoch.yaml: $(cat "$run/chosen_by_tracking/chosen_epoch.yaml")"
 seq=$work/data/case_000/seq_000
 "$infer" track --config "$source_dir/configs/lite/track.yaml" --models "$run/chosen_by_tracking" \
   --airway "$work/data/case_000/airway.ply" --camera "$seq/camera.yaml" --frames "$seq/rgb" \

@@ -27,8 +27,8 @@ namespace fs = std::filesystem;
 const std::string kSource = DDVNB_SOURCE_DIR;
 const std::string kWeights = kSource + "/weights/lite";
 
-// The smallest value of `column` in a CSV log (the shipped G_depth is the epoch of lowest validation RMSE).
-double BestLogged(const std::string& csv, const std::string& column) {
+// The value of `column` at `epoch` in a training log (CSV, the epoch in its first column).
+double LoggedAt(const std::string& csv, const std::string& column, int epoch) {
   std::istringstream in(ReadFile(csv));
   std::string header, line;
   std::getline(in, header);
@@ -37,14 +37,15 @@ double BestLogged(const std::string& csv, const std::string& column) {
   for (std::string f; std::getline(h, f, ',');) names.push_back(f);
   const size_t index = std::find(names.begin(), names.end(), column) - names.begin();
   if (index == names.size()) ADD_FAILURE() << csv << ": no column " << column;
-  double best = std::numeric_limits<double>::infinity();
   while (std::getline(in, line)) {
     std::vector<std::string> values;
     std::stringstream v(line);
     for (std::string f; std::getline(v, f, ',');) values.push_back(f);
-    if (index < values.size() && !values[index].empty()) best = std::min(best, std::stod(values[index]));
+    if (index < values.size() && !values[index].empty() && std::stoi(values[0]) == epoch)
+      return std::stod(values[index]);
   }
-  return best;
+  ADD_FAILURE() << csv << ": no " << column << " at epoch " << epoch;
+  return std::numeric_limits<double>::quiet_NaN();
 }
 
 class ShippedWeightsTest : public ::testing::Test {
@@ -83,8 +84,11 @@ TEST_F(ShippedWeightsTest, DepthNetOnAnUnseenAirway) {
   const DepthMetrics ours = SummarizeDepth(net), flat = SummarizeDepth(constant);
   std::cout << "shipped G_depth on an unseen airway: RMSE " << ours.rmse_mean_mm << " mm (best constant "
             << flat.rmse_mean_mm << " mm), NCC " << ours.ncc_mean << ", scale drift " << ours.scale_drift_mean << "\n";
-  const double logged_rmse = BestLogged(kWeights + "/depth_train_log.csv", "val_rmse_mm");
-  EXPECT_LT(ours.rmse_mean_mm, 1.5 * logged_rmse + 2.0) << "logged validation RMSE " << logged_rmse;
+  // The shipped epoch is the one that tracked best (scripts/choose-epoch.sh), not the one of lowest RMSE.
+  const int epoch = ConfigReader::FromFile(kWeights + "/depth_chosen_epoch.yaml").Get<int>("epoch");
+  const double logged_rmse = LoggedAt(kWeights + "/depth_train_log.csv", "val_rmse_mm", epoch);
+  EXPECT_LT(ours.rmse_mean_mm, 1.5 * logged_rmse + 2.0)
+      << "validation RMSE logged at epoch " << epoch << ": " << logged_rmse;
   EXPECT_LT(ours.rmse_mean_mm, flat.rmse_mean_mm);
   EXPECT_GT(ours.ncc_mean, 0.3);
 }

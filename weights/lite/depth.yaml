@@ -27,3 +27,4 @@ train:
   pairs_per_epoch: 200
   validation_frames: 32
   ema_decay: 0.998
+  keep_epoch_weights: true

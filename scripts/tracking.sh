@@ -1,0 +1,19 @@
+# Sourced by the scripts that track simulated sequences and read the reports (choose-epoch.sh, reproduce.sh).
+# json FILE KEY: the number KEY has in FILE, a flat JSON report of `ddvnb-infer eval` or `depth-eval`.
+json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\).*/\1/p" "$1"; }
+# track_sequence INFER TRACK_CONFIG SEQUENCE OUT [TRACK_ARGS...]: tracks a simulated sequence (its airway.ply one
+# folder up) into OUT.txt (log OUT.log) and evaluates it against the true poses into OUT.json; prints one line
+# and fails when either step does. OUT.json appears only complete.
+track_sequence() {
+  local infer=$1 config=$2 seq=$3 out=$4; shift 4
+  "$infer" track --config "$config" --airway "$(dirname "$seq")/airway.ply" --camera "$seq/camera.yaml" \
+    --frames "$seq/rgb" --init-pose "$seq/poses.txt" --out "$out.txt" "$@" >/dev/null 2>"$out.log" ||
+    { echo "tracking $seq failed, see $out.log" >&2; return 1; }
+  evaluate_track "$infer" "$seq" "$out"
+}
+# evaluate_track INFER SEQUENCE OUT: OUT.txt against SEQUENCE's true poses into OUT.json.
+evaluate_track() {
+  "$1" eval --gt "$2/poses.txt" --est "$3.txt" --out "$3.json.tmp" >/dev/null ||
+    { echo "evaluating $3.txt failed" >&2; return 1; }
+  mv "$3.json.tmp" "$3.json"
+}
