@@ -107,7 +107,8 @@ find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.
   local p=$1 v=$2 dir="$work/$1/models/$2"
   models=$dir/chosen_by_tracking  # the epoch that tracks the selection airways best, as scripts/train-lite.sh ships
   if shipped "$p" "$v"; then models=weights/lite; return 0; fi
-  [ -f "$dir/.done" ] && return 0
+  # A run finished before epochs were chosen by tracking has no chosen_by_tracking/: it is chosen (or refused) now.
+  [ -f "$dir/.done" ] && [ -d "$models" ] && return 0
   [ "$report_only" = 1 ] && return 1
   mkdir -p "$dir"
   "$train" depth $(variant_config "$v") --set train.keep_epoch_weights=true --real "$work/$p/train" \
