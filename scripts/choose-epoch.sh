@@ -43,10 +43,6 @@ rmse_of() {
                      c && $1 == e {print $c}' "$run/train_log.csv" 2>/dev/null || true
 }
 
-mean() {  # KEY: its mean over the reports
-  for r in "${reports[@]}"; do json "$r" "$1"; done | awk '{s += $1; n++} END {printf "%.2f", s / n}'
-}
-
 rows=()
 for file in "${epochs[@]}"; do
   epoch=$(basename "$file" .pt | sed 's/g_depth_//')
@@ -62,8 +58,9 @@ for file in "${epochs[@]}"; do
       fail "epoch $epoch: see above"
     reports+=("$out.json")
   done
-  ate=$(mean ate_mean_mm)
-  rows+=("$((10#$epoch)) $ate $(mean sr5_percent) $(mean sr10_percent) $(rmse_of "$((10#$epoch))")")
+  ate=$(mean_of "${reports[@]}" ate_mean_mm)
+  sr5=$(mean_of "${reports[@]}" sr5_percent) sr10=$(mean_of "${reports[@]}" sr10_percent)
+  rows+=("$((10#$epoch)) $ate $sr5 $sr10 $(rmse_of "$((10#$epoch))")")
   echo "epoch $((10#$epoch)): mean ATE $ate mm over ${#reports[@]} sequences" >&2
 done
 

@@ -154,18 +154,9 @@ track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq
   grep -q rpe_translation_mean_mm "$out.json" || evaluate_track "$infer" "$seq" "$out" || exit 1
 }
 
-average() {  # [DECIMALS]: the mean of the numbers on stdin, one a line (0 when none)
-  awk -v d="${1:-2}" '{s += $1; n++} END {printf "%." d "f", n ? s / n : 0}'
-}
-
 ratio_of() {  # FROM_MM FILES... -> mean est / true over the depth-eval range starting at FROM_MM
   local from=$1; shift
   for f in "$@"; do sed -n "s/.*\"from_mm\": $from,.*\"est_over_true\": \([-0-9.e+naif]*\)}.*/\1/p" "$f"; done | average
-}
-
-mean_of() {  # FILES... KEY -> mean
-  local key=${*: -1}
-  for f in "${@:1:$#-1}"; do json "$f" "$key"; done | average
 }
 
 {

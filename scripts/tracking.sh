@@ -1,6 +1,13 @@
 # Sourced by the scripts that track simulated sequences and read the reports (choose-epoch.sh, reproduce.sh).
 # json FILE KEY: the number KEY has in FILE, a flat JSON report of `ddvnb-infer eval` or `depth-eval`.
 json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\).*/\1/p" "$1"; }
+average() {  # [DECIMALS]: the mean of the numbers on stdin, one a line (0 when none)
+  awk -v d="${1:-2}" '{s += $1; n++} END {printf "%." d "f", n ? s / n : 0}'
+}
+mean_of() {  # FILES... KEY: the mean of KEY over the reports FILES (2 decimals)
+  local key=${*: -1}
+  for f in "${@:1:$#-1}"; do json "$f" "$key"; done | average
+}
 # track_sequence INFER TRACK_CONFIG SEQUENCE OUT [TRACK_ARGS...]: tracks a simulated sequence (its airway.ply one
 # folder up) into OUT.txt (log OUT.log) and evaluates it against the true poses into OUT.json; prints one line
 # and fails when either step does. OUT.json appears only complete.
