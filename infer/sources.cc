@@ -11,7 +11,7 @@
 #include "core/image_io.h"
 #include "core/se3.h"
 #include "nets/depth_encoding.h"
-#include "nets/tensor_image.h"
+#include "nets/depth_prediction.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
@@ -50,9 +50,7 @@ NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& 
 }
 
 cv::Mat1f NetworkDepthSource::Depth(int index) {
-  torch::NoGradGuard no_grad;
-  const torch::Tensor normalized = FramesToTensor({images_.at(index)}).to(device_);
-  return TensorToDepth(DenormalizeDepth(g_depth_->forward(normalized), z_max_mm_));
+  return PredictDepth(g_depth_, {images_.at(index)}, z_max_mm_, device_).front();
 }
 
 PoseNetEgoMotion::PoseNetEgoMotion(PoseNet net, double z_max_mm, torch::Device device)

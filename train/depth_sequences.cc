@@ -9,8 +9,7 @@
 #include "core/image_io.h"
 #include "core/log.h"
 #include "core/progress.h"
-#include "nets/depth_encoding.h"
-#include "nets/tensor_image.h"
+#include "nets/depth_prediction.h"
 #include "train/frame_sequences.h"
 
 namespace ddvnb {
@@ -66,7 +65,6 @@ std::vector<DepthSequence> LoadEstimatedDepthSequences(const std::string& root, 
     total += static_cast<int64_t>(video.frames.size());
     sequences.push_back(std::move(s));
   }
-  torch::NoGradGuard no_grad;
   g_depth->to(device);
   g_depth->eval();
   ProgressBar bar("estimating depth", total, "frame");
@@ -76,11 +74,10 @@ std::vector<DepthSequence> LoadEstimatedDepthSequences(const std::string& root, 
     const std::vector<cv::Mat3b>& frames = videos[k].frames;
     for (size_t begin = 0; begin < frames.size(); begin += kBatch) {
       const size_t end = std::min(frames.size(), begin + kBatch);
-      const std::vector<cv::Mat3b> batch(frames.begin() + begin, frames.begin() + end);
-      const torch::Tensor depth =
-          DenormalizeDepth(g_depth->forward(FramesToTensor(batch).to(device)), z_max_mm).to(torch::kCPU);
-      for (int64_t i = 0; i < depth.size(0); ++i) sequences[k].depth.push_back(TensorToDepth(depth[i]));
-      done += static_cast<int64_t>(batch.size());
+      const std::vector<cv::Mat1f> depth =
+          PredictDepth(g_depth, std::vector<cv::Mat3b>(frames.begin() + begin, frames.begin() + end), z_max_mm, device);
+      sequences[k].depth.insert(sequences[k].depth.end(), depth.begin(), depth.end());
+      done += static_cast<int64_t>(depth.size());
       bar.Update(done);
     }
   }

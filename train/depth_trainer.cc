@@ -22,6 +22,7 @@
 #include "losses/pose_conversion.h"
 #include "nets/checkpoint.h"
 #include "nets/depth_encoding.h"
+#include "nets/depth_prediction.h"
 #include "nets/device.h"
 #include "nets/net_config.h"
 #include "nets/tensor_image.h"
@@ -460,7 +461,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       g_depth->eval();
       g_depth_shipped->eval();
       const auto predict = [&](ResnetGenerator& net, const cv::Mat3b& frame) {
-        return TensorToDepth(DenormalizeDepth(net->forward(FramesToTensor({frame}).to(device)), z_max));
+        return PredictDepth(net, {frame}, z_max, device).front();
       };
       std::vector<cv::Mat3b> tiles;
       const bool have_truth = !validation.frames.empty();
