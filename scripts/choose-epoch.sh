@@ -5,7 +5,8 @@
 # simulated sequence under the DATASET roots; the epoch of lowest mean ATE goes, with its configs and a record of
 # the choice (chosen_epoch.yaml), to RUN_DIR/chosen_by_tracking/ (a models folder for `ddvnb-infer track
 # --models`), the table of all epochs to RUN_DIR/epoch_tracking.md and beside the record. Choose on airways that
-# are neither training nor test airways. Resumes: tracked sequences are kept in RUN_DIR/epoch_tracking/.
+# are neither training nor test airways. Resumes: tracked sequences are kept in RUN_DIR/epoch_tracking/, and tracked
+# again when the nets or configs they were tracked with have changed.
 #   scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET...
 # Environment: FIRST_EPOCH (default 3; the lite profile's epochs 1-2 are no depth nets yet), TRACK_CONFIG
 # (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build).
@@ -47,6 +48,9 @@ rows=()
 for file in "${epochs[@]}"; do
   epoch=$(basename "$file" .pt | sed 's/g_depth_//')
   models="$run/epoch_tracking/$epoch/models"
+  # Tracks kept from an earlier call count only while the epoch's net, the ego-motion net and the configs are the same.
+  fresh_results "$run/epoch_tracking/$epoch" "$file" "$run/depth.yaml" "$pose/pose.yaml" "$pose/pose_net.pt" \
+    "$track_config" || fail "epoch $epoch: see above"
   mkdir -p "$models"
   cp "$run/depth.yaml" "$pose/pose.yaml" "$pose/pose_net.pt" "$models/"
   cp "$file" "$models/g_depth.pt"

@@ -26,7 +26,8 @@
 # as weights/lite is chosen; the validation airway (seed 4242) gives the RMSE logged per epoch.
 # Besides the issue's rows, the localisation tables carry two bounds: "true depth + R" (registration on the true
 # depth) and "ours, true ego-motion" (ours' depth registered, the true relative poses in the ego-motion loop).
-# Every training step resumes.
+# Every training step resumes; tracks and depth maps are kept, and made again when the nets or configs they were
+# made from have changed.
 # Cost on 2 CPU cores: ~22 min of training and ~20 min of choosing per depth-net variant and protocol (JOBS=1),
 # ~10 s per tracked test sequence.
 set -euo pipefail
@@ -138,6 +139,13 @@ train_variants() {  # PROTOCOL: trains the variants not trained yet, JOBS at a t
   for i in "${!pids[@]}"; do wait "${pids[$i]}" || { echo "reproduce.sh: see ${logs[$i]}" >&2; exit 1; }; done
 }
 
+# The results kept in DIR count only while they are of the FILES (nets, configs) as they are now: made again when
+# not, or with REPORT_ONLY=1 not reported.
+keep_results() {  # DIR FILES...
+  if [ "$report_only" != 1 ]; then fresh_results "$@"; return; fi
+  made_from "$@" || { echo "$1: made from other nets or configs than now; not reported" >&2; return 1; }
+}
+
 sequences_of() { find "$work/$1/test/" -name poses.txt -printf '%h\n' | sort; }
 
 track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq>.{txt,hz,json}
@@ -192,7 +200,8 @@ for p in $protocols; do
   } >> "$work/results.md"
   for v in $variants; do
     reports=()
-    if find_models "$p" "$v" && [ ${#seqs[@]} -gt 0 ]; then
+    if find_models "$p" "$v" && [ ${#seqs[@]} -gt 0 ] &&
+       keep_results "$work/$p/depth/$v" "$models/depth.yaml" "$models/g_depth.pt"; then
       for seq in "${seqs[@]}"; do
         id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
         est="$work/$p/depth/$v/$id"
@@ -228,12 +237,16 @@ for p in $protocols; do
   for row in "${rows[@]}"; do
     IFS='|' read -r label v mode ego <<< "$row"
     name="${v}_$mode${ego:+_$ego}"
-    runs=()
+    runs=() inputs=(configs/lite/track.yaml)
+    if [ "$v" != gt ]; then
+      find_models "$p" "$v" || { not_run "$label" 8 >> "$work/results.md"; continue; }
+      inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})
+    fi
+    keep_results "$work/$p/runs/$name" "${inputs[@]}" || { not_run "$label" 8 >> "$work/results.md"; continue; }
     for seq in "${seqs[@]}"; do
       if [ "$v" = gt ]; then
         track "$p" "$name" "$seq" --mode r --depth-source gt --gt-depth "$seq/depth" || continue
       else
-        find_models "$p" "$v" || continue
         ego_args=()
         [ -z "$ego" ] || ego_args=(--ego-motion-source gt --gt-poses "$seq/poses.txt")
         track "$p" "$name" "$seq" --mode "$mode" --models "$models" "${ego_args[@]}" || continue

@@ -8,6 +8,21 @@ mean_of() {  # FILES... KEY: the mean of KEY over the reports FILES (2 decimals)
   local key=${*: -1}
   for f in "${@:1:$#-1}"; do json "$f" "$key"; done | average
 }
+# Kept results (tracks, depth maps) are of the nets and configs they were made from; these tell when those changed.
+# made_from DIR FILES...: whether DIR was made from FILES as they are now (a checksum in DIR/inputs.sha1; a DIR
+# kept from before the record counts, as it holds no other).
+inputs_sum() { cat "$@" | sha1sum | cut -d' ' -f1; }
+made_from() {
+  local dir=$1; shift
+  [ ! -f "$dir/inputs.sha1" ] || [ "$(cat "$dir/inputs.sha1")" = "$(inputs_sum "$@")" ]
+}
+# fresh_results DIR FILES...: empties DIR unless it was made from FILES as they are now, then records them.
+fresh_results() {
+  local dir=$1 f; shift
+  for f in "$@"; do [ -f "$f" ] || { echo "$f: missing" >&2; return 1; }; done
+  made_from "$dir" "$@" || { echo "$dir: made from other nets or configs than now; made again" >&2; rm -rf "$dir"; }
+  mkdir -p "$dir" && inputs_sum "$@" > "$dir/inputs.sha1"
+}
 # track_sequence INFER TRACK_CONFIG SEQUENCE OUT [TRACK_ARGS...]: tracks a simulated sequence (its airway.ply one
 # folder up) into OUT.txt (log OUT.log) and evaluates it against the true poses into OUT.json; prints one line
 # and fails when either step does. OUT.json appears only complete.

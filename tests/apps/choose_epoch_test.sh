@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # scripts/choose-epoch.sh on a tiny sequence: of three kept epochs, two barely trained and the shipped lite net
 # between them, it must choose the shipped one (neither the first nor the last), skip epochs before FIRST_EPOCH,
-# leave a models folder the tracker loads with a record of the choice, and meet a run without kept epochs or a missing dataset with one line.
+# leave a models folder the tracker loads with a record of the choice, track again an epoch whose net changed since,
+# and meet a run without kept epochs or a missing dataset with one line.
 set -u
 sim=$1
 train=$2
@@ -37,6 +38,15 @@ seq=$work/data/case_000/seq_000
 "$infer" track --config "$source_dir/configs/lite/track.yaml" --models "$run/chosen_by_tracking" \
   --airway "$work/data/case_000/airway.ply" --camera "$seq/camera.yaml" --frames "$seq/rgb" \
   --init-pose "$seq/poses.txt" --out "$work/track.txt" >/dev/null 2>&1 || fail "tracking with chosen_by_tracking"
+
+# A kept epoch's weights changed since they were tracked (a run trained again): that epoch is tracked again, not read
+# from the kept tracks. Epochs 3 and 4 swap nets, so the choice must follow the shipped net to epoch 3.
+cp "$source_dir/weights/lite/g_depth.pt" "$run/epochs/g_depth_003.pt"
+cp "$work/trained/epochs/g_depth_001.pt" "$run/epochs/g_depth_004.pt"
+chosen=$("${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" 2>"$work/log") ||
+  fail "choose-epoch.sh again: $(cat "$work/log")"
+[ "$chosen" = 3 ] || fail "after the nets changed, chose epoch '$chosen', not 3: $(cat "$run/epoch_tracking.md")"
+grep -q 'made again' "$work/log" || fail "no word of the changed nets: $(cat "$work/log")"
 
 mkdir -p "$work/no_epochs"
 cp "$source_dir/weights/lite/depth.yaml" "$work/no_epochs/"
