@@ -4,6 +4,7 @@ add_library(ddvnb_core
   camera.cc
   curve_plot.cc
   depth_metrics.cc
+  folder_lock.cc
   frame_preparation.cc
   config.cc
   image_io.cc

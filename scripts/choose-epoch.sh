@@ -21,6 +21,11 @@ infer=${INFER:-${BUILD_DIR:-build}/infer/ddvnb-infer}
 fail() { echo "choose-epoch.sh: $*" >&2; exit 2; }
 [ -x "$infer" ] || fail "$infer: not built (cmake --build build)"
 [ -f "$run/depth.yaml" ] || fail "$run/depth.yaml: missing (not a ddvnb-train depth output folder)"
+# One writer per run folder, ddvnb-train's lock: not while the run is still training, not two choosers at once.
+exec 9<>"$run/.ddvnb.lock"
+flock -n 9 || fail "$run: another ddvnb-train or choose-epoch.sh is writing here ($(cat "$run/.ddvnb.lock"));" \
+  "wait for it to end"
+echo "pid $$" > "$run/.ddvnb.lock"
 for f in pose.yaml pose_net.pt; do [ -f "$pose/$f" ] || fail "$pose/$f: missing (not an ego-motion net folder)"; done
 mapfile -t epochs < <(ls "$run"/epochs/g_depth_[0-9][0-9][0-9].pt 2>/dev/null |
                       awk -v first="$first" '{n = $0; sub(/.*g_depth_/, "", n); sub(/\.pt$/, "", n)} n + 0 >= first')

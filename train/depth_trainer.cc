@@ -11,6 +11,7 @@
 
 #include "core/atomic_file.h"
 #include "core/curve_plot.h"
+#include "core/folder_lock.h"
 #include "core/image_io.h"
 #include "core/log.h"
 #include "core/mosaic.h"
@@ -237,6 +238,8 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   const fs::path out(request.out_dir);
   const std::string checkpoint_path = (out / "checkpoint.pt").string();
   if (request.resume && !fs::exists(checkpoint_path)) throw Error(Cat(checkpoint_path, ": nothing to resume"));
+  // Held to the end; taken first, so that a clash fails before any loading.
+  const FolderLock out_lock(request.out_dir, "ddvnb-train depth");
 
   // Everything that can fail on bad input fails here, before any training.
   PoseNet pose_net{nullptr};

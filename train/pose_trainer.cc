@@ -8,6 +8,7 @@
 
 #include "core/atomic_file.h"
 #include "core/curve_plot.h"
+#include "core/folder_lock.h"
 #include "core/image_io.h"
 #include "core/log.h"
 #include "core/progress.h"
@@ -124,6 +125,8 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
   const bool resume = request.resume;
   const std::string checkpoint_path = (fs::path(out_dir) / "checkpoint.pt").string();
   if (resume && !fs::exists(checkpoint_path)) throw Error(Cat(checkpoint_path, ": nothing to resume"));
+  // Held to the end; taken first, so that a clash fails before any loading.
+  const FolderLock out_lock(out_dir, "ddvnb-train pose");
   const bool estimated = !request.depth_net_dir.empty();
   const std::vector<DepthSequence> sequences =
       estimated ? LoadEstimatedDepthSequences(request.data_root, options.image_size,

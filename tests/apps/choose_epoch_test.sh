@@ -2,7 +2,7 @@
 # scripts/choose-epoch.sh on a tiny sequence: of three kept epochs, two barely trained and the shipped lite net
 # between them, it must choose the shipped one (neither the first nor the last), skip epochs before FIRST_EPOCH,
 # leave a models folder the tracker loads with a record of the choice, track again an epoch whose net changed since,
-# and meet a run without kept epochs or a missing dataset with one line.
+# and meet a run another process writes, a run without kept epochs or a missing dataset with one line.
 set -u
 sim=$1
 train=$2
@@ -47,6 +47,10 @@ chosen=$("${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" 2>"$work/
   fail "choose-epoch.sh again: $(cat "$work/log")"
 [ "$chosen" = 3 ] || fail "after the nets changed, chose epoch '$chosen', not 3: $(cat "$run/epoch_tracking.md")"
 grep -q 'made again' "$work/log" || fail "no word of the changed nets: $(cat "$work/log")"
+
+# Not while another process writes the run (its training, or a second chooser: ddvnb-train's lock, held here).
+expect_error "$run" "writing here" -- flock "$run/.ddvnb.lock" "${choose[@]}" "$run" "$source_dir/weights/lite" \
+  "$work/data"
 
 mkdir -p "$work/no_epochs"
 cp "$source_dir/weights/lite/depth.yaml" "$work/no_epochs/"
