@@ -6,7 +6,7 @@
 # the choice (chosen_epoch.yaml), to RUN_DIR/chosen_by_tracking/ (a models folder for `ddvnb-infer track
 # --models`), the table of all epochs to RUN_DIR/epoch_tracking.md and beside the record. Choose on airways that
 # are neither training nor test airways. Resumes: tracked sequences are kept in RUN_DIR/epoch_tracking/, and tracked
-# again when the nets or configs they were tracked with have changed.
+# again when the nets, the configs or the sequences they were tracked with have changed.
 #   scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET...
 # Environment: FIRST_EPOCH (default 3; the lite profile's epochs 1-2 are no depth nets yet), TRACK_CONFIG
 # (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build).
@@ -49,13 +49,18 @@ rmse_of() {
                      c && $1 == e {print $c}' "$run/train_log.csv" 2>/dev/null || true
 }
 
+# What the tracks are of besides the nets: each sequence's true poses and camera, so that a dataset simulated again
+# into the same folder is tracked again.
+sequence_files=()
+for seq in "${sequences[@]}"; do sequence_files+=("$seq/poses.txt" "$seq/camera.yaml"); done
+
 rows=()
 for file in "${epochs[@]}"; do
   epoch=$(basename "$file" .pt | sed 's/g_depth_//')
   models="$run/epoch_tracking/$epoch/models"
-  # Tracks kept from an earlier call count only while the epoch's net, the ego-motion net and the configs are the same.
+  # Tracks kept from an earlier call count only while the nets, the configs and the sequences are the same.
   fresh_results "$run/epoch_tracking/$epoch" "$file" "$run/depth.yaml" "$pose/pose.yaml" "$pose/pose_net.pt" \
-    "$track_config" || fail "epoch $epoch: see above"
+    "$track_config" "${sequence_files[@]}" || fail "epoch $epoch: see above"
   mkdir -p "$models"
   cp "$run/depth.yaml" "$pose/pose.yaml" "$pose/pose_net.pt" "$models/"
   cp "$file" "$models/g_depth.pt"

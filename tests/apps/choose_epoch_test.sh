@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # scripts/choose-epoch.sh on a tiny sequence: of three kept epochs, two barely trained and the shipped lite net
 # between them, it must choose the shipped one (neither the first nor the last), skip epochs before FIRST_EPOCH,
-# leave a models folder the tracker loads with a record of the choice, track again an epoch whose net changed since,
-# and meet a run another process writes, a run without kept epochs or a missing dataset with one line.
+# leave a models folder the tracker loads with a record of the choice, track again an epoch whose net or dataset
+# changed since, and meet a run another process writes, a run without kept epochs or a missing dataset with one
+# line.
 set -u
 sim=$1
 train=$2
@@ -47,6 +48,13 @@ chosen=$("${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" 2>"$work/
   fail "choose-epoch.sh again: $(cat "$work/log")"
 [ "$chosen" = 3 ] || fail "after the nets changed, chose epoch '$chosen', not 3: $(cat "$run/epoch_tracking.md")"
 grep -q 'made again' "$work/log" || fail "no word of the changed nets: $(cat "$work/log")"
+# The dataset simulated again into the same folder (another seed: other paths): tracked again, not read back.
+rm -rf "$work/data"
+"$sim" dataset --config "$source_dir/configs/sim/tiny.yaml" --set dataset.seed=5 --out "$work/data" 2>/dev/null ||
+  fail "second dataset"
+"${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" >/dev/null 2>"$work/log" ||
+  fail "choose-epoch.sh on the new dataset: $(cat "$work/log")"
+[ "$(grep -c 'made again' "$work/log")" -eq 3 ] || fail "not every epoch tracked again: $(cat "$work/log")"
 
 # Not while another process writes the run (its training, or a second chooser: ddvnb-train's lock, held here).
 expect_error "$run" "writing here" -- flock "$run/.ddvnb.lock" "${choose[@]}" "$run" "$source_dir/weights/lite" \
