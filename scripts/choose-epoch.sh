@@ -51,8 +51,7 @@ rmse_of() {
 
 # What the tracks are of besides the nets: each sequence's true poses and camera, so that a dataset simulated again
 # into the same folder is tracked again.
-sequence_files=()
-for seq in "${sequences[@]}"; do sequence_files+=("$seq/poses.txt" "$seq/camera.yaml"); done
+mapfile -t sequence_files < <(sequence_inputs "${sequences[@]}")
 
 rows=()
 for file in "${epochs[@]}"; do

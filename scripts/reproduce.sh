@@ -26,8 +26,8 @@
 # as weights/lite is chosen; the validation airway (seed 4242) gives the RMSE logged per epoch.
 # Besides the issue's rows, the localisation tables carry two bounds: "true depth + R" (registration on the true
 # depth) and "ours, true ego-motion" (ours' depth registered, the true relative poses in the ego-motion loop).
-# Every training step resumes; tracks and depth maps are kept, and made again when the nets or configs they were
-# made from have changed.
+# Every training step resumes; tracks and depth maps are kept, and made again when the nets, configs or test
+# sequences they were made from have changed.
 # Cost on 2 CPU cores: ~22 min of training and ~20 min of choosing per depth-net variant and protocol (JOBS=1),
 # ~10 s per tracked test sequence.
 set -euo pipefail
@@ -139,11 +139,11 @@ train_variants() {  # PROTOCOL: trains the variants not trained yet, JOBS at a t
   for i in "${!pids[@]}"; do wait "${pids[$i]}" || { echo "reproduce.sh: see ${logs[$i]}" >&2; exit 1; }; done
 }
 
-# The results kept in DIR count only while they are of the FILES (nets, configs) as they are now: made again when
-# not, or with REPORT_ONLY=1 not reported.
+# The results kept in DIR count only while they are of the FILES (nets, configs, test sequences) as they are now:
+# made again when not, or with REPORT_ONLY=1 not reported.
 keep_results() {  # DIR FILES...
   if [ "$report_only" != 1 ]; then fresh_results "$@"; return; fi
-  made_from "$@" || { echo "$1: made from other nets or configs than now; not reported" >&2; return 1; }
+  made_from "$@" || { echo "$1: made from other nets, configs or sequences than now; not reported" >&2; return 1; }
 }
 
 sequences_of() { find "$work/$1/test/" -name poses.txt -printf '%h\n' | sort; }
@@ -188,6 +188,7 @@ for p in $protocols; do
   simulate "$p"
   train_variants "$p"
   mapfile -t seqs < <(sequences_of "$p" 2>/dev/null)
+  mapfile -t seq_files < <(sequence_inputs "${seqs[@]}")
   {
     echo
     echo "## Protocol: $p"
@@ -201,7 +202,7 @@ for p in $protocols; do
   for v in $variants; do
     reports=()
     if find_models "$p" "$v" && [ ${#seqs[@]} -gt 0 ] &&
-       keep_results "$work/$p/depth/$v" "$models/depth.yaml" "$models/g_depth.pt"; then
+       keep_results "$work/$p/depth/$v" "$models/depth.yaml" "$models/g_depth.pt" "${seq_files[@]}"; then
       for seq in "${seqs[@]}"; do
         id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
         est="$work/$p/depth/$v/$id"
@@ -237,7 +238,7 @@ for p in $protocols; do
   for row in "${rows[@]}"; do
     IFS='|' read -r label v mode ego <<< "$row"
     name="${v}_$mode${ego:+_$ego}"
-    runs=() inputs=(configs/lite/track.yaml)
+    runs=() inputs=(configs/lite/track.yaml "${seq_files[@]}")
     if [ "$v" != gt ]; then
       find_models "$p" "$v" || { not_run "$label" 8 >> "$work/results.md"; continue; }
       inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})

@@ -8,7 +8,10 @@ mean_of() {  # FILES... KEY: the mean of KEY over the reports FILES (2 decimals)
   local key=${*: -1}
   for f in "${@:1:$#-1}"; do json "$f" "$key"; done | average
 }
-# Kept results (tracks, depth maps) are of the nets and configs they were made from; these tell when those changed.
+# Kept results (tracks, depth maps) are of the nets, configs and sequences they were made from; these tell when
+# those changed.
+# sequence_inputs SEQUENCE...: the files that say which simulated sequences they are (true poses, camera), a line each.
+sequence_inputs() { local s; for s in "$@"; do printf '%s\n' "$s/poses.txt" "$s/camera.yaml"; done; }
 # made_from DIR FILES...: whether DIR was made from FILES as they are now (a checksum in DIR/inputs.sha1; a DIR
 # kept from before the record counts, as it holds no other).
 inputs_sum() { cat "$@" | sha1sum | cut -d' ' -f1; }
@@ -20,7 +23,8 @@ made_from() {
 fresh_results() {
   local dir=$1 f; shift
   for f in "$@"; do [ -f "$f" ] || { echo "$f: missing" >&2; return 1; }; done
-  made_from "$dir" "$@" || { echo "$dir: made from other nets or configs than now; made again" >&2; rm -rf "$dir"; }
+  made_from "$dir" "$@" ||
+    { echo "$dir: made from other nets, configs or sequences than now; made again" >&2; rm -rf "$dir"; }
   mkdir -p "$dir" && inputs_sum "$@" > "$dir/inputs.sha1"
 }
 # track_sequence INFER TRACK_CONFIG SEQUENCE OUT [TRACK_ARGS...]: tracks a simulated sequence (its airway.ply one
