@@ -8,6 +8,12 @@ dataset_staleness() {
   local made; made=$(dataset_version "$2")
   [ "$made" = "$1" ] || echo "$2 was simulated by '${made:-an unknown version}', this build simulates '$1'"
 }
+# simulated_with SIM DIR ARGS...: whether DIR holds the dataset that `SIM dataset ARGS...` simulates (its
+# config.yaml is what they print with --print-config).
+simulated_with() {
+  local sim=$1 dir=$2; shift 2
+  [ -f "$dir/dataset.yaml" ] && cmp -s "$dir/config.yaml" <("$sim" dataset "$@" --print-config)
+}
 # The unseen airways every depth net is chosen on, in a style (patient or phantom), as `ddvnb-sim dataset`
 # arguments; scripts/train-lite.sh and scripts/reproduce.sh simulate them alike, so weights/lite is chosen as
 # reproduce.sh chooses its variants. Their seeds are neither training (2024, 77) nor test (7000) seeds.

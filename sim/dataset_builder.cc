@@ -41,6 +41,7 @@ uint64_t SequenceSeed(uint64_t case_seed, int sequence_index) { return Mix(case_
 void DatasetOptions::Check(const std::string& context) const {
   CheckOption(cases >= 1, context, "dataset.cases", "must be >= 1", cases);
   CheckOption(sequences_per_case >= 1, context, "dataset.sequences_per_case", "must be >= 1", sequences_per_case);
+  CheckOption(first_sequence >= 0, context, "dataset.first_sequence", "must be >= 0", first_sequence);
   CheckOption(style == "patient" || style == "phantom", context, "dataset.style", "must be patient or phantom", style);
   CheckOption(rgb || depth, context, "dataset.rgb", "or dataset.depth must be true", rgb);
   CheckOption(intrinsics_jitter >= 0 && intrinsics_jitter < 0.5, context, "dataset.intrinsics_jitter",
@@ -58,6 +59,7 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   const ConfigReader dataset = config.Section("dataset");
   o.cases = dataset.Get<int>("cases");
   o.sequences_per_case = dataset.Get<int>("sequences_per_case");
+  o.first_sequence = dataset.Get<int>("first_sequence", o.first_sequence);
   o.seed = static_cast<uint64_t>(dataset.Get<int64_t>("seed"));
   o.style = dataset.Get<std::string>("style", o.style);
   o.rgb = dataset.Get<bool>("rgb", o.rgb);
@@ -116,7 +118,7 @@ DatasetSummary BuildDataset(const DatasetOptions& options, const std::string& ro
     case_node["seed"] = case_seed;
     case_node["branches"] = tree.branches.size();
     case_node["faces"] = mesh.faces.size();
-    for (int s = 0; s < options.sequences_per_case; ++s) {
+    for (int s = options.first_sequence; s < options.first_sequence + options.sequences_per_case; ++s) {
       const uint64_t sequence_seed = SequenceSeed(case_seed, s);
       const std::string sequence_name = IndexedName("seq", s);
       PathSummary path_summary;

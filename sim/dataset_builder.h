@@ -18,6 +18,9 @@ inline constexpr const char* kGeneratorVersion = "ddvnb-sim 0.1 (airway 1, path 
 struct DatasetOptions {
   int cases = 1;
   int sequences_per_case = 1;
+  // The index of each case's first sequence: sequences first_sequence .. first_sequence + sequences_per_case - 1
+  // are written, each as the dataset of more sequences per case writes it (held-out paths in the same airways).
+  int first_sequence = 0;
   uint64_t seed = 0;
   std::string style = "patient";   // frame style of the realistic domain
   bool rgb = true, depth = true;

@@ -1,9 +1,11 @@
 // ddvnb-sim: airway models, bronchoscope paths, virtual bronchoscopy rendering and datasets.
 #include <filesystem>
+#include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "core/app.h"
+#include "core/error.h"
 #include "core/log.h"
 #include "core/trajectory_io.h"
 #include "sim/airway_generator.h"
@@ -113,10 +115,20 @@ int main(int argc, char** argv) {
   std::string dataset_out;
   ddvnb::ConfigFlags dataset_config;
   ddvnb::AddConfigFlags(dataset, &dataset_config);
-  dataset->add_option("--out", dataset_out, "Dataset root folder")->required();
+  bool print_config = false;
+  auto* out_flag = dataset->add_option("--out", dataset_out, "Dataset root folder (required unless --print-config)");
+  // Scripts compare it with a dataset's config.yaml to tell whether the dataset is of these arguments.
+  dataset->add_flag("--print-config", print_config,
+                    "Print the config.yaml this dataset would record (the --config file with every --set), and exit")
+      ->excludes(out_flag);
   dataset->callback([&] {
     const ddvnb::ConfigReader config = dataset_config.Read();
     const ddvnb::DatasetOptions options = ddvnb::ReadDatasetOptions(config);
+    if (print_config) {
+      std::cout << config.EffectiveYaml();
+      return;
+    }
+    if (dataset_out.empty()) throw ddvnb::Error("dataset: --out is required (or --print-config)");
     ddvnb::LogInfo(ddvnb::BuildDataset(options, dataset_out, config.EffectiveYaml(), threads).BriefReport());
   });
 

@@ -27,6 +27,18 @@ done
 version=$("$sim" --version) || fail "--version"
 [ -n "$version" ] && grep -qxF "generator_version: $version" "$work/data/dataset.yaml" ||
   fail "--version '$version' is not the dataset's generator_version"
+# --print-config prints the config.yaml a dataset of the same arguments records (what reproduce.sh compares),
+# and simulates nothing.
+"$sim" dataset --config "$work/sim.yaml" --print-config >"$work/printed.yaml" 2>/dev/null || fail "--print-config"
+cmp -s "$work/printed.yaml" "$work/data/config.yaml" || fail "--print-config is not the dataset's config.yaml"
+"$sim" dataset --config "$work/sim.yaml" --set path.frames=6 --print-config >"$work/printed.yaml" 2>/dev/null &&
+  ! cmp -s "$work/printed.yaml" "$work/data/config.yaml" || fail "--print-config does not follow --set"
+# scripts/datasets.sh's simulated_with, on it: a dataset is kept only for the arguments that simulated it.
+source "$(dirname "$0")/../../scripts/datasets.sh"
+simulated_with "$sim" "$work/data" --config "$work/sim.yaml" || fail "simulated_with: not its own arguments' dataset"
+! simulated_with "$sim" "$work/data" --config "$work/sim.yaml" --set dataset.first_sequence=1 2>/dev/null ||
+  fail "simulated_with: a dataset of other arguments"
+! simulated_with "$sim" "$work/airway" --config "$work/sim.yaml" 2>/dev/null || fail "simulated_with: not a dataset"
 
 # Bad inputs.
 printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n' >"$work/no_faces.ply"
@@ -38,6 +50,8 @@ expect_error nan.txt "tz" "not finite" -- "$sim" render --mesh "$work/airway/air
 printf 'width: 32\nheight: 32\nfy: 13\ncx: 15.5\ncy: 15.5\n' >"$work/no_fx.yaml"
 expect_error no_fx.yaml "'fx'" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/no_fx.yaml" --out "$work/w"
 expect_error sim.yaml "mesher.voxl_mm" -- "$sim" airway --seed 1 --config "$work/sim.yaml" --set mesher.voxl_mm=2 --out "$work/v"
+expect_error sim.yaml "dataset.first_sequence" -- "$sim" dataset --config "$work/sim.yaml" --set dataset.first_sequence=-2 --print-config
+expect_error "--out" -- "$sim" dataset --config "$work/sim.yaml"
 expect_error centerline.yaml -- "$sim" path --airway "$work" --out "$work/p.txt"
 
 finish

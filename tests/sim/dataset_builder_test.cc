@@ -64,7 +64,25 @@ TEST(DatasetBuilder, SameConfigGivesTheSameBytes) {
   for (const auto& [name, bytes] : a) EXPECT_TRUE(b.count(name) && b.at(name) == bytes) << name;
 }
 
+// Held-out sequences: a dataset from first_sequence on holds the later sequences of a longer dataset, byte for byte.
+TEST(DatasetBuilder, FirstSequenceWritesTheLongerDatasetsLaterSequences) {
+  testing::TempDir dir;
+  const ConfigReader both = ConfigReader::FromFile(kTiny, {"dataset.sequences_per_case=2"});
+  BuildDataset(ReadDatasetOptions(both), dir.Path("both"), both.EffectiveYaml(), 2);
+  const ConfigReader later = ConfigReader::FromFile(kTiny, {"dataset.first_sequence=1"});
+  const DatasetSummary summary = BuildDataset(ReadDatasetOptions(later), dir.Path("later"), later.EffectiveYaml(), 2);
+  EXPECT_EQ(summary.sequences, 1);
+  EXPECT_FALSE(fs::exists(dir.Path("later/case_000/seq_000")));
+  const auto expected = ReadTree(dir.Path("both/case_000/seq_001"));
+  const auto written = ReadTree(dir.Path("later/case_000/seq_001"));
+  ASSERT_EQ(written.size(), expected.size());
+  for (const auto& [name, bytes] : expected) EXPECT_TRUE(written.count(name) && written.at(name) == bytes) << name;
+  EXPECT_NE(ReadFile(dir.Path("both/case_000/seq_000/poses.txt")), ReadFile(dir.Path("later/case_000/seq_001/poses.txt")));
+}
+
 TEST(DatasetBuilder, ConfigErrorsNameTheKey) {
+  EXPECT_ERROR_MENTIONS(ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"dataset.first_sequence=-1"})),
+                        "dataset.first_sequence");
   EXPECT_ERROR_MENTIONS(ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"dataset.style=cartoon"})), "style");
   EXPECT_ERROR_MENTIONS(ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"path.frmes=3"})), "unknown key 'path.frmes'");
   EXPECT_ERROR_MENTIONS(ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"dataset.camera=nope.yaml"})), "nope.yaml");
