@@ -14,6 +14,15 @@ simulated_with() {
   local sim=$1 dir=$2; shift 2
   [ -f "$dir/dataset.yaml" ] && cmp -s "$dir/config.yaml" <("$sim" dataset "$@" --print-config)
 }
+# simulate_dataset SIM DIR ARGS...: simulates DIR with ARGS unless it holds that dataset already (a DIR of other
+# arguments is simulated again, with a line saying so).
+simulate_dataset() {
+  local sim=$1 dir=$2; shift 2
+  simulated_with "$sim" "$dir" "$@" && return 0
+  [ ! -d "$dir" ] || echo "$dir: simulated with other arguments than these; simulated again" >&2
+  rm -rf "$dir"
+  "$sim" dataset "$@" --out "$dir"
+}
 # The unseen airways every depth net is chosen on, in a style (patient or phantom), as `ddvnb-sim dataset`
 # arguments; scripts/train-lite.sh and scripts/reproduce.sh simulate them alike, so weights/lite is chosen as
 # reproduce.sh chooses its variants. Their seeds are neither training (2024, 77) nor test (7000) seeds.

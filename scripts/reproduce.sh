@@ -107,12 +107,7 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation,selection}
     echo "reproduce.sh: $stale: move $dir away to run $p again (REPORT_ONLY=1 reports it as it is)" >&2
     exit 2
   fi
-  for d in validation selection train test; do
-    simulated_with "$sim" "$dir/$d" ${args[$d]} && continue
-    [ ! -d "$dir/$d" ] || echo "$dir/$d: simulated with other arguments than this run's; simulated again" >&2
-    rm -rf "$dir/$d"
-    "$sim" dataset ${args[$d]} --out "$dir/$d"
-  done
+  for d in validation selection train test; do simulate_dataset "$sim" "$dir/$d" ${args[$d]}; done
 }
 
 # The patient "ours" is weights/lite's depth net, when it was trained on frames of this simulator version and

@@ -17,28 +17,23 @@ train="$build/train/ddvnb-train"
 source scripts/datasets.sh
 mkdir -p "$work"
 
-if [ ! -f "$work/train/dataset.yaml" ]; then
-  echo "== simulating the training airways"
-  rm -rf "$work/train"
-  "$sim" dataset --config configs/sim/patient.yaml --set dataset.cases=6 --set dataset.image_size=128 \
-    --out "$work/train"
-fi
-if [ ! -f "$work/validation/dataset.yaml" ]; then
-  echo "== simulating an unseen validation airway"
-  rm -rf "$work/validation"
-  "$sim" dataset $(validation_args patient) --out "$work/validation"
-fi
-if [ ! -f "$work/selection/dataset.yaml" ]; then
-  echo "== simulating 11 unseen airways to choose the depth net's epoch on"
-  rm -rf "$work/selection"
-  "$sim" dataset $(selection_args patient) --out "$work/selection"
-fi
-
-# Nets trained on an older simulator's data are not extended with a newer one's.
+train_args="--config configs/sim/patient.yaml --set dataset.cases=6 --set dataset.image_size=128"
+# Nets trained on an older simulator's data, or on other data, are not extended with this one's.
 for data in "$work/train" "$work/validation" "$work/selection"; do
+  [ -f "$data/dataset.yaml" ] || continue
   stale=$(dataset_staleness "$("$sim" --version)" "$data")
   [ -z "$stale" ] || { echo "train-lite.sh: $stale: move $work away (its nets were trained on it) or pass another WORK_DIR" >&2; exit 2; }
 done
+refuse_other() {  # DIR ARGS...: a dataset the nets were trained on is of ARGS, or absent
+  [ ! -f "$1/dataset.yaml" ] || simulated_with "$sim" "$@" || { echo "train-lite.sh: $1 was simulated with other" \
+    "arguments than this script's: move $work away (its nets were trained on it) or pass another WORK_DIR" >&2; exit 2; }
+}
+refuse_other "$work/train" $train_args
+refuse_other "$work/validation" $(validation_args patient)
+echo "== simulating the training airways, an unseen validation airway and 11 unseen airways to choose the depth net's epoch on (kept when simulated before)"
+simulate_dataset "$sim" "$work/train" $train_args
+simulate_dataset "$sim" "$work/validation" $(validation_args patient)
+simulate_dataset "$sim" "$work/selection" $(selection_args patient)
 
 # A finished run is extended (or left alone) with --resume; a fresh one starts when there is no checkpoint.
 resume_flag() { [ -f "$1/checkpoint.pt" ] && echo --resume || true; }

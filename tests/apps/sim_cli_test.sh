@@ -39,6 +39,13 @@ simulated_with "$sim" "$work/data" --config "$work/sim.yaml" || fail "simulated_
 ! simulated_with "$sim" "$work/data" --config "$work/sim.yaml" --set dataset.first_sequence=1 2>/dev/null ||
   fail "simulated_with: a dataset of other arguments"
 ! simulated_with "$sim" "$work/airway" --config "$work/sim.yaml" 2>/dev/null || fail "simulated_with: not a dataset"
+# simulate_dataset keeps a dataset of its arguments and simulates one of other arguments again.
+touch "$work/data/kept"
+simulate_dataset "$sim" "$work/data" --config "$work/sim.yaml" 2>/dev/null && [ -f "$work/data/kept" ] ||
+  fail "simulate_dataset: did not keep the dataset of its arguments"
+simulate_dataset "$sim" "$work/data" --config "$work/sim.yaml" --set path.frames=6 2>/dev/null &&
+  [ ! -f "$work/data/kept" ] && [ -f "$work/data/case_000/seq_000/rgb/000005.png" ] ||
+  fail "simulate_dataset: did not simulate a dataset of other arguments again"
 
 # Bad inputs.
 printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n' >"$work/no_faces.ply"
