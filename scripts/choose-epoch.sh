@@ -8,19 +8,22 @@
 # are neither training nor test airways. Resumes: tracked sequences are kept in RUN_DIR/epoch_tracking/, and tracked
 # again when the nets, the configs or the sequences they were tracked with have changed.
 #   scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET...
-# Environment: FIRST_EPOCH (default 3; the lite profile's epochs 1-2 are no depth nets yet), TRACK_CONFIG
+# Environment: FIRST_EPOCH (default: the first after the run's warm-up, losses.warmup_epochs + 1 of RUN_DIR/depth.yaml;
+# the warm-up trains every variant without its consistency losses, so its epochs are no variant's), TRACK_CONFIG
 # (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build).
 # Cost: ~8 s per 300-frame sequence and epoch on 2 CPU cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 [ $# -ge 3 ] || { echo "usage: scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET..." >&2; exit 2; }
 run=$1 pose=$2; shift 2
-first=${FIRST_EPOCH:-3}
 track_config=${TRACK_CONFIG:-configs/lite/track.yaml}
 infer=${INFER:-${BUILD_DIR:-build}/infer/ddvnb-infer}
 fail() { echo "choose-epoch.sh: $*" >&2; exit 2; }
 [ -x "$infer" ] || fail "$infer: not built (cmake --build build)"
 [ -f "$run/depth.yaml" ] || fail "$run/depth.yaml: missing (not a ddvnb-train depth output folder)"
+warmup=$(sed -n 's/^  warmup_epochs: *\([0-9][0-9]*\) *$/\1/p' "$run/depth.yaml")
+[ -n "$warmup" ] || [ -n "${FIRST_EPOCH:-}" ] || fail "$run/depth.yaml: losses.warmup_epochs missing or not a number"
+first=${FIRST_EPOCH:-$((warmup + 1))}
 # One writer per run folder, ddvnb-train's lock: not while the run is still training, not two choosers at once.
 exec 9<>"$run/.ddvnb.lock"
 flock -n 9 || fail "$run: another ddvnb-train or choose-epoch.sh is writing here ($(cat "$run/.ddvnb.lock"));" \

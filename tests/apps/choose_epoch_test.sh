@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # scripts/choose-epoch.sh on a tiny sequence: of three kept epochs, two barely trained and the shipped lite net
-# between them, it must choose the shipped one (neither the first nor the last), skip epochs before FIRST_EPOCH,
+# between them, it must choose the shipped one (neither the first nor the last), skip the warm-up's epochs,
 # leave a models folder the tracker loads with a record of the choice, track again an epoch whose net or dataset
 # changed since, and meet a run another process writes, a run without kept epochs or a missing dataset with one
 # line.
@@ -21,11 +21,12 @@ export INFER=$infer
   --pose-net "$source_dir/weights/lite" --out "$work/trained" >/dev/null 2>&1 || fail "depth training"
 run=$work/run
 mkdir -p "$run/epochs"
-cp "$source_dir/weights/lite/depth.yaml" "$run/"
+# A warm-up of two epochs: epochs from the third on are candidates.
+sed 's/^  warmup_epochs: .*/  warmup_epochs: 2/' "$source_dir/weights/lite/depth.yaml" >"$run/depth.yaml"
 cp "$work/trained/epochs/g_depth_001.pt" "$run/epochs/g_depth_003.pt"
 cp "$source_dir/weights/lite/g_depth.pt" "$run/epochs/g_depth_004.pt"
 cp "$work/trained/epochs/g_depth_002.pt" "$run/epochs/g_depth_005.pt"
-cp "$source_dir/weights/lite/g_depth.pt" "$run/epochs/g_depth_001.pt"  # before FIRST_EPOCH: never chosen
+cp "$source_dir/weights/lite/g_depth.pt" "$run/epochs/g_depth_001.pt"  # in the warm-up: never chosen
 
 chosen=$("${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" 2>"$work/log") ||
   fail "choose-epoch.sh: $(cat "$work/log")"
@@ -55,6 +56,12 @@ rm -rf "$work/data"
 "${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" >/dev/null 2>"$work/log" ||
   fail "choose-epoch.sh on the new dataset: $(cat "$work/log")"
 [ "$(grep -c 'made again' "$work/log")" -eq 3 ] || fail "not every epoch tracked again: $(cat "$work/log")"
+# A three-epoch warm-up (the lite profile's): epoch 3, the shipped net now, is no candidate.
+sed -i 's/^  warmup_epochs: .*/  warmup_epochs: 3/' "$run/depth.yaml"
+chosen=$("${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" 2>"$work/log") ||
+  fail "choose-epoch.sh after a longer warm-up: $(cat "$work/log")"
+[ "$chosen" != 3 ] && [ "$(grep -c '^| [0-9]' "$run/epoch_tracking.md")" -eq 2 ] ||
+  fail "a warm-up epoch was a candidate (chose '$chosen'): $(cat "$run/epoch_tracking.md")"
 
 # Not while another process writes the run (its training, or a second chooser: ddvnb-train's lock, held here).
 expect_error "$run" "writing here" -- flock "$run/.ddvnb.lock" "${choose[@]}" "$run" "$source_dir/weights/lite" \
@@ -64,5 +71,8 @@ mkdir -p "$work/no_epochs"
 cp "$source_dir/weights/lite/depth.yaml" "$work/no_epochs/"
 expect_error "no_epochs/epochs" "keep_epoch_weights" -- "${choose[@]}" "$work/no_epochs" "$source_dir/weights/lite" \
   "$work/data"
+grep -v warmup_epochs "$source_dir/weights/lite/depth.yaml" >"$work/no_epochs/depth.yaml"
+expect_error "no_epochs/depth.yaml" "losses.warmup_epochs" -- "${choose[@]}" "$work/no_epochs" \
+  "$source_dir/weights/lite" "$work/data"
 expect_error "nowhere" "no such dataset" -- "${choose[@]}" "$run" "$source_dir/weights/lite" "$work/nowhere"
 finish
