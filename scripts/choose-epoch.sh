@@ -7,14 +7,17 @@
 # --models`), the table of all epochs to RUN_DIR/epoch_tracking.md and beside the record. Choose on airways that
 # are neither training nor test airways. Resumes: tracked sequences are kept in RUN_DIR/epoch_tracking/, and tracked
 # again when the nets, the configs or the sequences they were tracked with have changed.
-#   scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET...
+#   scripts/choose-epoch.sh [--check] RUN_DIR POSE_DIR DATASET...
+#   --check: choose nothing; exit 0 when RUN_DIR/chosen_by_tracking/ was chosen from these nets, configs and
+#   sequences as they are now (or before such records were kept), 1 when not (what a report of it asks).
 # Environment: FIRST_EPOCH (default: the first after the run's warm-up, losses.warmup_epochs + 1 of RUN_DIR/depth.yaml;
 # the warm-up trains every variant without its consistency losses, so its epochs are no variant's), TRACK_CONFIG
 # (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build).
 # Cost: ~8 s per 300-frame sequence and epoch on 2 CPU cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[ $# -ge 3 ] || { echo "usage: scripts/choose-epoch.sh RUN_DIR POSE_DIR DATASET..." >&2; exit 2; }
+check=0; [ "${1:-}" != --check ] || { check=1; shift; }
+[ $# -ge 3 ] || { echo "usage: scripts/choose-epoch.sh [--check] RUN_DIR POSE_DIR DATASET..." >&2; exit 2; }
 run=$1 pose=$2; shift 2
 track_config=${TRACK_CONFIG:-configs/lite/track.yaml}
 infer=${INFER:-${BUILD_DIR:-build}/infer/ddvnb-infer}
@@ -25,10 +28,12 @@ warmup=$(sed -n 's/^  warmup_epochs: *\([0-9][0-9]*\) *$/\1/p' "$run/depth.yaml"
 [ -n "$warmup" ] || [ -n "${FIRST_EPOCH:-}" ] || fail "$run/depth.yaml: losses.warmup_epochs missing or not a number"
 first=${FIRST_EPOCH:-$((warmup + 1))}
 # One writer per run folder, ddvnb-train's lock: not while the run is still training, not two choosers at once.
-exec 9<>"$run/.ddvnb.lock"
-flock -n 9 || fail "$run: another ddvnb-train or choose-epoch.sh is writing here ($(cat "$run/.ddvnb.lock"));" \
-  "wait for it to end"
-echo "pid $$" > "$run/.ddvnb.lock"
+if [ $check = 0 ]; then
+  exec 9<>"$run/.ddvnb.lock"
+  flock -n 9 || fail "$run: another ddvnb-train or choose-epoch.sh is writing here ($(cat "$run/.ddvnb.lock"));" \
+    "wait for it to end"
+  echo "pid $$" > "$run/.ddvnb.lock"
+fi
 for f in pose.yaml pose_net.pt; do [ -f "$pose/$f" ] || fail "$pose/$f: missing (not an ego-motion net folder)"; done
 mapfile -t epochs < <(ls "$run"/epochs/g_depth_[0-9][0-9][0-9].pt 2>/dev/null |
                       awk -v first="$first" '{n = $0; sub(/.*g_depth_/, "", n); sub(/\.pt$/, "", n)} n + 0 >= first')
@@ -55,6 +60,11 @@ rmse_of() {
 # What the tracks are of besides the nets: each sequence's true poses and camera, so that a dataset simulated again
 # into the same folder is tracked again.
 mapfile -t sequence_files < <(sequence_inputs "${sequences[@]}")
+chosen="$run/chosen_by_tracking"
+# What the choice is of: every candidate net, the configs, the sequences.
+choice_inputs=("${epochs[@]}" "$run/depth.yaml" "$pose/pose.yaml" "$pose/pose_net.pt" "$track_config"
+               "${sequence_files[@]}")
+if [ $check = 1 ]; then [ -d "$chosen" ] && made_from "$chosen" "${choice_inputs[@]}"; exit; fi
 
 rows=()
 for file in "${epochs[@]}"; do
@@ -83,7 +93,6 @@ done
 # The lowest mean ATE; the earliest epoch on a tie.
 best_row=$(printf '%s\n' "${rows[@]}" | sort -s -g -k2,2 | head -1)
 read -r best best_ate best_sr5 best_sr10 best_rmse <<< "$best_row"
-chosen="$run/chosen_by_tracking"
 {
   echo "# Epochs of $run by tracking"
   echo
@@ -108,6 +117,7 @@ mean_sr10_percent: $best_sr10
 validation_rmse_mm: ${best_rmse:-null}
 YAML
 cp "$run/epoch_tracking.md.tmp" "$chosen.tmp/epoch_tracking.md"
+inputs_sum "${choice_inputs[@]}" > "$chosen.tmp/inputs.sha1"
 rm -rf "$chosen"
 mv "$chosen.tmp" "$chosen"
 mv "$run/epoch_tracking.md.tmp" "$run/epoch_tracking.md"

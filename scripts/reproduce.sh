@@ -17,7 +17,8 @@
 #              instead of taking weights/lite's (seed 1). Give it its own WORK_DIR; symbolic links to another
 #              WORK_DIR's PROTOCOL/{train,test,validation} reuse its datasets.
 #   REPORT_ONLY=1  train, simulate and track nothing: write the tables from what earlier runs left in WORK_DIR,
-#              with "not run" where a variant or protocol has not been run
+#              with "not run" where a variant or protocol has not been run, or its results (tracks, depth maps, the
+#              epoch chosen) are of other nets, configs or sequences than WORK_DIR holds now
 # The ego-motion net is weights/lite's (it sees only virtual depth, so one net serves every style); the patient
 # protocol's "ours" is weights/lite's depth net when weights/lite was trained on this simulator version
 # (every generator_version in weights/lite/depth_training_data.yaml; otherwise it is trained like the other
@@ -118,14 +119,20 @@ shipped() {  # PROTOCOL VARIANT
     [ "$(sed -n 's/^  generator_version: //p' weights/lite/depth_training_data.yaml 2>/dev/null | sort -u)" = "$sim_version" ]
 }
 
-declare -A chosen_here  # the runs chosen by this process
+declare -A chosen_here  # the runs chosen (with REPORT_ONLY=1: checked) by this process
 find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
   local p=$1 v=$2 dir="$work/$1/models/$2"
   models=$dir/chosen_by_tracking  # the epoch that tracks the selection airways best, as scripts/train-lite.sh ships
   if shipped "$p" "$v"; then models=weights/lite; return 0; fi
-  if [ "$report_only" = 1 ]; then [ -f "$dir/.done" ] && [ -d "$models" ]; return; fi
-  mkdir -p "$dir"
   [ -z "${chosen_here[$dir]:-}" ] || return 0
+  if [ "$report_only" = 1 ]; then
+    [ -f "$dir/.done" ] && [ -d "$models" ] || return 1
+    INFER=$infer scripts/choose-epoch.sh --check "$dir" weights/lite "$work/$p/selection" 2>/dev/null ||
+      { echo "$models: chosen on other nets, configs or selection sequences than now; not reported" >&2; return 1; }
+    chosen_here[$dir]=1
+    return 0
+  fi
+  mkdir -p "$dir"
   if [ ! -f "$dir/.done" ]; then
     "$train" depth $(variant_config "$v") --set train.keep_epoch_weights=true --real "$work/$p/train" \
       --virtual "$work/$p/train" --validation "$work/$p/validation" --pose-net weights/lite --out "$dir" \

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # scripts/choose-epoch.sh on a tiny sequence: of three kept epochs, two barely trained and the shipped lite net
 # between them, it must choose the shipped one (neither the first nor the last), skip the warm-up's epochs,
-# leave a models folder the tracker loads with a record of the choice, track again an epoch whose net or dataset
-# changed since, and meet a run another process writes, a run without kept epochs or a missing dataset with one
-# line.
+# leave a models folder the tracker loads with a record of the choice, tell (--check) whether that choice is of the
+# nets as they are now, track again an epoch whose net or dataset changed since, and meet a run another process
+# writes, a run without kept epochs or a missing dataset with one line.
 set -u
 sim=$1
 train=$2
@@ -43,8 +43,12 @@ seq=$work/data/case_000/seq_000
 
 # A kept epoch's weights changed since they were tracked (a run trained again): that epoch is tracked again, not read
 # from the kept tracks. Epochs 3 and 4 swap nets, so the choice must follow the shipped net to epoch 3.
+"${choose[@]}" --check "$run" "$source_dir/weights/lite" "$work/data" 2>/dev/null ||
+  fail "--check: the choice just made is not of its nets and sequences"
 cp "$source_dir/weights/lite/g_depth.pt" "$run/epochs/g_depth_003.pt"
 cp "$work/trained/epochs/g_depth_001.pt" "$run/epochs/g_depth_004.pt"
+! "${choose[@]}" --check "$run" "$source_dir/weights/lite" "$work/data" 2>/dev/null ||
+  fail "--check: a choice made before the nets changed counts as of them"
 chosen=$("${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" 2>"$work/log") ||
   fail "choose-epoch.sh again: $(cat "$work/log")"
 [ "$chosen" = 3 ] || fail "after the nets changed, chose epoch '$chosen', not 3: $(cat "$run/epoch_tracking.md")"
