@@ -67,8 +67,9 @@ variant_config() {  # the depth config and overrides of a variant
   esac
 }
 
-# The phantom protocol trains on the first phantom_train_sequences right-lung sequences of its airway.
-phantom_train_sequences=6
+# The phantom protocol trains on the first phantom_train_sequences right-lung sequences of its airway and chooses
+# on the phantom_selection_sequences after them.
+phantom_train_sequences=6 phantom_selection_sequences=6
 
 simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation,selection}
   local p=$1 dir="$work/$1"
@@ -87,7 +88,7 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation,selection}
              args[test]="--config configs/sim/patient.yaml --set dataset.cases=3 --set dataset.sequences_per_case=1 --set dataset.seed=7000 --set dataset.style=phantom --set path.frames=$frames $common" ;;
     phantom) args[train]="--config configs/sim/phantom.yaml --set dataset.sequences_per_case=$phantom_train_sequences $common"
              args[test]="--config configs/sim/phantom.yaml --set path.side=left --set dataset.sequences_per_case=3 --set path.frames=$frames $common"
-             args[selection]="--config configs/sim/phantom.yaml --set dataset.first_sequence=$phantom_train_sequences --set dataset.sequences_per_case=6 --set path.frames=300 $common" ;;
+             args[selection]="--config configs/sim/phantom.yaml --set dataset.first_sequence=$phantom_train_sequences --set dataset.sequences_per_case=$phantom_selection_sequences --set path.frames=300 $common" ;;
   esac
   # Outputs from an older simulator or of other arguments are never trained on or tested again (checked before
   # anything is added to them); a report of them says so.
@@ -203,9 +204,9 @@ echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to trai
 echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's); every depth net at the"
 echo "epoch that tracks the protocol's selection sequences best (\`scripts/choose-epoch.sh\`, the table of epochs in"
 echo "MODELS_DIR/epoch_tracking.md): 11 unseen airways of the style (dataset.seed 9100) for patient and"
-echo "phantom-style, the phantom airway's right-lung sequences $((phantom_train_sequences + 1))-$((phantom_train_sequences + 6)), which its training does not see, for"
-echo "phantom. Means over the test"
-echo "sequences. Rotation: mean angle of R_gt^T R_est, and the part of it that is roll about the optical axis; RPE:"
+echo "phantom-style, the phantom airway's right-lung sequences" \
+     "$((phantom_train_sequences + 1))-$((phantom_train_sequences + phantom_selection_sequences)), which its training"
+echo "does not see, for phantom. Means over the test sequences. Rotation: mean angle of R_gt^T R_est, and the part of it that is roll about the optical axis; RPE:"
 echo "relative pose error over one frame (the motion's drift)."
 } > "$work/results.md"
 
