@@ -14,6 +14,16 @@ simulated_with() {
   local sim=$1 dir=$2; shift 2
   [ -f "$dir/dataset.yaml" ] && cmp -s "$dir/config.yaml" <("$sim" dataset "$@" --print-config)
 }
+# dataset_mismatch SIM DIR [ARGS...]: why DIR's dataset is not the one `SIM dataset ARGS...` simulates (without
+# ARGS: not one of SIM's version); prints nothing when it is, or when DIR holds no dataset.
+dataset_mismatch() {
+  local sim=$1 dir=$2 stale; shift 2
+  [ -f "$dir/dataset.yaml" ] || return 0
+  stale=$(dataset_staleness "$("$sim" --version)" "$dir")
+  if [ -n "$stale" ]; then echo "$stale"
+  elif [ $# -gt 0 ] && ! simulated_with "$sim" "$dir" "$@"; then echo "$dir was simulated with other arguments than this run's"
+  fi
+}
 # simulate_dataset SIM DIR ARGS...: simulates DIR with ARGS unless it holds that dataset already (a DIR of other
 # arguments is simulated again, with a line saying so).
 simulate_dataset() {

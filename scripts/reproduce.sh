@@ -92,17 +92,17 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation,selection}
   esac
   # Outputs from an older simulator or of other arguments are never trained on or tested again (checked before
   # anything is added to them); a report of them says so.
+  # Selection and test data of other arguments are simulated again below; the nets are of training and
+  # validation data, so theirs are refused.
   stale=""
   local d
   for d in validation selection train test; do
-    [ -f "$dir/$d/dataset.yaml" ] || continue
-    stale=$(dataset_staleness "$sim_version" "$dir/$d")
-    [ -z "$stale" ] || break
-    # Selection and test data of other arguments are simulated again below; the nets are of training and
-    # validation data, so theirs are refused.
     if [ "$report_only" = 1 ] || [ "$d" = validation ] || [ "$d" = train ]; then
-      simulated_with "$sim" "$dir/$d" ${args[$d]} || { stale="$dir/$d was simulated with other arguments than this run's"; break; }
+      stale=$(dataset_mismatch "$sim" "$dir/$d" ${args[$d]})
+    else
+      stale=$(dataset_mismatch "$sim" "$dir/$d")
     fi
+    [ -z "$stale" ] || break
   done
   [ "$report_only" = 1 ] && return 0
   if [ -n "$stale" ]; then
@@ -148,22 +148,28 @@ find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.
 }
 
 train_variants() {  # PROTOCOL: trains the variants not trained yet and chooses their epochs, JOBS at a time
-  local p=$1 v pids=() logs=()
+  local p=$1 v pids=() dirs=()
   [ "$report_only" = 1 ] && return 0
+  # A variant chosen in a subshell is marked here, where find_models is asked again for the tables.
+  wait_all() {
+    local i
+    for i in "${!pids[@]}"; do
+      wait "${pids[$i]}" || { echo "reproduce.sh: see ${dirs[$i]}/train.log" >&2; exit 1; }
+      chosen_here[${dirs[$i]}]=1
+    done
+    pids=() dirs=()
+  }
   for v in $variants; do
     if [ "$jobs" -le 1 ]; then find_models "$p" "$v"; continue; fi
     if shipped "$p" "$v"; then continue; fi
-    mkdir -p "$work/$p/models/$v"
-    logs+=("$work/$p/models/$v/train.log")
-    echo "training and choosing $p/$v (log: ${logs[-1]})" >&2
-    ( export DDVNB_THREADS=1; find_models "$p" "$v" ) 2>>"${logs[-1]}" &
+    dirs+=("$work/$p/models/$v")
+    mkdir -p "${dirs[-1]}"
+    echo "training and choosing $p/$v (log: ${dirs[-1]}/train.log)" >&2
+    ( export DDVNB_THREADS=1; find_models "$p" "$v" ) 2>>"${dirs[-1]}/train.log" &
     pids+=($!)
-    if [ ${#pids[@]} -ge "$jobs" ]; then
-      for i in "${!pids[@]}"; do wait "${pids[$i]}" || { echo "reproduce.sh: see ${logs[$i]}" >&2; exit 1; }; done
-      pids=() logs=()
-    fi
+    [ ${#pids[@]} -lt "$jobs" ] || wait_all
   done
-  for i in "${!pids[@]}"; do wait "${pids[$i]}" || { echo "reproduce.sh: see ${logs[$i]}" >&2; exit 1; }; done
+  wait_all
 }
 
 # The results kept in DIR count only while they are of the FILES (nets, configs, test sequences) as they are now:

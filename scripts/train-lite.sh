@@ -18,18 +18,13 @@ source scripts/datasets.sh
 mkdir -p "$work"
 
 train_args="--config configs/sim/patient.yaml --set dataset.cases=6 --set dataset.image_size=128"
-# Nets trained on an older simulator's data, or on other data, are not extended with this one's.
-for data in "$work/train" "$work/validation" "$work/selection"; do
-  [ -f "$data/dataset.yaml" ] || continue
-  stale=$(dataset_staleness "$("$sim" --version)" "$data")
+# Nets trained on an older simulator's data, or on other data, are not extended with this one's (a selection
+# of other arguments is simulated again below).
+declare -A trained_on=([train]="$train_args" [validation]="$(validation_args patient)" [selection]="")
+for d in train validation selection; do
+  stale=$(dataset_mismatch "$sim" "$work/$d" ${trained_on[$d]})
   [ -z "$stale" ] || { echo "train-lite.sh: $stale: move $work away (its nets were trained on it) or pass another WORK_DIR" >&2; exit 2; }
 done
-refuse_other() {  # DIR ARGS...: a dataset the nets were trained on is of ARGS, or absent
-  [ ! -f "$1/dataset.yaml" ] || simulated_with "$sim" "$@" || { echo "train-lite.sh: $1 was simulated with other" \
-    "arguments than this script's: move $work away (its nets were trained on it) or pass another WORK_DIR" >&2; exit 2; }
-}
-refuse_other "$work/train" $train_args
-refuse_other "$work/validation" $(validation_args patient)
 echo "== simulating the training airways, an unseen validation airway and 11 unseen airways to choose the depth net's epoch on (kept when simulated before)"
 simulate_dataset "$sim" "$work/train" $train_args
 simulate_dataset "$sim" "$work/validation" $(validation_args patient)

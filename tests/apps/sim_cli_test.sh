@@ -39,6 +39,16 @@ simulated_with "$sim" "$work/data" --config "$work/sim.yaml" || fail "simulated_
 ! simulated_with "$sim" "$work/data" --config "$work/sim.yaml" --set dataset.first_sequence=1 2>/dev/null ||
   fail "simulated_with: a dataset of other arguments"
 ! simulated_with "$sim" "$work/airway" --config "$work/sim.yaml" 2>/dev/null || fail "simulated_with: not a dataset"
+# dataset_mismatch, what the scripts refuse trained-on data by: silent for its own arguments, for any arguments
+# of this version when none are given, and for no dataset; a line for other arguments and for another version.
+[ -z "$(dataset_mismatch "$sim" "$work/data" --config "$work/sim.yaml")" ] &&
+  [ -z "$(dataset_mismatch "$sim" "$work/data")" ] && [ -z "$(dataset_mismatch "$sim" "$work/none" --config "$work/sim.yaml")" ] ||
+  fail "dataset_mismatch: a dataset of these arguments, or none, is no mismatch"
+dataset_mismatch "$sim" "$work/data" --config "$work/sim.yaml" --set path.frames=6 | grep -q "$work/data .*other arguments" ||
+  fail "dataset_mismatch: says nothing of a dataset of other arguments"
+cp -r "$work/data" "$work/old_data" && sed -i 's/^generator_version: .*/generator_version: 0-old/' "$work/old_data/dataset.yaml"
+dataset_mismatch "$sim" "$work/old_data" --config "$work/sim.yaml" | grep -q "$work/old_data was simulated by '0-old'" &&
+  dataset_mismatch "$sim" "$work/old_data" | grep -q "0-old" || fail "dataset_mismatch: says nothing of another version"
 # simulate_dataset keeps a dataset of its arguments and simulates one of other arguments again.
 touch "$work/data/kept"
 simulate_dataset "$sim" "$work/data" --config "$work/sim.yaml" 2>/dev/null && [ -f "$work/data/kept" ] ||
