@@ -52,6 +52,7 @@ train="$build/train/ddvnb-train"
 infer="$build/infer/ddvnb-infer"
 source scripts/datasets.sh
 source scripts/tracking.sh
+source scripts/goals.sh
 sim_version=$("$sim" --version)
 [ -f weights/lite/pose_net.pt ] || { echo "reproduce.sh: weights/lite/pose_net.pt missing (scripts/train-lite.sh)"; exit 2; }
 mkdir -p "$work"
@@ -264,6 +265,8 @@ for p in $protocols; do
     echo "|---|---|---|---|---|---|---|---|---|"
   } >> "$work/results.md"
   rows=("true depth + R|gt|r")
+  unset row_ate row_sr5 row_sr10 row_hz
+  declare -A row_ate row_sr5 row_sr10 row_hz
   for v in $variants; do
     case $v in
       ours) rows+=("ours w/o R|ours|e" "ours w/o E|ours|r" "ours|ours|er" "ours, true ego-motion|ours|er|true_ego") ;;
@@ -294,13 +297,16 @@ for p in $protocols; do
     hz=$(cat "${runs[@]/%/.hz}" | average 1)
     runs=("${runs[@]/%/.json}")
     by_sequence=$(for f in "${runs[@]}"; do json "$f" ate_mean_mm; done | awk '{printf "%s%.2f", (NR > 1 ? " / " : ""), $1}')
-    echo "| $label | $(mean_of "${runs[@]}" ate_mean_mm) | $(mean_of "${runs[@]}" sr5_percent) |" \
-         "$(mean_of "${runs[@]}" sr10_percent) | $(mean_of "${runs[@]}" rotation_mean_deg) |" \
+    row_ate[$label]=$(mean_of "${runs[@]}" ate_mean_mm) row_sr5[$label]=$(mean_of "${runs[@]}" sr5_percent)
+    row_sr10[$label]=$(mean_of "${runs[@]}" sr10_percent) row_hz[$label]=$hz
+    echo "| $label | ${row_ate[$label]} | ${row_sr5[$label]} |" \
+         "${row_sr10[$label]} | $(mean_of "${runs[@]}" rotation_mean_deg) |" \
          "$(mean_of "${runs[@]}" roll_mean_deg) |" \
          "$(mean_of "${runs[@]}" rpe_translation_mean_mm) / $(mean_of "${runs[@]}" rpe_rotation_mean_deg) | $hz |" \
          "$by_sequence |" \
          >> "$work/results.md"
   done
+  { echo; goals_line; } >> "$work/results.md"
 done
 cat >> "$work/results.md" <<'PAPER'
 

@@ -15,6 +15,7 @@ if(DDVNB_WITH_TORCH)
   ddvnb_app_help_test(ddvnb-infer depth track eval depth-eval)
 endif()
 
+add_test(NAME goals.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/goals_test.sh)
 add_test(NAME ddvnb-sim.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:ddvnb-sim>)
 if(DDVNB_WITH_TORCH)
   add_test(NAME ddvnb-infer.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/infer_cli_test.sh $<TARGET_FILE:ddvnb-sim>
