@@ -1,5 +1,7 @@
 #include "nets/checkpoint.h"
 
+#include <sstream>
+
 #include "core/atomic_file.h"
 #include "core/error.h"
 
@@ -9,7 +11,12 @@ constexpr const char* kArchitectureKey = "ddvnb_architecture";
 }
 
 void SaveArchive(torch::serialize::OutputArchive& archive, const std::string& path) {
-  WriteAtomically(path, [&](const std::string& temporary) { archive.save_to(temporary); });
+  // Through memory: an archive saved to a file records that file's name (here the temporary one, with the process
+  // id) inside it, so the same net saved twice was not the same bytes, and results kept by the nets' checksums
+  // looked stale.
+  std::ostringstream bytes;
+  archive.save_to(bytes);
+  WriteFileAtomically(path, bytes.str());
 }
 
 void LoadArchive(torch::serialize::InputArchive& archive, const std::string& path) {

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.h"
 #include "nets/pose_net.h"
 #include "nets/resnet_generator.h"
 #include "tests/test_util.h"
@@ -22,6 +23,21 @@ TEST(Checkpoint, SaveLoadGivesIdenticalOutputs) {
   const torch::Tensor x = torch::randn({1, 3, 32, 32});
   EXPECT_TRUE(torch::equal(a->forward(x), b->forward(x)));
   EXPECT_EQ(CheckpointArchitecture(dir.Path("g.pt")), options.Describe());
+}
+
+TEST(Checkpoint, TheSameNetIsTheSameBytesUnderAnyName) {
+  // Kept tracks and choices are tied to the nets' checksums (scripts/tracking.sh), so a net saved again must
+  // not look like another.
+  testing::TempDir dir;
+  const ResnetGeneratorOptions options{3, 1, 8, 2};
+  ResnetGenerator net(options);
+  SaveNet(*net, options.Describe(), dir.Path("g.pt"));
+  SaveNet(*net, options.Describe(), dir.Path("g_depth_009.pt"));
+  EXPECT_EQ(ReadFile(dir.Path("g.pt")), ReadFile(dir.Path("g_depth_009.pt")));
+  ResnetGenerator loaded(options);
+  LoadNet(*loaded, options.Describe(), dir.Path("g_depth_009.pt"));
+  for (const auto& item : net->named_parameters())
+    EXPECT_TRUE(torch::equal(item.value(), loaded->named_parameters()[item.key()])) << item.key();
 }
 
 TEST(Checkpoint, AnotherArchitectureIsAClearError) {
