@@ -38,7 +38,8 @@ for f in pose.yaml pose_net.pt; do [ -f "$pose/$f" ] || fail "$pose/$f: missing 
 mapfile -t epochs < <(ls "$run"/epochs/g_depth_[0-9][0-9][0-9].pt 2>/dev/null |
                       awk -v first="$first" '{n = $0; sub(/.*g_depth_/, "", n); sub(/\.pt$/, "", n)} n + 0 >= first')
 [ ${#epochs[@]} -gt 0 ] ||
-  fail "$run/epochs: no g_depth_NNN.pt from epoch $first on (train with --set train.keep_epoch_weights=true)"
+  fail "$run/epochs: no g_depth_NNN.pt from epoch $first on (trained without --set train.keep_epoch_weights=true," \
+    "or its kept epochs were deleted: move $run away and train it again with that setting)"
 sequences=() ids=()  # ids: ROOTNAME_case_NNN_seq_NNN
 for root in "$@"; do
   [ -d "$root" ] || fail "$root: no such dataset folder"

@@ -135,11 +135,6 @@ find_models() {  # PROTOCOL VARIANT -> $models, a folder of depth.yaml, g_depth.
     return 0
   fi
   mkdir -p "$dir"
-  if [ -f "$dir/.done" ] && ! compgen -G "$dir/epochs/g_depth_[0-9][0-9][0-9].pt" > /dev/null; then
-    echo "reproduce.sh: $dir/epochs: the trained run's kept epochs are gone, so its epoch cannot be chosen again;" \
-      "move $dir away to train it again" >&2
-    exit 2
-  fi
   if [ ! -f "$dir/.done" ]; then
     "$train" depth $(variant_config "$v") --set train.keep_epoch_weights=true --real "$work/$p/train" \
       --virtual "$work/$p/train" --validation "$work/$p/validation" --pose-net weights/lite --out "$dir" \

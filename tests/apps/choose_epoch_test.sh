@@ -73,8 +73,8 @@ expect_error "$run" "writing here" -- flock "$run/.ddvnb.lock" "${choose[@]}" "$
 
 mkdir -p "$work/no_epochs"
 cp "$source_dir/weights/lite/depth.yaml" "$work/no_epochs/"
-expect_error "no_epochs/epochs" "keep_epoch_weights" -- "${choose[@]}" "$work/no_epochs" "$source_dir/weights/lite" \
-  "$work/data"
+expect_error "no_epochs/epochs" "keep_epoch_weights" "kept epochs were deleted" -- "${choose[@]}" "$work/no_epochs" \
+  "$source_dir/weights/lite" "$work/data"
 grep -v warmup_epochs "$source_dir/weights/lite/depth.yaml" >"$work/no_epochs/depth.yaml"
 expect_error "no_epochs/depth.yaml" "losses.warmup_epochs" -- "${choose[@]}" "$work/no_epochs" \
   "$source_dir/weights/lite" "$work/data"
