@@ -8,6 +8,7 @@ add_library(ddvnb_core
   frame_preparation.cc
   config.cc
   image_io.cc
+  json_number.cc
   log.cc
   mosaic.cc
   parallel.cc

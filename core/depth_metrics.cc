@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/json_number.h"
 
 namespace ddvnb {
 
@@ -118,8 +119,14 @@ DepthFrameMetrics EvaluateDepthFrame(const cv::Mat1f& gt_mm, const cv::Mat1f& es
 DepthMetrics SummarizeDepth(const std::vector<DepthFrameMetrics>& frames) {
   DepthMetrics s;
   s.per_frame = frames;
-  s.frames = static_cast<int>(frames.size());
   if (frames.empty()) return s;
+  std::vector<DepthFrameMetrics> measured;
+  for (const DepthFrameMetrics& f : frames)
+    if (f.valid_pixels > 0) measured.push_back(f);
+  if (measured.empty())
+    throw Error(Cat("depth-eval: none of the ", frames.size(), " frames has valid true depth (> 0)"));
+  s.frames = static_cast<int>(measured.size());
+  s.frames_without_truth = static_cast<int>(frames.size() - measured.size());
   s.ranges = frames.front().ranges;
   for (size_t i = 1; i < frames.size(); ++i) {
     if (frames[i].ranges.size() != s.ranges.size()) throw Error("depth-eval: frames broken down by different ranges");
@@ -136,10 +143,10 @@ DepthMetrics SummarizeDepth(const std::vector<DepthFrameMetrics>& frames) {
   }
   const auto stats = [&](double DepthFrameMetrics::*field, double* mean, double* stddev) {
     double sum = 0, sq = 0;
-    for (const auto& f : frames) sum += f.*field;
-    *mean = sum / frames.size();
-    for (const auto& f : frames) sq += (f.*field - *mean) * (f.*field - *mean);
-    if (stddev) *stddev = std::sqrt(sq / frames.size());
+    for (const auto& f : measured) sum += f.*field;
+    *mean = sum / measured.size();
+    for (const auto& f : measured) sq += (f.*field - *mean) * (f.*field - *mean);
+    if (stddev) *stddev = std::sqrt(sq / measured.size());
   };
   stats(&DepthFrameMetrics::mae_mm, &s.mae_mean_mm, &s.mae_std_mm);
   stats(&DepthFrameMetrics::rmse_mm, &s.rmse_mean_mm, &s.rmse_std_mm);
@@ -151,16 +158,22 @@ DepthMetrics SummarizeDepth(const std::vector<DepthFrameMetrics>& frames) {
 
 std::string DepthMetrics::Table() const {
   char buffer[512];
+  std::string table = Cat("frames        ", frames);
+  if (frames_without_truth > 0) table += Cat("  (and ", frames_without_truth, " without valid true depth, left out)");
   std::snprintf(buffer, sizeof(buffer),
-                "frames        %d\nSSIM          %.3f\nNCC           %.3f\nMAE (mm)      %.3f +- %.3f\n"
+                "\nSSIM          %.3f\nNCC           %.3f\nMAE (mm)      %.3f +- %.3f\n"
                 "RMSE (mm)     %.3f +- %.3f\nscale drift   %.3f +- %.3f\n",
-                frames, ssim_mean, ncc_mean, mae_mean_mm, mae_std_mm, rmse_mean_mm, rmse_std_mm, scale_drift_mean,
+                ssim_mean, ncc_mean, mae_mean_mm, mae_std_mm, rmse_mean_mm, rmse_std_mm, scale_drift_mean,
                 scale_drift_std);
-  std::string table = buffer;
+  table += buffer;
   if (!ranges.empty()) table += "by true depth (mm)  pixels     mean error (mm)  mean |error| (mm)  est / true\n";
   for (const DepthRangeError& r : ranges) {
-    std::snprintf(buffer, sizeof(buffer), "%6.1f - %6.1f     %-10ld %+15.2f  %17.2f  %10.3f\n", r.from_mm, r.to_mm,
-                  r.pixels, r.MeanErrorMm(), r.MeanAbsErrorMm(), r.MeanRatio());
+    if (r.pixels > 0)
+      std::snprintf(buffer, sizeof(buffer), "%6.1f - %6.1f     %-10ld %+15.2f  %17.2f  %10.3f\n", r.from_mm, r.to_mm,
+                    r.pixels, r.MeanErrorMm(), r.MeanAbsErrorMm(), r.MeanRatio());
+    else
+      std::snprintf(buffer, sizeof(buffer), "%6.1f - %6.1f     %-10d %15s  %17s  %10s\n", r.from_mm, r.to_mm, 0, "n/a",
+                    "n/a", "n/a");
     table += buffer;
   }
   return table;
@@ -169,7 +182,8 @@ std::string DepthMetrics::Table() const {
 std::string DepthMetrics::Json() const {
   std::ostringstream out;
   out.precision(10);
-  out << "{\n  \"frames\": " << frames << ",\n  \"ssim\": " << ssim_mean << ",\n  \"ncc\": " << ncc_mean
+  out << "{\n  \"frames\": " << frames << ",\n  \"frames_without_truth\": " << frames_without_truth
+      << ",\n  \"ssim\": " << ssim_mean << ",\n  \"ncc\": " << ncc_mean
       << ",\n  \"mae_mm\": " << mae_mean_mm << ",\n  \"mae_std_mm\": " << mae_std_mm << ",\n  \"rmse_mm\": " << rmse_mean_mm
       << ",\n  \"rmse_std_mm\": " << rmse_std_mm << ",\n  \"scale_drift\": " << scale_drift_mean
       << ",\n  \"scale_drift_std\": " << scale_drift_std << ",\n  \"by_true_depth\": [";
@@ -177,8 +191,8 @@ std::string DepthMetrics::Json() const {
   for (size_t k = 0; k < ranges.size(); ++k) {
     const DepthRangeError& r = ranges[k];
     out << (k ? "," : "") << "\n    {\"from_mm\": " << r.from_mm << ", \"to_mm\": " << r.to_mm << ", \"pixels\": " << r.pixels
-        << ", \"mean_error_mm\": " << r.MeanErrorMm() << ", \"mean_abs_error_mm\": " << r.MeanAbsErrorMm()
-        << ", \"est_over_true\": " << r.MeanRatio() << "}";
+        << ", \"mean_error_mm\": " << JsonNumber(r.MeanErrorMm()) << ", \"mean_abs_error_mm\": "
+        << JsonNumber(r.MeanAbsErrorMm()) << ", \"est_over_true\": " << JsonNumber(r.MeanRatio()) << "}";
   }
   out << (ranges.empty() ? "]\n}\n" : "\n  ]\n}\n");
   return out.str();

@@ -4,6 +4,7 @@
 // scale drift 1 - mean(z_est) / mean(z_gt); optionally the error by range of true depth (a net's error is rarely
 // even: one that cannot see down the dark lumen compresses the far depths, which a frame's RMSE hides and
 // registration does not forgive). Also the masked NCC registration maximises.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -16,9 +17,13 @@ struct DepthRangeError {
   double from_mm = 0, to_mm = 0;
   long pixels = 0;
   double error_sum_mm = 0, abs_error_sum_mm = 0, ratio_sum = 0;  // of est - gt, |est - gt|, est / gt
-  double MeanErrorMm() const { return pixels ? error_sum_mm / pixels : 0; }
-  double MeanAbsErrorMm() const { return pixels ? abs_error_sum_mm / pixels : 0; }
-  double MeanRatio() const { return pixels ? ratio_sum / pixels : 0; }
+  // NaN for a range without pixels: no error there is not a zero error.
+  double MeanErrorMm() const { return MeanOf(error_sum_mm); }
+  double MeanAbsErrorMm() const { return MeanOf(abs_error_sum_mm); }
+  double MeanRatio() const { return MeanOf(ratio_sum); }
+
+ private:
+  double MeanOf(double sum) const { return pixels ? sum / pixels : std::numeric_limits<double>::quiet_NaN(); }
 };
 
 struct DepthFrameMetrics {
@@ -28,7 +33,8 @@ struct DepthFrameMetrics {
 };
 
 struct DepthMetrics {
-  int frames = 0;
+  int frames = 0;                // with valid true depth: the means are over these
+  int frames_without_truth = 0;  // left out of the means (they would pull them towards 0)
   double mae_mean_mm = 0, mae_std_mm = 0, rmse_mean_mm = 0, rmse_std_mm = 0;
   double ncc_mean = 0, ssim_mean = 0, scale_drift_mean = 0, scale_drift_std = 0;
   std::vector<DepthFrameMetrics> per_frame;
@@ -42,7 +48,7 @@ struct DepthMetrics {
 DepthFrameMetrics EvaluateDepthFrame(const cv::Mat1f& gt_mm, const cv::Mat1f& est_mm, double z_max_mm,
                                      const cv::Mat1b& mask = cv::Mat1b(),
                                      const std::vector<double>& range_edges_mm = {});
-// Throws when the frames were broken down by different ranges.
+// Throws when the frames were broken down by different ranges, or when frames were given and none has valid truth.
 DepthMetrics SummarizeDepth(const std::vector<DepthFrameMetrics>& frames);
 
 // 0, 10, 20, 40, 80 mm and z_max (those below z_max): wall, near lumen, mid lumen, far lumen.

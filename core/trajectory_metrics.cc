@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/json_number.h"
 #include "core/se3.h"
 
 namespace ddvnb {
@@ -84,9 +86,11 @@ TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est
     rpe_roll_deg.push_back(Degrees(SplitViewAndRoll(error.linear()).roll_rad));
   }
   m.rpe_pairs = static_cast<int>(rpe_mm.size());
-  m.rpe_translation_mean_mm = Mean(rpe_mm);
-  m.rpe_rotation_mean_deg = Mean(rpe_deg);
-  m.rpe_roll_mean_deg = Mean(rpe_roll_deg);
+  // A trajectory no longer than the gap has no relative pose error (NaN), not a zero one.
+  const double no_pairs = std::numeric_limits<double>::quiet_NaN();
+  m.rpe_translation_mean_mm = m.rpe_pairs > 0 ? Mean(rpe_mm) : no_pairs;
+  m.rpe_rotation_mean_deg = m.rpe_pairs > 0 ? Mean(rpe_deg) : no_pairs;
+  m.rpe_roll_mean_deg = m.rpe_pairs > 0 ? Mean(rpe_roll_deg) : no_pairs;
   const std::vector<double>& err = m.position_errors_mm;
   const double n = err.size();
   m.ate_mean_mm = std::accumulate(err.begin(), err.end(), 0.0) / n;
@@ -108,14 +112,19 @@ TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est
 
 std::string TrajectoryMetrics::Table() const {
   char buffer[512];
-  std::snprintf(buffer, sizeof(buffer),
-                "frames          %d\nATE (mm)        %.3f +- %.3f  (RMSE %.3f, median %.3f, max %.3f)\n"
-                "SR-5 / SR-10    %.1f %% / %.1f %%\n"
-                "rotation (deg)  mean %.3f, median %.3f  (optical axis %.3f, roll %.3f)\n"
-                "RPE (%d frames) %.3f mm, %.3f deg (roll %.3f), %d pairs\n",
-                frames, ate_mean_mm, ate_std_mm, ate_rmse_mm, ate_median_mm, ate_max_mm, sr5_percent, sr10_percent,
-                rotation_mean_deg, rotation_median_deg, view_direction_mean_deg, roll_mean_deg, rpe_frames,
-                rpe_translation_mean_mm, rpe_rotation_mean_deg, rpe_roll_mean_deg, rpe_pairs);
+  int length = std::snprintf(buffer, sizeof(buffer),
+                             "frames          %d\nATE (mm)        %.3f +- %.3f  (RMSE %.3f, median %.3f, max %.3f)\n"
+                             "SR-5 / SR-10    %.1f %% / %.1f %%\n"
+                             "rotation (deg)  mean %.3f, median %.3f  (optical axis %.3f, roll %.3f)\n",
+                             frames, ate_mean_mm, ate_std_mm, ate_rmse_mm, ate_median_mm, ate_max_mm, sr5_percent,
+                             sr10_percent, rotation_mean_deg, rotation_median_deg, view_direction_mean_deg,
+                             roll_mean_deg);
+  if (rpe_pairs > 0)
+    std::snprintf(buffer + length, sizeof(buffer) - length, "RPE (%d frames) %.3f mm, %.3f deg (roll %.3f), %d pairs\n",
+                  rpe_frames, rpe_translation_mean_mm, rpe_rotation_mean_deg, rpe_roll_mean_deg, rpe_pairs);
+  else
+    std::snprintf(buffer + length, sizeof(buffer) - length, "RPE (%d frames) n/a: no two frames %d apart\n",
+                  rpe_frames, rpe_frames);
   return buffer;
 }
 
@@ -129,8 +138,9 @@ std::string TrajectoryMetrics::Json() const {
       << ",\n  \"rotation_median_deg\": " << rotation_median_deg
       << ",\n  \"view_direction_mean_deg\": " << view_direction_mean_deg << ",\n  \"roll_mean_deg\": " << roll_mean_deg
       << ",\n  \"rpe_frames\": " << rpe_frames << ",\n  \"rpe_pairs\": " << rpe_pairs
-      << ",\n  \"rpe_translation_mean_mm\": " << rpe_translation_mean_mm
-      << ",\n  \"rpe_rotation_mean_deg\": " << rpe_rotation_mean_deg << ",\n  \"rpe_roll_mean_deg\": " << rpe_roll_mean_deg
+      << ",\n  \"rpe_translation_mean_mm\": " << JsonNumber(rpe_translation_mean_mm)
+      << ",\n  \"rpe_rotation_mean_deg\": " << JsonNumber(rpe_rotation_mean_deg)
+      << ",\n  \"rpe_roll_mean_deg\": " << JsonNumber(rpe_roll_mean_deg)
       << "\n}\n";
   return out.str();
 }

@@ -17,7 +17,7 @@ struct TrajectoryMetrics {
   double sr5_percent = 0, sr10_percent = 0;
   double rotation_mean_deg = 0, rotation_median_deg = 0, view_direction_mean_deg = 0, roll_mean_deg = 0;
   int rpe_frames = 0, rpe_pairs = 0;
-  double rpe_translation_mean_mm = 0, rpe_rotation_mean_deg = 0, rpe_roll_mean_deg = 0;
+  double rpe_translation_mean_mm = 0, rpe_rotation_mean_deg = 0, rpe_roll_mean_deg = 0;  // NaN without pairs
   std::vector<double> position_errors_mm, rotation_errors_deg;  // per associated frame
   std::string Table() const;  // a human-readable table
   std::string Json() const;

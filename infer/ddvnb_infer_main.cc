@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   depth->add_option("--models", depth_models, "Folder of trained nets (depth.yaml + g_depth.pt); its depth.yaml is "
                                                "the config unless --config is given");
   depth->add_option("--model", model, "Depth net checkpoint (.pt), with --config, instead of --models");
-  depth->add_option("--frames", depth_frames, "Frames folder or video file")->required();
+  depth->add_option("--frames", depth_frames, "Frames folder or video file")->required()->check(CLI::ExistingPath);
   depth->add_option("--camera", depth_camera, "Camera YAML (default: camera.yaml beside the frames)");
   depth->add_option("--out", depth_out, "Output folder")->required();
   depth->callback([&] {
@@ -94,12 +94,12 @@ int main(int argc, char** argv) {
   track->add_option("--models", models, "Folder of trained nets (not needed with --mode r --depth-source gt)");
   track->add_option("--airway", airway, "Airway mesh (STL, OBJ, PLY; CT frame, mm)")->required();
   track->add_option("--camera", camera, "Camera YAML")->required();
-  track->add_option("--frames", frames, "Frames folder or video file")->required();
+  track->add_option("--frames", frames, "Frames folder or video file")->required()->check(CLI::ExistingPath);
   track->add_option("--init-pose", init_pose, "TUM file whose first pose is the first frame's");
   track->add_option("--out", track_out, "Output TUM trajectory")->required();
   auto* mode_flag = track->add_option("--mode", mode, "er (dual loop), e (ego-motion only), r (registration only)")
       ->check(CLI::IsMember({"er", "e", "r"}));
-  track->add_option("--m", m, "Frames between registrations (default: the config's)");
+  auto* m_flag = track->add_option("--m", m, "Frames between registrations (default: the config's)");
   track->add_option("--depth-source", depth_source, "net or gt")->check(CLI::IsMember({"net", "gt"}));
   track->add_option("--gt-depth", gt_depth, "True depth folder (with --depth-source gt)");
   track->add_option("--ego-motion-source", ego_motion_source,
@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     request.init_pose = init_pose;
     request.out = track_out;
     request.mode = *mode_flag ? mode : "";
-    request.m = m;
+    if (*m_flag) request.m = m;
     request.depth_source = depth_source;
     request.gt_depth = gt_depth;
     request.ego_motion_source = ego_motion_source;

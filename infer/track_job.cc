@@ -55,7 +55,14 @@ std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, c
 }
 
 TrackOutcome RunTrackJob(const TrackRequest& request) {
-  const ConfigReader config = ConfigReader::FromFile(request.config_path, request.overrides);
+  // --mode and --m are overrides like --set, so that OUT_config.yaml records what ran.
+  std::vector<std::string> overrides = request.overrides;
+  if (!request.mode.empty()) overrides.push_back("tracker.mode=" + request.mode);
+  if (request.m) {
+    if (*request.m < 1) throw Error(Cat("--m must be >= 1 (got ", *request.m, ")"));
+    overrides.push_back(Cat("tracker.m=", *request.m));
+  }
+  const ConfigReader config = ConfigReader::FromFile(request.config_path, overrides);
   const int image_size = config.Get<int>("image_size");
   const double z_max_mm = config.Get<double>("z_max_mm");
   config.Get<std::string>("profile", "");
@@ -63,8 +70,6 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   TrackerOptions options = ReadTrackerOptions(config.Section("tracker"));
   config.CheckNoUnknownKeys();
   options.registration.z_max_mm = z_max_mm;
-  if (!request.mode.empty()) options.mode = request.mode;
-  if (request.m > 0) options.m = request.m;
   options.Check(request.config_path);
 
   const Camera camera = LoadCamera(request.camera);

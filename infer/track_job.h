@@ -3,6 +3,7 @@
 // or reads the first pose, runs the dual-loop tracker and writes the TUM trajectory and, beside it, a per-frame
 // CSV, a trajectory plot, a mosaic (frame | estimated depth | depth rendered at the estimate) and the effective
 // config.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,7 @@ struct TrackRequest {
   std::string models_dir;                // depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
   std::string airway, camera, frames, init_pose, out;
   std::string mode;                      // "" = the config's
-  int m = 0;                             // 0 = the config's
+  std::optional<int> m;                  // none = the config's
   std::string depth_source = "net";      // net or gt
   std::string gt_depth;
   std::string ego_motion_source = "net";  // net, or gt: the true relative poses of gt_poses (an upper bound)

@@ -1,5 +1,6 @@
 #include "nets/checkpoint.h"
 
+#include <filesystem>
 #include <sstream>
 
 #include "core/atomic_file.h"
@@ -20,6 +21,8 @@ void SaveArchive(torch::serialize::OutputArchive& archive, const std::string& pa
 }
 
 void LoadArchive(torch::serialize::InputArchive& archive, const std::string& path) {
+  // LibTorch's message for a missing file is an fopen errno; say it plainly.
+  if (!std::filesystem::is_regular_file(path)) throw Error(Cat(path, ": no such checkpoint file"));
   try {
     archive.load_from(path);
   } catch (const c10::Error& e) {

@@ -130,6 +130,8 @@ int PickTarget(const AirwayTree& tree, const std::string& side, std::mt19937_64&
 
 void PathOptions::Check(const std::string& context) const {
   CheckOption(frames >= 1, context, "frames", "must be >= 1", frames);
+  CheckOption(target_branch >= -1, context, "target_branch", "must be a branch id, or -1 for a random one",
+              target_branch);
   CheckOption(side == "any" || side == "right" || side == "left", context, "side", "must be any, right or left", side);
   CheckOption(std::isfinite(fps) && fps > 0, context, "fps", "must be > 0", fps);
   CheckOption(speed_min_mm_s >= 0 && speed_min_mm_s <= speed_max_mm_s, context, "speed_mm_s",

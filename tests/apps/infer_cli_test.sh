@@ -18,6 +18,11 @@ grep -q '"sr5_percent": 66.666' "$work/eval.json" || fail "eval json: $(cat "$wo
 # RPE over one frame: 3 mm, then |(7, 0, 12) - (10, 0, 0)| = 12.369 mm -> mean 7.685.
 grep -q '"rpe_translation_mean_mm": 7.684' "$work/eval.json" || fail "eval rpe: $(cat "$work/eval.json")"
 expect_error "rpe_frames" -- "$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --rpe-frames 0
+# A gap as long as the trajectory leaves no pair: the RPE is n/a (null), not 0.
+"$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --rpe-frames 3 --out "$work/rpe3.json" >"$work/table" 2>/dev/null ||
+  fail "eval --rpe-frames 3"
+grep -q "RPE (3 frames) n/a" "$work/table" || fail "eval rpe without pairs: $(cat "$work/table")"
+grep -q '"rpe_translation_mean_mm": null' "$work/rpe3.json" || fail "eval rpe json without pairs: $(cat "$work/rpe3.json")"
 printf '0.5 0 0 0 0 0 0 1\n' >"$work/late.txt"
 expect_error "0.5" "no ground truth" -- "$infer" eval --gt "$work/gt.txt" --est "$work/late.txt"
 
@@ -34,6 +39,13 @@ track=(track --config "$config" --set image_size=64 --airway "$work/airway/airwa
 [ "$(grep -vc '^#' "$work/track.txt")" -eq 12 ] || fail "track wrote not 12 poses"
 [ -f "$work/track_frames.csv" ] && [ -f "$work/track_plot.png" ] && [ -f "$work/track_mosaic.png" ] ||
   fail "track csv/plot/mosaic missing"
+# --mode and --m are what ran, and what the recorded config says (the config file has mode er, m 10); --m 0 is
+# refused, not taken for "the config's".
+grep -q "^  mode: r$" "$work/track_config.yaml" || fail "track_config.yaml does not record --mode r: $(cat "$work/track_config.yaml")"
+"$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --m 4 --out "$work/m4.txt" >/dev/null 2>&1 || fail "track --m 4"
+grep -q "^# ddvnb-infer track, mode r, m 4," "$work/m4.txt" || fail "track --m 4 header: $(head -2 "$work/m4.txt")"
+grep -q "^  m: 4$" "$work/m4_config.yaml" || fail "m4_config.yaml does not record --m 4: $(cat "$work/m4_config.yaml")"
+expect_error "--m" "must be >= 1" -- "$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --m 0 --out "$work/x.txt"
 "$infer" eval --gt "$work/seq/poses.txt" --est "$work/track.txt" >"$work/table" 2>/dev/null || fail "eval of track"
 
 # The ego-motion loop on the true relative poses and true depth, no nets: the trajectory is the truth's.
@@ -73,6 +85,7 @@ expect_error fewer "1 depth maps" -- "$infer" depth-eval --gt "$work/seq/depth" 
 expect_error "either --models" -- "$infer" depth --models "$models" --model "$models/g_depth.pt" --frames "$work/seq/rgb" --out "$work/x"
 mkdir -p "$work/no_models"
 expect_error depth.yaml -- "$infer" depth --models "$work/no_models" --frames "$work/seq/rgb" --out "$work/x"
+expect_error "--frames" "$work/absent" -- "$infer" depth --models "$models" --frames "$work/absent" --out "$work/x"
 mkdir -p "$work/videos" && : >"$work/videos/clip.avi"
 expect_error clip.avi "--camera" -- "$infer" depth --models "$models" --frames "$work/videos/clip.avi" --out "$work/x"
 expect_error clip.avi "cannot open" -- "$infer" depth --models "$models" --frames "$work/videos/clip.avi" \

@@ -1,8 +1,11 @@
 #include "core/depth_metrics.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "tests/test_util.h"
 
 namespace ddvnb {
 namespace {
@@ -68,7 +71,7 @@ TEST(DepthMetrics, ErrorByTrueDepthRange) {
   const DepthFrameMetrics m = EvaluateDepthFrame(gt, est, 150, cv::Mat1b(), {0, 10, 40, 150});
   ASSERT_EQ(m.ranges.size(), 3u);
   EXPECT_EQ(m.ranges[0].pixels, 0);
-  EXPECT_EQ(m.ranges[0].MeanRatio(), 0);  // empty ranges report 0, not NaN
+  EXPECT_TRUE(std::isnan(m.ranges[0].MeanRatio()));  // an empty range has no mean, not a zero one
   // A naive count and mean of the far half, against the breakdown.
   long near = 0, far = 0;
   double far_sum = 0, near_ratio = 0;
@@ -106,6 +109,14 @@ TEST(DepthMetrics, RangesSumOverFramesByPixel) {
   EXPECT_NEAR(s.ranges[3].MeanAbsErrorMm(), 2, 1e-6);
   EXPECT_THROW(SummarizeDepth({EvaluateDepthFrame(a, a, 150, cv::Mat1b(), edges), EvaluateDepthFrame(a, a, 150)}),
                Error);
+  // A range no pixel falls in has no error (NaN; n/a and null), not a zero one.
+  EXPECT_EQ(s.ranges[0].pixels, 0);
+  EXPECT_TRUE(std::isnan(s.ranges[0].MeanErrorMm()));
+  EXPECT_TRUE(std::isnan(s.ranges[0].MeanRatio()));
+  EXPECT_NE(s.Table().find("  0.0 -   10.0     0                      n/a"), std::string::npos) << s.Table();
+  EXPECT_NE(s.Json().find("\"pixels\": 0, \"mean_error_mm\": null, \"mean_abs_error_mm\": null, \"est_over_true\": null}"),
+            std::string::npos)
+      << s.Json();
   // The JSON keeps the summary keys once each (scripts read them line by line) and lists every range.
   const std::string json = s.Json();
   const auto count = [&](const std::string& key) {
@@ -117,6 +128,24 @@ TEST(DepthMetrics, RangesSumOverFramesByPixel) {
   EXPECT_EQ(count("\"rmse_mm\":"), 1u);
   EXPECT_EQ(count("\"from_mm\":"), 5u);
   EXPECT_NE(s.Table().find("est / true"), std::string::npos);
+}
+
+TEST(DepthMetrics, FramesWithoutTruthAreLeftOutOfTheMeansNotCountedAsPerfect) {
+  const cv::Mat1f gt(4, 4, 20.0f), none(4, 4, 0.0f);
+  const DepthFrameMetrics off = EvaluateDepthFrame(gt, gt + 3, 150), blank = EvaluateDepthFrame(none, gt, 150);
+  EXPECT_EQ(blank.valid_pixels, 0);
+  const DepthMetrics s = SummarizeDepth({off, blank, off});
+  EXPECT_EQ(s.frames, 2);
+  EXPECT_EQ(s.frames_without_truth, 1);
+  EXPECT_NEAR(s.mae_mean_mm, 3, 1e-6);  // not (3 + 0 + 3) / 3
+  EXPECT_NEAR(s.rmse_mean_mm, 3, 1e-6);
+  EXPECT_NEAR(s.scale_drift_mean, -0.15, 1e-6);
+  EXPECT_EQ(s.per_frame.size(), 3u);
+  EXPECT_NE(s.Table().find("frames        2  (and 1 without valid true depth, left out)"), std::string::npos)
+      << s.Table();
+  EXPECT_NE(s.Json().find("\"frames_without_truth\": 1,"), std::string::npos) << s.Json();
+  EXPECT_ERROR_MENTIONS(SummarizeDepth({blank, blank}), "none of the 2 frames", "valid true depth");
+  EXPECT_EQ(SummarizeDepth({}).frames, 0);
 }
 
 }  // namespace

@@ -83,5 +83,25 @@ TEST(TrajectoryMetrics, RelativePoseErrorSeesDriftNotOffset) {
   EXPECT_ERROR_MENTIONS(EvaluateTrajectory(gt, drifting, three), "rpe_frames");
 }
 
+TEST(TrajectoryMetrics, GapLongerThanTheTrajectoryHasNoRelativePoseErrorRatherThanZero) {
+  const Trajectory gt = {At(0, 0, 0, 0), At(1, 10, 0, 0), At(2, 20, 0, 0)};
+  const Trajectory est = {At(0, 0, 0, 0), At(1, 13, 0, 0), At(2, 20, 0, 0)};  // a 3 mm jump out and back
+  TrajectoryEvalOptions options;
+  options.rpe_frames = 2;
+  const TrajectoryMetrics two = EvaluateTrajectory(gt, est, options);
+  EXPECT_EQ(two.rpe_pairs, 1);
+  EXPECT_NEAR(two.rpe_translation_mean_mm, 0.0, 1e-12);  // frames 0 and 2 agree
+  options.rpe_frames = 3;
+  const TrajectoryMetrics none = EvaluateTrajectory(gt, est, options);
+  EXPECT_EQ(none.rpe_pairs, 0);
+  EXPECT_TRUE(std::isnan(none.rpe_translation_mean_mm));
+  EXPECT_TRUE(std::isnan(none.rpe_rotation_mean_deg));
+  EXPECT_NEAR(none.ate_mean_mm, 1.0, 1e-12);  // the ATE does not need pairs
+  EXPECT_NE(none.Table().find("RPE (3 frames) n/a"), std::string::npos) << none.Table();
+  EXPECT_NE(none.Json().find("\"rpe_translation_mean_mm\": null"), std::string::npos) << none.Json();
+  EXPECT_NE(none.Json().find("\"rpe_roll_mean_deg\": null\n}"), std::string::npos) << none.Json();
+  EXPECT_NE(two.Json().find("\"rpe_translation_mean_mm\": 0"), std::string::npos) << two.Json();
+}
+
 }  // namespace
 }  // namespace ddvnb

@@ -62,7 +62,8 @@ TEST(Checkpoint, GarbageAndMissingFiles) {
   std::ofstream(dir.Path("junk.pt")) << "not a checkpoint";
   ResnetGenerator net(ResnetGeneratorOptions{3, 1, 8, 2});
   EXPECT_ERROR_MENTIONS(LoadNet(*net, "x", dir.Path("junk.pt")), "junk.pt", "checkpoint");
-  EXPECT_ERROR_MENTIONS(LoadNet(*net, "x", dir.Path("absent.pt")), "absent.pt");
+  EXPECT_ERROR_MENTIONS(LoadNet(*net, "x", dir.Path("absent.pt")), "absent.pt", "no such checkpoint file");
+  EXPECT_ERROR_MENTIONS(LoadNet(*net, "x", dir.Path()), "no such checkpoint file");  // a folder
 }
 
 }  // namespace

@@ -91,6 +91,8 @@ TEST(CameraPath, BadOptions) {
   options = PathOptions();
   options.target_branch = 100000;
   EXPECT_ERROR_MENTIONS(PlanPath(Tree(1), options, 1), "100000");
+  options.target_branch = -2;  // only -1 means "random"
+  EXPECT_ERROR_MENTIONS(PlanPath(Tree(1), options, 1), "target_branch", "-2");
 }
 
 }  // namespace
