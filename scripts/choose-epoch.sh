@@ -27,6 +27,7 @@ fail() { echo "choose-epoch.sh: $*" >&2; exit 2; }
 warmup=$(sed -n 's/^  warmup_epochs: *\([0-9][0-9]*\) *$/\1/p' "$run/depth.yaml")
 [ -n "$warmup" ] || [ -n "${FIRST_EPOCH:-}" ] || fail "$run/depth.yaml: losses.warmup_epochs missing or not a number"
 first=${FIRST_EPOCH:-$((warmup + 1))}
+[[ $first =~ ^[0-9]+$ ]] || fail "FIRST_EPOCH must be a whole number (got '$first')"
 # One writer per run folder, ddvnb-train's lock: not while the run is still training, not two choosers at once.
 if [ $check = 0 ]; then
   exec 9<>"$run/.ddvnb.lock"

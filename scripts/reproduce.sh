@@ -45,6 +45,19 @@ frames=${FRAMES:-300}
 report_only=${REPORT_ONLY:-0}
 jobs=${JOBS:-1}
 seed=${SEED:-1}
+# The environment is input too: a bad value is one line naming it (exit 2), before anything is built or run.
+bad_env() { echo "reproduce.sh: $*" >&2; exit 2; }
+one_of() { local word=$1 w; shift; for w in "$@"; do [ "$w" = "$word" ] && return 0; done; return 1; }
+for p in $protocols; do
+  one_of "$p" patient phantom-style phantom || bad_env "PROTOCOLS: no protocol '$p' (patient, phantom-style, phantom)"
+done
+for v in $variants; do
+  one_of "$v" ours no_rec no_rec_xhat cyclegan || bad_env "VARIANTS: no variant '$v' (ours, no_rec, no_rec_xhat, cyclegan)"
+done
+[[ $frames =~ ^[1-9][0-9]*$ ]] || bad_env "FRAMES must be a whole number >= 1 (got '$frames')"
+[[ $jobs =~ ^[1-9][0-9]*$ ]] || bad_env "JOBS must be a whole number >= 1 (got '$jobs')"
+[[ $seed =~ ^[0-9]+$ ]] || bad_env "SEED must be a whole number (got '$seed')"
+one_of "$report_only" 0 1 || bad_env "REPORT_ONLY must be 0 or 1 (got '$report_only')"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)" >&2
 sim="$build/sim/ddvnb-sim"

@@ -79,4 +79,5 @@ grep -v warmup_epochs "$source_dir/weights/lite/depth.yaml" >"$work/no_epochs/de
 expect_error "no_epochs/depth.yaml" "losses.warmup_epochs" -- "${choose[@]}" "$work/no_epochs" \
   "$source_dir/weights/lite" "$work/data"
 expect_error "nowhere" "no such dataset" -- "${choose[@]}" "$run" "$source_dir/weights/lite" "$work/nowhere"
+expect_error "FIRST_EPOCH" "'four'" -- env FIRST_EPOCH=four "${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data"
 finish
