@@ -35,6 +35,23 @@ std::string Describe(const YAML::Node& node) {
   return "nothing";
 }
 
+// yaml-cpp keeps both entries of a key given twice and lookups see only the first, so a second value (an edit
+// appended below the original) would be ignored without a word.
+void CheckNoDuplicateKeys(const YAML::Node& node, const std::string& prefix, const std::string& source) {
+  if (node.IsSequence())
+    for (const YAML::Node& item : node) CheckNoDuplicateKeys(item, prefix, source);
+  if (!node.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& entry : node) {
+    if (!entry.first.IsScalar())
+      throw Error(Cat(source, ":", entry.first.Mark().line + 1, ": a key under '", prefix, "' is not a plain name"));
+    const std::string key = prefix + entry.first.Scalar();
+    if (!seen.insert(key).second)
+      throw Error(Cat(source, ":", entry.first.Mark().line + 1, ": key '", key, "' is given twice"));
+    CheckNoDuplicateKeys(entry.second, key + ".", source);
+  }
+}
+
 }  // namespace
 
 struct ConfigReader::State {
@@ -69,6 +86,7 @@ ConfigReader ConfigReader::FromString(const std::string& yaml, const std::string
   }
   if (state->root.IsNull()) state->root = YAML::Node(YAML::NodeType::Map);
   if (!state->root.IsMap()) throw Error(Cat(source, ": expected a mapping of keys at the top level"));
+  CheckNoDuplicateKeys(state->root, "", source);
 
   for (const std::string& assignment : overrides) {
     const auto [key, text] = ParseOverride(assignment);

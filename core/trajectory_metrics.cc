@@ -34,6 +34,12 @@ std::vector<std::pair<StampedPose, StampedPose>> AssociateByTimestamp(const Traj
   Trajectory sorted = gt;
   std::sort(sorted.begin(), sorted.end(),
             [](const StampedPose& a, const StampedPose& b) { return a.timestamp_s < b.timestamp_s; });
+  // Poses closer in time than max_dt_s make the pairing ambiguous, and one frame counted twice skews every mean.
+  for (size_t i = 1; i < sorted.size(); ++i)
+    if (sorted[i].timestamp_s - sorted[i - 1].timestamp_s <= max_dt_s)
+      throw Error(Cat("eval: the ground-truth trajectory has two poses at t = ", sorted[i].timestamp_s, " s (within ",
+                      max_dt_s, " s)"));
+  std::vector<bool> paired(sorted.size(), false);
   std::vector<std::pair<StampedPose, StampedPose>> pairs;
   for (const StampedPose& e : est) {
     const auto it = std::lower_bound(sorted.begin(), sorted.end(), e.timestamp_s,
@@ -46,6 +52,9 @@ std::vector<std::pair<StampedPose, StampedPose>> AssociateByTimestamp(const Traj
     if (!best || std::abs(best->timestamp_s - e.timestamp_s) > max_dt_s)
       throw Error(Cat("eval: estimated pose at t = ", e.timestamp_s, " s has no ground truth within ", max_dt_s,
                       " s (timestamps of the two files do not match)"));
+    if (paired[best - sorted.data()])
+      throw Error(Cat("eval: the estimated trajectory has two poses at t = ", best->timestamp_s, " s"));
+    paired[best - sorted.data()] = true;
     pairs.emplace_back(*best, e);
   }
   return pairs;

@@ -24,7 +24,8 @@ struct TrajectoryMetrics {
 };
 
 // Pairs each estimated pose with the ground-truth pose of the same timestamp (within `max_dt_s`); an estimate
-// without a partner is an Error naming its timestamp: a silent partial match would hide a broken run.
+// without a partner is an Error naming its timestamp: a silent partial match would hide a broken run. So are two
+// poses of one time in either trajectory.
 std::vector<std::pair<StampedPose, StampedPose>> AssociateByTimestamp(const Trajectory& gt, const Trajectory& est,
                                                                       double max_dt_s = 1e-3);
 

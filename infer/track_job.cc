@@ -1,5 +1,6 @@
 #include "infer/track_job.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -42,12 +43,20 @@ std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, c
   for (std::string text; std::getline(in, text);) {
     ++line;
     if (text.find_first_not_of(" \t\r") == std::string::npos || text[0] == '#') continue;
+    double t = 0;
+    size_t used = 0;
     try {
-      size_t used = 0;
-      stamps.push_back(std::stod(text, &used));
+      t = std::stod(text, &used);
     } catch (const std::exception&) {
-      throw Error(Cat(file, ":", line, ": not a timestamp ('", text, "')"));
+      used = 0;
     }
+    if (used == 0 || text.find_first_not_of(" \t\r", used) != std::string::npos)
+      throw Error(Cat(file, ":", line, ": not a timestamp ('", text, "')"));
+    // Two frames of one time would be paired with one true pose; evaluation and the realtime schedule need order.
+    if (!std::isfinite(t)) throw Error(Cat(file, ":", line, ": timestamp is not finite ('", text, "')"));
+    if (!stamps.empty() && !(t > stamps.back()))
+      throw Error(Cat(file, ":", line, ": timestamps must increase (", t, " after ", stamps.back(), ")"));
+    stamps.push_back(t);
   }
   if (static_cast<int>(stamps.size()) != n)
     throw Error(Cat(file, ": ", stamps.size(), " timestamps for ", n, " frames"));

@@ -86,6 +86,18 @@ TEST(Config, MalformedYamlNamesTheLine) {
   EXPECT_ERROR_MENTIONS(ConfigReader::FromString("- 1\n- 2\n", "list.yaml"), "list.yaml", "mapping");
 }
 
+TEST(Config, AKeyGivenTwiceIsNamedWithItsLine) {
+  // yaml-cpp would read the first value and drop the second without a word.
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString("tracker:\n  m: 10\n  mode: er\n  m: 3\n", "twice.yaml"),
+                        "twice.yaml:4", "'tracker.m'", "twice");
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString("a: 1\nb: 2\na: 1\n", "top.yaml"), "top.yaml:3", "'a'");
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString("l:\n  - {x: 1, x: 2}\n", "list.yaml"), "'l.x'");
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString("? [a, b]\n: 1\n", "complex.yaml"), "complex.yaml:1", "plain name");
+  // The same name in two sections is two keys.
+  const ConfigReader reader = ConfigReader::FromString("a: {m: 1}\nb: {m: 2}\n", "ok.yaml");
+  EXPECT_EQ(reader.Get<int>("b.m"), 2);
+}
+
 TEST(Config, OverridesReplaceAndAreCheckedTheSameWay) {
   const ConfigReader reader =
       ConfigReader::FromString(kYaml, "lite.yaml", {"train.epochs=3", "train.lr=0.5", "train.seed=11"});

@@ -38,6 +38,11 @@ TEST(TrajectoryMetrics, TimestampsAreAssociatedOrRejected) {
   const Trajectory wrong = {At(0.15, 1, 0, 0)};
   EXPECT_ERROR_MENTIONS(EvaluateTrajectory(gt, wrong), "0.15", "no ground truth");
   EXPECT_ERROR_MENTIONS(EvaluateTrajectory({}, est), "ground-truth", "no poses");
+  // One time twice: in the truth the pairing is ambiguous, in the estimate a frame would count twice.
+  const Trajectory twice = {At(0.0, 0, 0, 0), At(0.1, 1, 0, 0), At(0.1, 5, 0, 0)};
+  EXPECT_ERROR_MENTIONS(EvaluateTrajectory(twice, est), "ground-truth", "two poses", "0.1");
+  EXPECT_ERROR_MENTIONS(EvaluateTrajectory(gt, twice), "estimated", "two poses", "0.1");
+  EXPECT_ERROR_MENTIONS(EvaluateTrajectory(gt, {At(0.1, 1, 0, 0), At(0.1000004, 1, 0, 0)}), "estimated", "two poses");
 }
 
 TEST(TrajectoryMetrics, RollAndViewDirectionSplitTheRotationError) {
