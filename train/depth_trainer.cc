@@ -237,7 +237,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   const torch::Device device = ResolveDevice(options.device, config.source());
   const fs::path out(request.out_dir);
   const std::string checkpoint_path = (out / "checkpoint.pt").string();
-  if (request.resume && !fs::exists(checkpoint_path)) throw Error(Cat(checkpoint_path, ": nothing to resume"));
+  CheckRunFolder(checkpoint_path, request.resume);
   // Held to the end; taken first, so that a clash fails before any loading.
   const FolderLock out_lock(request.out_dir, "ddvnb-train depth");
 

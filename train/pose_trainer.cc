@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <random>
 #include <sstream>
@@ -62,11 +63,18 @@ PoseTrainOptions ReadPoseTrainOptions(const ConfigReader& config) {
   return o;
 }
 
+namespace {
+std::string ValidationReport(const PoseEpochReport& e) {
+  return e.validated ? Cat("validation ", e.val_translation_mm, " mm / ", e.val_rotation_deg, " deg (frames 5 apart)")
+                     : std::string("no validation (one sequence: none held out)");
+}
+}  // namespace
+
 std::string PoseTrainSummary::BriefReport() const {
   if (epochs.empty()) return "pose training: no epochs run";
   const PoseEpochReport& last = epochs.back();
-  return Cat("pose training: epoch ", last.epoch, ", step ", last.step, ", loss ", last.loss, ", validation ",
-             last.val_translation_mm, " mm / ", last.val_rotation_deg, " deg (frames 5 apart)");
+  return Cat("pose training: epoch ", last.epoch, ", step ", last.step, ", loss ", last.loss, ", ",
+             ValidationReport(last));
 }
 
 namespace {
@@ -96,13 +104,47 @@ void MakeBatch(const std::vector<DepthSequence>& sequences, const std::vector<Pa
   *target = t.to(torch::kFloat32).to(device);
 }
 
+constexpr const char* kLogHeader = "epoch,step,loss,val_translation_mm,val_rotation_deg,seconds";
+
+// Without validation the val_ fields are empty, not 0 mm.
 std::string LogCsv(const std::vector<PoseEpochReport>& epochs) {
   std::ostringstream out;
-  out << "epoch,step,loss,val_translation_mm,val_rotation_deg,seconds\n";
-  for (const PoseEpochReport& e : epochs)
-    out << e.epoch << ',' << e.step << ',' << e.loss << ',' << e.val_translation_mm << ',' << e.val_rotation_deg << ','
-        << e.seconds << '\n';
+  out << kLogHeader << '\n';
+  for (const PoseEpochReport& e : epochs) {
+    out << e.epoch << ',' << e.step << ',' << e.loss << ',';
+    if (e.validated) out << e.val_translation_mm << ',' << e.val_rotation_deg;
+    else out << ',';
+    out << ',' << e.seconds << '\n';
+  }
   return out.str();
+}
+
+// The log of a run up to (and including) `last_epoch`, for a resumed run's summary.
+std::vector<PoseEpochReport> ReadLog(const std::string& path, int last_epoch) {
+  std::istringstream log(ReadFile(path));
+  std::string line;
+  std::getline(log, line);
+  if (line != kLogHeader) throw Error(Cat(path, ": not a pose training log (header ", line, ")"));
+  std::vector<PoseEpochReport> epochs;
+  for (int number = 2; std::getline(log, line); ++number) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) f.push_back(field);
+    if (f.size() != 6) throw Error(Cat(path, ":", number, ": ", f.size(), " fields, not 6"));
+    PoseEpochReport r;
+    try {
+      r.epoch = std::stoi(f[0]);
+      r.step = std::stoll(f[1]);
+      r.loss = std::stod(f[2]);
+      r.validated = !f[3].empty();
+      if (r.validated) r.val_translation_mm = std::stod(f[3]), r.val_rotation_deg = std::stod(f[4]);
+      r.seconds = std::stod(f[5]);
+    } catch (const std::exception&) {
+      throw Error(Cat(path, ":", number, ": not a log line ('", line, "')"));
+    }
+    if (r.epoch <= last_epoch) epochs.push_back(r);
+  }
+  return epochs;
 }
 
 cv::Mat3b PlotLog(const std::vector<PoseEpochReport>& epochs) {
@@ -110,8 +152,9 @@ cv::Mat3b PlotLog(const std::vector<PoseEpochReport>& epochs) {
   for (const PoseEpochReport& e : epochs) {
     for (CurveSeries* s : {&loss, &translation, &rotation}) s->x.push_back(e.epoch);
     loss.y.push_back(e.loss);
-    translation.y.push_back(e.val_translation_mm);
-    rotation.y.push_back(e.val_rotation_deg);
+    const double nan = std::numeric_limits<double>::quiet_NaN();  // a gap in the curve
+    translation.y.push_back(e.validated ? e.val_translation_mm : nan);
+    rotation.y.push_back(e.validated ? e.val_rotation_deg : nan);
   }
   return PlotCurves({{"pose loss", {loss}}, {"validation error, frames 5 apart", {translation, rotation}}}, "epoch");
 }
@@ -124,7 +167,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
   const std::string& out_dir = request.out_dir;
   const bool resume = request.resume;
   const std::string checkpoint_path = (fs::path(out_dir) / "checkpoint.pt").string();
-  if (resume && !fs::exists(checkpoint_path)) throw Error(Cat(checkpoint_path, ": nothing to resume"));
+  CheckRunFolder(checkpoint_path, resume);
   // Held to the end; taken first, so that a clash fails before any loading.
   const FolderLock out_lock(out_dir, "ddvnb-train pose");
   const bool estimated = !request.depth_net_dir.empty();
@@ -169,18 +212,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
     archive.read("epoch_step", state);
     first_epoch = int(state[0].item<int64_t>());
     step = state[1].item<int64_t>();
-    // The log up to the checkpoint.
-    std::istringstream log(ReadFile((fs::path(out_dir) / "train_log.csv").string()));
-    std::string line;
-    std::getline(log, line);
-    while (std::getline(log, line)) {
-      PoseEpochReport r;
-      char comma;
-      std::istringstream fields(line);
-      fields >> r.epoch >> comma >> r.step >> comma >> r.loss >> comma >> r.val_translation_mm >> comma >>
-          r.val_rotation_deg >> comma >> r.seconds;
-      if (r.epoch <= first_epoch) summary.epochs.push_back(r);
-    }
+    summary.epochs = ReadLog((fs::path(out_dir) / "train_log.csv").string(), first_epoch);
     WriteImage((fs::path(out_dir) / "train_log.png").string(), PlotLog(summary.epochs));
     LogInfo(Cat("resuming pose training at epoch ", first_epoch + 1, ", step ", step));
   }
@@ -245,10 +277,10 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
       }
       report.val_translation_mm = translation / validation.size();
       report.val_rotation_deg = rotation / validation.size();
+      report.validated = true;
     }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    bar.Finish(Cat("loss ", report.loss, ", validation ", report.val_translation_mm, " mm / ", report.val_rotation_deg,
-                   " deg"));
+    bar.Finish(Cat("loss ", report.loss, ", ", ValidationReport(report)));
     summary.epochs.push_back(report);
 
     // Checkpoint: the net (as the tracker loads it), then optimiser and counters; the log last.

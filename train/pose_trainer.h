@@ -36,6 +36,7 @@ struct PoseEpochReport {
   int epoch = 0;
   int64_t step = 0;
   double loss = 0, val_translation_mm = 0, val_rotation_deg = 0, seconds = 0;
+  bool validated = false;  // false when no sequence was held out: the val_ fields mean nothing then
 };
 
 struct PoseTrainSummary {

@@ -24,6 +24,15 @@ std::string DatasetGeneratorVersion(const std::string& root) {
   return "none";
 }
 
+void CheckRunFolder(const std::string& checkpoint_path, bool resume) {
+  const bool there = fs::exists(checkpoint_path);
+  if (resume && !there) throw Error(Cat(checkpoint_path, ": nothing to resume"));
+  if (!resume && there)
+    throw Error(Cat(fs::path(checkpoint_path).parent_path().string(), " holds a training already (",
+                    fs::path(checkpoint_path).filename().string(),
+                    "): --resume to go on with it, or move it away to start again"));
+}
+
 void RecordTrainingData(const std::string& out_dir, const std::vector<TrainingDataSource>& sources, bool resume) {
   const std::string path = (fs::path(out_dir) / "training_data.yaml").string();
   std::vector<std::string> versions;

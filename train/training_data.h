@@ -19,6 +19,10 @@ struct TrainingDataSource {
 // "none" when there is no dataset.yaml (e.g. real videos).
 std::string DatasetGeneratorVersion(const std::string& root);
 
+// A run folder holds one training: a resume needs its checkpoint, and a fresh run refuses a folder that holds one
+// (it would overwrite the weights and leave the old run's kept epochs and mosaics beside its own). Throws Error.
+void CheckRunFolder(const std::string& checkpoint_path, bool resume);
+
 // A fresh run writes OUT/training_data.yaml (atomically). A resumed run compares its data with the record, role
 // by role (the roles, each one's generator version and frame count), and throws an Error naming the file and the
 // field that differ; a resumed run started before records existed gets one, with a warning.

@@ -110,6 +110,10 @@ TEST_F(DepthTrainerTest, ResumeGivesTheSameNextStep) {
   const ResnetGenerator a = LoadTrainedDepthNet(dir_.Path("straight"), 64, 150);
   const ResnetGenerator b = LoadTrainedDepthNet(dir_.Path("resumed"), 64, 150);
   EXPECT_TRUE(SameParameters(*a, *b));
+  // A fresh run into a folder that holds one is refused before it overwrites anything.
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config(2), Request("straight")), "straight", "holds a training", "--resume");
+  const ResnetGenerator c = LoadTrainedDepthNet(dir_.Path("straight"), 64, 150);
+  EXPECT_TRUE(SameParameters(*a, *c));
 }
 
 TEST_F(DepthTrainerTest, WeightAverageIsWhatShipsAndSurvivesAResume) {

@@ -48,6 +48,38 @@ TEST(PoseTrainer, ResumeGivesTheSameNextStep) {
   EXPECT_TRUE(SameParameters(*a, *b));
   EXPECT_EQ(straight.epochs[1].loss, resumed.epochs[1].loss);
   EXPECT_EQ(straight.epochs[1].step, resumed.epochs[1].step);
+  // The log read back at the resume is the log written (the held-out sequence's validation included).
+  EXPECT_TRUE(resumed.epochs[0].validated);
+  EXPECT_NEAR(resumed.epochs[0].val_translation_mm, straight.epochs[0].val_translation_mm, 1e-4);
+  EXPECT_NEAR(resumed.epochs[0].val_rotation_deg, straight.epochs[0].val_rotation_deg, 1e-4);
+  // Training again into a folder that holds a run is refused: it would mix two runs' files.
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(with({"train.epochs=2"}), Request(data, dir.Path("straight"), false)),
+                        "straight", "holds a training", "--resume");
+}
+
+TEST(PoseTrainer, OneSequenceHasNoValidationRatherThanAZeroError) {
+  testing::TempDir dir;
+  const std::string data = TinyDataset(dir, 12, 1);
+  const std::vector<std::string> base = {"image_size=64", "train.pairs_per_epoch=4", "train.batch_size=4"};
+  auto with = [&](std::string epochs) {
+    std::vector<std::string> all = base;
+    all.push_back("train.epochs=" + epochs);
+    return PoseConfig(all);
+  };
+  const PoseTrainSummary one = TrainPoseNet(with("1"), Request(data, dir.Path("out"), false));
+  ASSERT_EQ(one.epochs.size(), 1u);
+  EXPECT_FALSE(one.epochs[0].validated);
+  EXPECT_NE(one.BriefReport().find("no validation"), std::string::npos) << one.BriefReport();
+  const std::string log = ReadFile(dir.Path("out/train_log.csv"));
+  EXPECT_NE(log.find("\n1,1,"), std::string::npos) << log;
+  EXPECT_NE(log.find(",,,"), std::string::npos) << log;  // empty validation fields, not 0 mm
+  const PoseTrainSummary resumed = TrainPoseNet(with("2"), Request(data, dir.Path("out"), true));
+  ASSERT_EQ(resumed.epochs.size(), 2u);
+  EXPECT_FALSE(resumed.epochs[0].validated);
+  EXPECT_NEAR(resumed.epochs[0].loss, one.epochs[0].loss, 1e-4);  // as the log keeps it
+  // A log that is not one is named at the resume.
+  WriteFileAtomically(dir.Path("out/train_log.csv"), "epoch,step,loss,val_translation_mm,val_rotation_deg,seconds\n1,x\n");
+  EXPECT_ERROR_MENTIONS(TrainPoseNet(with("3"), Request(data, dir.Path("out"), true)), "train_log.csv:2", "fields");
 }
 
 TEST(PoseTrainer, ResumeOnOtherDataIsRefused) {

@@ -26,6 +26,17 @@ TEST(TrainingData, GeneratorVersionIsFoundFromADatasetItsCasesAndItsSequences) {
   EXPECT_EQ(DatasetGeneratorVersion(dir.Path("videos/patient_1")), "none");
 }
 
+TEST(TrainingData, ARunFolderHoldsOneTraining) {
+  testing::TempDir dir;
+  const std::string checkpoint = dir.Path("run/checkpoint.pt");
+  CheckRunFolder(checkpoint, /*resume=*/false);  // nothing there: a fresh run
+  EXPECT_ERROR_MENTIONS(CheckRunFolder(checkpoint, true), "run/checkpoint.pt", "nothing to resume");
+  WriteFileAtomically(checkpoint, "a run");
+  CheckRunFolder(checkpoint, true);
+  EXPECT_ERROR_MENTIONS(CheckRunFolder(checkpoint, false), dir.Path("run"), "holds a training", "--resume",
+                        "move it away");
+}
+
 TEST(TrainingData, AResumeOnOtherDataIsRefusedNamingTheField) {
   testing::TempDir dir;
   WriteFileAtomically(dir.Path("sim/dataset.yaml"), "generator_version: sim A\n");
