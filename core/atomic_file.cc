@@ -43,6 +43,34 @@ void WriteFileAtomically(const std::string& path, const std::string& bytes) {
   });
 }
 
+void WriteFolderAtomically(const std::string& path, const std::string& marker,
+                           const std::function<void(const std::string&)>& write_to) {
+  fs::path target = fs::absolute(path).lexically_normal();
+  if (!target.has_filename()) target = target.parent_path();  // "out/ds/" and "out/ds/." are "out/ds"
+  if (target == target.root_path()) throw Error(Cat(path, ": not an output folder"));
+  std::error_code ec;
+  if (fs::exists(target)) {
+    if (!fs::is_directory(target)) throw Error(Cat(path, ": exists and is not a folder"));
+    if (!fs::is_empty(target) && !fs::exists(target / marker))
+      throw Error(Cat(path, ": not empty and holds no ", marker, ", so not an earlier output of this kind; give a new "
+                      "folder (it is never deleted)"));
+  }
+  const fs::path temporary = target.parent_path() / Cat(".", target.filename().string(), ".tmp", ::getpid());
+  fs::remove_all(temporary, ec);  // left by a killed run whose process id this one has
+  fs::create_directories(temporary, ec);
+  if (ec) throw Error(Cat(path, ": cannot create folder ", temporary.string(), " (", ec.message(), ")"));
+  try {
+    write_to(temporary.string());
+  } catch (...) {
+    fs::remove_all(temporary, ec);
+    throw;
+  }
+  // The earlier output goes only once the new one is complete.
+  fs::remove_all(target, ec);
+  if (!ec) fs::rename(temporary, target, ec);
+  if (ec) throw Error(Cat(path, ": cannot replace it with ", temporary.string(), " (", ec.message(), ")"));
+}
+
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(Cat(path, ": cannot open for reading"));

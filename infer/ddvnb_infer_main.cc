@@ -74,14 +74,17 @@ int main(int argc, char** argv) {
       throw ddvnb::Error(ddvnb::Cat(depth_frames, ": a video needs --camera (no camera.yaml beside it)"));
     }
     ddvnb::NetworkDepthSource source(depth_frames, camera, g_depth, size, z_max_mm, device);
-    ddvnb::ProgressBar bar("depth", source.Frames(), "frame");
-    for (int i = 0; i < source.Frames(); ++i) {
-      ddvnb::WriteDepthPng((fs::path(depth_out) / ddvnb::FrameName(i)).string(), source.Depth(i));
-      bar.Update(i + 1);
-    }
-    bar.Finish();
-    ddvnb::SaveCamera(source.DepthCamera(), (fs::path(depth_out) / "camera.yaml").string());
-    config.SaveEffective((fs::path(depth_out) / "config.yaml").string());
+    // config.yaml is written last: a folder holding it is a finished run of this command.
+    ddvnb::WriteFolderAtomically(depth_out, "config.yaml", [&](const std::string& folder) {
+      ddvnb::ProgressBar bar("depth", source.Frames(), "frame");
+      for (int i = 0; i < source.Frames(); ++i) {
+        ddvnb::WriteDepthPng((fs::path(folder) / ddvnb::FrameName(i)).string(), source.Depth(i));
+        bar.Update(i + 1);
+      }
+      bar.Finish();
+      ddvnb::SaveCamera(source.DepthCamera(), (fs::path(folder) / "camera.yaml").string());
+      config.SaveEffective((fs::path(folder) / "config.yaml").string());
+    });
   });
 
   auto* track = app.add_subcommand("track", "Locate the bronchoscope in every frame (dual-loop tracker)");

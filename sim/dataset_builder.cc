@@ -96,11 +96,12 @@ std::string DatasetSummary::BriefReport() const {
              seconds > 0 ? frames / seconds : 0.0, " frames/s)");
 }
 
-DatasetSummary BuildDataset(const DatasetOptions& options, const std::string& root, const std::string& effective_yaml,
+namespace {
+
+// BuildDataset into `root`, a fresh folder.
+DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& root, const std::string& effective_yaml,
                             int threads) {
-  options.Check();
   const auto start = std::chrono::steady_clock::now();
-  fs::create_directories(root);
   DatasetSummary summary;
   YAML::Node cases_node(YAML::NodeType::Sequence);
   for (int c = 0; c < options.cases; ++c) {
@@ -177,6 +178,18 @@ DatasetSummary BuildDataset(const DatasetOptions& options, const std::string& ro
   WriteFileAtomically((fs::path(root) / "config.yaml").string(), effective_yaml);
   WriteFileAtomically((fs::path(root) / "dataset.yaml").string(), std::string(out.c_str()) + "\n");
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace
+
+DatasetSummary BuildDataset(const DatasetOptions& options, const std::string& root, const std::string& effective_yaml,
+                            int threads) {
+  options.Check();
+  DatasetSummary summary;
+  WriteFolderAtomically(root, "dataset.yaml", [&](const std::string& folder) {
+    summary = WriteDataset(options, folder, effective_yaml, threads);
+  });
   return summary;
 }
 

@@ -46,7 +46,9 @@ struct DatasetSummary {
   std::string BriefReport() const;
 };
 
-// Writes <root>/<case>/... and, last, <root>/dataset.yaml and the effective config <root>/config.yaml.
+// Writes <root>/<case>/... and, last, <root>/dataset.yaml and the effective config <root>/config.yaml, all into a
+// temporary folder that then replaces <root> (WriteFolderAtomically: an earlier dataset there is replaced whole,
+// any other non-empty folder refused).
 DatasetSummary BuildDataset(const DatasetOptions& options, const std::string& root, const std::string& effective_yaml,
                             int threads);
 

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "core/app.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/trajectory_io.h"
@@ -108,7 +109,11 @@ int main(int argc, char** argv) {
     options.rings = &rings;
     options.noise_seed = uint64_t(render_seed);
     options.threads = threads;
-    ddvnb::LogInfo(ddvnb::WriteSequence(*renderer, cam, trajectory, render_out, options).BriefReport());
+    options.name = fs::path(render_out).filename().string();
+    // poses.txt is the sequence writer's last file: a folder holding it is a finished sequence.
+    ddvnb::WriteFolderAtomically(render_out, "poses.txt", [&](const std::string& folder) {
+      ddvnb::LogInfo(ddvnb::WriteSequence(*renderer, cam, trajectory, folder, options).BriefReport());
+    });
   });
 
   auto* dataset = app.add_subcommand("dataset", "Write cases x sequences of rendered data");

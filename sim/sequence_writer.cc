@@ -25,21 +25,22 @@ std::string SequenceSummary::BriefReport() const {
 
 SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camera, const Trajectory& poses,
                               const std::string& out_dir, const SequenceOptions& options) {
+  namespace fs = std::filesystem;
+  const std::string name = options.name.empty() ? fs::path(out_dir).filename().string() : options.name;
   camera.Check("camera");
-  if (poses.empty()) throw Error(Cat(out_dir, ": no poses to render"));
+  if (poses.empty()) throw Error(Cat(name, ": no poses to render"));
   for (size_t i = 0; i < poses.size(); ++i)
     if (!IsValidPose(poses[i].world_from_cam, 1e-6))
-      throw Error(Cat(out_dir, ": pose ", i, " is not a finite rigid transform"));
+      throw Error(Cat(name, ": pose ", i, " is not a finite rigid transform"));
   if (options.rgb && (!options.material || !options.rings)) throw Error("sequence: rgb needs a material");
   const auto start = std::chrono::steady_clock::now();
-  namespace fs = std::filesystem;
   fs::create_directories(out_dir);
   std::atomic<int> too_deep{0}, empty{0}, done{0};
   // Six evenly spaced frames (and their depth) make the sequence's preview.png.
   constexpr int kPreviewFrames = 6;
   const int n = static_cast<int>(poses.size());
   std::vector<cv::Mat3b> preview_rgb(kPreviewFrames), preview_depth(kPreviewFrames);
-  ProgressBar bar(fs::path(out_dir).filename().string(), static_cast<int64_t>(poses.size()), "frame");
+  ProgressBar bar(name, static_cast<int64_t>(poses.size()), "frame");
   std::mutex bar_mutex;
   ParallelFor(static_cast<int>(poses.size()), options.threads, [&](int i) {
     const Eigen::Isometry3d& world_from_cam = poses[i].world_from_cam;

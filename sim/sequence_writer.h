@@ -20,6 +20,7 @@ struct SequenceOptions {
   uint64_t noise_seed = 0;                       // sensor noise of frame i uses (noise_seed, i)
   int threads = 1;
   bool show_progress = true;
+  std::string name;  // the sequence's name in the progress bar and messages (default: out_dir's folder name)
 };
 
 struct SequenceSummary {

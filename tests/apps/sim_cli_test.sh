@@ -22,6 +22,19 @@ for f in seq/rgb/000004.png seq/depth/000004.png seq/poses.txt seq/timestamps.tx
   [ -f "$work/$f" ] || fail "missing $f"
 done
 [ "$(grep -vc '^#' "$work/poses.txt")" -eq 5 ] || fail "path has not 5 poses"
+# Rendered again with fewer poses into the same folder: none of the first render's frames is left; a folder that
+# is not a sequence is refused and kept.
+grep -v '^#' "$work/poses.txt" | head -3 >"$work/three.txt"
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/camera.yaml" \
+  --out "$work/seq" --rgb 2>/dev/null || fail "render again"
+[ "$(ls "$work/seq/rgb" | wc -l)" -eq 3 ] && [ "$(ls "$work/seq/depth" | wc -l)" -eq 3 ] ||
+  fail "a second render left the first one's frames: $(ls "$work/seq/rgb")"
+mkdir -p "$work/notes" && echo keep >"$work/notes/todo.txt"
+expect_error notes "poses.txt" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --out "$work/notes"
+[ -f "$work/notes/todo.txt" ] || fail "render deleted a folder that was not its output"
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" \
+  --out "$work/seq" --rgb 2>/dev/null || fail "render a third time"
 # A dataset records the version --version prints (what the scripts compare before they reuse one).
 "$sim" dataset --config "$work/sim.yaml" --out "$work/data" 2>/dev/null || fail "dataset"
 version=$("$sim" --version) || fail "--version"

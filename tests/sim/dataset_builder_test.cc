@@ -53,6 +53,23 @@ TEST(DatasetBuilder, TinyConfigWritesTheLayout) {
   EXPECT_EQ(meta.Get<int>("seed"), 7);
 }
 
+TEST(DatasetBuilder, ASecondDatasetInTheSameFolderLeavesNothingOfTheFirst) {
+  testing::TempDir dir;
+  const ConfigReader two = ConfigReader::FromFile(kTiny, {"dataset.sequences_per_case=2", "path.frames=3"});
+  BuildDataset(ReadDatasetOptions(two), dir.Path("ds"), two.EffectiveYaml(), 2);
+  ASSERT_TRUE(fs::exists(dir.Path("ds/case_000/seq_001/poses.txt")));
+  // One sequence now: a trainer reading every sequence of the folder must not find the first dataset's second one.
+  const ConfigReader one = ConfigReader::FromFile(kTiny, {"path.frames=3"});
+  BuildDataset(ReadDatasetOptions(one), dir.Path("ds"), one.EffectiveYaml(), 2);
+  EXPECT_FALSE(fs::exists(dir.Path("ds/case_000/seq_001")));
+  EXPECT_EQ(ReadFile(dir.Path("ds/config.yaml")), one.EffectiveYaml());
+  // A folder of something else is refused, and kept.
+  WriteFileAtomically(dir.Path("notes/todo.txt"), "keep");
+  EXPECT_ERROR_MENTIONS(BuildDataset(ReadDatasetOptions(one), dir.Path("notes"), one.EffectiveYaml(), 2), "notes",
+                        "dataset.yaml");
+  EXPECT_EQ(ReadFile(dir.Path("notes/todo.txt")), "keep");
+}
+
 TEST(DatasetBuilder, SameConfigGivesTheSameBytes) {
   testing::TempDir dir;
   const ConfigReader config = ConfigReader::FromFile(kTiny);
