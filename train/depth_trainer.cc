@@ -240,6 +240,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   CheckRunFolder(checkpoint_path, request.resume);
   // Held to the end; taken first, so that a clash fails before any loading.
   const FolderLock out_lock(request.out_dir, "ddvnb-train depth");
+  if (request.resume) CheckResumedConfig((out / "depth.yaml").string(), config);
 
   // Everything that can fail on bad input fails here, before any training.
   PoseNet pose_net{nullptr};
@@ -311,12 +312,6 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   int first_epoch = 0;
   double best_rmse_mm = std::numeric_limits<double>::infinity();  // of g_depth_best.pt
   if (request.resume) {
-    // With averaging, g_depth.pt is the average: resuming across a change of train.ema_decay would train on it.
-    const fs::path training_weights = out / "g_depth_training.pt";
-    if (averaging != fs::exists(training_weights))
-      throw Error(Cat(training_weights.string(), averaging ? ": missing, so" : ": present, so",
-                      " the run in ", out.string(), " was started ", averaging ? "without" : "with",
-                      " train.ema_decay and cannot resume ", averaging ? "with" : "without", " it"));
     for (const CheckpointedNet& n : nets) LoadNet(*n.net, n.architecture, (out / n.file).string());
     torch::serialize::InputArchive archive, g_archive, d_archive;
     LoadArchive(archive, checkpoint_path);

@@ -170,6 +170,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
   CheckRunFolder(checkpoint_path, resume);
   // Held to the end; taken first, so that a clash fails before any loading.
   const FolderLock out_lock(out_dir, "ddvnb-train pose");
+  if (resume) CheckResumedConfig((fs::path(out_dir) / "pose.yaml").string(), config);
   const bool estimated = !request.depth_net_dir.empty();
   const std::vector<DepthSequence> sequences =
       estimated ? LoadEstimatedDepthSequences(request.data_root, options.image_size,

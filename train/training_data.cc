@@ -3,7 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
+#include <set>
 
 #include "core/atomic_file.h"
 #include "core/config.h"
@@ -22,6 +24,71 @@ std::string DatasetGeneratorVersion(const std::string& root) {
       return ConfigReader::FromFile(meta.string()).Get<std::string>("generator_version", "unrecorded");
   }
   return "none";
+}
+
+namespace {
+
+bool SameScalar(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  // 2.0e-4 and 0.0002 are one learning rate.
+  char *end_a = nullptr, *end_b = nullptr;
+  const double x = std::strtod(a.c_str(), &end_a), y = std::strtod(b.c_str(), &end_b);
+  return !a.empty() && !b.empty() && *end_a == '\0' && *end_b == '\0' && x == y;
+}
+
+std::string Show(const YAML::Node& node) {
+  if (!node) return "absent";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+struct Difference {
+  std::string key;  // dotted; "" when the two agree
+  YAML::Node was, now;
+};
+
+// The first key (in `was`'s order, then `now`'s) where the two configs differ, outside the keys free to change.
+Difference FirstDifference(const YAML::Node& was, const YAML::Node& now, const std::string& key,
+                           const std::set<std::string>& free) {
+  if (free.count(key)) return {};
+  if (was && now && was.IsMap() && now.IsMap()) {
+    std::vector<std::string> keys;
+    for (const auto& entry : was) keys.push_back(entry.first.Scalar());
+    for (const auto& entry : now)
+      if (!was[entry.first.Scalar()]) keys.push_back(entry.first.Scalar());
+    for (const std::string& k : keys) {
+      Difference d = FirstDifference(was[k], now[k], key.empty() ? k : key + "." + k, free);
+      if (!d.key.empty()) return d;
+    }
+    return {};
+  }
+  bool same = (!was && !now) || (was && now && was.IsNull() && now.IsNull()) ||
+              (was && now && was.IsScalar() && now.IsScalar() && SameScalar(was.Scalar(), now.Scalar()));
+  if (was && now && was.IsSequence() && now.IsSequence() && was.size() == now.size()) {
+    same = true;
+    for (size_t i = 0; i < was.size() && same; ++i) same = FirstDifference(was[i], now[i], "", {}).key.empty();
+  }
+  if (same) return {};
+  return {key.empty() ? "(the whole config)" : key, was, now};
+}
+
+}  // namespace
+
+void CheckResumedConfig(const std::string& saved_config_path, const ConfigReader& config) {
+  YAML::Node was, now;
+  try {
+    was = YAML::Load(ReadFile(saved_config_path));
+    now = YAML::Load(config.EffectiveYaml());
+  } catch (const YAML::Exception& e) {
+    throw Error(Cat(saved_config_path, ": malformed YAML (", e.msg, ")"));
+  }
+  const Difference d = FirstDifference(was, now, "", {"train.epochs", "device"});
+  if (!d.key.empty())
+    throw Error(Cat(saved_config_path, ": ", d.key, " was ", Show(d.was), " and this resume has ", Show(d.now),
+                    " (", config.source(), "): a run resumes with the config it started with; only train.epochs "
+                    "and device may change"));
 }
 
 void CheckRunFolder(const std::string& checkpoint_path, bool resume) {

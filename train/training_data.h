@@ -8,6 +8,8 @@
 
 namespace ddvnb {
 
+class ConfigReader;
+
 struct TrainingDataSource {
   std::string role;    // the trainer's name for it: "real", "virtual", "validation", "data"
   std::string root;    // as the user gave it (recorded for people, not compared: data may move)
@@ -22,6 +24,12 @@ std::string DatasetGeneratorVersion(const std::string& root);
 // A run folder holds one training: a resume needs its checkpoint, and a fresh run refuses a folder that holds one
 // (it would overwrite the weights and leave the old run's kept epochs and mosaics beside its own). Throws Error.
 void CheckRunFolder(const std::string& checkpoint_path, bool resume);
+
+// A resumed run trains on with the config it started with: `config` against the one the run saved at its start
+// (saved_config_path), key by key, numbers by value. Only train.epochs (a run extended) and device (moved to another
+// machine) may differ; any other difference is an Error naming the key and both values: it would make a net of
+// two recipes whose saved config names only the second.
+void CheckResumedConfig(const std::string& saved_config_path, const ConfigReader& config);
 
 // A fresh run writes OUT/training_data.yaml (atomically). A resumed run compares its data with the record, role
 // by role (the roles, each one's generator version and frame count), and throws an Error naming the file and the

@@ -143,13 +143,15 @@ TEST_F(DepthTrainerTest, WeightAverageIsWhatShipsAndSurvivesAResume) {
   TrainDepthNet(config(2, "0.9"), resume);
   EXPECT_EQ(max_difference(weights("straight/g_depth.pt"), weights("resumed/g_depth.pt")), 0);
   EXPECT_EQ(max_difference(weights("straight/g_depth_training.pt"), weights("resumed/g_depth_training.pt")), 0);
-  // Resuming across a change of the setting would continue from the wrong weights.
+  // Resuming across a change of the setting would continue from the wrong weights: refused, as any change of the
+  // config but train.epochs is (training_data_test.cc).
   DepthTrainRequest resume_plain = Request("straight");
   resume_plain.resume = true;
-  EXPECT_ERROR_MENTIONS(TrainDepthNet(config(3, "0"), resume_plain), "g_depth_training.pt", "present", "without");
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config(3, "0"), resume_plain), "straight/depth.yaml", "train.ema_decay",
+                        "'0.9'", "'0'");
   TrainDepthNet(config(1, "0"), Request("plain"));
   resume_plain.out_dir = dir_.Path("plain");
-  EXPECT_ERROR_MENTIONS(TrainDepthNet(config(2, "0.9"), resume_plain), "g_depth_training.pt", "missing", "with");
+  EXPECT_ERROR_MENTIONS(TrainDepthNet(config(2, "0.9"), resume_plain), "plain/depth.yaml", "train.ema_decay");
   // The validation figure is the shipped net's, recomputed here from the file the tracker loads.
   ResnetGenerator shipped = LoadTrainedDepthNet(dir_.Path("straight"), 64, 150);
   const std::vector<FrameSequence> held_out = LoadFrameSequences(data_, 64, 1);

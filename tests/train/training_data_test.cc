@@ -37,6 +37,24 @@ TEST(TrainingData, ARunFolderHoldsOneTraining) {
                         "move it away");
 }
 
+TEST(TrainingData, AResumeKeepsItsConfigButForEpochsAndDevice) {
+  testing::TempDir dir;
+  const std::string saved = dir.Path("run/depth.yaml");
+  WriteFileAtomically(saved, "device: auto\nimage_size: 64\ntrain: {epochs: 4, lr: 2.0e-4, betas: [0.5, 0.999]}\n");
+  const auto resume_with = [&](std::vector<std::string> overrides) {
+    CheckResumedConfig(saved, ConfigReader::FromFile(saved, overrides));
+  };
+  resume_with({});
+  resume_with({"train.epochs=16", "device=cuda"});  // extended, moved
+  resume_with({"train.lr=0.0002"});                  // the same number written otherwise
+  EXPECT_ERROR_MENTIONS(resume_with({"train.lr=1e-3"}), "run/depth.yaml", "train.lr", "'2.0e-4'", "'1e-3'",
+                        "only train.epochs");
+  EXPECT_ERROR_MENTIONS(resume_with({"train.betas=[0.5, 0.9]"}), "train.betas", "[0.5, 0.9]");
+  EXPECT_ERROR_MENTIONS(resume_with({"train.seed=2"}), "train.seed", "absent", "'2'");
+  EXPECT_ERROR_MENTIONS(resume_with({"image_size=128"}), "image_size");
+  EXPECT_ERROR_MENTIONS(CheckResumedConfig(dir.Path("none.yaml"), ConfigReader::FromFile(saved)), "none.yaml");
+}
+
 TEST(TrainingData, AResumeOnOtherDataIsRefusedNamingTheField) {
   testing::TempDir dir;
   WriteFileAtomically(dir.Path("sim/dataset.yaml"), "generator_version: sim A\n");
