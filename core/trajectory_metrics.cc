@@ -73,6 +73,7 @@ TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est
             [](const auto& a, const auto& b) { return a.first.timestamp_s < b.first.timestamp_s; });
   TrajectoryMetrics m;
   m.frames = static_cast<int>(pairs.size());
+  m.ground_truth_frames = static_cast<int>(gt.size());
   std::vector<double> view_deg, roll_deg;
   for (const auto& [g, e] : pairs) {
     m.position_errors_mm.push_back((e.world_from_cam.translation() - g.world_from_cam.translation()).norm());
@@ -121,13 +122,18 @@ TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est
 
 std::string TrajectoryMetrics::Table() const {
   char buffer[512];
-  int length = std::snprintf(buffer, sizeof(buffer),
-                             "frames          %d\nATE (mm)        %.3f +- %.3f  (RMSE %.3f, median %.3f, max %.3f)\n"
-                             "SR-5 / SR-10    %.1f %% / %.1f %%\n"
-                             "rotation (deg)  mean %.3f, median %.3f  (optical axis %.3f, roll %.3f)\n",
-                             frames, ate_mean_mm, ate_std_mm, ate_rmse_mm, ate_median_mm, ate_max_mm, sr5_percent,
-                             sr10_percent, rotation_mean_deg, rotation_median_deg, view_direction_mean_deg,
-                             roll_mean_deg);
+  // An estimate that stops early is scored on the frames it has: say so beside the count.
+  int length = std::snprintf(buffer, sizeof(buffer), "frames          %d", frames);
+  if (ground_truth_frames > frames)
+    length += std::snprintf(buffer + length, sizeof(buffer) - length, " (of %d in the ground truth)",
+                            ground_truth_frames);
+  length += std::snprintf(buffer + length, sizeof(buffer) - length,
+                          "\nATE (mm)        %.3f +- %.3f  (RMSE %.3f, median %.3f, max %.3f)\n"
+                          "SR-5 / SR-10    %.1f %% / %.1f %%\n"
+                          "rotation (deg)  mean %.3f, median %.3f  (optical axis %.3f, roll %.3f)\n",
+                          ate_mean_mm, ate_std_mm, ate_rmse_mm, ate_median_mm, ate_max_mm, sr5_percent,
+                          sr10_percent, rotation_mean_deg, rotation_median_deg, view_direction_mean_deg,
+                          roll_mean_deg);
   if (rpe_pairs > 0)
     std::snprintf(buffer + length, sizeof(buffer) - length, "RPE (%d frames) %.3f mm, %.3f deg (roll %.3f), %d pairs\n",
                   rpe_frames, rpe_translation_mean_mm, rpe_rotation_mean_deg, rpe_roll_mean_deg, rpe_pairs);
@@ -140,7 +146,8 @@ std::string TrajectoryMetrics::Table() const {
 std::string TrajectoryMetrics::Json() const {
   std::ostringstream out;
   out.precision(10);
-  out << "{\n  \"frames\": " << frames << ",\n  \"ate_mean_mm\": " << ate_mean_mm << ",\n  \"ate_std_mm\": " << ate_std_mm
+  out << "{\n  \"frames\": " << frames << ",\n  \"ground_truth_frames\": " << ground_truth_frames
+      << ",\n  \"ate_mean_mm\": " << ate_mean_mm << ",\n  \"ate_std_mm\": " << ate_std_mm
       << ",\n  \"ate_rmse_mm\": " << ate_rmse_mm << ",\n  \"ate_median_mm\": " << ate_median_mm
       << ",\n  \"ate_max_mm\": " << ate_max_mm << ",\n  \"sr5_percent\": " << sr5_percent
       << ",\n  \"sr10_percent\": " << sr10_percent << ",\n  \"rotation_mean_deg\": " << rotation_mean_deg

@@ -12,7 +12,8 @@
 namespace ddvnb {
 
 struct TrajectoryMetrics {
-  int frames = 0;
+  int frames = 0;              // estimated poses, each paired with a true one
+  int ground_truth_frames = 0;  // poses of the truth: more than `frames` when the estimate covers part of it
   double ate_mean_mm = 0, ate_std_mm = 0, ate_rmse_mm = 0, ate_median_mm = 0, ate_max_mm = 0;
   double sr5_percent = 0, sr10_percent = 0;
   double rotation_mean_deg = 0, rotation_median_deg = 0, view_direction_mean_deg = 0, roll_mean_deg = 0;

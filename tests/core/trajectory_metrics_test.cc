@@ -28,6 +28,14 @@ TEST(TrajectoryMetrics, HandComputedAteAndSuccessRates) {
   EXPECT_DOUBLE_EQ(m.sr10_percent, 75.0);
   EXPECT_NEAR(m.rotation_errors_deg[3], 0.1 * 180 / M_PI, 1e-9);
   EXPECT_NE(m.Json().find("\"sr10_percent\": 75"), std::string::npos);
+  EXPECT_EQ(m.ground_truth_frames, 4);
+  EXPECT_NE(m.Table().find("frames          4\n"), std::string::npos) << m.Table();
+  // An estimate that stops after two frames is scored on those, and the table says of how many.
+  const TrajectoryMetrics early = EvaluateTrajectory(gt, {est[0], est[1]});
+  EXPECT_EQ(early.frames, 2);
+  EXPECT_DOUBLE_EQ(early.ate_mean_mm, 1.5);
+  EXPECT_NE(early.Table().find("frames          2 (of 4 in the ground truth)\n"), std::string::npos) << early.Table();
+  EXPECT_NE(early.Json().find("\"ground_truth_frames\": 4,"), std::string::npos) << early.Json();
 }
 
 TEST(TrajectoryMetrics, TimestampsAreAssociatedOrRejected) {
