@@ -4,6 +4,7 @@ add_library(ddvnb_train
   frame_sequences.cc
   pose_trainer.cc
   training_data.cc
+  training_log.cc
 )
 target_link_libraries(ddvnb_train PUBLIC ddvnb_core ddvnb_losses ddvnb_nets)
 ddvnb_use_torch(ddvnb_train)

@@ -32,6 +32,7 @@
 #include "train/depth_sequences.h"
 #include "train/frame_sequences.h"
 #include "train/training_data.h"
+#include "train/training_log.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
@@ -129,16 +130,8 @@ std::string LogCsv(const std::vector<DepthEpochReport>& epochs) {
 
 // The log of a run up to (and including) `last_epoch`, for a resumed run's summary.
 std::vector<DepthEpochReport> ReadLog(const std::string& path, int last_epoch) {
-  std::istringstream log(ReadFile(path));
-  std::string line;
-  std::getline(log, line);
-  if (line != kLogHeader) throw Error(Cat(path, ": not a depth training log (header ", line, ")"));
   std::vector<DepthEpochReport> epochs;
-  while (std::getline(log, line)) {
-    std::vector<std::string> f;
-    std::stringstream fields(line);
-    for (std::string field; std::getline(fields, field, ',');) f.push_back(field);
-    if (f.size() != 17) throw Error(Cat(path, ": a line with ", f.size(), " fields, not 17"));
+  ReadTrainingLog(path, kLogHeader, "depth training log", [&](const std::vector<std::string>& f) {
     DepthEpochReport r;
     r.epoch = std::stoi(f[0]);
     r.step = std::stoll(f[1]);
@@ -155,7 +148,7 @@ std::vector<DepthEpochReport> ReadLog(const std::string& path, int last_epoch) {
     }
     r.seconds = std::stod(f[16]);
     if (r.epoch <= last_epoch) epochs.push_back(r);
-  }
+  });
   return epochs;
 }
 

@@ -2,8 +2,8 @@
 
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -23,6 +23,7 @@
 #include "nets/trained_models.h"
 #include "train/depth_sequences.h"
 #include "train/training_data.h"
+#include "train/training_log.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
@@ -121,29 +122,17 @@ std::string LogCsv(const std::vector<PoseEpochReport>& epochs) {
 
 // The log of a run up to (and including) `last_epoch`, for a resumed run's summary.
 std::vector<PoseEpochReport> ReadLog(const std::string& path, int last_epoch) {
-  std::istringstream log(ReadFile(path));
-  std::string line;
-  std::getline(log, line);
-  if (line != kLogHeader) throw Error(Cat(path, ": not a pose training log (header ", line, ")"));
   std::vector<PoseEpochReport> epochs;
-  for (int number = 2; std::getline(log, line); ++number) {
-    std::vector<std::string> f;
-    std::stringstream fields(line);
-    for (std::string field; std::getline(fields, field, ',');) f.push_back(field);
-    if (f.size() != 6) throw Error(Cat(path, ":", number, ": ", f.size(), " fields, not 6"));
+  ReadTrainingLog(path, kLogHeader, "pose training log", [&](const std::vector<std::string>& f) {
     PoseEpochReport r;
-    try {
-      r.epoch = std::stoi(f[0]);
-      r.step = std::stoll(f[1]);
-      r.loss = std::stod(f[2]);
-      r.validated = !f[3].empty();
-      if (r.validated) r.val_translation_mm = std::stod(f[3]), r.val_rotation_deg = std::stod(f[4]);
-      r.seconds = std::stod(f[5]);
-    } catch (const std::exception&) {
-      throw Error(Cat(path, ":", number, ": not a log line ('", line, "')"));
-    }
+    r.epoch = std::stoi(f[0]);
+    r.step = std::stoll(f[1]);
+    r.loss = std::stod(f[2]);
+    r.validated = !f[3].empty();
+    if (r.validated) r.val_translation_mm = std::stod(f[3]), r.val_rotation_deg = std::stod(f[4]);
+    r.seconds = std::stod(f[5]);
     if (r.epoch <= last_epoch) epochs.push_back(r);
-  }
+  });
   return epochs;
 }
 
