@@ -47,8 +47,7 @@ std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, c
     size_t used = 0;
     try {
       t = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
+    } catch (const std::exception&) {  // no number at all: `used` stays 0
     }
     if (used == 0 || text.find_first_not_of(" \t\r", used) != std::string::npos)
       throw Error(Cat(file, ":", line, ": not a timestamp ('", text, "')"));
