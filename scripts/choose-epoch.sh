@@ -87,6 +87,7 @@ for file in "${epochs[@]}"; do
     reports+=("$out.json")
   done
   ate=$(mean_of "${reports[@]}" ate_mean_mm)
+  [ "$ate" != n/a ] || fail "epoch $epoch: no ATE in its reports ($run/epoch_tracking/$epoch/*.json)"
   sr5=$(mean_of "${reports[@]}" sr5_percent) sr10=$(mean_of "${reports[@]}" sr10_percent)
   rows+=("$((10#$epoch)) $ate $sr5 $sr10 $(rmse_of "$((10#$epoch))")")
   echo "epoch $((10#$epoch)): mean ATE $ate mm over ${#reports[@]} sequences" >&2

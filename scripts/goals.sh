@@ -3,13 +3,16 @@
 # goals_line: one line from the rows of the table, in the associative arrays row_ate, row_sr5, row_sr10 and row_hz
 # (mm, %, %, Hz) by row label ("ours", "ours w/o E", ...). The bounds ("true depth + R", "ours, true ego-motion")
 # are not methods ours must beat.
-holds() { awk -v a="$1" -v b="$3" "BEGIN {exit !(a $2 b)}"; }  # A OP B, numbers
-verdict() { holds "$@" && echo met || echo "**missed**"; }
+# A figure no report had a value for is n/a (scripts/tracking.sh's average): never met, and said so.
+is_number() { [[ $1 =~ ^-?[0-9]+(\.[0-9]*)?$ ]]; }
+holds() { is_number "$1" && is_number "$3" && awk -v a="$1" -v b="$3" "BEGIN {exit !(a $2 b)}"; }  # A OP B
+verdict() { if ! is_number "$1"; then echo "**not measured**"; elif holds "$@"; then echo met; else echo "**missed**"; fi; }
 goals_line() {
   local label best="" lowest="lowest ATE met" registration="registration alone (ours w/o E) not run"
   if [ -z "${row_ate[ours]:-}" ]; then echo "**Goals:** ours not run."; return; fi
   for label in "${!row_ate[@]}"; do
     case $label in ours|"true depth + R"|"ours, true ego-motion") continue ;; esac
+    is_number "${row_ate[$label]}" || continue
     if [ -z "$best" ] || holds "${row_ate[$label]}" '<' "${row_ate[$best]}"; then best=$label; fi
   done
   [ -z "$best" ] ||

@@ -2,10 +2,10 @@
 # json FILE KEY: the number KEY has in FILE, a flat JSON report of `ddvnb-infer eval` or `depth-eval`; nothing
 # when it is null (a mean over nothing), so that means over several reports leave it out.
 json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\),\{0,1\}$/\1/p" "$1"; }
-average() {  # [DECIMALS]: the mean of the numbers on stdin, one a line (0 when none)
-  awk -v d="${1:-2}" '{s += $1; n++} END {printf "%." d "f", n ? s / n : 0}'
+average() {  # [DECIMALS]: the mean of the numbers on stdin, one a line; n/a when there are none
+  awk -v d="${1:-2}" '{s += $1; n++} END {if (n) printf "%." d "f", s / n; else printf "n/a"}'
 }
-mean_of() {  # FILES... KEY: the mean of KEY over the reports FILES (2 decimals)
+mean_of() {  # FILES... KEY: the mean of KEY over the reports FILES (2 decimals; n/a when none has it)
   local key=${*: -1}
   for f in "${@:1:$#-1}"; do json "$f" "$key"; done | average
 }

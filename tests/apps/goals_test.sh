@@ -23,6 +23,13 @@ expect_line "all missed" "ATE 3.01 mm **missed**" "SR-5 84.99 % **missed**" "SR-
 # No other method and no registration row.
 row_ate=([ours]=2.5) row_sr5=([ours]=90) row_sr10=([ours]=99) row_hz=([ours]=40)
 expect_line "ours alone" "lowest ATE met;" "registration alone (ours w/o E) not run (offline"
+# A figure no report had (n/a, scripts/tracking.sh's average) is never met, and another method's n/a is not the best.
+row_ate=([ours]=2.5 [CycleGAN+E+R]=n/a [CycleGAN+R]=4.0) row_sr5=([ours]=n/a) row_sr10=([ours]=99)
+row_hz=([ours]=n/a [ours w/o E]=n/a)
+expect_line "n/a figures" "SR-5 n/a % **not measured**" "SR-10 99 % met" "lowest ATE met (the best other: CycleGAN+R, 4.0 mm)" \
+  "tracker n/a Hz **not measured**" "(ours w/o E) n/a Hz **not measured**"
+row_ate=([ours]=n/a [CycleGAN+R]=4.0) row_sr5=([ours]=90)
+expect_line "ours' ATE n/a" "ATE n/a mm **not measured**" "lowest ATE **not measured** (the best other: CycleGAN+R, 4.0 mm)"
 row_ate=([CycleGAN+E+R]=3.2)
 expect_line "ours not run" "**Goals:** ours not run."
 finish

@@ -1,5 +1,7 @@
 #include "infer/tracker.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "core/se3.h"
@@ -81,6 +83,51 @@ TEST_F(TrackerTest, OfflineIsDeterministicRealtimeGivesOnePosePerFrame) {
   EXPECT_EQ(realtime.frames, int(scene_->truth.size()));
   EXPECT_GE(last_.registrations, 1);
   for (const FrameResult& frame : last_.frames) EXPECT_TRUE(IsValidPose(frame.world_from_cam));
+}
+
+// A CT-derived mesh sits wherever the scanner put the patient: far from the origin and turned. Depth and relative
+// poses are in camera frames, so tracking in that world must give the same track moved there.
+TEST_F(TrackerTest, TheWorldFrameMovesTheTrackAndNothingElse) {
+  // Ego-motion that drifts (as in EgoMotionDriftsAndRegistrationCorrectsIt), so that registration has work to do.
+  Vector6d bias;
+  bias << 0.15, 0.0, 0.0, 0.0, 0.2 * M_PI / 180, 0.0;
+  const auto track_in = [&bias](const Eigen::Isometry3d& new_from_world) {
+    TriangleMesh mesh = scene_->mesh;
+    for (Eigen::Vector3f& vertex : mesh.vertices) vertex = (new_from_world * vertex.cast<double>()).cast<float>();
+    const RaycastRenderer renderer(mesh);
+    OracleEgoMotion biased(scene_->truth, PoseFromVector(bias));
+    TrackerOptions options;
+    options.m = 10;
+    testing::MemoryDepthSource source = scene_->Source();
+    TrackSummary summary = Track(source, &biased, renderer, new_from_world * scene_->truth[0].world_from_cam, options);
+    for (FrameResult& frame : summary.frames) frame.world_from_cam = new_from_world.inverse() * frame.world_from_cam;
+    return summary;  // moved back into the first world
+  };
+  const auto largest_difference_mm = [](const TrackSummary& a, const TrackSummary& b) {
+    double largest = 0;
+    for (size_t i = 0; i < a.frames.size(); ++i)
+      largest = std::max(largest, testing::PositionError(a.frames[i].world_from_cam, b.frames[i].world_from_cam));
+    return largest;
+  };
+  const auto ate_mm = [](const TrackSummary& summary) {
+    return EvaluateTrajectory(scene_->truth, ToTrajectory(summary, scene_->truth)).ate_mean_mm;
+  };
+  Vector6d quarter_turns, ct_from_world;
+  quarter_turns << 0, 0, 0, M_PI / 2, 0, M_PI / 2;
+  ct_from_world << -152.5, -210.0, -812.0, 90 * M_PI / 180, 10 * M_PI / 180, 30 * M_PI / 180;
+  // The axes permuted and flipped: exact in floats, so the same track to rounding. A tracker that searched or
+  // recovered along world axes, or took the trachea to lie along one, would not give it.
+  const TrackSummary in_world = track_in(Eigen::Isometry3d::Identity());
+  const TrackSummary turned = track_in(PoseFromVector(quarter_turns));
+  ASSERT_EQ(turned.frames.size(), in_world.frames.size());
+  EXPECT_EQ(turned.registrations, in_world.registrations);
+  EXPECT_LT(largest_difference_mm(turned, in_world), 1e-6);
+  // Far from the origin the mesh's floats round otherwise, and registration, which stops anywhere in a valley of
+  // NCC within its tolerance, may stop elsewhere (measured: up to 0.9 mm on one frame, and 2-4 deg of roll,
+  // which a round airway does not show). The accuracy must be the same.
+  const TrackSummary in_ct = track_in(PoseFromVector(ct_from_world));
+  EXPECT_NEAR(ate_mm(in_ct), ate_mm(in_world), 0.1);
+  EXPECT_LT(largest_difference_mm(in_ct, in_world), 1.5);
 }
 
 TEST_F(TrackerTest, LossIsMarkedAndRecovered) {

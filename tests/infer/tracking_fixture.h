@@ -25,6 +25,7 @@ class MemoryDepthSource : public DepthSource {
 
 struct TrackingCase {
   AirwayTree tree;
+  TriangleMesh mesh;
   std::unique_ptr<RaycastRenderer> renderer;
   Camera camera;
   Trajectory truth;
@@ -36,7 +37,8 @@ struct TrackingCase {
     tree = GenerateAirwayTree(generator, seed);
     AirwayMesherOptions mesher;
     mesher.voxel_mm = 1.0;
-    renderer = std::make_unique<RaycastRenderer>(MeshAirway(tree, mesher));
+    mesh = MeshAirway(tree, mesher);
+    renderer = std::make_unique<RaycastRenderer>(mesh);
     camera.width = camera.height = 64;
     camera.fx = camera.fy = 64 * 163.3 / 400;
     camera.cx = camera.cy = 31.5;
