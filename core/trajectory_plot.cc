@@ -5,8 +5,10 @@
 namespace ddvnb {
 
 cv::Mat3b PlotTrajectories(const Trajectory& estimate, const Trajectory& ground_truth,
-                           const std::vector<Segment3d>& centreline, int panel_size) {
+                           const std::vector<Segment3d>& centreline,
+                           const std::vector<Eigen::Vector3f>& surface_points_mm, int panel_size) {
   Eigen::AlignedBox3d box;
+  for (const Eigen::Vector3f& x : surface_points_mm) box.extend(x.cast<double>());
   for (const auto* trajectory : {&estimate, &ground_truth})
     for (const StampedPose& p : *trajectory) box.extend(p.world_from_cam.translation());
   for (const Segment3d& s : centreline) {
@@ -25,6 +27,11 @@ cv::Mat3b PlotTrajectories(const Trajectory& estimate, const Trajectory& ground_
       return cv::Point(int(p * panel_size + panel_size / 2 + (x[a] - centre[a]) / extent * panel_size),
                        int(panel_size / 2 - (x[b] - centre[b]) / extent * panel_size));
     };
+    for (const Eigen::Vector3f& x : surface_points_mm) {
+      const cv::Point q = pixel(x.cast<double>());
+      if (q.x >= p * panel_size && q.x < (p + 1) * panel_size && q.y >= 0 && q.y < panel_size)
+        canvas(q) = cv::Vec3b(225, 225, 225);
+    }
     for (const Segment3d& s : centreline) cv::line(canvas, pixel(s.first), pixel(s.second), cv::Scalar(200, 200, 200), 2);
     const auto draw = [&](const Trajectory& t, const cv::Scalar& color) {
       for (size_t i = 1; i < t.size(); ++i)
@@ -40,10 +47,14 @@ cv::Mat3b PlotTrajectories(const Trajectory& estimate, const Trajectory& ground_
   const int bar = int(10 / extent * panel_size);
   cv::line(canvas, cv::Point(10, panel_size - 15), cv::Point(10 + bar, panel_size - 15), cv::Scalar(0, 0, 0), 2);
   cv::putText(canvas, "10 mm", cv::Point(14 + bar, panel_size - 10), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
-  cv::putText(canvas, "estimate", cv::Point(panel_size - 90, panel_size - 28), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-              cv::Scalar(0, 140, 255));
-  cv::putText(canvas, "ground truth", cv::Point(panel_size - 90, panel_size - 12), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-              cv::Scalar(60, 170, 60));
+  // The legend names only what is drawn: a video tracked without ground truth shows none.
+  int legend_y = panel_size - 12;
+  const auto legend = [&](const char* text, const cv::Scalar& color) {
+    cv::putText(canvas, text, cv::Point(panel_size - 90, legend_y), cv::FONT_HERSHEY_SIMPLEX, 0.4, color);
+    legend_y -= 16;
+  };
+  if (!ground_truth.empty()) legend("ground truth", cv::Scalar(60, 170, 60));
+  legend("estimate", cv::Scalar(0, 140, 255));
   return canvas;
 }
 

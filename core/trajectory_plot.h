@@ -1,6 +1,7 @@
 #pragma once
 // A picture of a trajectory: three orthogonal views (x-y, x-z, y-z, world mm) of the estimate (orange) over the
-// ground truth (green, when given) and the airway's centreline segments (grey) behind, with a scale bar.
+// ground truth (green, when given), with the airway behind: its surface's vertices (pale grey; a CT-derived mesh
+// has nothing else) and its centreline segments (grey, when known), a scale bar and a legend of what is drawn.
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,7 @@ namespace ddvnb {
 using Segment3d = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
 
 cv::Mat3b PlotTrajectories(const Trajectory& estimate, const Trajectory& ground_truth,
-                           const std::vector<Segment3d>& centreline, int panel_size = 400);
+                           const std::vector<Segment3d>& centreline,
+                           const std::vector<Eigen::Vector3f>& surface_points_mm = {}, int panel_size = 400);
 
 }  // namespace ddvnb

@@ -1,5 +1,6 @@
 #include "infer/track_job.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -157,15 +158,28 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   WriteFileAtomically(outcome.csv_path, csv.str());
   config.SaveEffective(stem.string() + "_config.yaml");
 
-  // Ground truth for the plot and a summary, when the frames come from a simulated sequence.
+  // Ground truth for the plot and a summary, when the frames come from a simulated sequence of this airway: the
+  // poses beside them, one a frame, inside the mesh. Poses of another world (the mesh moved to CT coordinates, or
+  // an EM tracker's) are left out, not drawn as the truth.
   Trajectory truth;
   const fs::path poses = fs::path(request.frames).parent_path() / "poses.txt";
   if (fs::is_directory(request.frames) && fs::exists(poses)) truth = ReadTumTrajectory(poses.string());
+  if (!truth.empty()) {
+    const Eigen::AlignedBox3d mesh_box = mesh.Bounds().cast<double>();
+    const bool inside = std::all_of(truth.begin(), truth.end(), [&](const StampedPose& p) {
+      return mesh_box.contains(p.world_from_cam.translation());
+    });
+    if (truth.size() != estimate.size() || !inside) {
+      LogWarning(Cat(poses.string(), ": not taken as ground truth (", truth.size(), " poses for ", estimate.size(),
+                     " frames", inside ? "" : ", not all inside the airway mesh", ")"));
+      truth.clear();
+    }
+  }
   std::vector<Segment3d> centreline;
   const fs::path centreline_file = fs::path(request.airway).parent_path() / "centerline.yaml";
   if (fs::exists(centreline_file))
     for (const Branch& b : LoadCenterline(centreline_file.string()).branches) centreline.emplace_back(b.start_mm, b.end_mm);
-  WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline));
+  WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline, mesh.vertices));
 
   // Mosaic of six evenly spaced frames: frame | estimated depth | depth rendered at the estimated pose.
   outcome.mosaic_path = stem.string() + "_mosaic.png";
@@ -188,7 +202,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     tiles.push_back(ColorizeDepth(renderer.RenderDepth(depth_camera, estimate[i].world_from_cam), z_max_mm));
   }
   WriteImage(outcome.mosaic_path, TileImages(tiles, 3, std::min(depth_camera.width, 160)));
-  if (!truth.empty() && truth.size() == estimate.size())
+  if (!truth.empty())
     LogInfo("against " + poses.string() + ":\n" + EvaluateTrajectory(truth, estimate).Table());
   return outcome;
 }

@@ -35,7 +35,18 @@ printf 'width: 64\nheight: 64\nfx: 26.1\nfy: 26.1\ncx: 31.5\ncy: 31.5\n' >"$work
 "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" --out "$work/seq" --rgb 2>/dev/null || fail "render"
 track=(track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
        --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth")
-"$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --out "$work/track.txt" >/dev/null 2>&1 || fail "track"
+"$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --out "$work/track.txt" >/dev/null 2>"$work/track.log" || fail "track"
+# The poses beside the frames are the ground truth of a sequence simulated in this airway: summarised against.
+grep -q "against $work/seq/poses.txt" "$work/track.log" || fail "track did not summarise against the true poses: $(cat "$work/track.log")"
+# Poses of another world (here 1000 mm away, as a CT frame would put them) are not taken for the truth.
+mkdir -p "$work/moved" && ln -s "$work/seq/rgb" "$work/moved/rgb"
+awk '/^#/ {print; next} {$2 += 1000; print}' "$work/seq/poses.txt" >"$work/moved/poses.txt"
+"$infer" track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml" \
+  --frames "$work/moved/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth" --init-pose "$work/seq/poses.txt" \
+  --out "$work/moved.txt" >/dev/null 2>"$work/moved.log" || fail "track beside poses of another world"
+grep -q "moved/poses.txt: not taken as ground truth (12 poses for 12 frames, not all inside the airway mesh)" \
+  "$work/moved.log" || fail "poses of another world were taken as ground truth: $(cat "$work/moved.log")"
+grep -q "against" "$work/moved.log" && fail "summarised against poses of another world: $(cat "$work/moved.log")"
 [ "$(grep -vc '^#' "$work/track.txt")" -eq 12 ] || fail "track wrote not 12 poses"
 [ -f "$work/track_frames.csv" ] && [ -f "$work/track_plot.png" ] && [ -f "$work/track_mosaic.png" ] ||
   fail "track csv/plot/mosaic missing"
