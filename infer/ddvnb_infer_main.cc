@@ -2,6 +2,7 @@
 #include <ATen/Parallel.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -11,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/depth_metrics.h"
 #include "core/image_io.h"
+#include "core/mosaic.h"
 #include "core/trajectory_metrics.h"
 #include "core/progress.h"
 #include "infer/sources.h"
@@ -74,14 +76,23 @@ int main(int argc, char** argv) {
       throw ddvnb::Error(ddvnb::Cat(depth_frames, ": a video needs --camera (no camera.yaml beside it)"));
     }
     ddvnb::NetworkDepthSource source(depth_frames, camera, g_depth, size, z_max_mm, device);
-    // config.yaml is written last: a folder holding it is a finished run of this command.
+    // config.yaml is written last: a folder holding it is a finished run of this command. mosaic.png shows six
+    // evenly spaced frames beside their depth (its name is not a frame's, so the folder reads as depth maps).
     ddvnb::WriteFolderAtomically(depth_out, "config.yaml", [&](const std::string& folder) {
       ddvnb::ProgressBar bar("depth", source.Frames(), "frame");
+      const std::vector<int> shown = ddvnb::EvenlySpacedFrames(source.Frames(), 6);
+      std::vector<cv::Mat3b> tiles;
       for (int i = 0; i < source.Frames(); ++i) {
-        ddvnb::WriteDepthPng((fs::path(folder) / ddvnb::FrameName(i)).string(), source.Depth(i));
+        const cv::Mat1f depth_mm = source.Depth(i);
+        ddvnb::WriteDepthPng((fs::path(folder) / ddvnb::FrameName(i)).string(), depth_mm);
+        if (std::find(shown.begin(), shown.end(), i) != shown.end()) {
+          tiles.push_back(source.Frame(i));
+          tiles.push_back(ddvnb::ColorizeDepth(depth_mm, z_max_mm));
+        }
         bar.Update(i + 1);
       }
       bar.Finish();
+      ddvnb::WriteImage((fs::path(folder) / "mosaic.png").string(), ddvnb::TileImages(tiles, 2, std::min(size, 160)));
       ddvnb::SaveCamera(source.DepthCamera(), (fs::path(folder) / "camera.yaml").string());
       config.SaveEffective((fs::path(folder) / "config.yaml").string());
     });
@@ -170,6 +181,8 @@ int main(int argc, char** argv) {
     if (gt_files.size() != est_files.size())
       throw ddvnb::Error(ddvnb::Cat(est_dir, ": ", est_files.size(), " depth maps but ", gt_dir, " has ", gt_files.size()));
     std::vector<ddvnb::DepthFrameMetrics> frames;
+    const std::vector<int> shown = ddvnb::EvenlySpacedFrames(int(gt_files.size()), 6);
+    std::vector<cv::Mat3b> tiles;  // estimate | truth | |error| of the shown frames
     for (size_t i = 0; i < gt_files.size(); ++i) {
       cv::Mat1f gt_depth = ddvnb::ReadDepthPng(gt_files[i]), est_depth = ddvnb::ReadDepthPng(est_files[i]);
       if (est_depth.size() != gt_depth.size()) {  // estimates at the net's size: compare on the centred square
@@ -179,10 +192,17 @@ int main(int argc, char** argv) {
         gt_depth = ddvnb::CenterSquareResize(gt_depth, est_depth.cols, cv::INTER_NEAREST);
       }
       frames.push_back(ddvnb::EvaluateDepthFrame(gt_depth, est_depth, z_max_mm, cv::Mat1b(), range_edges_mm));
+      if (std::find(shown.begin(), shown.end(), int(i)) != shown.end())
+        tiles.insert(tiles.end(), {ddvnb::ColorizeDepth(est_depth, z_max_mm), ddvnb::ColorizeDepth(gt_depth, z_max_mm),
+                                   ddvnb::ColorizeDepthError(est_depth, gt_depth, z_max_mm)});
     }
     const ddvnb::DepthMetrics metrics = ddvnb::SummarizeDepth(frames);
     std::cout << metrics.Table();
-    if (!depth_eval_out.empty()) ddvnb::WriteFileAtomically(depth_eval_out, metrics.Json());
+    if (!depth_eval_out.empty()) {
+      ddvnb::WriteFileAtomically(depth_eval_out, metrics.Json());
+      const std::string mosaic = std::filesystem::path(depth_eval_out).replace_extension("").string() + "_mosaic.png";
+      ddvnb::WriteImage(mosaic, ddvnb::TileImages(tiles, 3, std::min(tiles.front().cols, 160)));
+    }
   });
 
   return ddvnb::RunApp(app, argc, argv);

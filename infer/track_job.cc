@@ -187,8 +187,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   const Camera& depth_camera = depth->DepthCamera();
   const std::vector<std::string> frame_files =
       fs::is_directory(request.frames) ? ListFrames(request.frames) : std::vector<std::string>();
-  for (int k = 0; k < 6; ++k) {
-    const int i = k * (depth->Frames() - 1) / 5;
+  for (const int i : EvenlySpacedFrames(depth->Frames(), 6)) {
     cv::Mat3b frame;
     if (const auto* net = dynamic_cast<const NetworkDepthSource*>(depth.get())) {
       frame = net->Frame(i);

@@ -470,13 +470,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
         tiles.push_back(ColorizeDepth(predicted, z_max));
         if (have_truth) {
           tiles.push_back(ColorizeDepth(validation.depth[i], z_max));
-          cv::Mat1f error = cv::abs(predicted - cv::min(validation.depth[i], float(z_max)));
-          error.setTo(0, validation.depth[i] <= 0);
-          cv::Mat3b heat;
-          cv::Mat1b scaled;
-          error.convertTo(scaled, CV_8U, 255.0 / 20.0);
-          cv::applyColorMap(scaled, heat, cv::COLORMAP_INFERNO);
-          tiles.push_back(heat);
+          tiles.push_back(ColorizeDepthError(predicted, validation.depth[i], z_max));
         }
       }
       if (have_truth) {

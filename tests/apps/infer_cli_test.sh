@@ -90,16 +90,18 @@ expect_error fewer "1 depth maps" -- "$infer" depth-eval --gt "$work/seq/depth" 
 
 # depth with a models folder: one map per frame at the net's size, camera.yaml beside the frames found.
 "$infer" depth --models "$models" --frames "$work/seq/rgb" --out "$work/est_depth" >/dev/null 2>&1 || fail "depth --models"
-[ "$(ls "$work/est_depth"/*.png | wc -l)" -eq 12 ] || fail "depth wrote not 12 maps"
+[ "$(ls "$work/est_depth"/[0-9]*.png | wc -l)" -eq 12 ] || fail "depth wrote not 12 maps"
+[ -s "$work/est_depth/mosaic.png" ] || fail "depth wrote no mosaic.png"
 # Again on fewer frames into the same folder: its maps are those frames', none of the first run's is left.
 mkdir -p "$work/three_frames" && cp "$work/seq/rgb/00000"[0-2].png "$work/seq/camera.yaml" "$work/three_frames/"
 "$infer" depth --models "$models" --frames "$work/three_frames" --out "$work/est_depth" >/dev/null 2>&1 ||
   fail "depth --models again"
-[ "$(ls "$work/est_depth"/*.png | wc -l)" -eq 3 ] || fail "a second depth run left the first one's maps"
+[ "$(ls "$work/est_depth"/[0-9]*.png | wc -l)" -eq 3 ] || fail "a second depth run left the first one's maps"
 "$infer" depth --models "$models" --frames "$work/seq/rgb" --out "$work/est_depth" >/dev/null 2>&1 ||
   fail "depth --models a third time"
-"$infer" depth-eval --gt "$work/seq/depth" --est "$work/est_depth" --config "$models/depth.yaml" >/dev/null 2>&1 ||
-  fail "depth-eval of the net's maps"
+"$infer" depth-eval --gt "$work/seq/depth" --est "$work/est_depth" --config "$models/depth.yaml" \
+  --out "$work/net_depth.json" >/dev/null 2>&1 || fail "depth-eval of the net's maps"
+[ -s "$work/net_depth_mosaic.png" ] || fail "depth-eval --out wrote no mosaic beside the report"
 expect_error "either --models" -- "$infer" depth --models "$models" --model "$models/g_depth.pt" --frames "$work/seq/rgb" --out "$work/x"
 mkdir -p "$work/no_models"
 expect_error depth.yaml -- "$infer" depth --models "$work/no_models" --frames "$work/seq/rgb" --out "$work/x"
