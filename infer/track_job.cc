@@ -123,7 +123,9 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   } else {
     const fs::path centreline = fs::path(request.airway).parent_path() / "centerline.yaml";
     if (!fs::exists(centreline))
-      throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline.string()));
+      throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline.string(),
+                      " (ddvnb-sim airway writes one beside its mesh, also from a --branches table in the mesh's "
+                      "frame); for another mesh give --init-pose"));
     Camera registration_camera;
     const cv::Mat1f first = PrepareRegistrationDepth(depth->Depth(0), depth->DepthCamera(), options.registration,
                                                      &registration_camera);

@@ -38,6 +38,11 @@ track=(track --config "$config" --set image_size=64 --airway "$work/airway/airwa
 "$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --out "$work/track.txt" >/dev/null 2>"$work/track.log" || fail "track"
 # The poses beside the frames are the ground truth of a sequence simulated in this airway: summarised against.
 grep -q "against $work/seq/poses.txt" "$work/track.log" || fail "track did not summarise against the true poses: $(cat "$work/track.log")"
+# A mesh without the simulator's centreline beside it (a CT-derived one) cannot start at the trachea on its own.
+mkdir -p "$work/ct" && cp "$work/airway/airway.ply" "$work/ct/"
+expect_error "$work/ct/centerline.yaml" "give --init-pose" -- "$infer" track --config "$config" --set image_size=64 \
+  --airway "$work/ct/airway.ply" --camera "$work/camera.yaml" --frames "$work/seq/rgb" --mode r --depth-source gt \
+  --gt-depth "$work/seq/depth" --out "$work/x.txt"
 # Poses of another world (here 1000 mm away, as a CT frame would put them) are not taken for the truth.
 mkdir -p "$work/moved" && ln -s "$work/seq/rgb" "$work/moved/rgb"
 awk '/^#/ {print; next} {$2 += 1000; print}' "$work/seq/poses.txt" >"$work/moved/poses.txt"
