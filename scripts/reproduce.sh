@@ -10,7 +10,13 @@
 #   VARIANTS   depth-net variants to train and test (default "ours no_rec no_rec_xhat cyclegan"); they are
 #              configs/lite/depth.yaml with overrides and configs/lite/cyclegan.yaml, never code forks
 #   FRAMES     frames per test sequence (default 300; the test sequences are simulated again when it changes)
-#   JOBS       depth-net variants trained side by side, one thread each (default 1: one at a time on every core).
+#   STARTS     starts each test sequence is tracked from (default 9, at most 9): its true first pose, and for STARTS > 1
+#              that pose moved by 0.01 mm along the diagonals of a cube (scripts/tracking.sh's moved_start). The
+#              dual loop is chaotic: a start no one could tell apart can move a sequence's ATE by millimetres, so a
+#              table of one start per sequence ranks a draw (docs/results.md). The figures are means over every
+#              sequence and start; the rate is the true starts', each tracked alone on every core.
+#   JOBS       depth-net variants trained side by side, one thread each (default 1: one at a time on every core);
+#              also the moved starts tracked side by side.
 #              On 2 cores JOBS=2 trains two variants in ~30 min where one after the other takes ~45 min: one
 #              LibTorch process on two threads scales worse than two on one.
 #   SEED       the depth nets' training seed (default 1, the configs'); another seed trains the patient "ours" too
@@ -45,6 +51,7 @@ frames=${FRAMES:-300}
 report_only=${REPORT_ONLY:-0}
 jobs=${JOBS:-1}
 seed=${SEED:-1}
+starts=${STARTS:-9}
 # The environment is input too: a bad value is one line naming it (exit 2), before anything is built or run.
 bad_env() { echo "reproduce.sh: $*" >&2; exit 2; }
 one_of() { local word=$1 w; shift; for w in "$@"; do [ "$w" = "$word" ] && return 0; done; return 1; }
@@ -57,6 +64,7 @@ done
 [[ $frames =~ ^[1-9][0-9]*$ ]] || bad_env "FRAMES must be a whole number >= 1 (got '$frames')"
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || bad_env "JOBS must be a whole number >= 1 (got '$jobs')"
 [[ $seed =~ ^[0-9]+$ ]] || bad_env "SEED must be a whole number (got '$seed')"
+[[ $starts =~ ^[1-9]$ ]] || bad_env "STARTS must be a whole number from 1 to 9 (got '$starts')"
 one_of "$report_only" 0 1 || bad_env "REPORT_ONLY must be 0 or 1 (got '$report_only')"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)" >&2
@@ -195,19 +203,38 @@ keep_results() {  # DIR FILES...
 
 sequences_of() { find "$work/$1/test/" -name poses.txt -printf '%h\n' | sort; }
 
-track() {  # PROTOCOL NAME SEQUENCE ARGS... -> WORK/PROTOCOL/runs/NAME/<case_seq>.{txt,hz,json}
-  local p=$1 name=$2 seq=$3; shift 3
-  local id; id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
-  local out="$work/$p/runs/$name/$id"
+run_id() {  # PROTOCOL SEQUENCE START -> <case>_<seq>, with _start<K> for a moved start K >= 1
+  echo "$2" | sed "s|$work/$1/test/||; s|/|_|g; s|\$|$([ "$3" = 0 ] || echo "_start$3")|"
+}
+
+track() {  # PROTOCOL NAME SEQUENCE START ARGS... -> WORK/PROTOCOL/runs/NAME/<run_id>.{txt,hz,json}
+  local p=$1 name=$2 seq=$3 start=$4; shift 4
+  local out; out="$work/$p/runs/$name/$(run_id "$p" "$seq" "$start")"
   if [ ! -f "$out.json" ]; then
     [ "$report_only" = 1 ] && return 1
     mkdir -p "$(dirname "$out")"
-    track_sequence "$infer" configs/lite/track.yaml "$seq" "$out" "$@" || exit 1
+    local init="$seq/poses.txt"
+    if [ "$start" != 0 ]; then init="$out.start.txt"; moved_start "$seq/poses.txt" "$start" > "$init"; fi
+    track_from "$infer" configs/lite/track.yaml "$seq" "$init" "$out" "$@" || exit 1
   fi
   [ -f "$out.hz" ] || sed -n 's/.*(\([0-9.e+]*\) Hz).*/\1/p' "$out.txt" | head -1 > "$out.hz"
   # Evaluated again when the report predates a metric (the trajectory is what costs).
   grep -q rpe_translation_mean_mm "$out.json" || evaluate_track "$infer" "$seq" "$out" || exit 1
 }
+
+track_row() {  # PROTOCOL NAME DEPTH_NET MODE EGO SEQUENCE START: one run of a localisation row
+  local p=$1 name=$2 v=$3 mode=$4 ego=$5 seq=$6 start=$7
+  if [ "$v" = gt ]; then
+    track "$p" "$name" "$seq" "$start" --mode r --depth-source gt --gt-depth "$seq/depth"
+  elif [ -n "$ego" ]; then
+    track "$p" "$name" "$seq" "$start" --mode "$mode" --models "$models" --ego-motion-source gt --gt-poses "$seq/poses.txt"
+  else
+    track "$p" "$name" "$seq" "$start" --mode "$mode" --models "$models"
+  fi
+}
+
+# JOBS at a time: wait until fewer run (any failure stops the script).
+wait_for_slot() { while [ "$(jobs -rp | wc -l)" -ge "$1" ]; do wait -n || exit 1; done; }
 
 ratio_of() {  # FROM_MM FILES... -> mean est / true over the depth-eval range starting at FROM_MM
   local from=$1; shift
@@ -217,7 +244,7 @@ ratio_of() {  # FROM_MM FILES... -> mean est / true over the depth-eval range st
 {
 echo "# Results on simulated data"
 echo
-echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$protocols\", VARIANTS=\"$variants\","
+echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$protocols\", VARIANTS=\"$variants\", STARTS=$starts,"
 echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
 echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
 echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test). Nets:"
@@ -226,7 +253,7 @@ echo "epoch that tracks the protocol's selection sequences best (\`scripts/choos
 echo "MODELS_DIR/epoch_tracking.md): 11 unseen airways of the style (dataset.seed 9100) for patient and"
 echo "phantom-style, the phantom airway's right-lung sequences" \
      "$((phantom_train_sequences + 1))-$((phantom_train_sequences + phantom_selection_sequences)), which its training"
-echo "does not see, for phantom. Means over the test sequences. Rotation: mean angle of R_gt^T R_est, and the part of it that is roll about the optical axis; RPE:"
+echo "does not see, for phantom. Means over the test sequences, each tracked from $starts start$([ "$starts" = 1 ] || echo s) (its true first pose$([ "$starts" = 1 ] || echo ", and that pose moved by 0.01 mm along $((starts - 1)) diagonals of a cube")). Rotation: mean angle of R_gt^T R_est, and the part of it that is roll about the optical axis; RPE:"
 echo "relative pose error over one frame (the motion's drift)."
 } > "$work/results.md"
 
@@ -274,8 +301,8 @@ for p in $protocols; do
     echo
     echo "### Localisation (paper Tables III/IV)"
     echo
-    echo "| method | ATE (mm) | SR-5 (%) | SR-10 (%) | rotation (deg) | roll (deg) | RPE (mm / deg per frame) | Hz (offline, incl. depth net) | ATE by sequence (mm) |"
-    echo "|---|---|---|---|---|---|---|---|---|"
+    echo "| method | ATE (mm) | SR-5 (%) | SR-10 (%) | rotation (deg) | roll (deg) | RPE (mm / deg per frame) | Hz (offline, incl. depth net) | ATE by sequence (mm) | ATE from the true start (mm) | ATE by start, lowest - highest (mm) |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|"
   } >> "$work/results.md"
   rows=("true depth + R|gt|r")
   unset row_ate row_sr5 row_sr10 row_hz
@@ -291,32 +318,49 @@ for p in $protocols; do
     name="${v}_$mode${ego:+_$ego}"
     runs=() inputs=(configs/lite/track.yaml "${seq_files[@]}")
     if [ "$v" != gt ]; then
-      find_models "$p" "$v" || { not_run "$label" 8 >> "$work/results.md"; continue; }
+      find_models "$p" "$v" || { not_run "$label" 10 >> "$work/results.md"; continue; }
       inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})
     fi
-    keep_results "$work/$p/runs/$name" "${inputs[@]}" || { not_run "$label" 8 >> "$work/results.md"; continue; }
-    for seq in "${seqs[@]}"; do
-      if [ "$v" = gt ]; then
-        track "$p" "$name" "$seq" --mode r --depth-source gt --gt-depth "$seq/depth" || continue
-      else
-        ego_args=()
-        [ -z "$ego" ] || ego_args=(--ego-motion-source gt --gt-poses "$seq/poses.txt")
-        track "$p" "$name" "$seq" --mode "$mode" --models "$models" "${ego_args[@]}" || continue
-      fi
-      runs+=("$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")")
+    keep_results "$work/$p/runs/$name" "${inputs[@]}" || { not_run "$label" 10 >> "$work/results.md"; continue; }
+    # The true start of every sequence one at a time on every core (its rate is the row's Hz), then the moved
+    # starts JOBS at a time, one thread each.
+    for seq in "${seqs[@]}"; do track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" 0 || true; done
+    for ((k = 1; k < starts; k++)); do
+      for seq in "${seqs[@]}"; do
+        if [ "$jobs" -le 1 ] || [ "$report_only" = 1 ]; then
+          track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" $k || true; continue
+        fi
+        wait_for_slot "$jobs"
+        ( export DDVNB_THREADS=1; track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" $k || true ) &
+      done
     done
-    if [ ${#runs[@]} -eq 0 ] || [ ${#runs[@]} -lt ${#seqs[@]} ]; then not_run "$label" 8 >> "$work/results.md"; continue; fi
-    runs=("${runs[@]/#/$work/$p/runs/$name/}")
-    hz=$(cat "${runs[@]/%/.hz}" | average 1)
-    runs=("${runs[@]/%/.json}")
-    by_sequence=$(for f in "${runs[@]}"; do json "$f" ate_mean_mm; done | awk '{printf "%s%.2f", (NR > 1 ? " / " : ""), $1}')
+    wait_for_slot 1
+    runs=() by_sequence="" by_start=()
+    for ((k = 0; k < starts; k++)); do
+      start_runs=()
+      for seq in "${seqs[@]}"; do
+        f="$work/$p/runs/$name/$(run_id "$p" "$seq" $k).json"
+        if [ -f "$f" ]; then runs+=("$f") start_runs+=("$f"); fi
+      done
+      by_start+=("$(mean_of "${start_runs[@]}" ate_mean_mm)")
+    done
+    if [ ${#seqs[@]} -eq 0 ] || [ ${#runs[@]} -lt $((${#seqs[@]} * starts)) ]; then
+      not_run "$label" 10 >> "$work/results.md"; continue
+    fi
+    for seq in "${seqs[@]}"; do
+      seq_runs=()
+      for ((k = 0; k < starts; k++)); do seq_runs+=("$work/$p/runs/$name/$(run_id "$p" "$seq" $k).json"); done
+      by_sequence+="${by_sequence:+ / }$(mean_of "${seq_runs[@]}" ate_mean_mm)"
+    done
+    hz=$(for seq in "${seqs[@]}"; do cat "$work/$p/runs/$name/$(run_id "$p" "$seq" 0).hz"; done | average 1)
+    starts_range=$(printf '%s\n' "${by_start[@]}" | sort -g | sed -n '1p;$p' | paste -sd- | sed 's/-/ - /')
     row_ate[$label]=$(mean_of "${runs[@]}" ate_mean_mm) row_sr5[$label]=$(mean_of "${runs[@]}" sr5_percent)
     row_sr10[$label]=$(mean_of "${runs[@]}" sr10_percent) row_hz[$label]=$hz
     echo "| $label | ${row_ate[$label]} | ${row_sr5[$label]} |" \
          "${row_sr10[$label]} | $(mean_of "${runs[@]}" rotation_mean_deg) |" \
          "$(mean_of "${runs[@]}" roll_mean_deg) |" \
          "$(mean_of "${runs[@]}" rpe_translation_mean_mm) / $(mean_of "${runs[@]}" rpe_rotation_mean_deg) | $hz |" \
-         "$by_sequence |" \
+         "$by_sequence | ${by_start[0]} | $starts_range |" \
          >> "$work/results.md"
   done
   { echo; goals_line; } >> "$work/results.md"

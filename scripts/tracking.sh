@@ -29,14 +29,29 @@ fresh_results() {
   mkdir -p "$dir" && inputs_sum "$@" > "$dir/inputs.sha1"
 }
 # track_sequence INFER TRACK_CONFIG SEQUENCE OUT [TRACK_ARGS...]: tracks a simulated sequence (its airway.ply one
-# folder up) into OUT.txt (log OUT.log) and evaluates it against the true poses into OUT.json; prints one line
-# and fails when either step does. OUT.json appears only complete.
+# folder up) from its true first pose into OUT.txt (log OUT.log) and evaluates it against the true poses into
+# OUT.json; prints one line and fails when either step does. OUT.json appears only complete.
 track_sequence() {
   local infer=$1 config=$2 seq=$3 out=$4; shift 4
+  track_from "$infer" "$config" "$seq" "$seq/poses.txt" "$out" "$@"
+}
+# track_from INFER TRACK_CONFIG SEQUENCE INIT_POSES OUT [TRACK_ARGS...]: the same from INIT_POSES' first pose.
+track_from() {
+  local infer=$1 config=$2 seq=$3 init=$4 out=$5; shift 5
   "$infer" track --config "$config" --airway "$(dirname "$seq")/airway.ply" --camera "$seq/camera.yaml" \
-    --frames "$seq/rgb" --init-pose "$seq/poses.txt" --out "$out.txt" "$@" >/dev/null 2>"$out.log" ||
+    --frames "$seq/rgb" --init-pose "$init" --out "$out.txt" "$@" >/dev/null 2>"$out.log" ||
     { echo "tracking $seq failed, see $out.log" >&2; return 1; }
   evaluate_track "$infer" "$seq" "$out"
+}
+# moved_start POSES K: POSES with the first position moved by 0.01 mm along the K-th diagonal of a cube (K 1-8,
+# the signs of x, y, z from K-1's binary digits), the rest as it is. A start that no one could tell from the true
+# one: the dual loop's track can still end millimetres apart (docs/results.md), so a table tracks several.
+moved_start() {
+  awk -v k="$2" 'BEGIN {s = 0.01 / sqrt(3); b = k - 1
+                        dx = b % 2 ? s : -s; dy = int(b / 2) % 2 ? s : -s; dz = int(b / 4) % 2 ? s : -s}
+    /^#/ {print; next}
+    !moved {printf "%s %.12f %.12f %.12f %s %s %s %s\n", $1, $2 + dx, $3 + dy, $4 + dz, $5, $6, $7, $8; moved = 1; next}
+    {print}' "$1"
 }
 # evaluate_track INFER SEQUENCE OUT: OUT.txt against SEQUENCE's true poses into OUT.json.
 evaluate_track() {

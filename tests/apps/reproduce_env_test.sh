@@ -15,6 +15,8 @@ expect_error FRAMES "'0'" -- env FRAMES=0 "$reproduce" "$out"
 expect_error FRAMES "'3OO'" -- env FRAMES=3OO "$reproduce" "$out"
 expect_error JOBS "'0'" -- env JOBS=0 "$reproduce" "$out"
 expect_error SEED "'-1'" -- env SEED=-1 "$reproduce" "$out"
+expect_error STARTS "'10'" -- env STARTS=10 "$reproduce" "$out"
+expect_error STARTS "'0'" -- env STARTS=0 "$reproduce" "$out"
 expect_error REPORT_ONLY "'yes'" -- env REPORT_ONLY=yes "$reproduce" "$out"
 [ ! -e "$out" ] || fail "a refused run wrote $out"
 finish
