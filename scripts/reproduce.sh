@@ -40,7 +40,7 @@
 # this run's is simulated again (and the epochs chosen again); training or validation data, which the trained
 # nets are of, is refused instead.
 # Cost on 2 CPU cores: ~22 min of training and ~20 min of choosing per depth-net variant and protocol (JOBS=1),
-# ~10 s per tracked test sequence.
+# ~10 s per tracked test sequence and start (the 8 moved starts of the three protocols: ~60 min with JOBS=2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-out/reproduce}
