@@ -161,8 +161,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   config.SaveEffective(stem.string() + "_config.yaml");
 
   // Ground truth for the plot and a summary, when the frames come from a simulated sequence of this airway: the
-  // poses beside them, one a frame, inside the mesh. Poses of another world (the mesh moved to CT coordinates, or
-  // an EM tracker's) are left out, not drawn as the truth.
+  // poses beside them, one a frame, within the mesh's bounds. Poses of another world (the mesh moved to CT
+  // coordinates, or an EM tracker's) are left out, not drawn as the truth.
   Trajectory truth;
   const fs::path poses = fs::path(request.frames).parent_path() / "poses.txt";
   if (fs::is_directory(request.frames) && fs::exists(poses)) truth = ReadTumTrajectory(poses.string());
@@ -173,7 +173,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     });
     if (truth.size() != estimate.size() || !inside) {
       LogWarning(Cat(poses.string(), ": not taken as ground truth (", truth.size(), " poses for ", estimate.size(),
-                     " frames", inside ? "" : ", not all inside the airway mesh", ")"));
+                     " frames", inside ? "" : ", not all within the airway mesh's bounds", ")"));
       truth.clear();
     }
   }

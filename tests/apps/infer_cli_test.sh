@@ -49,7 +49,7 @@ awk '/^#/ {print; next} {$2 += 1000; print}' "$work/seq/poses.txt" >"$work/moved
 "$infer" track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml" \
   --frames "$work/moved/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth" --init-pose "$work/seq/poses.txt" \
   --out "$work/moved.txt" >/dev/null 2>"$work/moved.log" || fail "track beside poses of another world"
-grep -q "moved/poses.txt: not taken as ground truth (12 poses for 12 frames, not all inside the airway mesh)" \
+grep -q "moved/poses.txt: not taken as ground truth (12 poses for 12 frames, not all within the airway mesh's bounds)" \
   "$work/moved.log" || fail "poses of another world were taken as ground truth: $(cat "$work/moved.log")"
 grep -q "against" "$work/moved.log" && fail "summarised against poses of another world: $(cat "$work/moved.log")"
 [ "$(grep -vc '^#' "$work/track.txt")" -eq 12 ] || fail "track wrote not 12 poses"
