@@ -1,5 +1,6 @@
 #include "sim/sequence_writer.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -37,9 +38,8 @@ SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camer
   fs::create_directories(out_dir);
   std::atomic<int> too_deep{0}, empty{0}, done{0};
   // Six evenly spaced frames (and their depth) make the sequence's preview.png.
-  constexpr int kPreviewFrames = 6;
-  const int n = static_cast<int>(poses.size());
-  std::vector<cv::Mat3b> preview_rgb(kPreviewFrames), preview_depth(kPreviewFrames);
+  const std::vector<int> shown = EvenlySpacedFrames(static_cast<int>(poses.size()), 6);
+  std::vector<cv::Mat3b> preview_rgb(shown.size()), preview_depth(shown.size());
   ProgressBar bar(name, static_cast<int64_t>(poses.size()), "frame");
   std::mutex bar_mutex;
   ParallelFor(static_cast<int>(poses.size()), options.threads, [&](int i) {
@@ -55,11 +55,11 @@ SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camer
     } else {
       surface.depth_mm = renderer.RenderDepth(camera, world_from_cam);
     }
-    for (int k = 0; k < kPreviewFrames; ++k)
-      if (i == k * (n - 1) / (kPreviewFrames - 1)) {
-        preview_depth[k] = ColorizeDepth(surface.depth_mm, camera.far_mm * 0.5);
-        preview_rgb[k] = frame;
-      }
+    const auto slot = std::find(shown.begin(), shown.end(), i);
+    if (slot != shown.end()) {
+      preview_depth[slot - shown.begin()] = ColorizeDepth(surface.depth_mm, camera.far_mm * 0.5);
+      preview_rgb[slot - shown.begin()] = frame;
+    }
     if (cv::countNonZero(surface.depth_mm) == 0) ++empty;
     if (options.depth) too_deep += WriteDepthPng((fs::path(out_dir) / "depth" / name).string(), surface.depth_mm);
     const int finished = ++done;
