@@ -203,13 +203,13 @@ keep_results() {  # DIR FILES...
 
 sequences_of() { find "$work/$1/test/" -name poses.txt -printf '%h\n' | sort; }
 
-run_id() {  # PROTOCOL SEQUENCE START -> <case>_<seq>, with _start<K> for a moved start K >= 1
-  echo "$2" | sed "s|$work/$1/test/||; s|/|_|g; s|\$|$([ "$3" = 0 ] || echo "_start$3")|"
+run_path() {  # PROTOCOL NAME SEQUENCE START -> WORK/PROTOCOL/runs/NAME/<case>_<seq>, _start<K> added for K >= 1
+  echo "$work/$1/runs/$2/$(echo "$3" | sed "s|$work/$1/test/||; s|/|_|g")$([ "$4" = 0 ] || echo "_start$4")"
 }
 
-track() {  # PROTOCOL NAME SEQUENCE START ARGS... -> WORK/PROTOCOL/runs/NAME/<run_id>.{txt,hz,json}
+track() {  # PROTOCOL NAME SEQUENCE START ARGS... -> <run_path>.{txt,hz,json}
   local p=$1 name=$2 seq=$3 start=$4; shift 4
-  local out; out="$work/$p/runs/$name/$(run_id "$p" "$seq" "$start")"
+  local out; out=$(run_path "$p" "$name" "$seq" "$start")
   if [ ! -f "$out.json" ]; then
     [ "$report_only" = 1 ] && return 1
     mkdir -p "$(dirname "$out")"
@@ -316,7 +316,7 @@ for p in $protocols; do
   for row in "${rows[@]}"; do
     IFS='|' read -r label v mode ego <<< "$row"
     name="${v}_$mode${ego:+_$ego}"
-    runs=() inputs=(configs/lite/track.yaml "${seq_files[@]}")
+    inputs=(configs/lite/track.yaml "${seq_files[@]}")
     if [ "$v" != gt ]; then
       find_models "$p" "$v" || { not_run "$label" 10 >> "$work/results.md"; continue; }
       inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})
@@ -339,7 +339,7 @@ for p in $protocols; do
     for ((k = 0; k < starts; k++)); do
       start_runs=()
       for seq in "${seqs[@]}"; do
-        f="$work/$p/runs/$name/$(run_id "$p" "$seq" $k).json"
+        f="$(run_path "$p" "$name" "$seq" $k).json"
         if [ -f "$f" ]; then runs+=("$f") start_runs+=("$f"); fi
       done
       by_start+=("$(mean_of "${start_runs[@]}" ate_mean_mm)")
@@ -349,10 +349,10 @@ for p in $protocols; do
     fi
     for seq in "${seqs[@]}"; do
       seq_runs=()
-      for ((k = 0; k < starts; k++)); do seq_runs+=("$work/$p/runs/$name/$(run_id "$p" "$seq" $k).json"); done
+      for ((k = 0; k < starts; k++)); do seq_runs+=("$(run_path "$p" "$name" "$seq" $k).json"); done
       by_sequence+="${by_sequence:+ / }$(mean_of "${seq_runs[@]}" ate_mean_mm)"
     done
-    hz=$(for seq in "${seqs[@]}"; do cat "$work/$p/runs/$name/$(run_id "$p" "$seq" 0).hz"; done | average 1)
+    hz=$(for seq in "${seqs[@]}"; do cat "$(run_path "$p" "$name" "$seq" 0).hz"; done | average 1)
     starts_range=$(printf '%s\n' "${by_start[@]}" | sort -g | sed -n '1p;$p' | paste -sd- | sed 's/-/ - /')
     row_ate[$label]=$(mean_of "${runs[@]}" ate_mean_mm) row_sr5[$label]=$(mean_of "${runs[@]}" sr5_percent)
     row_sr10[$label]=$(mean_of "${runs[@]}" sr10_percent) row_hz[$label]=$hz
