@@ -1,5 +1,5 @@
-// Localisation benchmarks, lite profile: masked NCC, one registration (64x64, true depth, 3 mm / 5 deg from the truth), and the
-// tracker's output rate in the realtime schedule (er, m = 10, frames as fast as they can be processed) with true
+// Localisation benchmarks, lite profile: masked NCC, one registration (64x64, true depth, 3 mm / 5 deg from the truth),
+// one flow ego-motion estimate (128x128 patient-style frames, true depth, loops of 10 frames), and the tracker's output rate in the realtime schedule (er, m = 10, frames as fast as they can be processed) with true
 // depth and the ego-motion net's lite architecture (untrained weights: the cost, not the accuracy).
 #include <ATen/Parallel.h>
 #include <benchmark/benchmark.h>
@@ -7,6 +7,7 @@
 #include "core/config.h"
 #include "core/depth_metrics.h"
 #include "core/se3.h"
+#include "infer/flow_ego_motion.h"
 #include "infer/sources.h"
 #include "nets/net_config.h"
 #include <opencv2/imgproc.hpp>
@@ -50,6 +51,24 @@ void BM_MaskedNcc(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(sum += MaskedNcc(a, b));
 }
 BENCHMARK(BM_MaskedNcc)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
+
+// Per frame: the corners followed one frame on, and the PnP solve (a new reference's corners every 10 frames).
+void BM_FlowEgoMotion(benchmark::State& state) {
+  const testing::TrackingCase& scene = Scene();
+  const Camera camera = scene.camera.Resized(128, 128);
+  const testing::TexturedSequence sequence = testing::RenderTexturedSequence(scene, camera);
+  const std::vector<cv::Mat3b>& frames = sequence.frames;
+  const std::vector<cv::Mat1f>& depth = sequence.depth;
+  FlowEgoMotion flow(frames, camera, cv::Mat1b(), FlowEgoMotionOptions());
+  int frame = 1;
+  for (auto _ : state) {
+    const int ref = (frame - 1) / 10 * 10;
+    benchmark::DoNotOptimize(flow.RefFromCur(ref, depth[ref], frame, depth[frame]));
+    frame = frame % (int(frames.size()) - 1) + 1;
+  }
+  state.counters["inliers"] = flow.Stats().mean_inliers;
+}
+BENCHMARK(BM_FlowEgoMotion)->Unit(benchmark::kMillisecond);
 
 void BM_TrackerRealtime(benchmark::State& state) {
   const testing::TrackingCase& scene = Scene();

@@ -1,6 +1,7 @@
 find_package(NLopt REQUIRED)
 
 add_library(ddvnb_infer
+  flow_ego_motion.cc
   initialisation.cc
   registration.cc
   sources.cc

@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   auto* track = app.add_subcommand("track", "Locate the bronchoscope in every frame (dual-loop tracker)");
   ddvnb::ConfigFlags track_config;
   std::string models, airway, camera, frames, init_pose, track_out, mode = "er", depth_source = "net", gt_depth,
-      ego_motion_source = "net", gt_poses, timestamps;
+      ego_motion_source, gt_poses, timestamps;
   int m = 0;
   double fps = 30.0;
   ddvnb::AddConfigFlags(track, &track_config);
@@ -117,8 +117,9 @@ int main(int argc, char** argv) {
   track->add_option("--depth-source", depth_source, "net or gt")->check(CLI::IsMember({"net", "gt"}));
   track->add_option("--gt-depth", gt_depth, "True depth folder (with --depth-source gt)");
   track->add_option("--ego-motion-source", ego_motion_source,
-                    "net, or gt: the true relative poses of --gt-poses (an upper bound of the ego-motion loop)")
-      ->check(CLI::IsMember({"net", "gt"}));
+                    "net (the ego-motion net), flow (the frames' texture and the reference depth), or gt: the true "
+                    "relative poses of --gt-poses (an upper bound); default: the config's tracker.ego_motion")
+      ->check(CLI::IsMember({"net", "gt", "flow"}));
   track->add_option("--gt-poses", gt_poses, "True TUM trajectory, one pose per frame (with --ego-motion-source gt)");
   track->add_option("--timestamps", timestamps, "Frame timestamps file");
   track->add_option("--fps", fps, "Frame rate when no timestamps are given");

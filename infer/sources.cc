@@ -24,27 +24,32 @@ cv::Mat1f GroundTruthDepthSource::Depth(int index) {
                             cv::INTER_NEAREST);
 }
 
+std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size) {
+  const FramePreparer preparer(camera, size);
+  std::vector<cv::Mat3b> images;
+  if (fs::is_directory(frames)) {
+    for (const std::string& file : ListFrames(frames)) images.push_back(preparer.Prepare(ReadColorImage(file), file));
+    return images;
+  }
+  if (!fs::exists(frames)) throw Error(Cat(frames, ": no such frames folder or video"));
+  // OpenCV logs its backends' failures over several lines; the Error below is the one line the user gets.
+  const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  cv::VideoCapture video(frames);
+  cv::utils::logging::setLogLevel(log_level);
+  if (!video.isOpened()) throw Error(Cat(frames, ": cannot open as a frames folder or a video"));
+  cv::Mat frame;
+  while (video.read(frame)) images.push_back(preparer.Prepare(frame, Cat(frames, " frame ", images.size())));
+  if (images.empty()) throw Error(Cat(frames, ": video has no frames"));
+  return images;
+}
+
 NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& camera, ResnetGenerator g_depth,
                                        int size, double z_max_mm, torch::Device device)
-    : square_(camera.CenterSquare(size)), g_depth_(std::move(g_depth)), z_max_mm_(z_max_mm), device_(device) {
-  // Frames are decoded once: a video cannot be re-read at random, and frames are small at the net's size.
-  const FramePreparer preparer(camera, size);
-  const auto prepare = [&](const cv::Mat& frame, const std::string& name) {
-    images_.push_back(preparer.Prepare(frame, name));
-  };
-  if (fs::is_directory(frames)) {
-    for (const std::string& file : ListFrames(frames)) prepare(ReadColorImage(file), file);
-  } else {
-    if (!fs::exists(frames)) throw Error(Cat(frames, ": no such frames folder or video"));
-    // OpenCV logs its backends' failures over several lines; the Error below is the one line the user gets.
-    const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-    cv::VideoCapture video(frames);
-    cv::utils::logging::setLogLevel(log_level);
-    if (!video.isOpened()) throw Error(Cat(frames, ": cannot open as a frames folder or a video"));
-    cv::Mat frame;
-    while (video.read(frame)) prepare(frame, Cat(frames, " frame ", images_.size()));
-    if (images_.empty()) throw Error(Cat(frames, ": video has no frames"));
-  }
+    : images_(LoadPreparedFrames(frames, camera, size)),
+      square_(camera.CenterSquare(size)),
+      g_depth_(std::move(g_depth)),
+      z_max_mm_(z_max_mm),
+      device_(device) {
   g_depth_->to(device_);
   g_depth_->eval();
 }

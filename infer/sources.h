@@ -27,6 +27,10 @@ class GroundTruthDepthSource : public DepthSource {
   Camera camera_, square_;
 };
 
+// Video frames (a folder of PNGs or a video file), decoded once (a video cannot be re-read at random, and frames
+// are small at the net's size) and prepared as every net input is (core/frame_preparation.h).
+std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size);
+
 // Video frames (a folder of PNGs or a video file) through G_depth: undistorted (when the camera has
 // coefficients), masked, centre-cropped and resized to the net's input, K adjusted.
 class NetworkDepthSource : public DepthSource {
@@ -38,6 +42,7 @@ class NetworkDepthSource : public DepthSource {
   const Camera& DepthCamera() const override { return square_; }
   // The preprocessed frame i (BGR, size x size), as the net saw it.
   const cv::Mat3b& Frame(int index) const { return images_[index]; }
+  const std::vector<cv::Mat3b>& Images() const { return images_; }
 
  private:
   std::vector<cv::Mat3b> images_;

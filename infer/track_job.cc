@@ -17,6 +17,7 @@
 #include "core/trajectory_metrics.h"
 #include "core/trajectory_plot.h"
 #include "core/image_io.h"
+#include "infer/flow_ego_motion.h"
 #include "infer/initialisation.h"
 #include "infer/sources.h"
 #include "nets/device.h"
@@ -76,7 +77,16 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   const double z_max_mm = config.Get<double>("z_max_mm");
   config.Get<std::string>("profile", "");
   const torch::Device device = ResolveDevice(config.Get<std::string>("device", "auto"), config.source());
-  TrackerOptions options = ReadTrackerOptions(config.Section("tracker"));
+  const ConfigReader tracker_config = config.Section("tracker");
+  TrackerOptions options = ReadTrackerOptions(tracker_config);
+  const std::string configured_ego_motion = tracker_config.Get<std::string>("ego_motion", "net");
+  CheckOption(configured_ego_motion == "net" || configured_ego_motion == "flow", tracker_config.source(),
+              "tracker.ego_motion", "must be net or flow", configured_ego_motion);
+  const std::string ego_motion_source =
+      request.ego_motion_source.empty() ? configured_ego_motion : request.ego_motion_source;
+  const FlowEgoMotionOptions flow_options = tracker_config.Has("flow")
+                                                ? ReadFlowEgoMotionOptions(tracker_config.Section("flow"))
+                                                : FlowEgoMotionOptions();
   config.CheckNoUnknownKeys();
   options.registration.z_max_mm = z_max_mm;
   options.Check(request.config_path);
@@ -84,10 +94,10 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   const Camera camera = LoadCamera(request.camera);
   const TriangleMesh mesh = LoadMesh(request.airway);
   const RaycastRenderer renderer(mesh);
-  const bool ego_motion_net = options.mode != "r" && request.ego_motion_source == "net";
+  const bool ego_motion_net = options.mode != "r" && ego_motion_source != "gt";
   if ((request.depth_source == "net" || ego_motion_net) && request.models_dir.empty())
     throw Error(Cat("--models is needed with --depth-source ", request.depth_source, " --mode ", options.mode,
-                    " --ego-motion-source ", request.ego_motion_source));
+                    " --ego-motion-source ", ego_motion_source));
 
   std::unique_ptr<DepthSource> depth;
   if (request.depth_source == "gt") {
@@ -103,9 +113,17 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
                                                  image_size, z_max_mm, device);
   }
   std::unique_ptr<EgoMotionSource> ego;
+  FlowEgoMotion* flow = nullptr;  // owned by `ego`, for its report
   if (ego_motion_net) {
     ego = std::make_unique<PoseNetEgoMotion>(LoadTrainedPoseNet(request.models_dir, image_size, z_max_mm), z_max_mm,
                                              device);
+    if (ego_motion_source == "flow") {  // the pose net answers where the frames give too little texture
+      const auto* network = dynamic_cast<const NetworkDepthSource*>(depth.get());
+      flow = new FlowEgoMotion(network ? network->Images() : LoadPreparedFrames(request.frames, camera, image_size),
+                               depth->DepthCamera(), FramePreparer(camera, image_size).SquareMask(), flow_options,
+                               std::move(ego));
+      ego.reset(flow);
+    }
   } else if (options.mode != "r") {
     if (request.gt_poses.empty()) throw Error("--ego-motion-source gt needs --gt-poses FILE");
     Trajectory truth = ReadTumTrajectory(request.gt_poses);
@@ -140,6 +158,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   TrackOutcome outcome;
   outcome.summary = Track(*depth, ego.get(), renderer, initial, options, mask, [&](int i) { bar.Update(i + 1); });
   bar.Finish(outcome.summary.BriefReport());
+  if (flow) LogInfo(flow->Stats().BriefReport());
 
   Trajectory estimate;
   std::ostringstream csv;
@@ -152,7 +171,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   }
   WriteTumTrajectory(request.out, estimate,
                      Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,
-                         ", ego-motion ", options.mode == "r" ? "none" : request.ego_motion_source, "\n",
+                         ", ego-motion ", options.mode == "r" ? "none" : ego_motion_source, "\n",
                          outcome.summary.BriefReport()));
   const fs::path stem = fs::path(request.out).replace_extension("");
   outcome.csv_path = stem.string() + "_frames.csv";

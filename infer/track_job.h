@@ -20,7 +20,9 @@ struct TrackRequest {
   std::optional<int> m;                  // none = the config's
   std::string depth_source = "net";      // net or gt
   std::string gt_depth;
-  std::string ego_motion_source = "net";  // net, or gt: the true relative poses of gt_poses (an upper bound)
+  // "" = the config's tracker.ego_motion (net or flow); net, flow, or gt: the true relative poses of gt_poses (an
+  // upper bound)
+  std::string ego_motion_source;
   std::string gt_poses;                    // TUM, one pose per frame
   std::string timestamps;
   double fps = 30;

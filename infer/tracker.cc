@@ -33,6 +33,10 @@ void TrackerOptions::Check(const std::string& context) const {
   CheckOption(m >= 1, context, "m", "must be >= 1", m);
   CheckOption(recovery_scale >= 1, context, "recovery_scale", "must be >= 1", recovery_scale);
   CheckOption(realtime_fps >= 0, context, "realtime_fps", "must be >= 0", realtime_fps);
+  CheckOption(ego_reference_depth == "estimate" || ego_reference_depth == "model", context, "ego_reference_depth",
+              "must be estimate or model", ego_reference_depth);
+  CheckOption(axial_correction >= 0 && axial_correction <= 1, context, "axial_correction", "must be in [0, 1]",
+              axial_correction);
   registration.Check(context);
 }
 
@@ -45,6 +49,8 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
   o.recover = s.Get<bool>("recover", o.recover);
   o.recovery_scale = s.Get<double>("recovery_scale", o.recovery_scale);
   o.realtime_fps = s.Get<double>("realtime_fps", o.realtime_fps);
+  o.axial_correction = s.Get<double>("axial_correction", o.axial_correction);
+  o.ego_reference_depth = s.Get<std::string>("ego_reference_depth", o.ego_reference_depth);
   if (s.Has("registration")) o.registration = ReadRegistrationOptions(s.Section("registration"));
   o.Check(s.source());
   return o;
@@ -96,12 +102,20 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
     return outcome;
   };
   // Applies a registration outcome: a lost registration keeps the guess (ego-motion carries on).
-  const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess) {
+  const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess,
+                           double axial_correction) {
     ++summary.registrations;
     const bool good = outcome.summary.ncc >= options.lost_ncc;
     if (good && lost) ++summary.recoveries;
     lost = !good;
-    return good ? outcome.summary.world_from_cam : guess;
+    if (!good) return guess;
+    if (axial_correction == 1) return outcome.summary.world_from_cam;
+    Eigen::Isometry3d guess_from_registered = guess.inverse() * outcome.summary.world_from_cam;
+    guess_from_registered.translation().z() *= axial_correction;
+    Eigen::Isometry3d refined = guess * guess_from_registered;
+    // The step is taken out of the registered pose and put back: rounding that would compound loop after loop.
+    refined.linear() = Eigen::Quaterniond(refined.linear()).normalized().toRotationMatrix();
+    return refined;
   };
   const auto report = [&](int i) {
     summary.frames[i].lost = lost;
@@ -125,7 +139,7 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
       t0 = std::chrono::steady_clock::now();
       const RegistrationOutcome outcome = register_once(for_registration(current), previous);
       frame.registration_ms = Milliseconds(t0);
-      previous = accept(outcome, previous);
+      previous = accept(outcome, previous, 1.0);  // no ego-motion to carry the axial step
       frame.world_from_cam = previous;
       frame.registered = true;
       frame.ncc = outcome.summary.ncc;
@@ -149,6 +163,11 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
     const auto registration_done = [&] {
       return !realtime || pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
     };
+    const auto ego_reference = [&](const cv::Mat1f& estimate) {
+      return options.ego_reference_depth == "model" ? renderer.RenderDepth(depth.DepthCamera(), world_from_ref)
+                                                    : estimate;
+    };
+    cv::Mat1f ego_ref_depth = ego_reference(ref_depth);
     auto registration_started = std::chrono::steady_clock::now();
     start_registration(for_registration(ref_depth), world_from_ref);
     for (int i = 1; i < n; ++i) {
@@ -159,14 +178,14 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
       const cv::Mat1f current = depth.Depth(i);
       frame.depth_ms = Milliseconds(t0);
       t0 = std::chrono::steady_clock::now();
-      const Eigen::Isometry3d ref_from_cur = ego_motion->RefFromCur(ref, ref_depth, i, current);
+      const Eigen::Isometry3d ref_from_cur = ego_motion->RefFromCur(ref, ego_ref_depth, i, current);
       frame.ego_ms = Milliseconds(t0);
       frame.world_from_cam = world_from_ref * ref_from_cur;
       if (i - ref >= options.m && registration_done()) {
         if (registering) {
           const RegistrationOutcome outcome = realtime ? pending.get() : offline_outcome;
           frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
-          const Eigen::Isometry3d refined_world_from_ref = accept(outcome, world_from_ref);
+          const Eigen::Isometry3d refined_world_from_ref = accept(outcome, world_from_ref, options.axial_correction);
           frame.world_from_cam = refined_world_from_ref * ref_from_cur;
           frame.registered = true;
           frame.ncc = outcome.summary.ncc;
@@ -174,6 +193,7 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
         ref = i;
         ref_depth = current;
         world_from_ref = frame.world_from_cam;
+        ego_ref_depth = ego_reference(ref_depth);
         registration_started = std::chrono::steady_clock::now();
         start_registration(for_registration(ref_depth), world_from_ref);
       }

@@ -45,6 +45,14 @@ struct TrackerOptions {
   bool recover = true;               // on loss, search wider around the last good pose
   double recovery_scale = 2.0;       // search box multiplier of a recovery
   double realtime_fps = 30;          // realtime: frames arrive at this rate (a live feed); 0 = as fast as possible
+  // Share of a registration's step along the optical axis that is applied (1 = all, the paper). In a tube that
+  // step is the one registration is least sure of, and on estimated depth it is biased (docs/results.md); an
+  // ego-motion that measures it (flow) can carry it instead.
+  double axial_correction = 1.0;
+  // The reference depth map ego-motion is given: "estimate" (the depth net's, the paper) or "model" (the airway
+  // model rendered at the reference's estimated pose). The model has the scale the depth net gets wrong; an error
+  // of the pose along a tube hardly changes what it renders.
+  std::string ego_reference_depth = "estimate";
   RegistrationOptions registration;
   void Check(const std::string& context = "tracker") const;
 };

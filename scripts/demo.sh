@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on built-in defaults: install and build, simulate an unseen airway and a bronchoscopy sequence in
-# it, track the sequence with the shipped lite weights (weights/lite/, dual loop er on the frames), print
+# it, track the sequence with the shipped lite weights (weights/lite/, the dual loop with flow ego-motion,
+# configs/lite/track-flow.yaml; PAPER=1 for the paper's dual loop, configs/lite/track.yaml), print
 # ATE / SR-5 / SR-10 / Hz and leave the trajectory plot and the depth mosaic in OUT (default out/demo).
 # Without weights/lite (a checkout that removed them) the tracker runs on the simulator's true depth with
 # registration only (--mode r --depth-source gt).
@@ -24,8 +25,10 @@ echo "== simulating an unseen airway (seed 9001) and a 300-frame sequence"
   --out "$out/sequence" --rgb --style patient --seed 9001
 
 echo "== tracking"
+tracker_config=configs/lite/track-flow.yaml
+[ "${PAPER:-0}" = 1 ] && tracker_config=configs/lite/track.yaml
 if [ -f weights/lite/g_depth.pt ] && [ -f weights/lite/pose_net.pt ]; then
-  "$infer" track --config configs/lite/track.yaml --models weights/lite --airway "$out/airway/airway.ply" \
+  "$infer" track --config "$tracker_config" --models weights/lite --airway "$out/airway/airway.ply" \
     --camera "$out/sequence/camera.yaml" --frames "$out/sequence/rgb" --init-pose "$out/sequence/poses.txt" \
     --out "$out/trajectory.txt"
 else

@@ -207,29 +207,33 @@ run_path() {  # PROTOCOL NAME SEQUENCE START -> WORK/PROTOCOL/runs/NAME/<case>_<
   echo "$work/$1/runs/$2/$(echo "$3" | sed "s|$work/$1/test/||; s|/|_|g")$([ "$4" = 0 ] || echo "_start$4")"
 }
 
-track() {  # PROTOCOL NAME SEQUENCE START ARGS... -> <run_path>.{txt,hz,json}
-  local p=$1 name=$2 seq=$3 start=$4; shift 4
+track() {  # PROTOCOL NAME SEQUENCE START CONFIG ARGS... -> <run_path>.{txt,hz,json}
+  local p=$1 name=$2 seq=$3 start=$4 config=$5; shift 5
   local out; out=$(run_path "$p" "$name" "$seq" "$start")
   if [ ! -f "$out.json" ]; then
     [ "$report_only" = 1 ] && return 1
     mkdir -p "$(dirname "$out")"
     local init="$seq/poses.txt"
     if [ "$start" != 0 ]; then init="$out.start.txt"; moved_start "$seq/poses.txt" "$start" > "$init"; fi
-    track_from "$infer" configs/lite/track.yaml "$seq" "$init" "$out" "$@" || exit 1
+    track_from "$infer" "$config" "$seq" "$init" "$out" "$@" || exit 1
   fi
   [ -f "$out.hz" ] || sed -n 's/.*(\([0-9.e+]*\) Hz).*/\1/p' "$out.txt" | head -1 > "$out.hz"
   # Evaluated again when the report predates a metric (the trajectory is what costs).
   grep -q rpe_translation_mean_mm "$out.json" || evaluate_track "$infer" "$seq" "$out" || exit 1
 }
 
+# The tracker config of a row: the paper's dual loop, or the one with flow ego-motion (EGO flow).
+row_config() { if [ "$1" = flow ]; then echo configs/lite/track-flow.yaml; else echo configs/lite/track.yaml; fi; }
+
 track_row() {  # PROTOCOL NAME DEPTH_NET MODE EGO SEQUENCE START: one run of a localisation row
-  local p=$1 name=$2 v=$3 mode=$4 ego=$5 seq=$6 start=$7
+  local p=$1 name=$2 v=$3 mode=$4 ego=$5 seq=$6 start=$7 config; config=$(row_config "$5")
   if [ "$v" = gt ]; then
-    track "$p" "$name" "$seq" "$start" --mode r --depth-source gt --gt-depth "$seq/depth"
-  elif [ -n "$ego" ]; then
-    track "$p" "$name" "$seq" "$start" --mode "$mode" --models "$models" --ego-motion-source gt --gt-poses "$seq/poses.txt"
+    track "$p" "$name" "$seq" "$start" "$config" --mode r --depth-source gt --gt-depth "$seq/depth"
+  elif [ "$ego" = true_ego ]; then
+    track "$p" "$name" "$seq" "$start" "$config" --mode "$mode" --models "$models" --ego-motion-source gt \
+      --gt-poses "$seq/poses.txt"
   else
-    track "$p" "$name" "$seq" "$start" --mode "$mode" --models "$models"
+    track "$p" "$name" "$seq" "$start" "$config" --mode "$mode" --models "$models"
   fi
 }
 
@@ -257,6 +261,7 @@ echo "does not see, for phantom. Means over the test sequences, each tracked fro
 echo "relative pose error over one frame (the motion's drift)."
 } > "$work/results.md"
 
+flow_row="ours, flow ego-motion (F+R)"  # the dual loop with the ego-motion measured from the frames' texture
 not_run() { echo "| $1 |$(printf ' not run |%.0s' $(seq "$2"))"; }
 
 for p in $protocols; do
@@ -309,14 +314,16 @@ for p in $protocols; do
   declare -A row_ate row_sr5 row_sr10 row_hz
   for v in $variants; do
     case $v in
-      ours) rows+=("ours w/o R|ours|e" "ours w/o E|ours|r" "ours|ours|er" "ours, true ego-motion|ours|er|true_ego") ;;
-      cyclegan) rows+=("CycleGAN+R|cyclegan|r" "CycleGAN+E|cyclegan|e" "CycleGAN+E+R|cyclegan|er") ;;
+      ours) rows+=("ours w/o R|ours|e" "ours w/o E|ours|r" "ours|ours|er" "ours, true ego-motion|ours|er|true_ego"
+                   "$flow_row|ours|er|flow") ;;
+      cyclegan) rows+=("CycleGAN+R|cyclegan|r" "CycleGAN+E|cyclegan|e" "CycleGAN+E+R|cyclegan|er"
+                       "CycleGAN, flow ego-motion (F+R)|cyclegan|er|flow") ;;
     esac
   done
   for row in "${rows[@]}"; do
     IFS='|' read -r label v mode ego <<< "$row"
     name="${v}_$mode${ego:+_$ego}"
-    inputs=(configs/lite/track.yaml "${seq_files[@]}")
+    inputs=("$(row_config "$ego")" "${seq_files[@]}")
     if [ "$v" != gt ]; then
       find_models "$p" "$v" || { not_run "$label" 10 >> "$work/results.md"; continue; }
       inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})
@@ -363,7 +370,7 @@ for p in $protocols; do
          "$by_sequence | ${by_start[0]} | $starts_range |" \
          >> "$work/results.md"
   done
-  { echo; goals_line; } >> "$work/results.md"
+  { echo; goals_line; [ -z "${row_ate[$flow_row]:-}" ] || { echo; goals_line "$flow_row"; }; } >> "$work/results.md"
 done
 cat >> "$work/results.md" <<'PAPER'
 

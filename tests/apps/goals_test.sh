@@ -4,9 +4,9 @@
 set -u
 source "$(dirname "$0")/cli_test_lib.sh"
 source "$(dirname "$0")/../../scripts/goals.sh"
-expect_line() {  # WHAT PATTERN...: goals_line holds every pattern
+expect_line() {  # WHAT PATTERN...: goals_line (of JUDGED, when set) holds every pattern
   local what=$1 line; shift
-  line=$(goals_line)
+  line=$(goals_line ${JUDGED:+"$JUDGED"})
   for pattern in "$@"; do grep -qF -- "$pattern" <<<"$line" || fail "$what: '$pattern' not in: $line"; done
 }
 declare -A row_ate row_sr5 row_sr10 row_hz
@@ -32,4 +32,13 @@ row_ate=([ours]=n/a [CycleGAN+R]=4.0) row_sr5=([ours]=90)
 expect_line "ours' ATE n/a" "ATE n/a mm **not measured**" "lowest ATE **not measured** (the best other: CycleGAN+R, 4.0 mm)"
 row_ate=([CycleGAN+E+R]=3.2)
 expect_line "ours not run" "**Goals:** ours not run."
+# The flow row is judged against every row, the paper's ours too; the paper's ours is not judged against it.
+flow="ours, flow ego-motion (F+R)"
+row_ate=([ours]=4.0 ["$flow"]=1.5 [CycleGAN+E+R]=3.5 ["CycleGAN, flow ego-motion (F+R)"]=1.4)
+row_sr5=([ours]=70 ["$flow"]=99) row_sr10=([ours]=90 ["$flow"]=100) row_hz=([ours]=50 ["$flow"]=40 [ours w/o E]=20)
+expect_line "paper's ours beside the flow rows" "**Goals** (ours;" "lowest ATE **missed** (the best other: CycleGAN+E+R, 3.5 mm)"
+JUDGED=$flow expect_line "the flow row" "**Goals** ($flow;" "ATE 1.5 mm met" "SR-5 99 % met" "tracker 40 Hz met" \
+  "lowest ATE **missed** (the best other: CycleGAN, flow ego-motion (F+R), 1.4 mm)" "(ours w/o E) 20 Hz met"
+row_ate=([ours]=4.0)
+JUDGED=$flow expect_line "the flow row not run" "**Goals:** $flow not run."
 finish

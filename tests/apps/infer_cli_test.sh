@@ -81,6 +81,25 @@ expect_error "gt-poses" -- "$infer" "${oracle[@]}"
 head -5 "$work/seq/poses.txt" >"$work/short_poses.txt"
 expect_error short_poses.txt "poses but 12 frames" -- "$infer" "${oracle[@]}" --gt-poses "$work/short_poses.txt"
 
+# Flow ego-motion, chosen by the config (the pose net is its fallback, so --models is needed, and the nets' 128 px):
+# the trajectory says so, the log reports the flow's inliers; the tracker's new keys are checked by name.
+flow=(track --config "$config" --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
+      --frames "$work/seq/rgb" --mode e --depth-source gt --gt-depth "$work/seq/depth" --init-pose "$work/seq/poses.txt"
+      --models "$models")
+"$infer" "${flow[@]}" --set tracker.ego_motion=flow --set tracker.ego_reference_depth=model \
+  --set tracker.axial_correction=0 --out "$work/flow.txt" >/dev/null 2>"$work/flow.log" ||
+  fail "track with tracker.ego_motion flow: $(cat "$work/flow.log")"
+grep -q "^# .*depth gt, ego-motion flow" "$work/flow.txt" || fail "the flow track does not say so: $(head -2 "$work/flow.txt")"
+grep -q "flow ego-motion: 11 estimates" "$work/flow.log" || fail "no flow report: $(cat "$work/flow.log")"
+expect_error "tracker.ego_motion" "must be net or flow" -- "$infer" "${flow[@]}" --set tracker.ego_motion=gt \
+  --out "$work/x.txt"
+expect_error "ego_reference_depth" "must be estimate or model" -- "$infer" "${oracle[@]}" --gt-poses "$work/seq/poses.txt" \
+  --set tracker.ego_reference_depth=truth
+expect_error "axial_correction" "must be in [0, 1]" -- "$infer" "${oracle[@]}" --gt-poses "$work/seq/poses.txt" \
+  --set tracker.axial_correction=2
+expect_error "max_depth_mm" "must be > 0" -- "$infer" "${oracle[@]}" --gt-poses "$work/seq/poses.txt" \
+  --set tracker.flow.max_depth_mm=0
+
 # depth-eval: the truth against itself is perfect; against a copy with one map removed it is an error.
 "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --config "$config" --out "$work/depth.json" >"$work/table" 2>/dev/null ||
   fail "depth-eval"

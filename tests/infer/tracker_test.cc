@@ -1,6 +1,7 @@
 #include "infer/tracker.h"
 
 #include <algorithm>
+#include <map>
 
 #include <gtest/gtest.h>
 
@@ -25,9 +26,11 @@ class TrackerTest : public ::testing::Test {
   static void TearDownTestSuite() { delete scene_; }
   static testing::TrackingCase* scene_;
 
-  TrajectoryMetrics Run(const std::string& mode, EgoMotionSource* ego, const std::string& schedule = "offline") {
+  TrajectoryMetrics Run(const std::string& mode, EgoMotionSource* ego, const std::string& schedule = "offline",
+                        double axial_correction = 1) {
     TrackerOptions options;
     options.mode = mode;
+    options.axial_correction = axial_correction;
     options.m = 10;
     options.schedule = schedule;
     testing::MemoryDepthSource source = scene_->Source();
@@ -68,6 +71,61 @@ TEST_F(TrackerTest, EgoMotionDriftsAndRegistrationCorrectsIt) {
   // 2 x 10 x 0.15 mm plus the rotation's share; it must not grow along the sequence as the drift does.
   EXPECT_LT(corrected.ate_max_mm, 4.0) << corrected.Table();
   EXPECT_GT(drift.ate_max_mm, 2 * corrected.ate_max_mm);
+}
+
+TEST_F(TrackerTest, WithoutTheAxialCorrectionRegistrationFixesAllButTheStepAlongTheOpticalAxis) {
+  Vector6d sideways, forwards;
+  sideways << 0.15, 0.0, 0.0, 0.0, 0.0, 0.0;
+  forwards << 0.0, 0.0, 0.15, 0.0, 0.0, 0.0;
+  OracleEgoMotion drifting_sideways(scene_->truth, PoseFromVector(sideways));
+  OracleEgoMotion drifting_forwards(scene_->truth, PoseFromVector(forwards));
+  const TrajectoryMetrics sideways_drift = Run("e", &drifting_sideways);
+  const TrajectoryMetrics sideways_kept = Run("er", &drifting_sideways, "offline", 0);
+  EXPECT_LT(sideways_kept.ate_mean_mm, 0.5 * sideways_drift.ate_mean_mm) << sideways_kept.Table();
+  const TrajectoryMetrics forwards_drift = Run("e", &drifting_forwards);
+  const TrajectoryMetrics forwards_corrected = Run("er", &drifting_forwards, "offline", 1);
+  const TrajectoryMetrics forwards_kept = Run("er", &drifting_forwards, "offline", 0);
+  EXPECT_LT(forwards_corrected.ate_mean_mm, 0.5 * forwards_drift.ate_mean_mm) << forwards_corrected.Table();
+  // The camera looks along the airway, so the forward drift stays, bent a little by the path's turns.
+  EXPECT_GT(forwards_kept.ate_mean_mm, 0.7 * forwards_drift.ate_mean_mm) << forwards_kept.Table();
+  EXPECT_GT(forwards_kept.ate_mean_mm, 2 * forwards_corrected.ate_mean_mm);
+}
+
+// Another source's estimates, with the reference depth of every call kept.
+class RecordingEgoMotion : public EgoMotionSource {
+ public:
+  explicit RecordingEgoMotion(EgoMotionSource* source) : source_(source) {}
+  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
+                               const cv::Mat1f& cur_depth) override {
+    ref_depth_[ref_index] = ref_depth.clone();
+    return source_->RefFromCur(ref_index, ref_depth, cur_index, cur_depth);
+  }
+  std::map<int, cv::Mat1f> ref_depth_;
+
+ private:
+  EgoMotionSource* source_;
+};
+
+TEST_F(TrackerTest, EgoMotionIsGivenTheEstimateOrTheModelAtTheReference) {
+  Vector6d bias;
+  bias << 0.15, 0.0, 0.0, 0.0, 0.0, 0.0;
+  OracleEgoMotion biased(scene_->truth, PoseFromVector(bias));
+  testing::MemoryDepthSource source = scene_->Source();
+  for (const std::string reference_depth : {"estimate", "model"}) {
+    RecordingEgoMotion recording(&biased);
+    TrackerOptions options;
+    options.ego_reference_depth = reference_depth;
+    const TrackSummary summary = Track(source, &recording, *scene_->renderer, scene_->truth[0].world_from_cam, options);
+    ASSERT_EQ(recording.ref_depth_.size(), 9u);  // references 0, 10, ..., 80
+    for (const auto& [ref, depth] : recording.ref_depth_) {
+      const cv::Mat1f expected = reference_depth == "model"
+                                     ? scene_->renderer->RenderDepth(source.DepthCamera(), summary.frames[ref].world_from_cam)
+                                     : scene_->depth[ref];
+      EXPECT_EQ(cv::norm(depth, expected, cv::NORM_INF), 0) << reference_depth << " at reference " << ref;
+    }
+    // The biased track is off the truth, so the model there is not the true depth.
+    if (reference_depth == "model") EXPECT_GT(cv::norm(recording.ref_depth_[80], scene_->depth[80], cv::NORM_INF), 0);
+  }
 }
 
 TEST_F(TrackerTest, OfflineIsDeterministicRealtimeGivesOnePosePerFrame) {

@@ -7,6 +7,7 @@
 #include "sim/airway_generator.h"
 #include "sim/airway_mesher.h"
 #include "sim/camera_path.h"
+#include "sim/frame_shader.h"
 #include "sim/raycast_renderer.h"
 
 namespace ddvnb::testing {
@@ -56,6 +57,23 @@ struct TrackingCase {
   }
   MemoryDepthSource Source() const { return MemoryDepthSource(depth, camera); }
 };
+
+// Patient-style frames (material of case seed 5) and the true depth along a case's path, seen by `camera`.
+struct TexturedSequence {
+  std::vector<cv::Mat3b> frames;
+  std::vector<cv::Mat1f> depth;
+};
+inline TexturedSequence RenderTexturedSequence(const TrackingCase& scene, const Camera& camera) {
+  const Material material = DrawMaterial("patient", 5);
+  const std::vector<RingedSegment> rings = RingedSegments(scene.tree);
+  TexturedSequence sequence;
+  for (size_t i = 0; i < scene.truth.size(); ++i) {
+    const SurfaceView view = scene.renderer->RenderSurface(camera, scene.truth[i].world_from_cam);
+    sequence.frames.push_back(ShadeFrame(view, camera, scene.truth[i].world_from_cam, material, rings, i));
+    sequence.depth.push_back(view.depth_mm);
+  }
+  return sequence;
+}
 
 inline double PositionError(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
   return (a.translation() - b.translation()).norm();

@@ -1,0 +1,33 @@
+# Dual-loop tracker with flow ego-motion, lite profile: configs/lite/track.yaml (the paper's dual loop) with the
+# ego-motion measured from the frames' texture (infer/flow_ego_motion.h) on the airway model's depth at the
+# reference, and the registration's step along the optical axis left to it. Textured mucosa (patient style) only:
+# on the near-textureless silicone of the phantom style the flow has nothing to follow (docs/results.md).
+profile: lite
+image_size: 128
+z_max_mm: 150
+device: auto
+tracker:
+  mode: er               # er (dual loop), e (ego-motion only), r (registration only)
+  schedule: offline      # offline (deterministic) or realtime (registration on a worker thread)
+  m: 10                  # frames per registration loop (paper: 10 at 30 fps, 3 at 10-15 fps)
+  lost_ncc: 0.6
+  recover: true
+  recovery_scale: 2.0
+  realtime_fps: 30
+  ego_motion: flow             # net (the paper's ego-motion net) or flow; the net answers where flow finds no texture
+  ego_reference_depth: model   # estimate (the depth net's) or model (the airway model at the reference's pose)
+  axial_correction: 0          # share of registration's step along the optical axis applied (1 = the paper)
+  flow:
+    max_corners: 300
+    max_depth_mm: 60           # corners deeper than this are not followed
+    reprojection_px: 1.0       # PnP RANSAC inlier threshold
+    min_inliers: 12
+  registration:
+    size: 64
+    max_translation_mm: 10
+    max_rotation_deg: 20
+    tolerance: 0.01
+    max_evaluations: 800
+    min_ncc: 0.9
+    algorithm: neldermead
+    absolute_weight: 0.0

@@ -1,0 +1,194 @@
+#include "infer/flow_ego_motion.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include "core/config.h"
+#include "core/error.h"
+#include "core/se3.h"
+
+namespace ddvnb {
+namespace {
+
+cv::Mat CameraMatrix(const Camera& camera) {
+  return (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+}
+
+Eigen::Isometry3d IsometryOf(const cv::Mat& rvec, const cv::Mat& tvec) {
+  cv::Mat rotation;
+  cv::Rodrigues(rvec, rotation);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) pose.linear()(r, c) = rotation.at<double>(r, c);
+    pose.translation()[r] = tvec.at<double>(r);
+  }
+  return pose;
+}
+
+// The frame's texture with the shading taken out: the light travels with the scope, so its falloff and the
+// vignetting stand still in the image while the wall's texture streams past, and flow on raw grey levels is held
+// back by them. Grey minus its Gaussian blur, divided by the local contrast (the auto-gain changes frame to frame).
+cv::Mat1b TextureOf(const cv::Mat3b& frame) {
+  cv::Mat gray_8bit;
+  cv::cvtColor(frame, gray_8bit, cv::COLOR_BGR2GRAY);
+  cv::Mat1f gray, smooth, detail, contrast;
+  gray_8bit.convertTo(gray, CV_32F);
+  const double sigma_px = 3.0 * frame.cols / 128;
+  cv::GaussianBlur(gray, smooth, cv::Size(), sigma_px);
+  detail = gray - smooth;
+  cv::GaussianBlur(cv::abs(detail), contrast, cv::Size(), 2 * sigma_px);
+  cv::Mat1b texture;
+  cv::Mat1f(detail / (contrast + 1.0f)).convertTo(texture, CV_8U, 40, 128);
+  return texture;
+}
+
+}  // namespace
+
+void FlowEgoMotionOptions::Check(const std::string& context) const {
+  CheckOption(max_corners >= 8, context, "max_corners", "must be >= 8", max_corners);
+  CheckOption(corner_quality > 0 && corner_quality < 1, context, "corner_quality", "must be in (0, 1)", corner_quality);
+  CheckOption(min_corner_distance_px >= 1, context, "min_corner_distance_px", "must be >= 1", min_corner_distance_px);
+  CheckOption(max_depth_mm > 0, context, "max_depth_mm", "must be > 0", max_depth_mm);
+  CheckOption(max_forward_backward_px > 0, context, "max_forward_backward_px", "must be > 0", max_forward_backward_px);
+  CheckOption(reprojection_px > 0, context, "reprojection_px", "must be > 0", reprojection_px);
+  CheckOption(min_inliers >= 6, context, "min_inliers", "must be >= 6", min_inliers);
+  CheckOption(max_step_mm > 0, context, "max_step_mm", "must be > 0", max_step_mm);
+  CheckOption(max_step_deg > 0, context, "max_step_deg", "must be > 0", max_step_deg);
+}
+
+FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& s) {
+  FlowEgoMotionOptions o;
+  o.max_corners = s.Get<int>("max_corners", o.max_corners);
+  o.corner_quality = s.Get<double>("corner_quality", o.corner_quality);
+  o.min_corner_distance_px = s.Get<double>("min_corner_distance_px", o.min_corner_distance_px);
+  o.max_depth_mm = s.Get<double>("max_depth_mm", o.max_depth_mm);
+  o.max_forward_backward_px = s.Get<double>("max_forward_backward_px", o.max_forward_backward_px);
+  o.reprojection_px = s.Get<double>("reprojection_px", o.reprojection_px);
+  o.min_inliers = s.Get<int>("min_inliers", o.min_inliers);
+  o.max_step_mm = s.Get<double>("max_step_mm", o.max_step_mm);
+  o.max_step_deg = s.Get<double>("max_step_deg", o.max_step_deg);
+  o.Check(s.source());
+  return o;
+}
+
+std::string FlowEgoMotionStats::BriefReport() const {
+  return Cat("flow ego-motion: ", estimates, " estimates, ", fallbacks, " without enough texture, ", mean_inliers,
+             " inliers on average");
+}
+
+FlowEgoMotion::FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_camera, cv::Mat1b mask,
+                             const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback)
+    : camera_(depth_camera), options_(options), fallback_(std::move(fallback)) {
+  options_.Check();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].cols != camera_.width || frames[i].rows != camera_.height)
+      throw Error(Cat("flow ego-motion: frame ", i, " is ", frames[i].cols, "x", frames[i].rows, " but the depth camera is ",
+                      camera_.width, "x", camera_.height));
+    gray_.push_back(TextureOf(frames[i]));
+  }
+  if (mask.empty()) mask = cv::Mat1b(camera_.height, camera_.width, uchar(255));
+  if (mask.cols != camera_.width || mask.rows != camera_.height)
+    throw Error(Cat("flow ego-motion: mask is ", mask.cols, "x", mask.rows, " but the depth camera is ", camera_.width,
+                    "x", camera_.height));
+  // Corners on the scope mask's rim or the image border are the edge, not texture.
+  cv::Mat1b inside = mask.clone();
+  cv::rectangle(inside, cv::Rect(0, 0, inside.cols, inside.rows), cv::Scalar(0), 1);
+  cv::erode(inside, mask_, cv::Mat(), cv::Point(-1, -1), 3);
+}
+
+void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
+  if (ref_depth.cols != camera_.width || ref_depth.rows != camera_.height)
+    throw Error(Cat("flow ego-motion: depth is ", ref_depth.cols, "x", ref_depth.rows, " but the depth camera is ",
+                    camera_.width, "x", camera_.height));
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(gray_.at(ref_index), corners, options_.max_corners, options_.corner_quality,
+                          options_.min_corner_distance_px, mask_);
+  points_in_ref_.clear();
+  pixels_.clear();
+  for (const cv::Point2f& corner : corners) {
+    const float z = ref_depth(cvRound(corner.y), cvRound(corner.x));
+    if (!(z > 0) || z > options_.max_depth_mm) continue;
+    const Eigen::Vector3d point = camera_.BackProject({corner.x, corner.y}, z);
+    points_in_ref_.emplace_back(point.x(), point.y(), point.z());
+    pixels_.push_back(corner);
+  }
+  ref_index_ = followed_index_ = ref_index;
+  solved_in_loop_ = false;
+  rvec_ = cv::Mat::zeros(3, 1, CV_64F);
+  tvec_ = cv::Mat::zeros(3, 1, CV_64F);
+}
+
+void FlowEgoMotion::FollowTo(int cur_index) {
+  const cv::Size window(15, 15);
+  for (int k = followed_index_ + 1; k <= cur_index && !pixels_.empty(); ++k) {
+    std::vector<cv::Point2f> forward, backward;
+    std::vector<uchar> forward_ok, backward_ok;
+    std::vector<float> error;
+    cv::calcOpticalFlowPyrLK(gray_[k - 1], gray_[k], pixels_, forward, forward_ok, error, window, 3);
+    cv::calcOpticalFlowPyrLK(gray_[k], gray_[k - 1], forward, backward, backward_ok, error, window, 3);
+    size_t kept = 0;
+    for (size_t j = 0; j < pixels_.size(); ++j) {
+      const cv::Point2f& p = forward[j];
+      const bool in_view = p.x >= 0 && p.y >= 0 && p.x <= camera_.width - 1 && p.y <= camera_.height - 1 &&
+                           mask_(cvRound(p.y), cvRound(p.x));
+      if (!forward_ok[j] || !backward_ok[j] || !in_view ||
+          cv::norm(backward[j] - pixels_[j]) > options_.max_forward_backward_px)
+        continue;
+      points_in_ref_[kept] = points_in_ref_[j];
+      pixels_[kept++] = p;
+    }
+    points_in_ref_.resize(kept);
+    pixels_.resize(kept);
+  }
+  followed_index_ = cur_index;
+}
+
+// PnP can land on a mirror solution (points behind the camera, a half turn) or diverge when the inliers are few
+// or nearly coplanar; a scope does not move that far between frames.
+bool FlowEgoMotion::Plausible(const Eigen::Isometry3d& cur_from_ref, const std::vector<cv::Point3f>& points,
+                              int frames) const {
+  if (!IsValidPose(cur_from_ref, 1e-6)) return false;  // a diverged refinement gives NaN
+  const double angle_deg = Eigen::AngleAxisd(cur_from_ref.linear()).angle() * 180 / M_PI;
+  if (cur_from_ref.translation().norm() > options_.max_step_mm * frames || angle_deg > options_.max_step_deg * frames)
+    return false;
+  for (const cv::Point3f& p : points)
+    if ((cur_from_ref * Eigen::Vector3d(p.x, p.y, p.z)).z() <= 0) return false;
+  return true;
+}
+
+Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
+                                            const cv::Mat1f& cur_depth) {
+  if (ref_index < 0 || cur_index < ref_index || cur_index >= static_cast<int>(gray_.size()))
+    throw Error(Cat("flow ego-motion: frames ", ref_index, " -> ", cur_index, " of ", gray_.size()));
+  if (ref_index != ref_index_ || cur_index < followed_index_) StartReference(ref_index, ref_depth);
+  FollowTo(cur_index);
+  ++stats_.estimates;
+  std::vector<int> inliers;
+  bool solved = false;
+  if (static_cast<int>(pixels_.size()) >= options_.min_inliers) {
+    cv::Mat rvec = rvec_.clone(), tvec = tvec_.clone();
+    solved = cv::solvePnPRansac(points_in_ref_, pixels_, CameraMatrix(camera_), cv::noArray(), rvec, tvec, true, 200,
+                                float(options_.reprojection_px), 0.999, inliers, cv::SOLVEPNP_ITERATIVE) &&
+             static_cast<int>(inliers.size()) >= options_.min_inliers;
+    if (solved) {
+      std::vector<cv::Point3f> object;
+      std::vector<cv::Point2f> image;
+      for (int j : inliers) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
+      cv::solvePnPRefineLM(object, image, CameraMatrix(camera_), cv::noArray(), rvec, tvec);
+      solved = Plausible(IsometryOf(rvec, tvec), object, cur_index - ref_index);
+      if (solved) rvec_ = rvec, tvec_ = tvec;
+    }
+  }
+  if (!solved) {
+    ++stats_.fallbacks;
+    // A failed frame inside a loop keeps the motion found so far; a loop with no solve yet asks the fallback.
+    if (solved_in_loop_ || !fallback_) return IsometryOf(rvec_, tvec_).inverse();
+    return fallback_->RefFromCur(ref_index, ref_depth, cur_index, cur_depth);
+  }
+  solved_in_loop_ = true;
+  stats_.mean_inliers += (inliers.size() - stats_.mean_inliers) / (stats_.estimates - stats_.fallbacks);
+  return IsometryOf(rvec_, tvec_).inverse();
+}
+
+}  // namespace ddvnb

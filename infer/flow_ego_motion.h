@@ -1,0 +1,74 @@
+#pragma once
+// Ego-motion from the video frames' texture and the reference frame's estimated depth: corners of the reference
+// frame are followed frame by frame with pyramidal Lucas-Kanade flow, lifted to 3D with the reference depth, and
+// ref_from_cur is the PnP pose of those 3D points in the current frame (RANSAC, then refined on the inliers).
+//
+// Why beside the paper's depth-only net: inside a tube a depth map hardly changes when the scope moves along the
+// axis, so a net fed two depth maps sees forward motion only through the far lumen, which the depth net gets
+// short (docs/results.md). The wall's texture streams outwards with every millimetre of advance, and the wall
+// is where the depth net is most accurate.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/camera.h"
+#include "infer/tracker.h"
+
+namespace ddvnb {
+
+class ConfigReader;
+
+struct FlowEgoMotionOptions {
+  int max_corners = 300;
+  double corner_quality = 0.01;     // of the strongest corner's score (goodFeaturesToTrack)
+  double min_corner_distance_px = 4;
+  double max_depth_mm = 60;         // corners deeper than this are not used (the far lumen's depth is short)
+  double max_forward_backward_px = 0.5;  // a track whose backward flow misses its start by more is dropped
+  double reprojection_px = 1.0;     // RANSAC inlier threshold
+  int min_inliers = 12;             // fewer: the fallback source answers, or the identity without one
+  // A PnP answer that moves more than this per frame of the gap is a failed solve, answered like too few inliers.
+  double max_step_mm = 3, max_step_deg = 6;
+  void Check(const std::string& context = "flow_ego_motion") const;
+};
+
+FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& section);
+
+struct FlowEgoMotionStats {
+  int estimates = 0, fallbacks = 0;
+  double mean_inliers = 0;
+  std::string BriefReport() const;
+};
+
+class FlowEgoMotion : public EgoMotionSource {
+ public:
+  // `frames`: the frames the depth maps were made from, at the depth camera's size. A frame whose texture gives
+  // too few inliers keeps the motion found earlier in its loop; with none found yet, `fallback` (optional; else
+  // the identity) answers: a blurred or featureless stretch.
+  FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_camera, cv::Mat1b mask,
+                const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback = nullptr);
+  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
+                               const cv::Mat1f& cur_depth) override;
+  const FlowEgoMotionStats& Stats() const { return stats_; }
+
+ private:
+  void StartReference(int ref_index, const cv::Mat1f& ref_depth);
+  void FollowTo(int cur_index);
+  bool Plausible(const Eigen::Isometry3d& cur_from_ref, const std::vector<cv::Point3f>& points, int frames) const;
+
+  std::vector<cv::Mat1b> gray_;
+  Camera camera_;
+  cv::Mat1b mask_;
+  FlowEgoMotionOptions options_;
+  std::unique_ptr<EgoMotionSource> fallback_;
+  FlowEgoMotionStats stats_;
+  // The reference's corners in 3D (ref frame, mm) and where they are in frame `followed_index_`.
+  int ref_index_ = -1, followed_index_ = -1;
+  std::vector<cv::Point3f> points_in_ref_;
+  std::vector<cv::Point2f> pixels_;
+  cv::Mat rvec_, tvec_;  // the last cur_from_ref, the next solve's starting point
+  bool solved_in_loop_ = false;
+};
+
+}  // namespace ddvnb

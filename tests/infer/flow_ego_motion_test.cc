@@ -1,0 +1,104 @@
+#include "infer/flow_ego_motion.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/se3.h"
+#include "tests/infer/tracking_fixture.h"
+
+namespace ddvnb {
+namespace {
+
+// Patient-style frames and the true depth along the fixture's path, at the lite nets' 128 px.
+struct TexturedCase {
+  testing::TrackingCase path;
+  Camera camera;
+  std::vector<cv::Mat3b> frames;
+  std::vector<cv::Mat1f> depth;
+
+  explicit TexturedCase(int frames_count) : path(frames_count), camera(path.camera.Resized(128, 128)) {
+    testing::TexturedSequence sequence = testing::RenderTexturedSequence(path, camera);
+    frames = std::move(sequence.frames);
+    depth = std::move(sequence.depth);
+  }
+  Eigen::Isometry3d TrueRefFromCur(int ref, int cur) const {
+    return RelativePose(path.truth[ref].world_from_cam, path.truth[cur].world_from_cam);
+  }
+};
+
+// Answers a fixed pose and counts its calls.
+class FixedEgoMotion : public EgoMotionSource {
+ public:
+  explicit FixedEgoMotion(const Eigen::Isometry3d& answer, int* calls) : answer_(answer), calls_(calls) {}
+  Eigen::Isometry3d RefFromCur(int, const cv::Mat1f&, int, const cv::Mat1f&) override {
+    ++*calls_;
+    return answer_;
+  }
+
+ private:
+  Eigen::Isometry3d answer_;
+  int* calls_;
+};
+
+Camera SmallCamera() {
+  Camera camera;
+  camera.width = camera.height = 64;
+  camera.fx = camera.fy = 40;
+  camera.cx = camera.cy = 31.5;
+  return camera;
+}
+
+TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
+  const TexturedCase c(31);
+  FlowEgoMotion flow(c.frames, c.camera, cv::Mat1b(), FlowEgoMotionOptions());
+  // Loops of 10 frames as the tracker pairs them; the scope advances 1.9-3.8 mm a loop here.
+  double error_mm = 0, still_error_mm = 0, axial_error_mm = 0, rotation_error_deg = 0;
+  for (int ref : {0, 10, 20}) {
+    for (int cur = ref + 1; cur <= ref + 10; ++cur) {
+      const Eigen::Isometry3d estimate = flow.RefFromCur(ref, c.depth[ref], cur, c.depth[cur]);
+      if (cur != ref + 10) continue;
+      const Eigen::Isometry3d truth = c.TrueRefFromCur(ref, cur);
+      error_mm += (estimate.translation() - truth.translation()).norm();
+      still_error_mm += truth.translation().norm();
+      axial_error_mm += std::abs(estimate.translation().z() - truth.translation().z());
+      rotation_error_deg += Eigen::AngleAxisd((truth.inverse() * estimate).linear()).angle() * 180 / M_PI;
+    }
+  }
+  // Flow on the raw grey levels, held back by the shading that moves with the scope, finds 0.9 of 1.9 mm.
+  EXPECT_LT(error_mm, 0.3 * still_error_mm);
+  EXPECT_LT(axial_error_mm, 0.1 * still_error_mm);
+  EXPECT_LT(rotation_error_deg / 3, 2.0);
+  EXPECT_GT(flow.Stats().mean_inliers, 30);
+}
+
+TEST(FlowEgoMotionTest, FeaturelessFramesAskTheFallback) {
+  const Camera camera = SmallCamera();
+  const std::vector<cv::Mat3b> frames(3, cv::Mat3b(64, 64, cv::Vec3b(90, 90, 90)));
+  const cv::Mat1f depth(64, 64, 10.0f);
+  Eigen::Isometry3d answer = Eigen::Isometry3d::Identity();
+  answer.translation() = Eigen::Vector3d(0, 0, 1.5);
+  int calls = 0;
+  FlowEgoMotion flow(frames, camera, cv::Mat1b(), FlowEgoMotionOptions(),
+                     std::make_unique<FixedEgoMotion>(answer, &calls));
+  EXPECT_TRUE(flow.RefFromCur(0, depth, 1, depth).isApprox(answer));
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(flow.Stats().fallbacks, 1);
+  FlowEgoMotion alone(frames, camera, cv::Mat1b(), FlowEgoMotionOptions());
+  EXPECT_TRUE(alone.RefFromCur(0, depth, 2, depth).isApprox(Eigen::Isometry3d::Identity()));
+}
+
+TEST(FlowEgoMotionTest, SizesThatDoNotMatchTheCameraAreErrors) {
+  const Camera camera = SmallCamera();
+  const std::vector<cv::Mat3b> frames(2, cv::Mat3b(64, 64, cv::Vec3b(90, 90, 90)));
+  EXPECT_THROW(FlowEgoMotion({cv::Mat3b(32, 32)}, camera, cv::Mat1b(), FlowEgoMotionOptions()), Error);
+  EXPECT_THROW(FlowEgoMotion(frames, camera, cv::Mat1b(32, 32, uchar(255)), FlowEgoMotionOptions()), Error);
+  FlowEgoMotion flow(frames, camera, cv::Mat1b(), FlowEgoMotionOptions());
+  EXPECT_THROW(flow.RefFromCur(0, cv::Mat1f(32, 32, 10.0f), 1, cv::Mat1f(32, 32, 10.0f)), Error);
+  EXPECT_THROW(flow.RefFromCur(1, cv::Mat1f(64, 64, 10.0f), 2, cv::Mat1f(64, 64, 10.0f)), Error);
+  FlowEgoMotionOptions options;
+  options.min_inliers = 3;
+  EXPECT_THROW(options.Check(), InvalidOptions);
+}
+
+}  // namespace
+}  // namespace ddvnb
