@@ -1,12 +1,14 @@
 #pragma once
-// Ego-motion from the video frames' texture and the reference frame's estimated depth: corners of the reference
-// frame are followed frame by frame with pyramidal Lucas-Kanade flow, lifted to 3D with the reference depth, and
-// ref_from_cur is the PnP pose of those 3D points in the current frame (RANSAC, then refined on the inliers).
+// Ego-motion from the video frames' texture and a reference depth map: corners of the reference frame are
+// followed frame by frame with pyramidal Lucas-Kanade flow, lifted to 3D with the reference depth the tracker
+// gives (TrackerOptions::ego_reference_depth: the depth net's, or the airway model rendered at the reference's
+// pose), and ref_from_cur is the PnP pose of those 3D points in the current frame (RANSAC, then refined on the
+// inliers).
 //
 // Why beside the paper's depth-only net: inside a tube a depth map hardly changes when the scope moves along the
 // axis, so a net fed two depth maps sees forward motion only through the far lumen, which the depth net gets
-// short (docs/results.md). The wall's texture streams outwards with every millimetre of advance, and the wall
-// is where the depth net is most accurate.
+// short (docs/results.md). The wall's texture streams outwards with every millimetre of advance. It needs texture:
+// on the near-textureless silicone of the phantom style it follows noise and shading and sees the scope stand still.
 #include <memory>
 #include <string>
 #include <vector>
