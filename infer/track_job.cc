@@ -94,8 +94,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   const Camera camera = LoadCamera(request.camera);
   const TriangleMesh mesh = LoadMesh(request.airway);
   const RaycastRenderer renderer(mesh);
-  const bool ego_motion_net = options.mode != "r" && ego_motion_source != "gt";
-  if ((request.depth_source == "net" || ego_motion_net) && request.models_dir.empty())
+  const bool needs_pose_net = options.mode != "r" && ego_motion_source != "gt";  // flow's fallback too
+  if ((request.depth_source == "net" || needs_pose_net) && request.models_dir.empty())
     throw Error(Cat("--models is needed with --depth-source ", request.depth_source, " --mode ", options.mode,
                     " --ego-motion-source ", ego_motion_source));
 
@@ -114,15 +114,16 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   }
   std::unique_ptr<EgoMotionSource> ego;
   FlowEgoMotion* flow = nullptr;  // owned by `ego`, for its report
-  if (ego_motion_net) {
+  if (needs_pose_net) {
     ego = std::make_unique<PoseNetEgoMotion>(LoadTrainedPoseNet(request.models_dir, image_size, z_max_mm), z_max_mm,
                                              device);
     if (ego_motion_source == "flow") {  // the pose net answers where the frames give too little texture
       const auto* network = dynamic_cast<const NetworkDepthSource*>(depth.get());
-      flow = new FlowEgoMotion(network ? network->Images() : LoadPreparedFrames(request.frames, camera, image_size),
-                               depth->DepthCamera(), FramePreparer(camera, image_size).SquareMask(), flow_options,
-                               std::move(ego));
-      ego.reset(flow);
+      auto flow_source = std::make_unique<FlowEgoMotion>(
+          network ? network->Images() : LoadPreparedFrames(request.frames, camera, image_size), depth->DepthCamera(),
+          FramePreparer(camera, image_size).SquareMask(), flow_options, std::move(ego));
+      flow = flow_source.get();
+      ego = std::move(flow_source);
     }
   } else if (options.mode != "r") {
     if (request.gt_poses.empty()) throw Error("--ego-motion-source gt needs --gt-poses FILE");
