@@ -1,6 +1,7 @@
 #include "infer/flow_ego_motion.h"
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -11,18 +12,16 @@
 namespace ddvnb {
 namespace {
 
-cv::Mat CameraMatrix(const Camera& camera) {
-  return (cv::Mat_<double>(3, 3) << camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-}
-
 Eigen::Isometry3d IsometryOf(const cv::Mat& rvec, const cv::Mat& tvec) {
   cv::Mat rotation;
   cv::Rodrigues(rvec, rotation);
+  Eigen::Matrix3d linear;
+  Eigen::Vector3d translation;
+  cv::cv2eigen(rotation, linear);
+  cv::cv2eigen(tvec, translation);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) pose.linear()(r, c) = rotation.at<double>(r, c);
-    pose.translation()[r] = tvec.at<double>(r);
-  }
+  pose.linear() = linear;
+  pose.translation() = translation;
   return pose;
 }
 
@@ -81,11 +80,12 @@ FlowEgoMotion::FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_
                              const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback)
     : camera_(depth_camera), options_(options), fallback_(std::move(fallback)) {
   options_.Check();
+  cv::eigen2cv(camera_.K(), camera_matrix_);
   for (size_t i = 0; i < frames.size(); ++i) {
     if (frames[i].cols != camera_.width || frames[i].rows != camera_.height)
       throw Error(Cat("flow ego-motion: frame ", i, " is ", frames[i].cols, "x", frames[i].rows, " but the depth camera is ",
                       camera_.width, "x", camera_.height));
-    gray_.push_back(TextureOf(frames[i]));
+    texture_.push_back(TextureOf(frames[i]));
   }
   if (mask.empty()) mask = cv::Mat1b(camera_.height, camera_.width, uchar(255));
   if (mask.cols != camera_.width || mask.rows != camera_.height)
@@ -102,7 +102,7 @@ void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
     throw Error(Cat("flow ego-motion: depth is ", ref_depth.cols, "x", ref_depth.rows, " but the depth camera is ",
                     camera_.width, "x", camera_.height));
   std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(gray_.at(ref_index), corners, options_.max_corners, options_.corner_quality,
+  cv::goodFeaturesToTrack(texture_.at(ref_index), corners, options_.max_corners, options_.corner_quality,
                           options_.min_corner_distance_px, mask_);
   points_in_ref_.clear();
   pixels_.clear();
@@ -125,8 +125,8 @@ void FlowEgoMotion::FollowTo(int cur_index) {
     std::vector<cv::Point2f> forward, backward;
     std::vector<uchar> forward_ok, backward_ok;
     std::vector<float> error;
-    cv::calcOpticalFlowPyrLK(gray_[k - 1], gray_[k], pixels_, forward, forward_ok, error, window, 3);
-    cv::calcOpticalFlowPyrLK(gray_[k], gray_[k - 1], forward, backward, backward_ok, error, window, 3);
+    cv::calcOpticalFlowPyrLK(texture_[k - 1], texture_[k], pixels_, forward, forward_ok, error, window, 3);
+    cv::calcOpticalFlowPyrLK(texture_[k], texture_[k - 1], forward, backward, backward_ok, error, window, 3);
     size_t kept = 0;
     for (size_t j = 0; j < pixels_.size(); ++j) {
       const cv::Point2f& p = forward[j];
@@ -159,8 +159,8 @@ bool FlowEgoMotion::Plausible(const Eigen::Isometry3d& cur_from_ref, const std::
 
 Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
                                             const cv::Mat1f& cur_depth) {
-  if (ref_index < 0 || cur_index < ref_index || cur_index >= static_cast<int>(gray_.size()))
-    throw Error(Cat("flow ego-motion: frames ", ref_index, " -> ", cur_index, " of ", gray_.size()));
+  if (ref_index < 0 || cur_index < ref_index || cur_index >= static_cast<int>(texture_.size()))
+    throw Error(Cat("flow ego-motion: frames ", ref_index, " -> ", cur_index, " of ", texture_.size()));
   if (ref_index != ref_index_ || cur_index < followed_index_) StartReference(ref_index, ref_depth);
   FollowTo(cur_index);
   ++stats_.estimates;
@@ -168,14 +168,14 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
   bool solved = false;
   if (static_cast<int>(pixels_.size()) >= options_.min_inliers) {
     cv::Mat rvec = rvec_.clone(), tvec = tvec_.clone();
-    solved = cv::solvePnPRansac(points_in_ref_, pixels_, CameraMatrix(camera_), cv::noArray(), rvec, tvec, true, 200,
+    solved = cv::solvePnPRansac(points_in_ref_, pixels_, camera_matrix_, cv::noArray(), rvec, tvec, true, 200,
                                 float(options_.reprojection_px), 0.999, inliers, cv::SOLVEPNP_ITERATIVE) &&
              static_cast<int>(inliers.size()) >= options_.min_inliers;
     if (solved) {
       std::vector<cv::Point3f> object;
       std::vector<cv::Point2f> image;
       for (int j : inliers) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
-      cv::solvePnPRefineLM(object, image, CameraMatrix(camera_), cv::noArray(), rvec, tvec);
+      cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
       solved = Plausible(IsometryOf(rvec, tvec), object, cur_index - ref_index);
       if (solved) rvec_ = rvec, tvec_ = tvec;
     }

@@ -29,7 +29,7 @@ struct FlowEgoMotionOptions {
   double max_depth_mm = 60;         // corners deeper than this are not used (the far lumen's depth is short)
   double max_forward_backward_px = 0.5;  // a track whose backward flow misses its start by more is dropped
   double reprojection_px = 1.0;     // RANSAC inlier threshold
-  int min_inliers = 12;             // fewer: the fallback source answers, or the identity without one
+  int min_inliers = 12;             // fewer: the loop's motion so far, or the fallback's answer (see the class)
   // A PnP answer that moves more than this per frame of the gap is a failed solve, answered like too few inliers.
   double max_step_mm = 3, max_step_deg = 6;
   void Check(const std::string& context = "flow_ego_motion") const;
@@ -59,8 +59,9 @@ class FlowEgoMotion : public EgoMotionSource {
   void FollowTo(int cur_index);
   bool Plausible(const Eigen::Isometry3d& cur_from_ref, const std::vector<cv::Point3f>& points, int frames) const;
 
-  std::vector<cv::Mat1b> gray_;
+  std::vector<cv::Mat1b> texture_;  // each frame's texture, shading taken out (what the flow follows)
   Camera camera_;
+  cv::Mat camera_matrix_;  // camera_.K() for OpenCV's PnP
   cv::Mat1b mask_;
   FlowEgoMotionOptions options_;
   std::unique_ptr<EgoMotionSource> fallback_;
