@@ -8,7 +8,8 @@
 // Why beside the paper's depth-only net: inside a tube a depth map hardly changes when the scope moves along the
 // axis, so a net fed two depth maps sees forward motion only through the far lumen, which the depth net gets
 // short (docs/results.md). The wall's texture streams outwards with every millimetre of advance. It needs texture:
-// on the near-textureless silicone of the phantom style it follows noise and shading and sees the scope stand still.
+// on the faint mottling of the phantom style's silicone most corners fail the forward-backward check within a loop,
+// and its late frames go on at the loop's rate (below).
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,7 +30,7 @@ struct FlowEgoMotionOptions {
   double max_depth_mm = 60;         // corners deeper than this are not used (the far lumen's depth is short)
   double max_forward_backward_px = 0.5;  // a track whose backward flow misses its start by more is dropped
   double reprojection_px = 1.0;     // RANSAC inlier threshold
-  int min_inliers = 12;             // fewer: the loop's motion so far, or the fallback's answer (see the class)
+  int min_inliers = 12;             // fewer: the loop's rate so far, or the fallback's answer (see the class)
   // A PnP answer that moves more than this per frame of the gap is a failed solve, answered like too few inliers.
   double max_step_mm = 3, max_step_deg = 6;
   void Check(const std::string& context = "flow_ego_motion") const;
@@ -46,8 +47,9 @@ struct FlowEgoMotionStats {
 class FlowEgoMotion : public EgoMotionSource {
  public:
   // `frames`: the frames the depth maps were made from, at the depth camera's size. A frame whose texture gives
-  // too few inliers keeps the motion found earlier in its loop; with none found yet, `fallback` (optional; else
-  // the identity) answers: a blurred or featureless stretch.
+  // too few inliers goes on at its loop's rate so far (the motion at the last solve, extrapolated at constant
+  // velocity); with no solve yet in the loop, `fallback` (optional; else the identity) answers: a blurred or
+  // featureless stretch.
   FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_camera, cv::Mat1b mask,
                 const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback = nullptr);
   Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
@@ -71,7 +73,7 @@ class FlowEgoMotion : public EgoMotionSource {
   std::vector<cv::Point3f> points_in_ref_;
   std::vector<cv::Point2f> pixels_;
   cv::Mat rvec_, tvec_;  // the last cur_from_ref, the next solve's starting point
-  bool solved_in_loop_ = false;
+  int solved_frames_ = 0;  // frames from the reference to the last solve in this loop (0: none yet)
 };
 
 }  // namespace ddvnb

@@ -1,7 +1,7 @@
 # Dual-loop tracker with flow ego-motion, lite profile: configs/lite/track.yaml (the paper's dual loop) with the
 # ego-motion measured from the frames' texture (infer/flow_ego_motion.h) on the airway model's depth at the
-# reference, and the registration's step along the optical axis left to it. Textured mucosa (patient style) only:
-# on the near-textureless silicone of the phantom style the flow has nothing to follow (docs/results.md).
+# reference, and the registration's step along the optical axis left to it. Frames whose texture gives out go on
+# at their loop's rate (the faint silicone of the phantom styles; docs/results.md).
 profile: lite
 image_size: 128
 z_max_mm: 150

@@ -71,6 +71,29 @@ TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   EXPECT_GT(flow.Stats().mean_inliers, 30);
 }
 
+TEST(FlowEgoMotionTest, FramesThatLoseTheTextureGoOnAtTheLoopsRate) {
+  TexturedCase c(31);
+  // A loop from frame 20, where the scope has reached a nearly steady speed (0.36-0.39 mm a frame), whose texture
+  // is gone after frame 25 (a blurred or washed-out stretch): frames 26-30 are one grey.
+  for (int k = 26; k <= 30; ++k) c.frames[k] = cv::Mat3b(c.frames[k].size(), cv::Vec3b(90, 90, 90));
+  FlowEgoMotion flow(c.frames, c.camera, cv::Mat1b(), FlowEgoMotionOptions());
+  Eigen::Isometry3d solved, extrapolated;
+  for (int cur = 21; cur <= 30; ++cur) {
+    const Eigen::Isometry3d estimate = flow.RefFromCur(20, c.depth[20], cur, c.depth[cur]);
+    if (cur == 25) solved = estimate;
+    if (cur == 30) extrapolated = estimate;
+  }
+  EXPECT_EQ(flow.Stats().fallbacks, 5);
+  // Twice the motion of frame 25: slerp and lerp from the identity, at constant velocity.
+  const Eigen::Isometry3d twice = InterpolatePose(Eigen::Isometry3d::Identity(), solved, 2.0);
+  EXPECT_TRUE(extrapolated.isApprox(twice, 1e-9));
+  EXPECT_NEAR(Eigen::AngleAxisd(twice.linear()).angle(), 2 * Eigen::AngleAxisd(solved.linear()).angle(), 1e-9);
+  // So frame 30 is found, where the motion of frame 25, held, is half of it.
+  const Eigen::Vector3d truth = c.TrueRefFromCur(20, 30).translation();
+  EXPECT_LT((extrapolated.translation() - truth).norm(), 0.15 * truth.norm());
+  EXPECT_GT((solved.translation() - truth).norm(), 0.4 * truth.norm());
+}
+
 TEST(FlowEgoMotionTest, FeaturelessFramesAskTheFallback) {
   const Camera camera = SmallCamera();
   const std::vector<cv::Mat3b> frames(3, cv::Mat3b(64, 64, cv::Vec3b(90, 90, 90)));
