@@ -42,6 +42,13 @@ cv::Mat1b TextureOf(const cv::Mat3b& frame) {
   return texture;
 }
 
+// Every image the flow is given is at the depth camera's size: the corners' pixels and the depth index one grid.
+void CheckDepthCameraSize(const cv::Mat& image, const Camera& camera, const std::string& what) {
+  if (image.cols != camera.width || image.rows != camera.height)
+    throw Error(Cat("flow ego-motion: ", what, " is ", image.cols, "x", image.rows, " but the depth camera is ",
+                    camera.width, "x", camera.height));
+}
+
 }  // namespace
 
 void FlowEgoMotionOptions::Check(const std::string& context) const {
@@ -82,15 +89,11 @@ FlowEgoMotion::FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_
   options_.Check();
   cv::eigen2cv(camera_.K(), camera_matrix_);
   for (size_t i = 0; i < frames.size(); ++i) {
-    if (frames[i].cols != camera_.width || frames[i].rows != camera_.height)
-      throw Error(Cat("flow ego-motion: frame ", i, " is ", frames[i].cols, "x", frames[i].rows, " but the depth camera is ",
-                      camera_.width, "x", camera_.height));
+    CheckDepthCameraSize(frames[i], camera_, Cat("frame ", i));
     texture_.push_back(TextureOf(frames[i]));
   }
   if (mask.empty()) mask = cv::Mat1b(camera_.height, camera_.width, uchar(255));
-  if (mask.cols != camera_.width || mask.rows != camera_.height)
-    throw Error(Cat("flow ego-motion: mask is ", mask.cols, "x", mask.rows, " but the depth camera is ", camera_.width,
-                    "x", camera_.height));
+  CheckDepthCameraSize(mask, camera_, "mask");
   // Corners on the scope mask's rim or the image border are the edge, not texture.
   cv::Mat1b inside = mask.clone();
   cv::rectangle(inside, cv::Rect(0, 0, inside.cols, inside.rows), cv::Scalar(0), 1);
@@ -98,9 +101,7 @@ FlowEgoMotion::FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_
 }
 
 void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
-  if (ref_depth.cols != camera_.width || ref_depth.rows != camera_.height)
-    throw Error(Cat("flow ego-motion: depth is ", ref_depth.cols, "x", ref_depth.rows, " but the depth camera is ",
-                    camera_.width, "x", camera_.height));
+  CheckDepthCameraSize(ref_depth, camera_, "depth");
   std::vector<cv::Point2f> corners;
   cv::goodFeaturesToTrack(texture_.at(ref_index), corners, options_.max_corners, options_.corner_quality,
                           options_.min_corner_distance_px, mask_);
