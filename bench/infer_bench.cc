@@ -61,10 +61,11 @@ void BM_FlowEgoMotion(benchmark::State& state) {
   const std::vector<cv::Mat3b>& frames = sequence.frames;
   const std::vector<cv::Mat1f>& depth = sequence.depth;
   FlowEgoMotion flow(frames, camera, cv::Mat1b(), FlowEgoMotionOptions());
+  testing::MemoryDepthSource source(depth, camera);
   int frame = 1;
   for (auto _ : state) {
     const int ref = (frame - 1) / 10 * 10;
-    benchmark::DoNotOptimize(flow.RefFromCur(ref, depth[ref], frame, depth[frame]));
+    benchmark::DoNotOptimize(flow.RefFromCur(ref, depth[ref], frame, source));
     frame = frame % (int(frames.size()) - 1) + 1;
   }
   state.counters["inliers"] = flow.Stats().mean_inliers;

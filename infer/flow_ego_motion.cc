@@ -159,7 +159,7 @@ bool FlowEgoMotion::Plausible(const Eigen::Isometry3d& cur_from_ref, const std::
 }
 
 Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
-                                            const cv::Mat1f& cur_depth) {
+                                            DepthSource& depth) {
   if (ref_index < 0 || cur_index < ref_index || cur_index >= static_cast<int>(texture_.size()))
     throw Error(Cat("flow ego-motion: frames ", ref_index, " -> ", cur_index, " of ", texture_.size()));
   if (ref_index != ref_index_ || cur_index < followed_index_) StartReference(ref_index, ref_depth);
@@ -190,7 +190,7 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
       return InterpolatePose(Eigen::Isometry3d::Identity(), IsometryOf(rvec_, tvec_).inverse(),
                              double(cur_index - ref_index) / solved_frames_);
     if (!fallback_) return Eigen::Isometry3d::Identity();
-    return fallback_->RefFromCur(ref_index, ref_depth, cur_index, cur_depth);
+    return fallback_->RefFromCur(ref_index, ref_depth, cur_index, depth);
   }
   solved_frames_ = cur_index - ref_index;
   stats_.mean_inliers += (inliers.size() - stats_.mean_inliers) / (stats_.estimates - stats_.fallbacks);

@@ -52,8 +52,8 @@ class FlowEgoMotion : public EgoMotionSource {
   // featureless stretch.
   FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_camera, cv::Mat1b mask,
                 const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback = nullptr);
-  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
-                               const cv::Mat1f& cur_depth) override;
+  // Asks `depth` for the current frame's depth only when the fallback answers.
+  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index, DepthSource& depth) override;
   const FlowEgoMotionStats& Stats() const { return stats_; }
 
  private:

@@ -64,7 +64,7 @@ PoseNetEgoMotion::PoseNetEgoMotion(PoseNet net, double z_max_mm, torch::Device d
   net_->eval();
 }
 
-Eigen::Isometry3d PoseNetEgoMotion::RefFromCur(int, const cv::Mat1f& ref_depth, int, const cv::Mat1f& cur_depth) {
+Eigen::Isometry3d PoseNetEgoMotion::RefFromCur(int, const cv::Mat1f& ref_depth, int cur_index, DepthSource& depth) {
   torch::NoGradGuard no_grad;
   const auto tensor = [&](const cv::Mat1f& depth) {
     return NormalizeDepth(torch::from_blob(const_cast<float*>(depth.ptr<float>()), {1, 1, depth.rows, depth.cols},
@@ -73,7 +73,7 @@ Eigen::Isometry3d PoseNetEgoMotion::RefFromCur(int, const cv::Mat1f& ref_depth, 
                           z_max_mm_)
         .to(device_);
   };
-  const torch::Tensor pose = net_->forward(tensor(ref_depth), tensor(cur_depth)).to(torch::kCPU).to(torch::kFloat64);
+  const torch::Tensor pose = net_->forward(tensor(ref_depth), tensor(depth.Depth(cur_index))).to(torch::kCPU).to(torch::kFloat64);
   Vector6d v;
   for (int k = 0; k < 6; ++k) v[k] = pose[0][k].item<double>();
   return PoseFromVector(v);
@@ -82,7 +82,7 @@ Eigen::Isometry3d PoseNetEgoMotion::RefFromCur(int, const cv::Mat1f& ref_depth, 
 OracleEgoMotion::OracleEgoMotion(Trajectory truth, const Eigen::Isometry3d& bias_per_frame)
     : truth_(std::move(truth)), bias_(bias_per_frame) {}
 
-Eigen::Isometry3d OracleEgoMotion::RefFromCur(int ref_index, const cv::Mat1f&, int cur_index, const cv::Mat1f&) {
+Eigen::Isometry3d OracleEgoMotion::RefFromCur(int ref_index, const cv::Mat1f&, int cur_index, DepthSource&) {
   Eigen::Isometry3d relative =
       RelativePose(truth_.at(ref_index).world_from_cam, truth_.at(cur_index).world_from_cam);
   for (int i = ref_index; i < cur_index; ++i) relative = relative * bias_;

@@ -56,7 +56,7 @@ class NetworkDepthSource : public DepthSource {
 class PoseNetEgoMotion : public EgoMotionSource {
  public:
   PoseNetEgoMotion(PoseNet net, double z_max_mm, torch::Device device);
-  Eigen::Isometry3d RefFromCur(int, const cv::Mat1f& ref_depth, int, const cv::Mat1f& cur_depth) override;
+  Eigen::Isometry3d RefFromCur(int, const cv::Mat1f& ref_depth, int cur_index, DepthSource& depth) override;
 
  private:
   PoseNet net_;
@@ -68,7 +68,7 @@ class PoseNetEgoMotion : public EgoMotionSource {
 class OracleEgoMotion : public EgoMotionSource {
  public:
   explicit OracleEgoMotion(Trajectory truth, const Eigen::Isometry3d& bias_per_frame = Eigen::Isometry3d::Identity());
-  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f&, int cur_index, const cv::Mat1f&) override;
+  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f&, int cur_index, DepthSource&) override;
 
  private:
   Trajectory truth_;

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <future>
 #include <thread>
+#include <utility>
 
 #include <opencv2/imgproc.hpp>
 
@@ -17,6 +18,32 @@ namespace {
 double Milliseconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
 }
+
+// The tracker's view of the depth source: a frame's depth is computed when first asked for, once (the ego-motion
+// source and the next reference may both ask for it), and the time it took is kept for that frame's report.
+class OnDemandDepth : public DepthSource {
+ public:
+  explicit OnDemandDepth(DepthSource& source) : source_(source) {}
+  int Frames() const override { return source_.Frames(); }
+  const Camera& DepthCamera() const override { return source_.DepthCamera(); }
+  cv::Mat1f Depth(int index) override {
+    if (index != index_) {
+      const auto t0 = std::chrono::steady_clock::now();
+      depth_ = source_.Depth(index);
+      index_ = index;
+      milliseconds_ += Milliseconds(t0);
+    }
+    return depth_;
+  }
+  // The time spent computing depth since the last call.
+  double TakeMilliseconds() { return std::exchange(milliseconds_, 0.0); }
+
+ private:
+  DepthSource& source_;
+  int index_ = -1;
+  cv::Mat1f depth_;
+  double milliseconds_ = 0;
+};
 
 // One registration, with a wider retry from the same guess when it fails and recovery is on.
 struct RegistrationOutcome {
@@ -68,10 +95,11 @@ cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const Re
   return CenterSquareResize(mask, options.size, cv::INTER_NEAREST);
 }
 
-TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
+TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
                    const cv::Mat1b& depth_mask, const TrackCallback& callback) {
   options.Check();
+  OnDemandDepth depth(depth_source);
   const Camera camera = depth.DepthCamera().CenterSquare(options.registration.size);
   const auto for_registration = [&](const cv::Mat1f& depth_mm) {
     return PrepareRegistrationDepth(depth_mm, depth.DepthCamera(), options.registration, nullptr);
@@ -123,9 +151,8 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
     if (callback) callback(i);
   };
 
-  auto t0 = std::chrono::steady_clock::now();
   cv::Mat1f ref_depth = depth.Depth(0);
-  summary.frames[0].depth_ms = Milliseconds(t0);
+  summary.frames[0].depth_ms = depth.TakeMilliseconds();
   summary.frames[0].world_from_cam = initial_world_from_cam;
   report(0);
 
@@ -133,10 +160,9 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
     Eigen::Isometry3d previous = initial_world_from_cam;
     for (int i = 1; i < n; ++i) {
       FrameResult& frame = summary.frames[i];
-      t0 = std::chrono::steady_clock::now();
       const cv::Mat1f current = depth.Depth(i);
-      frame.depth_ms = Milliseconds(t0);
-      t0 = std::chrono::steady_clock::now();
+      frame.depth_ms = depth.TakeMilliseconds();
+      const auto t0 = std::chrono::steady_clock::now();
       const RegistrationOutcome outcome = register_once(for_registration(current), previous);
       frame.registration_ms = Milliseconds(t0);
       previous = accept(outcome, previous, 1.0);  // no ego-motion to carry the axial step
@@ -174,12 +200,10 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
       if (realtime && options.realtime_fps > 0)  // a live feed: frame i is not there before its time
         std::this_thread::sleep_until(start + std::chrono::duration<double>(i / options.realtime_fps));
       FrameResult& frame = summary.frames[i];
-      t0 = std::chrono::steady_clock::now();
-      const cv::Mat1f current = depth.Depth(i);
-      frame.depth_ms = Milliseconds(t0);
-      t0 = std::chrono::steady_clock::now();
-      const Eigen::Isometry3d ref_from_cur = ego_motion->RefFromCur(ref, ego_ref_depth, i, current);
-      frame.ego_ms = Milliseconds(t0);
+      const auto t0 = std::chrono::steady_clock::now();
+      const Eigen::Isometry3d ref_from_cur = ego_motion->RefFromCur(ref, ego_ref_depth, i, depth);
+      frame.depth_ms = depth.TakeMilliseconds();  // when the ego-motion asked for frame i's depth
+      frame.ego_ms = Milliseconds(t0) - frame.depth_ms;
       frame.world_from_cam = world_from_ref * ref_from_cur;
       if (i - ref >= options.m && registration_done()) {
         if (registering) {
@@ -191,7 +215,8 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
           frame.ncc = outcome.summary.ncc;
         }
         ref = i;
-        ref_depth = current;
+        ref_depth = depth.Depth(i);
+        frame.depth_ms += depth.TakeMilliseconds();
         world_from_ref = frame.world_from_cam;
         ego_ref_depth = ego_reference(ref_depth);
         registration_started = std::chrono::steady_clock::now();

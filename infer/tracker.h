@@ -29,12 +29,15 @@ class DepthSource {
   virtual const Camera& DepthCamera() const = 0;  // the camera of those depth maps
 };
 
-// ref_from_cur between two frames (the ego-motion net, or an oracle in tests).
+// ref_from_cur between two frames (the ego-motion net, flow, or an oracle in tests). A source that needs the
+// current frame's depth asks `depth` for it: that is a depth-net forward, which the tracker makes only for the frames
+// that something asks for (flow asks only where it cannot follow the texture; registration's references are asked for
+// by the tracker itself).
 class EgoMotionSource {
  public:
   virtual ~EgoMotionSource() = default;
   virtual Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
-                                       const cv::Mat1f& cur_depth) = 0;
+                                       DepthSource& depth) = 0;
 };
 
 struct TrackerOptions {

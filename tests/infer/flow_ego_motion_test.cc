@@ -1,5 +1,7 @@
 #include "infer/flow_ego_motion.h"
 
+#include <map>
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
@@ -21,6 +23,7 @@ struct TexturedCase {
     frames = std::move(sequence.frames);
     depth = std::move(sequence.depth);
   }
+  testing::MemoryDepthSource Source() const { return testing::MemoryDepthSource(depth, camera); }
   Eigen::Isometry3d TrueRefFromCur(int ref, int cur) const {
     return RelativePose(path.truth[ref].world_from_cam, path.truth[cur].world_from_cam);
   }
@@ -30,8 +33,9 @@ struct TexturedCase {
 class FixedEgoMotion : public EgoMotionSource {
  public:
   explicit FixedEgoMotion(const Eigen::Isometry3d& answer, int* calls) : answer_(answer), calls_(calls) {}
-  Eigen::Isometry3d RefFromCur(int, const cv::Mat1f&, int, const cv::Mat1f&) override {
+  Eigen::Isometry3d RefFromCur(int, const cv::Mat1f&, int cur_index, DepthSource& depth) override {
     ++*calls_;
+    depth.Depth(cur_index);  // as the ego-motion net does
     return answer_;
   }
 
@@ -51,11 +55,13 @@ Camera SmallCamera() {
 TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   const TexturedCase c(31);
   FlowEgoMotion flow(c.frames, c.camera, cv::Mat1b(), FlowEgoMotionOptions());
+  testing::MemoryDepthSource memory = c.Source();
+  testing::CountingDepthSource depth(memory);
   // Loops of 10 frames as the tracker pairs them; the scope advances 1.9-3.8 mm a loop here.
   double error_mm = 0, still_error_mm = 0, axial_error_mm = 0, rotation_error_deg = 0;
   for (int ref : {0, 10, 20}) {
     for (int cur = ref + 1; cur <= ref + 10; ++cur) {
-      const Eigen::Isometry3d estimate = flow.RefFromCur(ref, c.depth[ref], cur, c.depth[cur]);
+      const Eigen::Isometry3d estimate = flow.RefFromCur(ref, c.depth[ref], cur, depth);
       if (cur != ref + 10) continue;
       const Eigen::Isometry3d truth = c.TrueRefFromCur(ref, cur);
       error_mm += (estimate.translation() - truth.translation()).norm();
@@ -69,6 +75,8 @@ TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   EXPECT_LT(axial_error_mm, 0.1 * still_error_mm);
   EXPECT_LT(rotation_error_deg / 3, 2.0);
   EXPECT_GT(flow.Stats().mean_inliers, 30);
+  // Following the texture needs no depth but the reference's, which the caller gives.
+  EXPECT_TRUE(depth.asked.empty());
 }
 
 TEST(FlowEgoMotionTest, FramesThatLoseTheTextureGoOnAtTheLoopsRate) {
@@ -77,9 +85,10 @@ TEST(FlowEgoMotionTest, FramesThatLoseTheTextureGoOnAtTheLoopsRate) {
   // is gone after frame 25 (a blurred or washed-out stretch): frames 26-30 are one grey.
   for (int k = 26; k <= 30; ++k) c.frames[k] = cv::Mat3b(c.frames[k].size(), cv::Vec3b(90, 90, 90));
   FlowEgoMotion flow(c.frames, c.camera, cv::Mat1b(), FlowEgoMotionOptions());
+  testing::MemoryDepthSource depth = c.Source();
   Eigen::Isometry3d solved, extrapolated;
   for (int cur = 21; cur <= 30; ++cur) {
-    const Eigen::Isometry3d estimate = flow.RefFromCur(20, c.depth[20], cur, c.depth[cur]);
+    const Eigen::Isometry3d estimate = flow.RefFromCur(20, c.depth[20], cur, depth);
     if (cur == 25) solved = estimate;
     if (cur == 30) extrapolated = estimate;
   }
@@ -98,16 +107,19 @@ TEST(FlowEgoMotionTest, FeaturelessFramesAskTheFallback) {
   const Camera camera = SmallCamera();
   const std::vector<cv::Mat3b> frames(3, cv::Mat3b(64, 64, cv::Vec3b(90, 90, 90)));
   const cv::Mat1f depth(64, 64, 10.0f);
+  testing::MemoryDepthSource memory(std::vector<cv::Mat1f>(3, depth), camera);
+  testing::CountingDepthSource counting(memory);
   Eigen::Isometry3d answer = Eigen::Isometry3d::Identity();
   answer.translation() = Eigen::Vector3d(0, 0, 1.5);
   int calls = 0;
   FlowEgoMotion flow(frames, camera, cv::Mat1b(), FlowEgoMotionOptions(),
                      std::make_unique<FixedEgoMotion>(answer, &calls));
-  EXPECT_TRUE(flow.RefFromCur(0, depth, 1, depth).isApprox(answer));
+  EXPECT_TRUE(flow.RefFromCur(0, depth, 1, counting).isApprox(answer));
   EXPECT_EQ(calls, 1);
   EXPECT_EQ(flow.Stats().fallbacks, 1);
+  EXPECT_EQ(counting.asked, (std::map<int, int>{{1, 1}}));  // the fallback was given the depth source
   FlowEgoMotion alone(frames, camera, cv::Mat1b(), FlowEgoMotionOptions());
-  EXPECT_TRUE(alone.RefFromCur(0, depth, 2, depth).isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_TRUE(alone.RefFromCur(0, depth, 2, memory).isApprox(Eigen::Isometry3d::Identity()));
 }
 
 TEST(FlowEgoMotionTest, SizesThatDoNotMatchTheCameraAreErrors) {
@@ -116,8 +128,9 @@ TEST(FlowEgoMotionTest, SizesThatDoNotMatchTheCameraAreErrors) {
   EXPECT_THROW(FlowEgoMotion({cv::Mat3b(32, 32)}, camera, cv::Mat1b(), FlowEgoMotionOptions()), Error);
   EXPECT_THROW(FlowEgoMotion(frames, camera, cv::Mat1b(32, 32, uchar(255)), FlowEgoMotionOptions()), Error);
   FlowEgoMotion flow(frames, camera, cv::Mat1b(), FlowEgoMotionOptions());
-  EXPECT_THROW(flow.RefFromCur(0, cv::Mat1f(32, 32, 10.0f), 1, cv::Mat1f(32, 32, 10.0f)), Error);
-  EXPECT_THROW(flow.RefFromCur(1, cv::Mat1f(64, 64, 10.0f), 2, cv::Mat1f(64, 64, 10.0f)), Error);
+  testing::MemoryDepthSource depth(std::vector<cv::Mat1f>(2, cv::Mat1f(64, 64, 10.0f)), camera);
+  EXPECT_THROW(flow.RefFromCur(0, cv::Mat1f(32, 32, 10.0f), 1, depth), Error);
+  EXPECT_THROW(flow.RefFromCur(1, cv::Mat1f(64, 64, 10.0f), 2, depth), Error);
   FlowEgoMotionOptions options;
   options.min_inliers = 3;
   EXPECT_THROW(options.Check(), InvalidOptions);

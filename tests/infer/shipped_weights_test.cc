@@ -96,13 +96,12 @@ TEST_F(ShippedWeightsTest, DepthNetOnAnUnseenAirway) {
 TEST_F(ShippedWeightsTest, EgoMotionNetBeatsNoMotion) {
   PoseNetEgoMotion ego(LoadTrainedPoseNet(kWeights, 128, 150), 150, torch::kCPU);
   const Trajectory poses = ReadTumTrajectory(Sequence() + "/poses.txt");
-  const std::vector<std::string> files = ListFrames(Sequence() + "/depth");
-  const auto depth = [&](int i) { return CenterSquareResize(ReadDepthPng(files[i]), 128, cv::INTER_NEAREST); };
+  GroundTruthDepthSource depth(Sequence() + "/depth", LoadCamera(Sequence() + "/camera.yaml"), 128);
   double net_error = 0, motion = 0;
   int pairs = 0;
-  for (int a = 0; a + 5 < static_cast<int>(files.size()); a += 5, ++pairs) {
+  for (int a = 0; a + 5 < depth.Frames(); a += 5, ++pairs) {
     const Eigen::Isometry3d truth = RelativePose(poses[a].world_from_cam, poses[a + 5].world_from_cam);
-    const Eigen::Isometry3d estimate = ego.RefFromCur(a, depth(a), a + 5, depth(a + 5));
+    const Eigen::Isometry3d estimate = ego.RefFromCur(a, depth.Depth(a), a + 5, depth);
     net_error += (estimate.translation() - truth.translation()).norm();
     motion += truth.translation().norm();
   }

@@ -96,9 +96,9 @@ class RecordingEgoMotion : public EgoMotionSource {
  public:
   explicit RecordingEgoMotion(EgoMotionSource* source) : source_(source) {}
   Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
-                               const cv::Mat1f& cur_depth) override {
+                               DepthSource& depth) override {
     ref_depth_[ref_index] = ref_depth.clone();
-    return source_->RefFromCur(ref_index, ref_depth, cur_index, cur_depth);
+    return source_->RefFromCur(ref_index, ref_depth, cur_index, depth);
   }
   std::map<int, cv::Mat1f> ref_depth_;
 
@@ -124,8 +124,53 @@ TEST_F(TrackerTest, EgoMotionIsGivenTheEstimateOrTheModelAtTheReference) {
       EXPECT_EQ(cv::norm(depth, expected, cv::NORM_INF), 0) << reference_depth << " at reference " << ref;
     }
     // The biased track is off the truth, so the model there is not the true depth.
-    if (reference_depth == "model") EXPECT_GT(cv::norm(recording.ref_depth_[80], scene_->depth[80], cv::NORM_INF), 0);
+    if (reference_depth == "model") {
+      EXPECT_GT(cv::norm(recording.ref_depth_[80], scene_->depth[80], cv::NORM_INF), 0);
+    }
   }
+}
+
+// Another source's estimates, after asking for the current frame's depth as the ego-motion net does.
+class DepthAskingEgoMotion : public EgoMotionSource {
+ public:
+  explicit DepthAskingEgoMotion(EgoMotionSource* source) : source_(source) {}
+  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
+                               DepthSource& depth) override {
+    depth.Depth(cur_index);
+    return source_->RefFromCur(ref_index, ref_depth, cur_index, depth);
+  }
+
+ private:
+  EgoMotionSource* source_;
+};
+
+TEST_F(TrackerTest, AFramesDepthIsComputedOnceAndOnlyWhereItIsNeeded) {
+  Vector6d bias;
+  bias << 0.15, 0.0, 0.0, 0.0, 0.2 * M_PI / 180, 0.0;
+  OracleEgoMotion biased(scene_->truth, PoseFromVector(bias));
+  testing::MemoryDepthSource memory = scene_->Source();
+  std::map<int, int> asked;
+  const auto track = [&](EgoMotionSource* ego, const std::string& mode) {
+    testing::CountingDepthSource counting(memory);
+    TrackerOptions options;
+    options.mode = mode;
+    options.m = 10;
+    const TrackSummary summary = Track(counting, ego, *scene_->renderer, scene_->truth[0].world_from_cam, options);
+    asked = counting.asked;
+    return summary;
+  };
+  std::map<int, int> every_frame_once, references_once;
+  for (int i = 0; i < 90; ++i) every_frame_once[i] = 1;
+  for (int i = 0; i <= 80; i += 10) references_once[i] = 1;
+  // An ego-motion that needs no depth but its reference's (flow): only registration's references are computed.
+  const TrackSummary not_asking = track(&biased, "er");
+  EXPECT_EQ(asked, references_once);
+  // One that asks for every frame's: each once, though a reference's is asked for twice. The track is the same.
+  DepthAskingEgoMotion asking(&biased);
+  const TrackSummary asking_summary = track(&asking, "er");
+  EXPECT_EQ(asked, every_frame_once);
+  for (int i = 0; i < 90; ++i)
+    ASSERT_TRUE(asking_summary.frames[i].world_from_cam.isApprox(not_asking.frames[i].world_from_cam, 0)) << i;
 }
 
 TEST_F(TrackerTest, OfflineIsDeterministicRealtimeGivesOnePosePerFrame) {

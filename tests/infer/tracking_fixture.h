@@ -1,6 +1,7 @@
 #pragma once
 // A small simulated case for the localisation tests: a generated airway, a bronchoscope path through it and the
 // true depth along the path at 64x64, from near the carina into a main bronchus.
+#include <map>
 #include <memory>
 
 #include "infer/tracker.h"
@@ -22,6 +23,22 @@ class MemoryDepthSource : public DepthSource {
  private:
   std::vector<cv::Mat1f> depth_;
   Camera camera_;
+};
+
+// Another source's depth, counting how often each frame is asked for.
+class CountingDepthSource : public DepthSource {
+ public:
+  explicit CountingDepthSource(DepthSource& source) : source_(source) {}
+  int Frames() const override { return source_.Frames(); }
+  cv::Mat1f Depth(int index) override {
+    ++asked[index];
+    return source_.Depth(index);
+  }
+  const Camera& DepthCamera() const override { return source_.DepthCamera(); }
+  std::map<int, int> asked;  // frame -> calls
+
+ private:
+  DepthSource& source_;
 };
 
 struct TrackingCase {
