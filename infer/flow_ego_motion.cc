@@ -1,5 +1,8 @@
 #include "infer/flow_ego_motion.h"
 
+#include <cmath>
+#include <limits>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
@@ -51,6 +54,27 @@ void CheckDepthCameraSize(const cv::Mat& image, const Camera& camera, const std:
 
 }  // namespace
 
+cv::Mat1f DepthCarriedTo(const cv::Mat1f& ref_depth, const Camera& camera, const Eigen::Isometry3d& cur_from_ref,
+                         double max_depth_mm) {
+  cv::Mat1f carried(ref_depth.size(), std::numeric_limits<float>::infinity());
+  for (int v = 0; v < ref_depth.rows; ++v) {
+    for (int u = 0; u < ref_depth.cols; ++u) {
+      const float z = ref_depth(v, u);
+      if (!(z > 0) || z > max_depth_mm) continue;
+      const Eigen::Vector3d point = cur_from_ref * camera.BackProject({double(u), double(v)}, z);
+      if (point.z() <= 0) continue;
+      const Eigen::Vector2d pixel = camera.Project(point);
+      const int u0 = int(std::floor(pixel.x())), v0 = int(std::floor(pixel.y()));
+      for (int dv = 0; dv <= 1; ++dv)
+        for (int du = 0; du <= 1; ++du)
+          if (u0 + du >= 0 && u0 + du < carried.cols && v0 + dv >= 0 && v0 + dv < carried.rows)
+            carried(v0 + dv, u0 + du) = std::min(carried(v0 + dv, u0 + du), float(point.z()));
+    }
+  }
+  carried.setTo(0, carried == std::numeric_limits<float>::infinity());
+  return carried;
+}
+
 void FlowEgoMotionOptions::Check(const std::string& context) const {
   CheckOption(max_corners >= 8, context, "max_corners", "must be >= 8", max_corners);
   CheckOption(corner_quality > 0 && corner_quality < 1, context, "corner_quality", "must be in (0, 1)", corner_quality);
@@ -59,6 +83,8 @@ void FlowEgoMotionOptions::Check(const std::string& context) const {
   CheckOption(max_forward_backward_px > 0, context, "max_forward_backward_px", "must be > 0", max_forward_backward_px);
   CheckOption(reprojection_px > 0, context, "reprojection_px", "must be > 0", reprojection_px);
   CheckOption(min_inliers >= 6, context, "min_inliers", "must be >= 6", min_inliers);
+  CheckOption(top_up_below >= 0 && top_up_below <= max_corners, context, "top_up_below", "must be in [0, max_corners]",
+              top_up_below);
   CheckOption(max_step_mm > 0, context, "max_step_mm", "must be > 0", max_step_mm);
   CheckOption(max_step_deg > 0, context, "max_step_deg", "must be > 0", max_step_deg);
 }
@@ -72,6 +98,7 @@ FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& s) {
   o.max_forward_backward_px = s.Get<double>("max_forward_backward_px", o.max_forward_backward_px);
   o.reprojection_px = s.Get<double>("reprojection_px", o.reprojection_px);
   o.min_inliers = s.Get<int>("min_inliers", o.min_inliers);
+  o.top_up_below = s.Get<int>("top_up_below", o.top_up_below);
   o.max_step_mm = s.Get<double>("max_step_mm", o.max_step_mm);
   o.max_step_deg = s.Get<double>("max_step_deg", o.max_step_deg);
   o.Check(s.source());
@@ -114,6 +141,7 @@ void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
     points_in_ref_.emplace_back(point.x(), point.y(), point.z());
     pixels_.push_back(corner);
   }
+  ref_depth_ = ref_depth;
   ref_index_ = followed_index_ = ref_index;
   solved_frames_ = 0;
   rvec_ = cv::Mat::zeros(3, 1, CV_64F);
@@ -143,6 +171,25 @@ void FlowEgoMotion::FollowTo(int cur_index) {
     pixels_.resize(kept);
   }
   followed_index_ = cur_index;
+}
+
+void FlowEgoMotion::TopUp(int cur_index, const Eigen::Isometry3d& cur_from_ref) {
+  cv::Mat1b free = mask_.clone();  // not within the corner distance of one followed already
+  for (const cv::Point2f& pixel : pixels_)
+    cv::circle(free, cv::Point(cvRound(pixel.x), cvRound(pixel.y)), cvRound(options_.min_corner_distance_px),
+               cv::Scalar(0), cv::FILLED);
+  std::vector<cv::Point2f> corners;
+  cv::goodFeaturesToTrack(texture_[cur_index], corners, options_.max_corners - static_cast<int>(pixels_.size()),
+                          options_.corner_quality, options_.min_corner_distance_px, free);
+  const cv::Mat1f depth = DepthCarriedTo(ref_depth_, camera_, cur_from_ref, options_.max_depth_mm);
+  const Eigen::Isometry3d ref_from_cur = cur_from_ref.inverse();
+  for (const cv::Point2f& corner : corners) {
+    const float z = depth(cvRound(corner.y), cvRound(corner.x));
+    if (!(z > 0)) continue;
+    const Eigen::Vector3d point = ref_from_cur * camera_.BackProject({corner.x, corner.y}, z);
+    points_in_ref_.emplace_back(point.x(), point.y(), point.z());
+    pixels_.push_back(corner);
+  }
 }
 
 // PnP can land on a mirror solution (points behind the camera, a half turn) or diverge when the inliers are few
@@ -178,7 +225,10 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
       for (int j : inliers) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
       cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
       solved = Plausible(IsometryOf(rvec, tvec), object, cur_index - ref_index);
-      if (solved) rvec_ = rvec, tvec_ = tvec;
+      if (solved) {
+        rvec_ = rvec, tvec_ = tvec;
+        if (static_cast<int>(pixels_.size()) < options_.top_up_below) TopUp(cur_index, IsometryOf(rvec_, tvec_));
+      }
     }
   }
   if (!solved) {

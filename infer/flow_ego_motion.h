@@ -8,8 +8,10 @@
 // Why beside the paper's depth-only net: inside a tube a depth map hardly changes when the scope moves along the
 // axis, so a net fed two depth maps sees forward motion only through the far lumen, which the depth net gets
 // short (docs/results.md). The wall's texture streams outwards with every millimetre of advance. It needs texture:
-// on the faint mottling of the phantom style's silicone most corners fail the forward-backward check within a loop,
-// and its late frames go on at the loop's rate (below).
+// on the faint mottling of the phantom style's silicone most corners fail the forward-backward check within a loop.
+// So when too few are left after a solve, new corners of the current frame are added, lifted to 3D with the
+// reference depth carried to the current frame at the solved pose; frames that still have too few go on at the
+// loop's rate (below).
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +33,7 @@ struct FlowEgoMotionOptions {
   double max_forward_backward_px = 0.5;  // a track whose backward flow misses its start by more is dropped
   double reprojection_px = 1.0;     // RANSAC inlier threshold
   int min_inliers = 12;             // fewer: the loop's rate so far, or the fallback's answer (see the class)
+  int top_up_below = 100;           // fewer corners followed after a solve: new ones are added (0: never)
   // A PnP answer that moves more than this per frame of the gap is a failed solve, answered like too few inliers.
   double max_step_mm = 3, max_step_deg = 6;
   void Check(const std::string& context = "flow_ego_motion") const;
@@ -43,6 +46,12 @@ struct FlowEgoMotionStats {
   double mean_inliers = 0;
   std::string BriefReport() const;
 };
+
+// A reference depth map seen from another frame (0 where nothing lands): each pixel nearer than `max_depth_mm`
+// moved by `cur_from_ref` and drawn on the 2x2 pixels around where it lands, the nearest kept (moving forward
+// magnifies the wall; up to twice that leaves no holes). What the corners added within a loop are lifted with.
+cv::Mat1f DepthCarriedTo(const cv::Mat1f& ref_depth, const Camera& camera, const Eigen::Isometry3d& cur_from_ref,
+                         double max_depth_mm);
 
 class FlowEgoMotion : public EgoMotionSource {
  public:
@@ -59,6 +68,7 @@ class FlowEgoMotion : public EgoMotionSource {
  private:
   void StartReference(int ref_index, const cv::Mat1f& ref_depth);
   void FollowTo(int cur_index);
+  void TopUp(int cur_index, const Eigen::Isometry3d& cur_from_ref);
   bool Plausible(const Eigen::Isometry3d& cur_from_ref, const std::vector<cv::Point3f>& points, int frames) const;
 
   std::vector<cv::Mat1b> texture_;  // each frame's texture, shading taken out (what the flow follows)
@@ -70,6 +80,7 @@ class FlowEgoMotion : public EgoMotionSource {
   FlowEgoMotionStats stats_;
   // The reference's corners in 3D (ref frame, mm) and where they are in frame `followed_index_`.
   int ref_index_ = -1, followed_index_ = -1;
+  cv::Mat1f ref_depth_;
   std::vector<cv::Point3f> points_in_ref_;
   std::vector<cv::Point2f> pixels_;
   cv::Mat rvec_, tvec_;  // the last cur_from_ref, the next solve's starting point

@@ -73,7 +73,8 @@ Eigen::Isometry3d PoseNetEgoMotion::RefFromCur(int, const cv::Mat1f& ref_depth, 
                           z_max_mm_)
         .to(device_);
   };
-  const torch::Tensor pose = net_->forward(tensor(ref_depth), tensor(depth.Depth(cur_index))).to(torch::kCPU).to(torch::kFloat64);
+  const torch::Tensor pose =
+      net_->forward(tensor(ref_depth), tensor(depth.Depth(cur_index))).to(torch::kCPU).to(torch::kFloat64);
   Vector6d v;
   for (int k = 0; k < 6; ++k) v[k] = pose[0][k].item<double>();
   return PoseFromVector(v);

@@ -1,7 +1,8 @@
 # Dual-loop tracker with flow ego-motion, lite profile: configs/lite/track.yaml (the paper's dual loop) with the
 # ego-motion measured from the frames' texture (infer/flow_ego_motion.h) on the airway model's depth at the
-# reference, and the registration's step along the optical axis left to it. Frames whose texture gives out go on
-# at their loop's rate (the faint silicone of the phantom styles; docs/results.md).
+# reference, and the registration's step along the optical axis left to it. Corners lost within a loop are
+# replaced, and frames whose texture gives out go on at their loop's rate (the faint silicone of the phantom
+# styles; docs/results.md).
 profile: lite
 image_size: 128
 z_max_mm: 150
@@ -22,6 +23,7 @@ tracker:
     max_depth_mm: 60           # corners deeper than this are not followed
     reprojection_px: 1.0       # PnP RANSAC inlier threshold
     min_inliers: 12
+    top_up_below: 100          # fewer corners followed after a solve: new ones of that frame are added (0: never)
   registration:
     size: 64
     max_translation_mm: 10

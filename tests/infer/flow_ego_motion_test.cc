@@ -1,5 +1,6 @@
 #include "infer/flow_ego_motion.h"
 
+#include <algorithm>
 #include <map>
 
 #include <gtest/gtest.h>
@@ -18,8 +19,9 @@ struct TexturedCase {
   std::vector<cv::Mat3b> frames;
   std::vector<cv::Mat1f> depth;
 
-  explicit TexturedCase(int frames_count) : path(frames_count), camera(path.camera.Resized(128, 128)) {
-    testing::TexturedSequence sequence = testing::RenderTexturedSequence(path, camera);
+  explicit TexturedCase(int frames_count, const std::string& style = "patient")
+      : path(frames_count), camera(path.camera.Resized(128, 128)) {
+    testing::TexturedSequence sequence = testing::RenderTexturedSequence(path, camera, style);
     frames = std::move(sequence.frames);
     depth = std::move(sequence.depth);
   }
@@ -101,6 +103,59 @@ TEST(FlowEgoMotionTest, FramesThatLoseTheTextureGoOnAtTheLoopsRate) {
   const Eigen::Vector3d truth = c.TrueRefFromCur(20, 30).translation();
   EXPECT_LT((extrapolated.translation() - truth).norm(), 0.15 * truth.norm());
   EXPECT_GT((solved.translation() - truth).norm(), 0.4 * truth.norm());
+}
+
+TEST(FlowEgoMotionTest, CornersLostOnTheWayAreReplacedWithTheCarriedDepth) {
+  TexturedCase c(31);
+  // Frame 24 of the loop from frame 20 keeps its texture on its left third only (a flare over the rest): the
+  // corners elsewhere are lost, and the loop's last frames have a third of the view to go on without new ones.
+  c.frames[24].colRange(40, c.frames[24].cols).setTo(cv::Vec3b(90, 90, 90));
+  testing::MemoryDepthSource depth = c.Source();
+  const auto error_at_30 = [&](int top_up_below, double* mean_inliers) {
+    FlowEgoMotionOptions options;
+    options.top_up_below = top_up_below;
+    FlowEgoMotion flow(c.frames, c.camera, cv::Mat1b(), options);
+    Eigen::Isometry3d estimate;
+    for (int cur = 21; cur <= 30; ++cur) estimate = flow.RefFromCur(20, c.depth[20], cur, depth);
+    *mean_inliers = flow.Stats().mean_inliers;
+    return (estimate.translation() - c.TrueRefFromCur(20, 30).translation()).norm();
+  };
+  const double motion_mm = c.TrueRefFromCur(20, 30).translation().norm();  // 3.8 mm
+  double inliers_kept = 0, inliers_topped_up = 0;
+  const double without_mm = error_at_30(0, &inliers_kept);
+  const double with_mm = error_at_30(FlowEgoMotionOptions().top_up_below, &inliers_topped_up);
+  // Measured: 1.58 mm without, 0.63 with (most of it the pose at frame 25, which the new corners inherit).
+  EXPECT_GT(without_mm, 0.3 * motion_mm);
+  EXPECT_LT(with_mm, 0.25 * motion_mm);
+  EXPECT_LT(with_mm, 0.5 * without_mm);
+  EXPECT_GT(inliers_topped_up, 1.4 * inliers_kept);
+}
+
+// The depth carried from frame 20 to a pose moved sideways, forwards and turned is what the renderer sees there, but
+// where that pose sees what frame 20 did not, or deeper than the corners are followed. (Along a tube's axis alone
+// the depth at a pixel hardly changes: the motion has to turn and shift.)
+TEST(FlowEgoMotionTest, CarriedDepthIsTheDepthSeenThere) {
+  const TexturedCase c(31);
+  const double max_depth_mm = FlowEgoMotionOptions().max_depth_mm;
+  Eigen::Isometry3d ref_from_cur = Eigen::Isometry3d::Identity();
+  ref_from_cur.translate(Eigen::Vector3d(1.0, -0.5, 2.0))
+      .rotate(Eigen::AngleAxisd(6 * M_PI / 180, Eigen::Vector3d::UnitY()));
+  const cv::Mat1f seen = c.path.renderer->RenderDepth(c.camera, c.path.truth[20].world_from_cam * ref_from_cur);
+  const cv::Mat1f carried = DepthCarriedTo(c.depth[20], c.camera, ref_from_cur.inverse(), max_depth_mm);
+  std::vector<double> relative_errors;
+  int near_pixels = 0;
+  for (int v = 0; v < carried.rows; ++v) {
+    for (int u = 0; u < carried.cols; ++u) {
+      const float truth = seen(v, u);
+      if (truth > 0 && truth < 0.8 * max_depth_mm) ++near_pixels;
+      if (carried(v, u) > 0) relative_errors.push_back(std::abs(carried(v, u) - truth) / truth);
+    }
+  }
+  ASSERT_GT(near_pixels, 1000);
+  EXPECT_GT(relative_errors.size(), 0.9 * near_pixels);  // the near wall has no holes
+  std::sort(relative_errors.begin(), relative_errors.end());
+  EXPECT_LT(relative_errors[relative_errors.size() / 2], 0.01);
+  EXPECT_LT(relative_errors[relative_errors.size() * 9 / 10], 0.05);
 }
 
 TEST(FlowEgoMotionTest, FeaturelessFramesAskTheFallback) {
