@@ -19,9 +19,8 @@ struct TexturedCase {
   std::vector<cv::Mat3b> frames;
   std::vector<cv::Mat1f> depth;
 
-  explicit TexturedCase(int frames_count, const std::string& style = "patient")
-      : path(frames_count), camera(path.camera.Resized(128, 128)) {
-    testing::TexturedSequence sequence = testing::RenderTexturedSequence(path, camera, style);
+  explicit TexturedCase(int frames_count) : path(frames_count), camera(path.camera.Resized(128, 128)) {
+    testing::TexturedSequence sequence = testing::RenderTexturedSequence(path, camera);
     frames = std::move(sequence.frames);
     depth = std::move(sequence.depth);
   }

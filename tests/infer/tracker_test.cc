@@ -150,10 +150,9 @@ TEST_F(TrackerTest, AFramesDepthIsComputedOnceAndOnlyWhereItIsNeeded) {
   OracleEgoMotion biased(scene_->truth, PoseFromVector(bias));
   testing::MemoryDepthSource memory = scene_->Source();
   std::map<int, int> asked;
-  const auto track = [&](EgoMotionSource* ego, const std::string& mode) {
+  const auto track = [&](EgoMotionSource* ego) {
     testing::CountingDepthSource counting(memory);
     TrackerOptions options;
-    options.mode = mode;
     options.m = 10;
     const TrackSummary summary = Track(counting, ego, *scene_->renderer, scene_->truth[0].world_from_cam, options);
     asked = counting.asked;
@@ -163,11 +162,11 @@ TEST_F(TrackerTest, AFramesDepthIsComputedOnceAndOnlyWhereItIsNeeded) {
   for (int i = 0; i < 90; ++i) every_frame_once[i] = 1;
   for (int i = 0; i <= 80; i += 10) references_once[i] = 1;
   // An ego-motion that needs no depth but its reference's (flow): only registration's references are computed.
-  const TrackSummary not_asking = track(&biased, "er");
+  const TrackSummary not_asking = track(&biased);
   EXPECT_EQ(asked, references_once);
   // One that asks for every frame's: each once, though a reference's is asked for twice. The track is the same.
   DepthAskingEgoMotion asking(&biased);
-  const TrackSummary asking_summary = track(&asking, "er");
+  const TrackSummary asking_summary = track(&asking);
   EXPECT_EQ(asked, every_frame_once);
   for (int i = 0; i < 90; ++i)
     ASSERT_TRUE(asking_summary.frames[i].world_from_cam.isApprox(not_asking.frames[i].world_from_cam, 0)) << i;

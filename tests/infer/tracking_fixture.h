@@ -3,7 +3,6 @@
 // true depth along the path at 64x64, from near the carina into a main bronchus.
 #include <map>
 #include <memory>
-#include <string>
 
 #include "infer/tracker.h"
 #include "sim/airway_generator.h"
@@ -76,14 +75,13 @@ struct TrackingCase {
   MemoryDepthSource Source() const { return MemoryDepthSource(depth, camera); }
 };
 
-// Frames of a style (material of case seed 5) and the true depth along a case's path, seen by `camera`.
+// Patient-style frames (material of case seed 5) and the true depth along a case's path, seen by `camera`.
 struct TexturedSequence {
   std::vector<cv::Mat3b> frames;
   std::vector<cv::Mat1f> depth;
 };
-inline TexturedSequence RenderTexturedSequence(const TrackingCase& scene, const Camera& camera,
-                                               const std::string& style = "patient") {
-  const Material material = DrawMaterial(style, 5);
+inline TexturedSequence RenderTexturedSequence(const TrackingCase& scene, const Camera& camera) {
+  const Material material = DrawMaterial("patient", 5);
   const std::vector<RingedSegment> rings = RingedSegments(scene.tree);
   TexturedSequence sequence;
   for (size_t i = 0; i < scene.truth.size(); ++i) {
