@@ -54,6 +54,15 @@ void BM_MaskedNcc(benchmark::State& state) {
 BENCHMARK(BM_MaskedNcc)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
 
 // Per frame: the corners followed one frame on, and the PnP solve (a new reference's corners every 10 frames).
+// The local plane the flow's texture subtracts, at the lite nets' 128 px: part of each frame's ego-motion time.
+void BM_LocalPlaneFit(benchmark::State& state) {
+  cv::Mat1f image(128, 128);
+  cv::randu(image, 0, 255);
+  const LocalPlaneFit plane(image.size(), 3);
+  for (auto _ : state) benchmark::DoNotOptimize(plane.Apply(image).data);
+}
+BENCHMARK(BM_LocalPlaneFit)->Unit(benchmark::kMillisecond);
+
 void BM_FlowEgoMotion(benchmark::State& state) {
   const testing::TrackingCase& scene = Scene();
   const Camera camera = scene.camera.Resized(128, 128);

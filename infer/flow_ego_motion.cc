@@ -28,18 +28,36 @@ Eigen::Isometry3d IsometryOf(const cv::Mat& rvec, const cv::Mat& tvec) {
   return pose;
 }
 
+// Gaussian weights of offsets -3 sigma .. 3 sigma times offset^power, as a column for sepFilter2D.
+cv::Mat1f OffsetKernel(double sigma_px, int power) {
+  const int radius = int(std::ceil(3 * sigma_px));
+  cv::Mat1f kernel(2 * radius + 1, 1);
+  for (int i = -radius; i <= radius; ++i)
+    kernel(i + radius) = float(std::pow(i, power) * std::exp(-i * i / (2 * sigma_px * sigma_px)));
+  return kernel;
+}
+
+// The sum over the pixels inside of the weight times `values` at offset (u, v) from each pixel, u and v raised to the
+// kernels' powers (the outside counts as 0).
+cv::Mat1f WeightedSum(const cv::Mat1f& values, const cv::Mat1f& along_u, const cv::Mat1f& along_v) {
+  cv::Mat1f out;
+  cv::sepFilter2D(values, out, CV_32F, along_u, along_v, cv::Point(-1, -1), 0, cv::BORDER_CONSTANT);
+  return out;
+}
+
+// The scale of the shading the texture leaves out: 3 px at the lite nets' 128.
+double TextureSigmaPx(int width) { return 3.0 * width / 128; }
+
 // The frame's texture with the shading taken out: the light travels with the scope, so its falloff and the
 // vignetting stand still in the image while the wall's texture streams past, and flow on raw grey levels is held
-// back by them. Grey minus its Gaussian blur, divided by the local contrast (the auto-gain changes frame to frame).
-cv::Mat1b TextureOf(const cv::Mat3b& frame) {
+// back by them. Grey minus its local plane, divided by the local contrast (the auto-gain changes frame to frame).
+cv::Mat1b TextureOf(const cv::Mat3b& frame, const LocalPlaneFit& plane) {
   cv::Mat gray_8bit;
   cv::cvtColor(frame, gray_8bit, cv::COLOR_BGR2GRAY);
-  cv::Mat1f gray, smooth, detail, contrast;
+  cv::Mat1f gray, contrast;
   gray_8bit.convertTo(gray, CV_32F);
-  const double sigma_px = 3.0 * frame.cols / 128;
-  cv::GaussianBlur(gray, smooth, cv::Size(), sigma_px);
-  detail = gray - smooth;
-  cv::GaussianBlur(cv::abs(detail), contrast, cv::Size(), 2 * sigma_px);
+  const cv::Mat1f detail = gray - plane.Apply(gray);
+  cv::GaussianBlur(cv::abs(detail), contrast, cv::Size(), 2 * TextureSigmaPx(frame.cols), 0, cv::BORDER_REPLICATE);
   cv::Mat1b texture;
   cv::Mat1f(detail / (contrast + 1.0f)).convertTo(texture, CV_8U, 40, 128);
   return texture;
@@ -53,6 +71,32 @@ void CheckDepthCameraSize(const cv::Mat& image, const Camera& camera, const std:
 }
 
 }  // namespace
+
+LocalPlaneFit::LocalPlaneFit(cv::Size size, double sigma_px)
+    : size_(size), kernel0_(OffsetKernel(sigma_px, 0)), kernel1_(OffsetKernel(sigma_px, 1)) {
+  // The plane's value at the pixel is the first row of the inverse of the weighted normal matrix of (1, u, v) times
+  // the weighted sums of the image times (1, u, v); the matrix depends on where the pixel is, not on the image.
+  const cv::Mat1f ones(size, 1.0f), kernel2 = OffsetKernel(sigma_px, 2);
+  const cv::Mat1f w = WeightedSum(ones, kernel0_, kernel0_), wu = WeightedSum(ones, kernel1_, kernel0_),
+                  wv = WeightedSum(ones, kernel0_, kernel1_), wuu = WeightedSum(ones, kernel2, kernel0_),
+                  wuv = WeightedSum(ones, kernel1_, kernel1_), wvv = WeightedSum(ones, kernel0_, kernel2);
+  for (cv::Mat1f* row : {&row0_, &row_u_, &row_v_}) row->create(size);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      Eigen::Matrix3d normal;
+      normal << w(y, x), wu(y, x), wv(y, x), wu(y, x), wuu(y, x), wuv(y, x), wv(y, x), wuv(y, x), wvv(y, x);
+      const Eigen::Vector3d first_row = normal.inverse().row(0);
+      row0_(y, x) = float(first_row(0)), row_u_(y, x) = float(first_row(1)), row_v_(y, x) = float(first_row(2));
+    }
+}
+
+cv::Mat1f LocalPlaneFit::Apply(const cv::Mat1f& image) const {
+  if (image.size() != size_)
+    throw Error(Cat("local plane fit: image is ", image.cols, "x", image.rows, " but the fit is for ", size_.width,
+                    "x", size_.height));
+  return row0_.mul(WeightedSum(image, kernel0_, kernel0_)) + row_u_.mul(WeightedSum(image, kernel1_, kernel0_)) +
+         row_v_.mul(WeightedSum(image, kernel0_, kernel1_));
+}
 
 cv::Mat1f DepthCarriedTo(const cv::Mat1f& ref_depth, const Camera& camera, const Eigen::Isometry3d& cur_from_ref,
                          double max_depth_mm) {
@@ -80,6 +124,7 @@ void FlowEgoMotionOptions::Check(const std::string& context) const {
   CheckOption(corner_quality > 0 && corner_quality < 1, context, "corner_quality", "must be in (0, 1)", corner_quality);
   CheckOption(min_corner_distance_px >= 1, context, "min_corner_distance_px", "must be >= 1", min_corner_distance_px);
   CheckOption(max_depth_mm > 0, context, "max_depth_mm", "must be > 0", max_depth_mm);
+  CheckOption(window_px >= 5 && window_px % 2 == 1, context, "window_px", "must be odd and >= 5", window_px);
   CheckOption(max_forward_backward_px > 0, context, "max_forward_backward_px", "must be > 0", max_forward_backward_px);
   CheckOption(reprojection_px > 0, context, "reprojection_px", "must be > 0", reprojection_px);
   CheckOption(min_inliers >= 6, context, "min_inliers", "must be >= 6", min_inliers);
@@ -95,6 +140,7 @@ FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& s) {
   o.corner_quality = s.Get<double>("corner_quality", o.corner_quality);
   o.min_corner_distance_px = s.Get<double>("min_corner_distance_px", o.min_corner_distance_px);
   o.max_depth_mm = s.Get<double>("max_depth_mm", o.max_depth_mm);
+  o.window_px = s.Get<int>("window_px", o.window_px);
   o.max_forward_backward_px = s.Get<double>("max_forward_backward_px", o.max_forward_backward_px);
   o.reprojection_px = s.Get<double>("reprojection_px", o.reprojection_px);
   o.min_inliers = s.Get<int>("min_inliers", o.min_inliers);
@@ -112,13 +158,15 @@ std::string FlowEgoMotionStats::BriefReport() const {
 
 FlowEgoMotion::FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_camera, cv::Mat1b mask,
                              const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback)
-    : camera_(depth_camera), options_(options), fallback_(std::move(fallback)) {
+    : camera_(depth_camera),
+      plane_(cv::Size(depth_camera.width, depth_camera.height), TextureSigmaPx(depth_camera.width)),
+      options_(options),
+      fallback_(std::move(fallback)) {
   options_.Check();
   cv::eigen2cv(camera_.K(), camera_matrix_);
-  for (size_t i = 0; i < frames.size(); ++i) {
-    CheckDepthCameraSize(frames[i], camera_, Cat("frame ", i));
-    texture_.push_back(TextureOf(frames[i]));
-  }
+  for (size_t i = 0; i < frames.size(); ++i) CheckDepthCameraSize(frames[i], camera_, Cat("frame ", i));
+  frames_ = std::move(frames);
+  texture_.resize(frames_.size());
   if (mask.empty()) mask = cv::Mat1b(camera_.height, camera_.width, uchar(255));
   CheckDepthCameraSize(mask, camera_, "mask");
   // Corners on the scope mask's rim or the image border are the edge, not texture.
@@ -127,10 +175,15 @@ FlowEgoMotion::FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_
   cv::erode(inside, mask_, cv::Mat(), cv::Point(-1, -1), 3);
 }
 
+const cv::Mat1b& FlowEgoMotion::Texture(int index) {
+  if (texture_[index].empty()) texture_[index] = TextureOf(frames_[index], plane_);
+  return texture_[index];
+}
+
 void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
   CheckDepthCameraSize(ref_depth, camera_, "depth");
   std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(texture_.at(ref_index), corners, options_.max_corners, options_.corner_quality,
+  cv::goodFeaturesToTrack(Texture(ref_index), corners, options_.max_corners, options_.corner_quality,
                           options_.min_corner_distance_px, mask_);
   points_in_ref_.clear();
   pixels_.clear();
@@ -149,13 +202,14 @@ void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
 }
 
 void FlowEgoMotion::FollowTo(int cur_index) {
-  const cv::Size window(15, 15);
+  const cv::Size window(options_.window_px, options_.window_px);
   for (int k = followed_index_ + 1; k <= cur_index && !pixels_.empty(); ++k) {
     std::vector<cv::Point2f> forward, backward;
     std::vector<uchar> forward_ok, backward_ok;
     std::vector<float> error;
-    cv::calcOpticalFlowPyrLK(texture_[k - 1], texture_[k], pixels_, forward, forward_ok, error, window, 3);
-    cv::calcOpticalFlowPyrLK(texture_[k], texture_[k - 1], forward, backward, backward_ok, error, window, 3);
+    const cv::Mat1b &before = Texture(k - 1), &after = Texture(k);
+    cv::calcOpticalFlowPyrLK(before, after, pixels_, forward, forward_ok, error, window, 3);
+    cv::calcOpticalFlowPyrLK(after, before, forward, backward, backward_ok, error, window, 3);
     size_t kept = 0;
     for (size_t j = 0; j < pixels_.size(); ++j) {
       const cv::Point2f& p = forward[j];
@@ -179,7 +233,7 @@ void FlowEgoMotion::TopUp(int cur_index, const Eigen::Isometry3d& cur_from_ref) 
     cv::circle(free, cv::Point(cvRound(pixel.x), cvRound(pixel.y)), cvRound(options_.min_corner_distance_px),
                cv::Scalar(0), cv::FILLED);
   std::vector<cv::Point2f> corners;
-  cv::goodFeaturesToTrack(texture_[cur_index], corners, options_.max_corners - static_cast<int>(pixels_.size()),
+  cv::goodFeaturesToTrack(Texture(cur_index), corners, options_.max_corners - static_cast<int>(pixels_.size()),
                           options_.corner_quality, options_.min_corner_distance_px, free);
   const cv::Mat1f depth = DepthCarriedTo(ref_depth_, camera_, cur_from_ref, options_.max_depth_mm);
   const Eigen::Isometry3d ref_from_cur = cur_from_ref.inverse();
@@ -207,8 +261,8 @@ bool FlowEgoMotion::Plausible(const Eigen::Isometry3d& cur_from_ref, const std::
 
 Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
                                             DepthSource& depth) {
-  if (ref_index < 0 || cur_index < ref_index || cur_index >= static_cast<int>(texture_.size()))
-    throw Error(Cat("flow ego-motion: frames ", ref_index, " -> ", cur_index, " of ", texture_.size()));
+  if (ref_index < 0 || cur_index < ref_index || cur_index >= static_cast<int>(frames_.size()))
+    throw Error(Cat("flow ego-motion: frames ", ref_index, " -> ", cur_index, " of ", frames_.size()));
   if (ref_index != ref_index_ || cur_index < followed_index_) StartReference(ref_index, ref_depth);
   FollowTo(cur_index);
   ++stats_.estimates;

@@ -30,6 +30,7 @@ struct FlowEgoMotionOptions {
   double corner_quality = 0.01;     // of the strongest corner's score (goodFeaturesToTrack)
   double min_corner_distance_px = 4;
   double max_depth_mm = 60;         // corners deeper than this are not used (the far lumen's depth is short)
+  int window_px = 11;               // Lucas-Kanade window side (odd)
   double max_forward_backward_px = 0.5;  // a track whose backward flow misses its start by more is dropped
   double reprojection_px = 1.0;     // RANSAC inlier threshold
   int min_inliers = 12;             // fewer: the loop's rate so far, or the fallback's answer (see the class)
@@ -53,6 +54,23 @@ struct FlowEgoMotionStats {
 cv::Mat1f DepthCarriedTo(const cv::Mat1f& ref_depth, const Camera& camera, const Eigen::Isometry3d& cur_from_ref,
                          double max_depth_mm);
 
+// At each pixel, the value of the plane fitted to an image around it by least squares (Gaussian weights of
+// `sigma_px` out to 3 sigma, pixels inside the image only): away from the border, the Gaussian blur. The texture the
+// flow follows is the grey levels less this. Near the border a blur must invent what lies beyond: mirroring brings
+// in texture that moves the other way, and repeating the edge bends the vignetting's slope, which stands still in
+// the image; either leaves a band that holds the corners near the border back (docs/results.md). A plane follows a
+// slope to the edge and invents nothing.
+class LocalPlaneFit {
+ public:
+  LocalPlaneFit(cv::Size size, double sigma_px);
+  cv::Mat1f Apply(const cv::Mat1f& image) const;  // Error unless `image` is of the size given
+
+ private:
+  cv::Size size_;
+  cv::Mat1f kernel0_, kernel1_;       // the Gaussian weights, and times the offset
+  cv::Mat1f row0_, row_u_, row_v_;   // per pixel, what the weighted sums of image, image * u, image * v count for
+};
+
 class FlowEgoMotion : public EgoMotionSource {
  public:
   // `frames`: the frames the depth maps were made from, at the depth camera's size. A frame whose texture gives
@@ -66,13 +84,17 @@ class FlowEgoMotion : public EgoMotionSource {
   const FlowEgoMotionStats& Stats() const { return stats_; }
 
  private:
+  // A frame's texture, made when the flow first needs it, so that its cost falls within the frame's ego-motion time.
+  const cv::Mat1b& Texture(int index);
   void StartReference(int ref_index, const cv::Mat1f& ref_depth);
   void FollowTo(int cur_index);
   void TopUp(int cur_index, const Eigen::Isometry3d& cur_from_ref);
   bool Plausible(const Eigen::Isometry3d& cur_from_ref, const std::vector<cv::Point3f>& points, int frames) const;
 
-  std::vector<cv::Mat1b> texture_;  // each frame's texture, shading taken out (what the flow follows)
+  std::vector<cv::Mat3b> frames_;
+  std::vector<cv::Mat1b> texture_;  // each frame's texture, shading taken out (what the flow follows); empty: not yet
   Camera camera_;
+  LocalPlaneFit plane_;    // the shading the texture leaves out
   cv::Mat camera_matrix_;  // camera_.K() for OpenCV's PnP
   cv::Mat1b mask_;
   FlowEgoMotionOptions options_;

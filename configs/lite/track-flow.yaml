@@ -21,6 +21,7 @@ tracker:
                                # 0.05 on silicone phantoms, where the flow falls behind (docs/results.md)
   flow:
     max_corners: 300
+    window_px: 11              # Lucas-Kanade window side (odd)
     max_depth_mm: 60           # corners deeper than this are not followed
     reprojection_px: 1.0       # PnP RANSAC inlier threshold
     min_inliers: 12

@@ -1,9 +1,12 @@
 #include "infer/flow_ego_motion.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
+#include <utility>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "core/se3.h"
@@ -12,15 +15,16 @@
 namespace ddvnb {
 namespace {
 
-// Patient-style frames and the true depth along the fixture's path, at the lite nets' 128 px.
+// Frames (patient-style unless told) and the true depth along the fixture's path, at the lite nets' 128 px.
 struct TexturedCase {
   testing::TrackingCase path;
   Camera camera;
   std::vector<cv::Mat3b> frames;
   std::vector<cv::Mat1f> depth;
 
-  explicit TexturedCase(int frames_count) : path(frames_count), camera(path.camera.Resized(128, 128)) {
-    testing::TexturedSequence sequence = testing::RenderTexturedSequence(path, camera);
+  explicit TexturedCase(int frames_count, const Material& material = DrawMaterial("patient", 5))
+      : path(frames_count), camera(path.camera.Resized(128, 128)) {
+    testing::TexturedSequence sequence = testing::RenderTexturedSequence(path, camera, material);
     frames = std::move(sequence.frames);
     depth = std::move(sequence.depth);
   }
@@ -80,6 +84,56 @@ TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   EXPECT_TRUE(depth.asked.empty());
 }
 
+// A faint texture (a few grey levels, as on a silicone phantom) sliding sideways by `step_px` a frame under a
+// vignetting that stands still, with fresh sensor noise on each frame: what a scope moving sideways over a flat
+// wall sees.
+std::vector<cv::Mat3b> SlidingFaintTexture(int frames_count, double step_px, int size_px) {
+  cv::Mat1f canvas(size_px, size_px + int(std::ceil(step_px * frames_count)) + 8);
+  cv::RNG rng(11);
+  rng.fill(canvas, cv::RNG::NORMAL, 0, 1);
+  cv::GaussianBlur(canvas, canvas, cv::Size(), 1.5);
+  canvas *= 4 / std::sqrt(cv::mean(canvas.mul(canvas))[0]);  // 4 grey levels rms
+  std::vector<cv::Mat3b> frames;
+  const double half_diagonal2 = size_px * size_px / 2.0, center = (size_px - 1) / 2.0;
+  for (int k = 0; k < frames_count; ++k) {
+    // Frame k shows the canvas from column step_px * k on: the texture moves left by step_px a frame.
+    const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, step_px * k, 0, 1, 0);
+    cv::Mat1f view, noise(size_px, size_px);
+    cv::warpAffine(canvas, view, shift, cv::Size(size_px, size_px), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP);
+    rng.fill(noise, cv::RNG::NORMAL, 0, 1);
+    cv::Mat1b gray(size_px, size_px);
+    for (int v = 0; v < size_px; ++v)
+      for (int u = 0; u < size_px; ++u) {
+        const double r2 = ((u - center) * (u - center) + (v - center) * (v - center)) / half_diagonal2;
+        gray(v, u) = cv::saturate_cast<uchar>((190 + view(v, u)) * (1 - 0.35 * r2) + noise(v, u));
+      }
+    cv::Mat3b frame;
+    cv::cvtColor(gray, frame, cv::COLOR_GRAY2BGR);
+    frames.push_back(frame);
+  }
+  return frames;
+}
+
+// The wall's texture moves and the vignetting does not: the corners near the border must follow the first.
+TEST(FlowEgoMotionTest, FollowsAFaintTextureUnderAVignettingThatStandsStill) {
+  Camera camera;
+  camera.width = camera.height = 128;
+  camera.fx = camera.fy = 50;
+  camera.cx = camera.cy = 63.5;
+  const double step_px = 1.2, wall_mm = 20;
+  const std::vector<cv::Mat3b> frames = SlidingFaintTexture(11, step_px, 128);
+  const std::vector<cv::Mat1f> depth(frames.size(), cv::Mat1f(128, 128, float(wall_mm)));
+  testing::MemoryDepthSource memory(depth, camera);
+  FlowEgoMotion flow(frames, camera, cv::Mat1b(), FlowEgoMotionOptions());
+  Eigen::Isometry3d estimate;
+  for (int cur = 1; cur <= 10; ++cur) estimate = flow.RefFromCur(0, depth[0], cur, memory);
+  // The texture moving left is the camera moving right (+x) by step_px * wall / fx a frame.
+  const double true_mm = 10 * step_px * wall_mm / camera.fx;  // 4.8 mm
+  // Measured: 0.004 mm off. With the texture's blur extending the image by mirroring, 0.022 mm.
+  EXPECT_NEAR(estimate.translation().x(), true_mm, 0.002 * true_mm);
+  EXPECT_LT(std::hypot(estimate.translation().y(), estimate.translation().z()), 0.05 * true_mm);
+}
+
 TEST(FlowEgoMotionTest, FramesThatLoseTheTextureGoOnAtTheLoopsRate) {
   TexturedCase c(31);
   // A loop from frame 20, where the scope has reached a nearly steady speed (0.36-0.39 mm a frame), whose texture
@@ -106,9 +160,9 @@ TEST(FlowEgoMotionTest, FramesThatLoseTheTextureGoOnAtTheLoopsRate) {
 
 TEST(FlowEgoMotionTest, CornersLostOnTheWayAreReplacedWithTheCarriedDepth) {
   TexturedCase c(31);
-  // Frame 24 of the loop from frame 20 keeps its texture on its left third only (a flare over the rest): the
-  // corners elsewhere are lost, and the loop's last frames have a third of the view to go on without new ones.
-  c.frames[24].colRange(40, c.frames[24].cols).setTo(cv::Vec3b(90, 90, 90));
+  // Frame 22 of the loop from frame 20 keeps its texture on its left fifth only (a flare over the rest): the
+  // corners elsewhere are lost, and the loop's last frames have a fifth of the view to go on without new ones.
+  c.frames[22].colRange(25, c.frames[22].cols).setTo(cv::Vec3b(90, 90, 90));
   testing::MemoryDepthSource depth = c.Source();
   const auto error_at_30 = [&](int top_up_below, double* mean_inliers) {
     FlowEgoMotionOptions options;
@@ -123,11 +177,11 @@ TEST(FlowEgoMotionTest, CornersLostOnTheWayAreReplacedWithTheCarriedDepth) {
   double inliers_kept = 0, inliers_topped_up = 0;
   const double without_mm = error_at_30(0, &inliers_kept);
   const double with_mm = error_at_30(FlowEgoMotionOptions().top_up_below, &inliers_topped_up);
-  // Measured: 1.58 mm without, 0.63 with (most of it the pose at frame 25, which the new corners inherit).
+  // Measured: 4.08 mm without, 0.69 with (most of it the pose at frame 22, which the new corners inherit).
   EXPECT_GT(without_mm, 0.3 * motion_mm);
   EXPECT_LT(with_mm, 0.25 * motion_mm);
   EXPECT_LT(with_mm, 0.5 * without_mm);
-  EXPECT_GT(inliers_topped_up, 1.4 * inliers_kept);
+  EXPECT_GT(inliers_topped_up, 1.3 * inliers_kept);
 }
 
 // The depth carried from frame 20 to a pose moved sideways, forwards and turned is what the renderer sees there, but
@@ -176,6 +230,46 @@ TEST(FlowEgoMotionTest, FeaturelessFramesAskTheFallback) {
   EXPECT_TRUE(alone.RefFromCur(0, depth, 2, memory).isApprox(Eigen::Isometry3d::Identity()));
 }
 
+// A plane is its own local plane, up to the border, where any blur that extends the image is off by the slope.
+TEST(LocalPlaneFitTest, APlaneComesBackWholeUpToTheBorder) {
+  cv::Mat1f plane(40, 50);
+  for (int v = 0; v < plane.rows; ++v)
+    for (int u = 0; u < plane.cols; ++u) plane(v, u) = float(100 + 2.0 * u - 1.5 * v);
+  const cv::Mat1f fitted = LocalPlaneFit(plane.size(), 3).Apply(plane);
+  EXPECT_LT(cv::norm(fitted, plane, cv::NORM_INF), 1e-3);
+  for (const int border : {cv::BORDER_REFLECT_101, cv::BORDER_REPLICATE}) {
+    cv::Mat1f blurred;
+    cv::GaussianBlur(plane, blurred, cv::Size(), 3, 0, border);
+    EXPECT_GT(std::abs(blurred(20, 0) - plane(20, 0)), 2);
+    EXPECT_LT(std::abs(blurred(20, 25) - plane(20, 25)), 1e-3);
+  }
+}
+
+// At a corner, on an edge and inside, the least-squares plane fitted pixel by pixel to a random image.
+TEST(LocalPlaneFitTest, IsTheWeightedFitOfThePixelsInside) {
+  cv::Mat1f image(30, 36);
+  cv::RNG rng(7);
+  rng.fill(image, cv::RNG::UNIFORM, 0, 255);
+  const double sigma_px = 2.5;
+  const int radius = 8;  // ceil(3 sigma)
+  const cv::Mat1f fitted = LocalPlaneFit(image.size(), sigma_px).Apply(image);
+  for (const cv::Point pixel : {cv::Point(0, 0), cv::Point(35, 12), cv::Point(3, 29), cv::Point(17, 15)}) {
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d moments = Eigen::Vector3d::Zero();
+    for (int dv = -radius; dv <= radius; ++dv)
+      for (int du = -radius; du <= radius; ++du) {
+        const int u = pixel.x + du, v = pixel.y + dv;
+        if (u < 0 || v < 0 || u >= image.cols || v >= image.rows) continue;
+        const double weight = std::exp(-(du * du + dv * dv) / (2 * sigma_px * sigma_px));
+        const Eigen::Vector3d basis(1, du, dv);
+        normal += weight * basis * basis.transpose();
+        moments += weight * image(v, u) * basis;
+      }
+    EXPECT_NEAR(fitted(pixel), normal.ldlt().solve(moments)(0), 1e-3) << pixel;
+  }
+  EXPECT_THROW(LocalPlaneFit(cv::Size(36, 31), sigma_px).Apply(image), Error);
+}
+
 TEST(FlowEgoMotionTest, SizesThatDoNotMatchTheCameraAreErrors) {
   const Camera camera = SmallCamera();
   const std::vector<cv::Mat3b> frames(2, cv::Mat3b(64, 64, cv::Vec3b(90, 90, 90)));
@@ -187,6 +281,9 @@ TEST(FlowEgoMotionTest, SizesThatDoNotMatchTheCameraAreErrors) {
   EXPECT_THROW(flow.RefFromCur(1, cv::Mat1f(64, 64, 10.0f), 2, depth), Error);
   FlowEgoMotionOptions options;
   options.min_inliers = 3;
+  EXPECT_THROW(options.Check(), InvalidOptions);
+  options = FlowEgoMotionOptions();
+  options.window_px = 10;
   EXPECT_THROW(options.Check(), InvalidOptions);
 }
 

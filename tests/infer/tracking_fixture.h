@@ -75,13 +75,14 @@ struct TrackingCase {
   MemoryDepthSource Source() const { return MemoryDepthSource(depth, camera); }
 };
 
-// Patient-style frames (material of case seed 5) and the true depth along a case's path, seen by `camera`.
+// Frames (by default patient-style, the material of case seed 5) and the true depth along a case's path, seen by
+// `camera`.
 struct TexturedSequence {
   std::vector<cv::Mat3b> frames;
   std::vector<cv::Mat1f> depth;
 };
-inline TexturedSequence RenderTexturedSequence(const TrackingCase& scene, const Camera& camera) {
-  const Material material = DrawMaterial("patient", 5);
+inline TexturedSequence RenderTexturedSequence(const TrackingCase& scene, const Camera& camera,
+                                               const Material& material = DrawMaterial("patient", 5)) {
   const std::vector<RingedSegment> rings = RingedSegments(scene.tree);
   TexturedSequence sequence;
   for (size_t i = 0; i < scene.truth.size(); ++i) {
