@@ -35,8 +35,7 @@
 # The validation airway (seed 4242) gives the RMSE logged per epoch.
 # Besides the issue's rows, the localisation tables carry two bounds: "true depth + R" (registration on the true
 # depth) and "ours, true ego-motion" (ours' depth registered, the true relative poses in the ego-motion loop), and
-# the dual loop with flow ego-motion (F+R: configs/lite/track-flow.yaml; on the phantom protocols with 0.05 of
-# registration's axial step, chosen on their selection sets: row_config).
+# the dual loop with flow ego-motion (F+R: configs/lite/track-flow.yaml, one config for every protocol).
 # Every training step resumes; tracks and depth maps are kept, and made again when the nets, configs or test
 # sequences they were made from have changed. A selection or test dataset simulated with other arguments than
 # this run's is simulated again (and the epochs chosen again); training or validation data, which the trained
@@ -224,22 +223,13 @@ track() {  # PROTOCOL NAME SEQUENCE START CONFIG ARGS... -> <run_path>.{txt,hz,j
   grep -q rpe_translation_mean_mm "$out.json" || evaluate_track "$infer" "$seq" "$out" || exit 1
 }
 
-# The tracker config of a row (PROTOCOL EGO): the paper's dual loop, or the one with flow ego-motion (EGO flow). On
-# the phantom styles' faint silicone the flow falls behind along the airway, and 0.05 of registration's axial step,
-# chosen on those protocols' selection sets, holds it; the patient style keeps the shipped 0 (docs/results.md).
-phantom_flow_config="$work/track-flow-phantom.yaml"
-sed 's/^  axial_correction: 0 /  axial_correction: 0.05 /' configs/lite/track-flow.yaml > "$phantom_flow_config.tmp"
-grep -q '^  axial_correction: 0.05 ' "$phantom_flow_config.tmp" ||
-  { echo "reproduce.sh: configs/lite/track-flow.yaml has no line '  axial_correction: 0 ' to set for the phantoms" >&2; exit 1; }
-mv "$phantom_flow_config.tmp" "$phantom_flow_config"
+# The tracker config of a row (EGO): the paper's dual loop, or the one with flow ego-motion (EGO flow).
 row_config() {
-  if [ "$2" != flow ]; then echo configs/lite/track.yaml
-  elif [ "$1" = patient ]; then echo configs/lite/track-flow.yaml
-  else echo "$phantom_flow_config"; fi
+  if [ "$1" = flow ]; then echo configs/lite/track-flow.yaml; else echo configs/lite/track.yaml; fi
 }
 
 track_row() {  # PROTOCOL NAME DEPTH_NET MODE EGO SEQUENCE START: one run of a localisation row
-  local p=$1 name=$2 v=$3 mode=$4 ego=$5 seq=$6 start=$7 config; config=$(row_config "$p" "$5")
+  local p=$1 name=$2 v=$3 mode=$4 ego=$5 seq=$6 start=$7 config; config=$(row_config "$5")
   if [ "$v" = gt ]; then
     track "$p" "$name" "$seq" "$start" "$config" --mode r --depth-source gt --gt-depth "$seq/depth"
   elif [ "$ego" = true_ego ]; then
@@ -336,7 +326,7 @@ for p in $protocols; do
   for row in "${rows[@]}"; do
     IFS='|' read -r label v mode ego <<< "$row"
     name="${v}_$mode${ego:+_$ego}"
-    inputs=("$(row_config "$p" "$ego")" "${seq_files[@]}")
+    inputs=("$(row_config "$ego")" "${seq_files[@]}")
     if [ "$v" != gt ]; then
       find_models "$p" "$v" || { not_run "$label" 10 >> "$work/results.md"; continue; }
       inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})

@@ -17,8 +17,8 @@ tracker:
   realtime_fps: 30
   ego_motion: flow             # net (the paper's ego-motion net) or flow; the net answers where flow finds no texture
   ego_reference_depth: model   # estimate (the depth net's) or model (the airway model at the reference's pose)
-  axial_correction: 0          # share of registration's step along the optical axis applied (1 = the paper);
-                               # 0.05 on silicone phantoms, where the flow falls behind (docs/results.md)
+  axial_correction: 0.015      # share of registration's step along the optical axis applied (1 = the paper);
+                               # chosen on the three protocols' selection sets at once (docs/results.md)
   flow:
     max_corners: 300
     window_px: 11              # Lucas-Kanade window side (odd)
