@@ -129,7 +129,7 @@ TEST(FlowEgoMotionTest, FollowsAFaintTextureUnderAVignettingThatStandsStill) {
   for (int cur = 1; cur <= 10; ++cur) estimate = flow.RefFromCur(0, depth[0], cur, memory);
   // The texture moving left is the camera moving right (+x) by step_px * wall / fx a frame.
   const double true_mm = 10 * step_px * wall_mm / camera.fx;  // 4.8 mm
-  // Measured: 0.004 mm off. With the texture's blur extending the image by mirroring, 0.022 mm.
+  // Measured: 0.004 mm off. With the texture's blur extending the image by mirroring, 0.020 mm.
   EXPECT_NEAR(estimate.translation().x(), true_mm, 0.002 * true_mm);
   EXPECT_LT(std::hypot(estimate.translation().y(), estimate.translation().z()), 0.05 * true_mm);
 }
