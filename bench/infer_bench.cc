@@ -53,7 +53,6 @@ void BM_MaskedNcc(benchmark::State& state) {
 }
 BENCHMARK(BM_MaskedNcc)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
 
-// Per frame: the corners followed one frame on, and the PnP solve (a new reference's corners every 10 frames).
 // The local plane the flow's texture subtracts, at the lite nets' 128 px: part of each frame's ego-motion time.
 void BM_LocalPlaneFit(benchmark::State& state) {
   cv::Mat1f image(128, 128);
@@ -63,6 +62,7 @@ void BM_LocalPlaneFit(benchmark::State& state) {
 }
 BENCHMARK(BM_LocalPlaneFit)->Unit(benchmark::kMillisecond);
 
+// Per frame: the corners followed one frame on, and the PnP solve (a new reference's corners every 10 frames).
 void BM_FlowEgoMotion(benchmark::State& state) {
   const testing::TrackingCase& scene = Scene();
   const Camera camera = scene.camera.Resized(128, 128);

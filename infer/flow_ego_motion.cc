@@ -267,6 +267,7 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
   FollowTo(cur_index);
   ++stats_.estimates;
   std::vector<int> inliers;
+  Eigen::Isometry3d cur_from_ref;  // of this frame's solve
   bool solved = false;
   if (static_cast<int>(pixels_.size()) >= options_.min_inliers) {
     cv::Mat rvec = rvec_.clone(), tvec = tvec_.clone();
@@ -278,10 +279,11 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
       std::vector<cv::Point2f> image;
       for (int j : inliers) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
       cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
-      solved = Plausible(IsometryOf(rvec, tvec), object, cur_index - ref_index);
+      cur_from_ref = IsometryOf(rvec, tvec);
+      solved = Plausible(cur_from_ref, object, cur_index - ref_index);
       if (solved) {
         rvec_ = rvec, tvec_ = tvec;
-        if (static_cast<int>(pixels_.size()) < options_.top_up_below) TopUp(cur_index, IsometryOf(rvec_, tvec_));
+        if (static_cast<int>(pixels_.size()) < options_.top_up_below) TopUp(cur_index, cur_from_ref);
       }
     }
   }
@@ -298,7 +300,7 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
   }
   solved_frames_ = cur_index - ref_index;
   stats_.mean_inliers += (inliers.size() - stats_.mean_inliers) / (stats_.estimates - stats_.fallbacks);
-  return IsometryOf(rvec_, tvec_).inverse();
+  return cur_from_ref.inverse();
 }
 
 }  // namespace ddvnb

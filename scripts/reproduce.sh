@@ -223,10 +223,8 @@ track() {  # PROTOCOL NAME SEQUENCE START CONFIG ARGS... -> <run_path>.{txt,hz,j
   grep -q rpe_translation_mean_mm "$out.json" || evaluate_track "$infer" "$seq" "$out" || exit 1
 }
 
-# The tracker config of a row (EGO): the paper's dual loop, or the one with flow ego-motion (EGO flow).
-row_config() {
-  if [ "$1" = flow ]; then echo configs/lite/track-flow.yaml; else echo configs/lite/track.yaml; fi
-}
+# The tracker config of a row: the paper's dual loop, or the one with flow ego-motion (EGO flow).
+row_config() { if [ "$1" = flow ]; then echo configs/lite/track-flow.yaml; else echo configs/lite/track.yaml; fi; }
 
 track_row() {  # PROTOCOL NAME DEPTH_NET MODE EGO SEQUENCE START: one run of a localisation row
   local p=$1 name=$2 v=$3 mode=$4 ego=$5 seq=$6 start=$7 config; config=$(row_config "$5")
