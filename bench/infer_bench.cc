@@ -1,5 +1,5 @@
 // Localisation benchmarks, lite profile: masked NCC, one registration (64x64, true depth, 3 mm / 5 deg from the
-// truth), one flow ego-motion estimate (128x128 patient-style frames, true depth, loops of 10 frames), and the
+// truth; comparing depth, the paper's, or log depth, the flow config's), one flow ego-motion estimate (128x128 patient-style frames, true depth, loops of 10 frames), and the
 // tracker's output rate in the realtime schedule (er, m = 10, frames as fast as they can be processed) with true
 // depth and the ego-motion net's lite architecture (untrained weights: the cost, not the accuracy).
 #include <ATen/Parallel.h>
@@ -26,6 +26,8 @@ const testing::TrackingCase& Scene() {
 void BM_Registration(benchmark::State& state) {
   const testing::TrackingCase& scene = Scene();
   RegistrationOptions options;
+  options.compared = state.range(0) ? "log_depth" : "depth";
+  state.SetLabel(options.compared);
   Vector6d delta;
   delta << 1.8, -1.92, 1.44, 0.052, 0.042, -0.056;  // 3 mm, 5 deg
   int frame = 0, renders = 0, runs = 0;
@@ -39,7 +41,7 @@ void BM_Registration(benchmark::State& state) {
   }
   state.counters["renders"] = double(renders) / runs;
 }
-BENCHMARK(BM_Registration)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Registration)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The registration's similarity on its own: masked NCC of two depth maps (size x size), the cost of every render.
 void BM_MaskedNcc(benchmark::State& state) {

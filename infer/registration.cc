@@ -40,6 +40,8 @@ void RegistrationOptions::Check(const std::string& context) const {
   CheckOption(max_evaluations >= 10, context, "max_evaluations", "must be >= 10", max_evaluations);
   CheckOption(min_ncc >= -1 && min_ncc <= 1, context, "min_ncc", "must be in [-1, 1]", min_ncc);
   CheckOption(absolute_weight >= 0, context, "absolute_weight", "must be >= 0", absolute_weight);
+  CheckOption(compared == "depth" || compared == "log_depth", context, "compared", "must be depth or log_depth",
+              compared);
   CheckOption(algorithm == "bobyqa" || algorithm == "praxis" || algorithm == "neldermead", context, "algorithm",
               "must be bobyqa, praxis or neldermead", algorithm);
 }
@@ -54,6 +56,7 @@ RegistrationOptions ReadRegistrationOptions(const ConfigReader& s) {
   o.min_ncc = s.Get<double>("min_ncc", o.min_ncc);
   o.algorithm = s.Get<std::string>("algorithm", o.algorithm);
   o.absolute_weight = s.Get<double>("absolute_weight", o.absolute_weight);
+  o.compared = s.Get<std::string>("compared", o.compared);
   o.Check(s.source());
   return o;
 }
@@ -73,6 +76,13 @@ cv::Mat1f PrepareRegistrationDepth(const cv::Mat1f& depth_mm, const Camera& came
   return CenterSquareResize(ClampDepth(depth_mm, options.z_max_mm), options.size, cv::INTER_AREA);
 }
 
+cv::Mat1f ComparedMap(const cv::Mat1f& clamped_depth_mm, const std::string& compared) {
+  if (compared == "depth") return clamped_depth_mm;
+  cv::Mat1f out = cv::max(clamped_depth_mm, 1.0f);  // below a millimetre the scope touches the wall
+  cv::log(out, out);
+  return out;
+}
+
 double RenderedNcc(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,
                    const DepthRenderer& renderer, double z_max_mm, const cv::Mat1b& mask) {
   const cv::Mat1f rendered = ClampDepth(renderer.RenderDepth(camera, world_from_cam), z_max_mm);
@@ -89,6 +99,7 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
   if (!IsValidPose(initial_world_from_cam, 1e-6)) throw Error("registration: initial pose is not a finite rigid transform");
   const auto start = std::chrono::steady_clock::now();
   const cv::Mat1f target = ClampDepth(estimate, options.z_max_mm);
+  const cv::Mat1f compared_target = ComparedMap(target, options.compared);
   const double rotation_scale = options.max_rotation_deg * M_PI / 180;
   // x in [-1, 1]^6: the perturbation, in the camera frame, as a fraction of the search box.
   const auto pose_of = [&](const std::vector<double>& x) {
@@ -107,7 +118,7 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
     last_difference = (mask.empty() ? cv::mean(cv::abs(target - rendered))[0]
                                     : cv::mean(cv::abs(target - rendered), mask)[0]) /
                       options.z_max_mm;
-    return MaskedNcc(target, rendered, mask);
+    return MaskedNcc(compared_target, ComparedMap(rendered, options.compared), mask);
   };
   RegistrationSummary summary;
   std::vector<double> x(6, 0.0);

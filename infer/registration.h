@@ -28,6 +28,9 @@ struct RegistrationOptions {
   // scale-aware, so the mean absolute difference (relative to z_max) joins the cost with this weight (0 = NCC only).
   double absolute_weight = 0.0;
   std::string algorithm = "neldermead";  // neldermead, bobyqa or praxis (NLopt); chosen by measurement
+  // What the NCC compares, of the clamped maps: depth (the paper) or log_depth. A depth net's error grows with
+  // depth (its far range is compressed); the log weighs the near wall, where it is right, as much as the lumen.
+  std::string compared = "depth";
   void Check(const std::string& context = "registration") const;
 };
 
@@ -56,6 +59,9 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
 
 // Depth as registration compares it: clamped to z_max, with "no surface" (0) counted as z_max.
 cv::Mat1f ClampDepth(const cv::Mat1f& depth_mm, double z_max_mm);
+
+// A clamped depth map as registration's NCC compares it (options.compared).
+cv::Mat1f ComparedMap(const cv::Mat1f& clamped_depth_mm, const std::string& compared);
 
 // NCC between `estimate` and the model rendered at `world_from_cam`, both clamped as registration does.
 double RenderedNcc(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,

@@ -1,8 +1,8 @@
 # Dual-loop tracker with flow ego-motion, lite profile: configs/lite/track.yaml (the paper's dual loop) with the
 # ego-motion measured from the frames' texture (infer/flow_ego_motion.h) on the airway model's depth at the
-# reference, and the registration's step along the optical axis left to it. Corners lost within a loop are
-# replaced, and frames whose texture gives out go on at their loop's rate (the faint silicone of the phantom
-# styles; docs/results.md).
+# reference, most of the registration's step along the optical axis left to it, and log depth compared. Corners
+# lost within a loop are replaced, and frames whose texture gives out go on at their loop's rate (the faint
+# silicone of the phantom styles; docs/results.md).
 profile: lite
 image_size: 128
 z_max_mm: 150
@@ -17,7 +17,7 @@ tracker:
   realtime_fps: 30
   ego_motion: flow             # net (the paper's ego-motion net) or flow; the net answers where flow finds no texture
   ego_reference_depth: model   # estimate (the depth net's) or model (the airway model at the reference's pose)
-  axial_correction: 0.015      # share of registration's step along the optical axis applied (1 = the paper);
+  axial_correction: 0.03       # share of registration's step along the optical axis applied (1 = the paper);
                                # chosen on the three protocols' selection sets at once (docs/results.md)
   flow:
     max_corners: 300
@@ -35,3 +35,5 @@ tracker:
     min_ncc: 0.9
     algorithm: neldermead
     absolute_weight: 0.0
+    compared: log_depth        # NCC of log depth: the near wall, where the depth net is right, weighs as much as
+                               # the far lumen it reads short (the paper: depth; docs/results.md)

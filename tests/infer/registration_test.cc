@@ -30,6 +30,39 @@ TEST(Registration, RecoversAPerturbedPoseFromTrueDepth) {
   }
 }
 
+// A power law of depth, as a depth net's far range is compressed: an affine map of log depth, which NCC is blind
+// to, but not of depth.
+TEST(Registration, LogDepthIsBlindToAPowerLawOfDepth) {
+  const testing::TrackingCase scene(40);
+  RegistrationOptions by_depth, by_log_depth;
+  by_log_depth.compared = "log_depth";
+  double depth_error_mm = 0, log_depth_error_mm = 0;
+  for (int frame : {5, 20, 35}) {
+    const Eigen::Isometry3d truth = scene.truth[frame].world_from_cam;
+    cv::Mat1f compressed = ClampDepth(scene.depth[frame], by_depth.z_max_mm) / 20.0f;
+    cv::pow(compressed, 0.6, compressed);
+    compressed *= 20.0f;  // 150 mm -> 67 mm: below z_max, so nothing is clamped again
+    const RegistrationSummary summary =
+        Register(compressed, scene.camera, Perturbed(truth, 3, 5), *scene.renderer, by_log_depth);
+    EXPECT_NEAR(summary.ncc, 1.0, 1e-3) << summary.BriefReport();
+    EXPECT_LT(testing::PositionError(summary.world_from_cam, truth), 0.5) << summary.BriefReport();
+    EXPECT_LT(RotationAngle(summary.world_from_cam.linear(), truth.linear()) * 180 / M_PI, 1.0);
+    log_depth_error_mm += testing::PositionError(summary.world_from_cam, truth);
+    depth_error_mm += testing::PositionError(
+        Register(compressed, scene.camera, Perturbed(truth, 3, 5), *scene.renderer, by_depth).world_from_cam, truth);
+  }
+  // The paper's depth NCC is pulled off by the law (1.5 / 1.8 / 0.2 mm against 0.5 / 0.4 / 0.03 when written).
+  EXPECT_LT(log_depth_error_mm, 0.5 * depth_error_mm);
+}
+
+TEST(Registration, ComparedMapsAreTheClampedDepthOrItsLog) {
+  const cv::Mat1f depth = (cv::Mat1f(1, 4) << 0.5f, 1.0f, 8.0f, 150.0f);
+  EXPECT_EQ(cv::norm(ComparedMap(depth, "depth"), depth, cv::NORM_INF), 0);
+  const cv::Mat1f log_depth = ComparedMap(depth, "log_depth");
+  const float floor_mm[4] = {1.0f, 1.0f, 8.0f, 150.0f};  // the scope does not come closer than a millimetre
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(log_depth(0, k), std::log(floor_mm[k]), 1e-6);
+}
+
 TEST(Registration, ReportsFailureHonestlyFromFarAway) {
   const testing::TrackingCase scene(40);
   RegistrationOptions options;
@@ -63,6 +96,9 @@ TEST(Registration, BadInput) {
   RegistrationOptions bad;
   bad.algorithm = "gradient";
   EXPECT_ERROR_MENTIONS(bad.Check("track.yaml"), "track.yaml", "algorithm");
+  bad = RegistrationOptions();
+  bad.compared = "disparity";
+  EXPECT_ERROR_MENTIONS(bad.Check("track.yaml"), "track.yaml", "compared");
 }
 
 }  // namespace
