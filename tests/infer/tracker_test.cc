@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/config.h"
 #include "core/se3.h"
 #include "core/trajectory_metrics.h"
 #include "infer/sources.h"
@@ -258,6 +259,24 @@ TEST_F(TrackerTest, ModesNeedTheirSources) {
   EXPECT_ERROR_MENTIONS(Track(source, nullptr, *scene_->renderer, scene_->truth[0].world_from_cam, options), "ego-motion");
   options.mode = "x";
   EXPECT_ERROR_MENTIONS(options.Check("track.yaml"), "track.yaml", "mode");
+}
+
+// The shipped configs read cleanly, the paper's loop is the paper's (all of the axial step, depth compared), and
+// the flow loop keeps most of the axial step to the flow and compares log depth.
+TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
+  const std::string configs = std::string(DDVNB_SOURCE_DIR) + "/configs/";
+  for (const std::string path : {"lite/track.yaml", "paper/track.yaml", "lite/track-flow.yaml"}) {
+    const TrackerOptions options =
+        ReadTrackerOptions(ConfigReader::FromFile(configs + path).Section("tracker"));
+    const bool flow = path == "lite/track-flow.yaml";
+    EXPECT_EQ(options.registration.compared, flow ? "log_depth" : "depth") << path;
+    if (flow) {
+      EXPECT_GT(options.axial_correction, 0) << path;
+      EXPECT_LT(options.axial_correction, 0.1) << path;
+    } else {
+      EXPECT_EQ(options.axial_correction, 1.0) << path;
+    }
+  }
 }
 
 }  // namespace
