@@ -29,7 +29,8 @@ struct RegistrationOptions {
   double absolute_weight = 0.0;
   std::string algorithm = "neldermead";  // neldermead, bobyqa or praxis (NLopt); chosen by measurement
   // What the NCC compares, of the clamped maps: depth (the paper) or log_depth. A depth net's error grows with
-  // depth (its far range is compressed); the log weighs the near wall, where it is right, as much as the lumen.
+  // depth (its far range is compressed); the log weighs the near wall, where it is right, as much as the lumen,
+  // but says less of the position along the airway: for a loop whose flow carries that (docs/results.md).
   std::string compared = "depth";
   void Check(const std::string& context = "registration") const;
 };
