@@ -1,7 +1,8 @@
 // Localisation benchmarks, lite profile: masked NCC, one registration (64x64, true depth, 3 mm / 5 deg from the
-// truth; comparing depth, the paper's, or log depth, the flow config's), one flow ego-motion estimate (128x128 patient-style frames, true depth, loops of 10 frames), and the
-// tracker's output rate in the realtime schedule (er, m = 10, frames as fast as they can be processed) with true
-// depth and the ego-motion net's lite architecture (untrained weights: the cost, not the accuracy).
+// truth; comparing depth, the paper's, or log depth, the flow config's), one flow ego-motion estimate (128x128
+// patient-style frames, true depth, loops of 10 frames), and the tracker's output rate in the realtime schedule
+// (er, m = 10, frames as fast as they can be processed) with true depth and the ego-motion net's lite architecture
+// (untrained weights: the cost, not the accuracy).
 #include <ATen/Parallel.h>
 #include <benchmark/benchmark.h>
 

@@ -64,7 +64,8 @@ cv::Mat1f ClampDepth(const cv::Mat1f& depth_mm, double z_max_mm);
 // A clamped depth map as registration's NCC compares it (options.compared).
 cv::Mat1f ComparedMap(const cv::Mat1f& clamped_depth_mm, const std::string& compared);
 
-// NCC between `estimate` and the model rendered at `world_from_cam`, both clamped as registration does.
+// NCC between `estimate` and the model rendered at `world_from_cam`, both clamped as registration does, of the
+// depth itself (registration's `compared: depth`).
 double RenderedNcc(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,
                    const DepthRenderer& renderer, double z_max_mm, const cv::Mat1b& mask = cv::Mat1b());
 
