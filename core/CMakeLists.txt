@@ -8,15 +8,17 @@ add_library(ddvnb_core
   frame_preparation.cc
   config.cc
   image_io.cc
+  input_guard.cc
   json_number.cc
   log.cc
   mosaic.cc
   parallel.cc
   progress.cc
   se3.cc
+  stderr_capture.cc
   trajectory_io.cc
   trajectory_metrics.cc
   trajectory_plot.cc
 )
 target_link_libraries(ddvnb_core PUBLIC
-  Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp CLI11::CLI11 Threads::Threads)
+  Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp CLI11::CLI11 ZLIB::ZLIB Threads::Threads)

@@ -70,8 +70,9 @@ Camera Camera::CenterSquare(int size) const {
   return Cropped((width - side) / 2, (height - side) / 2, side, side).Resized(size, size);
 }
 
-Camera LoadCamera(const std::string& path) {
-  ConfigReader reader = ConfigReader::FromFile(path);
+Camera LoadCamera(const std::string& path) { return ReadCamera(ConfigReader::FromFile(path), path); }
+
+Camera ReadCamera(const ConfigReader& reader, const std::string& path) {
   Camera camera;
   camera.width = reader.Get<int>("width");
   camera.height = reader.Get<int>("height");

@@ -8,6 +8,8 @@
 
 namespace ddvnb {
 
+class ConfigReader;
+
 // Keys of the distortion coefficients, in the order of Camera::distortion (OpenCV's).
 inline constexpr const char* kDistortionKeys[5] = {"k1", "k2", "p1", "p2", "k3"};
 
@@ -42,6 +44,8 @@ struct Camera {
 // Reads the camera YAML of DESIGN.md: width, height, fx, fy, cx, cy required; near, far, k1, k2, p1, p2, k3,
 // mask optional (mask relative to the YAML's folder). Errors name the file and the key.
 Camera LoadCamera(const std::string& path);
+// The same from a reader of that YAML; `path` names it and places a relative mask.
+Camera ReadCamera(const ConfigReader& reader, const std::string& path);
 // Writes it atomically, in the same keys.
 void SaveCamera(const Camera& camera, const std::string& path);
 

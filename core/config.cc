@@ -1,6 +1,10 @@
 #include "core/config.h"
 
 #include <functional>
+#include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "core/atomic_file.h"
 
@@ -52,7 +56,46 @@ void CheckNoDuplicateKeys(const YAML::Node& node, const std::string& prefix, con
   }
 }
 
+// Walks the text's parse events before it is loaded. An alias (*name) makes a tree whose walk grows exponentially
+// with its size (a 1 KB "billion laughs" file hangs any reader of the expanded tree), and configs have no use for
+// one; a second document would be ignored without a word.
+class PlainYamlCheck : public YAML::EventHandler {
+ public:
+  explicit PlainYamlCheck(const std::string& source) : source_(source) {}
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents_ > 1)
+      throw Error(Cat(source_, ":", mark.line + 1, ": holds a second YAML document ('---'); give one"));
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    throw Error(Cat(source_, ":", mark.line + 1, ": YAML aliases (*name) are not accepted; write the value out"));
+  }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  const std::string& source_;
+  int documents_ = 0;
+};
+
 }  // namespace
+
+YAML::Node LoadPlainYaml(const std::string& yaml, const std::string& source) {
+  try {
+    std::istringstream in(yaml);
+    YAML::Parser parser(in);
+    PlainYamlCheck check(source);
+    while (parser.HandleNextDocument(check)) {
+    }
+    return YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw Error(Cat(source, ":", e.mark.line + 1, ": malformed YAML (", e.msg, ")"));
+  }
+}
 
 struct ConfigReader::State {
   std::string source;
@@ -79,23 +122,16 @@ ConfigReader ConfigReader::FromString(const std::string& yaml, const std::string
                                       const std::vector<std::string>& overrides) {
   auto state = std::make_shared<State>();
   state->source = source;
-  try {
-    state->root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw Error(Cat(source, ":", e.mark.line + 1, ": malformed YAML (", e.msg, ")"));
-  }
+  state->root = LoadPlainYaml(yaml, source);
   if (state->root.IsNull()) state->root = YAML::Node(YAML::NodeType::Map);
   if (!state->root.IsMap()) throw Error(Cat(source, ": expected a mapping of keys at the top level"));
   CheckNoDuplicateKeys(state->root, "", source);
 
   for (const std::string& assignment : overrides) {
     const auto [key, text] = ParseOverride(assignment);
-    YAML::Node value;
-    try {
-      value = YAML::Load(text);
-    } catch (const YAML::ParserException& e) {
-      throw Error(Cat("--set ", assignment, ": malformed value (", e.msg, ")"));
-    }
+    const YAML::Node value = LoadPlainYaml(text, "--set " + assignment);
+    // An empty value (or ~) would unset the key, and the default would be used where the user asked for a value.
+    if (!value || value.IsNull()) throw Error(Cat("--set ", assignment, ": gives no value; write key=VALUE"));
     const std::vector<std::string> parts = SplitKey(key);
     YAML::Node node = state->root;
     for (size_t i = 0; i + 1 < parts.size(); ++i) {

@@ -2,6 +2,7 @@
 // YAML configs read into plain Options structs. The reader remembers which keys were read, so a typo'd
 // (unknown) key, a missing key and a value of the wrong type are each an error naming the file and the key.
 // `--set dotted.key=value` overrides are applied before reading and checked the same way.
+#include <cmath>
 #include <memory>
 #include <set>
 #include <string>
@@ -82,17 +83,37 @@ template <> struct TypeName<std::string> { static constexpr const char* value = 
 template <typename T> struct TypeName<std::vector<T>> { static constexpr const char* value = "a list"; };
 }  // namespace config_detail
 
+namespace config_detail {
+// One rule for every number: NaN and infinity are no setting (.nan would pass every comparison a Check() makes).
+template <typename T> bool IsFinite(const T& value) {
+  if constexpr (std::is_floating_point_v<T>) return std::isfinite(value);
+  return true;
+}
+template <typename T> bool IsFinite(const std::vector<T>& values) {
+  for (const T& value : values)
+    if (!IsFinite(value)) return false;
+  return true;
+}
+}  // namespace config_detail
+
 template <typename T>
 T ConfigReader::Convert(const YAML::Node& node, const std::string& key) const {
   MarkUsed(key);
   constexpr bool kScalar = std::is_arithmetic_v<T> || std::is_same_v<T, std::string>;
   if (kScalar && !node.IsScalar()) ThrowWrongType(node, key, config_detail::TypeName<T>::value);
+  T value;
   try {
-    return node.as<T>();
+    value = node.as<T>();
   } catch (const YAML::Exception&) {
     ThrowWrongType(node, key, config_detail::TypeName<T>::value);
   }
+  if (!config_detail::IsFinite(value)) ThrowWrongType(node, key, "a finite number");
+  return value;
 }
+
+// Parses YAML text of one document without aliases (refused: their expanded tree can be exponentially large);
+// `source` names it in the one-line Error for malformed text.
+YAML::Node LoadPlainYaml(const std::string& yaml, const std::string& source);
 
 // Splits "a.b=value" into its key and value; throws naming the argument when it is not of that form.
 std::pair<std::string, std::string> ParseOverride(const std::string& assignment);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
+#include <zlib.h>
 #include <opencv2/imgproc.hpp>
 
 #include "core/atomic_file.h"
@@ -15,10 +16,16 @@
 namespace ddvnb {
 namespace {
 
+uint32_t BigEndian32(const std::string& bytes, size_t at) {
+  const auto byte = [&](size_t i) { return uint32_t(static_cast<unsigned char>(bytes[at + i])); };
+  return byte(0) << 24 | byte(1) << 16 | byte(2) << 8 | byte(3);
+}
+
 // Decodes in memory so a missing file and a corrupt one give different messages.
 cv::Mat Decode(const std::string& path, int flags) {
   const std::string bytes = ReadFile(path);
   if (bytes.empty()) throw Error(Cat(path, ": empty file"));
+  if (bytes.compare(0, 8, kPngSignature, 8) == 0) CheckPngChunks(bytes, path);
   const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
   cv::Mat image;
   try {
@@ -43,6 +50,25 @@ void Encode(const std::string& path, const cv::Mat& image) {
 }
 
 }  // namespace
+
+void CheckPngChunks(const std::string& bytes, const std::string& path) {
+  const auto bad = [&](const std::string& why) { return Error(Cat(path, ": damaged PNG (", why, ")")); };
+  if (bytes.compare(0, 8, kPngSignature, 8) != 0) throw bad("no PNG signature");
+  size_t at = 8;
+  while (true) {
+    if (bytes.size() - at < 12) throw bad(Cat("truncated: it ends at byte ", bytes.size(), " without an IEND chunk"));
+    const uint32_t length = BigEndian32(bytes, at);
+    const std::string type = bytes.substr(at + 4, 4);
+    if (length > 0x7fffffffu || bytes.size() - at - 12 < length)
+      throw bad(Cat("truncated: chunk ", type, " at byte ", at, " runs past the end of the file"));
+    const uint32_t stored = BigEndian32(bytes, at + 8 + length);
+    const uint32_t computed = static_cast<uint32_t>(
+        crc32(0, reinterpret_cast<const Bytef*>(bytes.data() + at + 4), static_cast<uInt>(length + 4)));
+    if (stored != computed) throw bad(Cat("chunk ", type, " at byte ", at, " fails its CRC"));
+    if (type == "IEND") return;
+    at += 12 + length;
+  }
+}
 
 cv::Mat1f ReadDepthPng(const std::string& path, double depth_scale) {
   const cv::Mat raw = Decode(path, cv::IMREAD_UNCHANGED);

@@ -9,6 +9,14 @@
 
 namespace ddvnb {
 
+inline constexpr char kPngSignature[] = "\x89PNG\r\n\x1a\n";
+
+// Throws Error naming the path unless `bytes` are a PNG whose chunks are whole, pass their CRCs and end in IEND.
+// Every PNG is checked so before it is decoded: libpng would print its complaint about a truncated or damaged file
+// on stderr beside the one-line error.
+void CheckPngChunks(const std::string& bytes, const std::string& path);
+
+
 inline constexpr double kDepthScale = 100.0;                       // 0.01 mm steps
 inline constexpr double kMaxStorableDepthMm = 65535 / kDepthScale;  // 655.35 mm
 

@@ -52,6 +52,10 @@ Trajectory ParseTumTrajectory(const std::string& text, const std::string& source
     Eigen::Quaterniond q(values[7], values[4], values[5], values[6]);
     if (std::abs(q.norm() - 1.0) > 1e-3)
       throw Error(Cat(source, ":", line_number, ": quaternion (qx qy qz qw) must have norm 1 (got ", q.norm(), ")"));
+    // Poses are matched to frames and to each other by their order; a file out of time order is no trajectory.
+    if (!trajectory.empty() && !(values[0] > trajectory.back().timestamp_s))
+      throw Error(Cat(source, ":", line_number, ": timestamps must increase (", fields[0], " after ",
+                      FormatExact(trajectory.back().timestamp_s), ")"));
     StampedPose pose;
     pose.timestamp_s = values[0];
     pose.world_from_cam.linear() = q.normalized().toRotationMatrix();

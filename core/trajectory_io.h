@@ -14,8 +14,8 @@ struct StampedPose {
 };
 using Trajectory = std::vector<StampedPose>;
 
-// Skips blank and `#` lines. A line without 8 fields, a non-numeric or non-finite field, or a quaternion whose
-// norm is not 1 (within 1e-3) is an Error naming the file and the line.
+// Skips blank and `#` lines. A line without 8 fields, a non-numeric or non-finite field, a quaternion whose norm
+// is not 1 (within 1e-3), or a timestamp not above the previous one is an Error naming the file and the line.
 Trajectory ReadTumTrajectory(const std::string& path);
 // Parses TUM text; `source` names it in messages.
 Trajectory ParseTumTrajectory(const std::string& text, const std::string& source);

@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/depth_metrics.h"
 #include "core/image_io.h"
+#include "core/input_guard.h"
 #include "core/mosaic.h"
 #include "core/trajectory_metrics.h"
 #include "core/progress.h"
@@ -75,10 +76,13 @@ int main(int argc, char** argv) {
     } else {
       throw ddvnb::Error(ddvnb::Cat(depth_frames, ": a video needs --camera (no camera.yaml beside it)"));
     }
+    ddvnb::CheckOutputFolder("--out", depth_out,
+                             {{"--frames", depth_frames}, {"--camera", depth_camera}, {"--models", depth_models},
+                              {"--model", model}, {"--config", depth_config.path}});
     ddvnb::NetworkDepthSource source(depth_frames, camera, g_depth, size, z_max_mm, device);
-    // config.yaml is written last: a folder holding it is a finished run of this command. mosaic.png shows six
-    // evenly spaced frames beside their depth (its name is not a frame's, so the folder reads as depth maps).
-    ddvnb::WriteFolderAtomically(depth_out, "config.yaml", [&](const std::string& folder) {
+    // mosaic.png shows six evenly spaced frames beside their depth (its name is not a frame's, so the folder reads
+    // as depth maps).
+    ddvnb::WriteFolderAtomically(depth_out, "ddvnb-infer depth", [&](const std::string& folder) {
       ddvnb::ProgressBar bar("depth", source.Frames(), "frame");
       const std::vector<int> shown = ddvnb::EvenlySpacedFrames(source.Frames(), 6);
       std::vector<cv::Mat3b> tiles;
@@ -154,6 +158,7 @@ int main(int argc, char** argv) {
   ddvnb::TrajectoryEvalOptions eval_options;
   eval->add_option("--rpe-frames", eval_options.rpe_frames, "Frame gap of the relative pose error");
   eval->callback([&] {
+    if (!eval_out.empty()) ddvnb::CheckOutputFile("--out", eval_out, {{"--gt", gt}, {"--est", est}});
     const ddvnb::TrajectoryMetrics metrics =
         ddvnb::EvaluateTrajectory(ddvnb::ReadTumTrajectory(gt), ddvnb::ReadTumTrajectory(est), eval_options);
     std::cout << metrics.Table();
@@ -172,6 +177,15 @@ int main(int argc, char** argv) {
   depth_eval->add_option("--range-edges", range_edges_mm,
                          "Increasing true-depth edges (mm) of the error breakdown (default: 0 10 20 40 80 z_max)");
   depth_eval->callback([&] {
+    const auto mosaic_of = [](const std::string& json) {
+      return std::filesystem::path(json).replace_extension("").string() + "_mosaic.png";
+    };
+    if (!depth_eval_out.empty()) {
+      const std::vector<ddvnb::CommandInput> inputs = {
+          {"--gt", gt_dir}, {"--est", est_dir}, {"--config", depth_eval_config.path}};
+      ddvnb::CheckOutputFile("--out", depth_eval_out, inputs);
+      ddvnb::CheckOutputFile("--out's _mosaic.png", mosaic_of(depth_eval_out), inputs);
+    }
     double z_max_mm = 150;
     if (!depth_eval_config.path.empty()) {
       const ddvnb::ConfigReader config = depth_eval_config.Read();
@@ -201,8 +215,7 @@ int main(int argc, char** argv) {
     std::cout << metrics.Table();
     if (!depth_eval_out.empty()) {
       ddvnb::WriteFileAtomically(depth_eval_out, metrics.Json());
-      const std::string mosaic = std::filesystem::path(depth_eval_out).replace_extension("").string() + "_mosaic.png";
-      ddvnb::WriteImage(mosaic, ddvnb::TileImages(tiles, 3, std::min(tiles.front().cols, 160)));
+      ddvnb::WriteImage(mosaic_of(depth_eval_out), ddvnb::TileImages(tiles, 3, std::min(tiles.front().cols, 160)));
     }
   });
 

@@ -1,6 +1,9 @@
 #include "infer/sources.h"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
+#include <set>
 
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,6 +12,7 @@
 #include "core/error.h"
 #include "core/frame_preparation.h"
 #include "core/image_io.h"
+#include "core/stderr_capture.h"
 #include "core/se3.h"
 #include "nets/depth_encoding.h"
 #include "nets/depth_prediction.h"
@@ -24,6 +28,17 @@ cv::Mat1f GroundTruthDepthSource::Depth(int index) {
                             cv::INTER_NEAREST);
 }
 
+void CheckVideoExtension(const std::string& path) {
+  static const std::set<std::string> kVideo = {".avi", ".mp4", ".m4v", ".mov", ".mkv", ".mpg", ".mpeg",
+                                               ".wmv", ".webm", ".ts", ".mts", ".m2ts"};
+  std::string extension = fs::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (!kVideo.count(extension))
+    throw Error(Cat(path, ": not a frames folder nor a video file (", extension.empty() ? "no extension" : extension,
+                    "; videos: .avi .mp4 .m4v .mov .mkv .mpg .mpeg .wmv .webm .ts .mts .m2ts)"));
+}
+
 std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size) {
   const FramePreparer preparer(camera, size);
   std::vector<cv::Mat3b> images;
@@ -32,14 +47,22 @@ std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camer
     return images;
   }
   if (!fs::exists(frames)) throw Error(Cat(frames, ": no such frames folder or video"));
-  // OpenCV logs its backends' failures over several lines; the Error below is the one line the user gets.
+  CheckVideoExtension(frames);
+  // FFmpeg first: it reads every container a bronchoscope records, and the other backends (GStreamer where its
+  // plugins are installed) print over several lines when they fail. What the libraries print goes into the error.
+  StderrCapture library_output;
   const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  cv::VideoCapture video(frames);
+  cv::VideoCapture video;
+  if (!video.open(frames, cv::CAP_FFMPEG)) video.open(frames, cv::CAP_ANY);
   cv::utils::logging::setLogLevel(log_level);
-  if (!video.isOpened()) throw Error(Cat(frames, ": cannot open as a frames folder or a video"));
+  const auto said = [&] {
+    const std::string line = library_output.LastLine();
+    return line.empty() ? std::string() : " (" + line + ")";
+  };
+  if (!video.isOpened()) throw Error(Cat(frames, ": cannot open as a video", said()));
   cv::Mat frame;
   while (video.read(frame)) images.push_back(preparer.Prepare(frame, Cat(frames, " frame ", images.size())));
-  if (images.empty()) throw Error(Cat(frames, ": video has no frames"));
+  if (images.empty()) throw Error(Cat(frames, ": video has no frames", said()));
   return images;
 }
 

@@ -27,6 +27,10 @@ class GroundTruthDepthSource : public DepthSource {
   Camera camera_, square_;
 };
 
+// Throws Error naming the path unless its extension is one of a video container a bronchoscope or a grabber
+// records (.avi, .mp4, .mov, .mkv, ...): FFmpeg would "decode" a text file as a video of its characters.
+void CheckVideoExtension(const std::string& path);
+
 // Video frames (a folder of PNGs or a video file), decoded once (a video cannot be re-read at random, and frames
 // are small at the net's size) and prepared as every net input is (core/frame_preparation.h).
 std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size);

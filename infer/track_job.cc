@@ -17,6 +17,7 @@
 #include "core/trajectory_metrics.h"
 #include "core/trajectory_plot.h"
 #include "core/image_io.h"
+#include "core/input_guard.h"
 #include "infer/flow_ego_motion.h"
 #include "infer/initialisation.h"
 #include "infer/sources.h"
@@ -36,7 +37,7 @@ std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, c
   }
   std::vector<double> stamps;
   if (file.empty()) {
-    if (!(fps > 0)) throw Error(Cat("--fps must be > 0 (got ", fps, ")"));
+    if (!(fps > 0) || !std::isfinite(fps)) throw Error(Cat("--fps must be a finite number > 0 (got ", fps, ")"));
     for (int i = 0; i < n; ++i) stamps.push_back(i / fps);
     return stamps;
   }
@@ -64,7 +65,39 @@ std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, c
   return stamps;
 }
 
+namespace {
+
+// The files a track writes: the trajectory, and beside it OUT_frames.csv, _plot.png, _config.yaml, _mosaic.png.
+std::string OutputBeside(const std::string& out, const std::string& suffix) {
+  return fs::path(out).replace_extension("").string() + suffix;
+}
+const std::vector<std::string> kOutputsBeside = {"_frames.csv", "_plot.png", "_config.yaml", "_mosaic.png"};
+
+// None of them may overwrite what the track reads, named or found beside its inputs.
+void CheckOutputsSpareInputs(const TrackRequest& request) {
+  const fs::path frames_parent = fs::path(request.frames).parent_path();
+  const std::vector<CommandInput> inputs = {
+      {"--config", request.config_path},
+      {"--models", request.models_dir},
+      {"--airway", request.airway},
+      {"the centerline.yaml beside --airway", (fs::path(request.airway).parent_path() / "centerline.yaml").string()},
+      {"--camera", request.camera},
+      {"--frames", request.frames},
+      {"the poses.txt beside --frames", (frames_parent / "poses.txt").string()},
+      {"the timestamps.txt beside --frames", (frames_parent / "timestamps.txt").string()},
+      {"--init-pose", request.init_pose},
+      {"--gt-depth", request.gt_depth},
+      {"--gt-poses", request.gt_poses},
+      {"--timestamps", request.timestamps}};
+  CheckOutputFile("--out", request.out, inputs);
+  for (const std::string& suffix : kOutputsBeside)
+    CheckOutputFile(Cat("--out's ", suffix), OutputBeside(request.out, suffix), inputs);
+}
+
+}  // namespace
+
 TrackOutcome RunTrackJob(const TrackRequest& request) {
+  CheckOutputsSpareInputs(request);
   // --mode and --m are overrides like --set, so that OUT_config.yaml records what ran.
   std::vector<std::string> overrides = request.overrides;
   if (!request.mode.empty()) overrides.push_back("tracker.mode=" + request.mode);
@@ -174,11 +207,10 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
                      Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,
                          ", ego-motion ", options.mode == "r" ? "none" : ego_motion_source, "\n",
                          outcome.summary.BriefReport()));
-  const fs::path stem = fs::path(request.out).replace_extension("");
-  outcome.csv_path = stem.string() + "_frames.csv";
-  outcome.plot_path = stem.string() + "_plot.png";
+  outcome.csv_path = OutputBeside(request.out, "_frames.csv");
+  outcome.plot_path = OutputBeside(request.out, "_plot.png");
   WriteFileAtomically(outcome.csv_path, csv.str());
-  config.SaveEffective(stem.string() + "_config.yaml");
+  config.SaveEffective(OutputBeside(request.out, "_config.yaml"));
 
   // Ground truth for the plot and a summary, when the frames come from a simulated sequence of this airway: the
   // poses beside them, one a frame, within the mesh's bounds. Poses of another world (the mesh moved to CT
@@ -204,7 +236,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline, mesh.vertices));
 
   // Mosaic of six evenly spaced frames: frame | estimated depth | depth rendered at the estimated pose.
-  outcome.mosaic_path = stem.string() + "_mosaic.png";
+  outcome.mosaic_path = OutputBeside(request.out, "_mosaic.png");
   std::vector<cv::Mat3b> tiles;
   const Camera& depth_camera = depth->DepthCamera();
   const std::vector<std::string> frame_files =

@@ -13,6 +13,10 @@ void LoadNet(torch::nn::Module& net, const std::string& architecture, const std:
 // The architecture recorded in a checkpoint.
 std::string CheckpointArchitecture(const std::string& path);
 
+// Throws Error naming the path unless `bytes` are a zip archive (LibTorch's format) whose every record is whole and
+// matches the CRC-32 the archive recorded when it was written. LoadArchive checks every checkpoint so.
+void VerifyArchiveChecksums(const std::string& bytes, const std::string& path);
+
 // Writes/reads extra tensors and strings beside a net (optimiser state, step, config) under one archive.
 void SaveArchive(torch::serialize::OutputArchive& archive, const std::string& path);
 void LoadArchive(torch::serialize::InputArchive& archive, const std::string& path);

@@ -14,6 +14,8 @@ packages=(
   libcli11-dev                      # command lines
   libembree-dev                     # fast depth ray casting
   libnlopt-cxx-dev                  # derivative-free optimisers (registration)
+  zlib1g-dev                        # PNG chunk and checkpoint CRCs
+  clang libclang-rt-14-dev          # libFuzzer targets of the loaders (tests/fuzz)
   libgtest-dev libgmock-dev         # tests
   libbenchmark-dev                  # benchmarks
 )

@@ -62,7 +62,10 @@ AirwayTree ParseBranchTable(const std::string& text, const std::string& source) 
     };
     const auto integer = [&](const std::string& name) {
       const double value = number(name);
-      if (value != std::floor(value)) throw Error(Cat(source, ":", line_number, ": column '", name, "' must be an integer"));
+      // Within int's range too: a cell of 10^46 is a number, but no id, parent or generation.
+      if (value != std::floor(value) || std::abs(value) > 1e9)
+        throw Error(Cat(source, ":", line_number, ": column '", name, "' must be an integer of at most 9 digits ('",
+                        cells[column.at(name)], "')"));
       return static_cast<int>(value);
     };
     Row row;

@@ -129,7 +129,9 @@ int PickTarget(const AirwayTree& tree, const std::string& side, std::mt19937_64&
 }  // namespace
 
 void PathOptions::Check(const std::string& context) const {
-  CheckOption(frames >= 1, context, "frames", "must be >= 1", frames);
+  CheckOption(frames >= 1 && frames <= kMaxPathFrames, context, "frames",
+              Cat("must be in [1, ", kMaxPathFrames, "] (", kMaxPathFrames, " frames are over 9 hours at 30 fps)"),
+              frames);
   CheckOption(target_branch >= -1, context, "target_branch", "must be a branch id, or -1 for a random one",
               target_branch);
   CheckOption(side == "any" || side == "right" || side == "left", context, "side", "must be any, right or left", side);

@@ -13,6 +13,9 @@ namespace ddvnb {
 
 class ConfigReader;
 
+// The most frames one path may have: enough for any bronchoscopy, and a bound on what a typo can allocate.
+inline constexpr int kMaxPathFrames = 1000000;
+
 struct PathOptions {
   int frames = 300;
   double fps = 30;

@@ -187,7 +187,7 @@ DatasetSummary BuildDataset(const DatasetOptions& options, const std::string& ro
                             int threads) {
   options.Check();
   DatasetSummary summary;
-  WriteFolderAtomically(root, "dataset.yaml", [&](const std::string& folder) {
+  WriteFolderAtomically(root, "ddvnb-sim dataset", [&](const std::string& folder) {
     summary = WriteDataset(options, folder, effective_yaml, threads);
   });
   return summary;

@@ -7,6 +7,7 @@
 #include "core/app.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/input_guard.h"
 #include "core/log.h"
 #include "core/trajectory_io.h"
 #include "sim/airway_generator.h"
@@ -36,6 +37,9 @@ int main(int argc, char** argv) {
   airway->add_option("--out", airway_out, "Output folder")->required();
   ddvnb::AddConfigFlags(airway, &airway_config, /*required=*/false);
   airway->callback([&] {
+    for (const char* written : {"airway.ply", "centerline.yaml", "config.yaml"})
+      ddvnb::CheckOutputFile(ddvnb::Cat("--out's ", written), (fs::path(airway_out) / written).string(),
+                             {{"--branches", branches}, {"--config", airway_config.path}});
     ddvnb::AirwayGeneratorOptions generator;
     ddvnb::AirwayMesherOptions mesher;
     if (!airway_config.path.empty()) {
@@ -71,7 +75,10 @@ int main(int argc, char** argv) {
       if (*fps_flag) options.fps = path_options.fps;
       if (*target_flag) options.target_branch = path_options.target_branch;
     }
-    const ddvnb::AirwayTree tree = ddvnb::LoadCenterline((fs::path(path_airway) / "centerline.yaml").string());
+    const std::string centerline_file = (fs::path(path_airway) / "centerline.yaml").string();
+    ddvnb::CheckOutputFile("--out", path_out,
+                           {{"--airway's centerline.yaml", centerline_file}, {"--config", path_config.path}});
+    const ddvnb::AirwayTree tree = ddvnb::LoadCenterline(centerline_file);
     ddvnb::PathSummary summary;
     const ddvnb::Trajectory poses = ddvnb::PlanPath(tree, options, uint64_t(path_seed), &summary);
     ddvnb::WriteTumTrajectory(path_out, poses, summary.BriefReport());
@@ -93,13 +100,15 @@ int main(int argc, char** argv) {
   render->add_option("--centerline", centerline,
                      "centerline.yaml for cartilage rings (default: beside the mesh, if there)");
   render->callback([&] {
+    const std::string rings_file =
+        !centerline.empty() ? centerline : (fs::path(mesh).parent_path() / "centerline.yaml").string();
+    ddvnb::CheckOutputFolder("--out", render_out,
+                             {{"--mesh", mesh}, {"--poses", poses}, {"--camera", camera}, {"--centerline", rings_file}});
     const ddvnb::Camera cam = ddvnb::LoadCamera(camera);
     const ddvnb::Trajectory trajectory = ddvnb::ReadTumTrajectory(poses);
     if (trajectory.empty()) throw ddvnb::Error(ddvnb::Cat(poses, ": no poses"));
     const ddvnb::TriangleMesh airway_mesh = ddvnb::LoadMesh(mesh);
     const std::unique_ptr<ddvnb::DepthRenderer> renderer = ddvnb::MakeRenderer(backend, airway_mesh);
-    const std::string rings_file =
-        !centerline.empty() ? centerline : (fs::path(mesh).parent_path() / "centerline.yaml").string();
     std::vector<ddvnb::RingedSegment> rings;
     if (fs::exists(rings_file)) rings = ddvnb::RingedSegments(ddvnb::LoadCenterline(rings_file));
     const ddvnb::Material material = ddvnb::DrawMaterial(style, uint64_t(render_seed));
@@ -110,8 +119,7 @@ int main(int argc, char** argv) {
     options.noise_seed = uint64_t(render_seed);
     options.threads = threads;
     options.name = fs::path(render_out).filename().string();
-    // poses.txt is the sequence writer's last file: a folder holding it is a finished sequence.
-    ddvnb::WriteFolderAtomically(render_out, "poses.txt", [&](const std::string& folder) {
+    ddvnb::WriteFolderAtomically(render_out, "ddvnb-sim render", [&](const std::string& folder) {
       ddvnb::LogInfo(ddvnb::WriteSequence(*renderer, cam, trajectory, folder, options).BriefReport());
     });
   });
@@ -134,6 +142,7 @@ int main(int argc, char** argv) {
       return;
     }
     if (dataset_out.empty()) throw ddvnb::Error("dataset: --out is required (or --print-config)");
+    ddvnb::CheckOutputFolder("--out", dataset_out, {{"--config", dataset_config.path}});
     ddvnb::LogInfo(ddvnb::BuildDataset(options, dataset_out, config.EffectiveYaml(), threads).BriefReport());
   });
 

@@ -1,6 +1,10 @@
 #include "sim/mesh_io.h"
 
+#include <cctype>
 #include <cstring>
+#include <filesystem>
+#include <map>
+#include <sstream>
 #include <unordered_map>
 
 #include <assimp/Importer.hpp>
@@ -24,7 +28,86 @@ struct PositionEqual {
   bool operator()(const Eigen::Vector3f& a, const Eigen::Vector3f& b) const { return a == b; }
 };
 
+std::string Lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+int PlyTypeBytes(const std::string& type) {
+  static const std::map<std::string, int> kBytes = {
+      {"char", 1},  {"uchar", 1},  {"int8", 1},  {"uint8", 1},  {"short", 2},   {"ushort", 2},  {"int16", 2},
+      {"uint16", 2}, {"int", 4},   {"uint", 4},  {"int32", 4},  {"uint32", 4},  {"float", 4},   {"float32", 4},
+      {"double", 8}, {"float64", 8}};
+  const auto it = kBytes.find(type);
+  return it == kBytes.end() ? 0 : it->second;
+}
+
 }  // namespace
+
+void CheckPlyHeader(const std::string& bytes, const std::string& path) {
+  const auto bad = [&](const std::string& why) { return Error(Cat(path, ": not a readable PLY file (", why, ")")); };
+  if (bytes.compare(0, 3, "ply") != 0) throw bad("no 'ply' magic");
+  const size_t end = bytes.find("end_header");
+  if (end == std::string::npos) throw bad("no end_header");
+  size_t body = bytes.find('\n', end);
+  body = body == std::string::npos ? bytes.size() : body + 1;
+  std::istringstream header(bytes.substr(0, end));
+  std::string format;
+  struct Element {
+    std::string name;
+    uint64_t count = 0;
+    uint64_t min_bytes = 0, min_fields = 0;  // of one element: every scalar, and every list's count
+  };
+  std::vector<Element> elements;
+  for (std::string line; std::getline(header, line);) {
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "format") {
+      words >> format;
+    } else if (keyword == "element") {
+      Element element;
+      std::string count;
+      words >> element.name >> count;
+      if (count.empty() || count.size() > 12 || count.find_first_not_of("0123456789") != std::string::npos)
+        throw bad(Cat("element ", element.name, " has no count ('", count, "')"));
+      element.count = std::stoull(count);
+      elements.push_back(element);
+    } else if (keyword == "property") {
+      if (elements.empty()) throw bad("a property before any element");
+      std::string type;
+      words >> type;
+      if (type == "list") words >> type;  // the list's count type: each element holds at least the count
+      const int type_bytes = PlyTypeBytes(type);
+      if (type_bytes == 0) throw bad(Cat("property of unknown type '", type, "'"));
+      elements.back().min_bytes += type_bytes;
+      elements.back().min_fields += 1;
+    }
+  }
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+    throw bad(Cat("format '", format, "'"));
+  // The counts a header declares must fit in what follows it: a reader sized by them (50 M vertices declared in
+  // a file of ten lines) would allocate and loop for minutes before it found the file short.
+  uint64_t needed = 0;
+  for (const Element& e : elements) needed += e.count * (format == "ascii" ? e.min_fields : e.min_bytes);
+  uint64_t available = bytes.size() - body;
+  if (format == "ascii") {  // fields are whitespace-separated words
+    available = 0;
+    bool in_word = false;
+    for (size_t i = body; i < bytes.size(); ++i) {
+      const bool space = std::isspace(static_cast<unsigned char>(bytes[i])) != 0;
+      if (!space && !in_word) ++available;
+      in_word = !space;
+    }
+  }
+  if (needed > available) {
+    std::string declared;
+    for (const Element& e : elements) declared += Cat(declared.empty() ? "" : ", ", e.count, " ", e.name);
+    throw Error(Cat(path, ": its header declares ", declared, " but the file holds too little data for them (",
+                    format == "ascii" ? "values" : "bytes", ": ", available, " of at least ", needed,
+                    "); truncated or not a mesh"));
+  }
+}
 
 void WeldVertices(TriangleMesh* mesh) {
   std::unordered_map<Eigen::Vector3f, int, PositionHash, PositionEqual> index_of;
@@ -46,6 +129,10 @@ void WeldVertices(TriangleMesh* mesh) {
 }
 
 TriangleMesh LoadMesh(const std::string& path) {
+  const std::string extension = Lowercase(std::filesystem::path(path).extension().string());
+  if (extension != ".ply" && extension != ".stl" && extension != ".obj")
+    throw Error(Cat(path, ": a mesh must be STL, OBJ or PLY (.stl, .obj, .ply; got '", extension, "')"));
+  if (extension == ".ply") CheckPlyHeader(ReadFile(path), path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices);
   if (!scene || !scene->mRootNode) throw Error(Cat(path, ": cannot load mesh (", importer.GetErrorString(), ")"));

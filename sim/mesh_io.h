@@ -7,9 +7,14 @@
 
 namespace ddvnb {
 
-// Loads every mesh of the file into one, welds vertices at identical positions (STL repeats them per face)
+// Loads an STL, OBJ or PLY file (by its extension; other formats are refused): every mesh of the file into one, welds vertices at identical positions (STL repeats them per face)
 // and checks it (no faces, non-finite vertices, unreadable file: Error naming the path).
 TriangleMesh LoadMesh(const std::string& path);
+// Throws Error naming the path unless `bytes` start with a PLY header whose element counts the data after it can
+// hold (every element at least its scalars and its lists' counts), so that no reader is sized by a count the file
+// cannot back.
+void CheckPlyHeader(const std::string& bytes, const std::string& path);
+
 // Binary little-endian PLY, written atomically.
 void SavePly(const TriangleMesh& mesh, const std::string& path);
 

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "core/app.h"
+#include "core/input_guard.h"
 #include "train/depth_trainer.h"
 #include "train/pose_trainer.h"
 
@@ -25,6 +26,9 @@ int main(int argc, char** argv) {
   pose->add_option("--out", pose_request.out_dir, "Output folder (checkpoints, logs)")->required();
   pose->add_flag("--resume", pose_request.resume, "Continue from the last checkpoint in --out");
   pose->callback([&] {
+    ddvnb::CheckOutputFile("--out", pose_request.out_dir,
+                           {{"--data", pose_request.data_root}, {"--depth-net", pose_request.depth_net_dir},
+                            {"--config", pose_config.path}});
     pose_request.threads = at::get_num_threads();
     std::cout << ddvnb::TrainPoseNet(pose_config.Read(), pose_request).BriefReport() << "\n";
   });
@@ -43,6 +47,10 @@ int main(int argc, char** argv) {
   depth->add_option("--out", request.out_dir, "Output folder (checkpoints, logs, mosaics)")->required();
   depth->add_flag("--resume", request.resume, "Continue from the last checkpoint in --out");
   depth->callback([&] {
+    ddvnb::CheckOutputFile("--out", request.out_dir,
+                           {{"--real", request.real_root}, {"--virtual", request.virtual_root},
+                            {"--pose-net", request.pose_net_dir}, {"--validation", request.validation_root},
+                            {"--config", depth_config.path}});
     request.threads = at::get_num_threads();
     std::cout << ddvnb::TrainDepthNet(depth_config.Read(), request).BriefReport() << "\n";
   });

@@ -2,9 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <zlib.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "core/atomic_file.h"
@@ -24,6 +28,39 @@ std::string DatasetGeneratorVersion(const std::string& root) {
       return ConfigReader::FromFile(meta.string()).Get<std::string>("generator_version", "unrecorded");
   }
   return "none";
+}
+
+std::string DataFingerprint(const std::string& root) {
+  std::vector<fs::path> files;
+  if (fs::is_directory(root)) {
+    for (const auto& entry : fs::recursive_directory_iterator(root))
+      if (entry.is_regular_file()) files.push_back(entry.path());
+  } else if (fs::is_regular_file(root)) {
+    files.push_back(root);  // a video
+  }
+  std::sort(files.begin(), files.end());
+  uLong digest = crc32(0, nullptr, 0);
+  uint64_t total = 0;
+  std::vector<char> buffer(1 << 20);
+  for (const fs::path& file : files) {
+    const std::string name = fs::is_directory(root) ? file.lexically_relative(root).generic_string() : "";
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw Error(Cat(file.string(), ": cannot open for reading"));
+    uLong content = crc32(0, nullptr, 0);
+    uint64_t size = 0;
+    while (in) {
+      in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+      const auto n = static_cast<uInt>(in.gcount());
+      content = crc32(content, reinterpret_cast<const Bytef*>(buffer.data()), n);
+      size += n;
+    }
+    const std::string record = Cat(name, '\0', size, '\0', content, '\n');
+    digest = crc32(digest, reinterpret_cast<const Bytef*>(record.data()), static_cast<uInt>(record.size()));
+    total += size;
+  }
+  char hex[9];
+  std::snprintf(hex, sizeof(hex), "%08lx", static_cast<unsigned long>(digest));
+  return Cat(files.size(), " files, ", total, " bytes, crc32 ", hex);
 }
 
 namespace {
@@ -77,13 +114,8 @@ Difference FirstDifference(const YAML::Node& was, const YAML::Node& now, const s
 }  // namespace
 
 void CheckResumedConfig(const std::string& saved_config_path, const ConfigReader& config) {
-  YAML::Node was, now;
-  try {
-    was = YAML::Load(ReadFile(saved_config_path));
-    now = YAML::Load(config.EffectiveYaml());
-  } catch (const YAML::Exception& e) {
-    throw Error(Cat(saved_config_path, ": malformed YAML (", e.msg, ")"));
-  }
+  const YAML::Node was = LoadPlainYaml(ReadFile(saved_config_path), saved_config_path);
+  const YAML::Node now = LoadPlainYaml(config.EffectiveYaml(), config.source());
   const Difference d = FirstDifference(was, now, "", {"train.epochs", "device"});
   if (!d.key.empty())
     throw Error(Cat(saved_config_path, ": ", d.key, " was ", Show(d.was), " and this resume has ", Show(d.now),
@@ -102,8 +134,11 @@ void CheckRunFolder(const std::string& checkpoint_path, bool resume) {
 
 void RecordTrainingData(const std::string& out_dir, const std::vector<TrainingDataSource>& sources, bool resume) {
   const std::string path = (fs::path(out_dir) / "training_data.yaml").string();
-  std::vector<std::string> versions;
-  for (const TrainingDataSource& s : sources) versions.push_back(DatasetGeneratorVersion(s.root));
+  std::vector<std::string> versions, fingerprints;
+  for (const TrainingDataSource& s : sources) {
+    versions.push_back(DatasetGeneratorVersion(s.root));
+    fingerprints.push_back(DataFingerprint(s.root));
+  }
 
   if (resume && fs::exists(path)) {
     const ConfigReader record = ConfigReader::FromFile(path);
@@ -124,6 +159,18 @@ void RecordTrainingData(const std::string& out_dir, const std::vector<TrainingDa
       const int64_t frames = recorded.Get<int64_t>("frames");
       if (frames != s.frames)
         throw Error(Cat(path, ": ", s.role, ".frames is ", frames, " but ", s.root, " gives ", s.frames, retrain));
+      // Another dataset of the same size and version is still other data; the same data moved is not.
+      const std::string fingerprint = recorded.Get<std::string>("fingerprint", "");
+      if (fingerprint.empty()) {
+        LogWarning(Cat(path, ": ", s.role, " has no fingerprint recorded (a run from before); its content is not "
+                       "compared"));
+      } else if (fingerprint != fingerprints[i]) {
+        throw Error(Cat(path, ": ", s.role, ".fingerprint is '", fingerprint, "' but ", s.root, " is '",
+                        fingerprints[i], "'", retrain));
+      }
+      const std::string root = recorded.Get<std::string>("root");
+      if (!fingerprint.empty() && fs::absolute(root).lexically_normal() != fs::absolute(s.root).lexically_normal())
+        LogWarning(Cat(path, ": ", s.role, " data moved from ", root, " to ", s.root, " (the same content)"));
     }
     return;
   }
@@ -135,6 +182,7 @@ void RecordTrainingData(const std::string& out_dir, const std::vector<TrainingDa
     out << YAML::Key << "root" << YAML::Value << sources[i].root;
     out << YAML::Key << "generator_version" << YAML::Value << versions[i];
     out << YAML::Key << "frames" << YAML::Value << sources[i].frames;
+    out << YAML::Key << "fingerprint" << YAML::Value << fingerprints[i];
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

@@ -21,6 +21,10 @@ struct TrainingDataSource {
 // "none" when there is no dataset.yaml (e.g. real videos).
 std::string DatasetGeneratorVersion(const std::string& root);
 
+// What identifies the content of the data at `root` (a folder, or a video file): its files' count, bytes and a
+// CRC-32 over every file's relative path, size and content CRC.
+std::string DataFingerprint(const std::string& root);
+
 // A run folder holds one training: a resume needs its checkpoint, and a fresh run refuses a folder that holds one
 // (it would overwrite the weights and leave the old run's kept epochs and mosaics beside its own). Throws Error.
 void CheckRunFolder(const std::string& checkpoint_path, bool resume);
@@ -32,7 +36,7 @@ void CheckRunFolder(const std::string& checkpoint_path, bool resume);
 void CheckResumedConfig(const std::string& saved_config_path, const ConfigReader& config);
 
 // A fresh run writes OUT/training_data.yaml (atomically). A resumed run compares its data with the record, role
-// by role (the roles, each one's generator version and frame count), and throws an Error naming the file and the
+// by role (the roles, each one's generator version, frame count and content fingerprint), and throws an Error naming the file and the
 // field that differ; a resumed run started before records existed gets one, with a warning.
 void RecordTrainingData(const std::string& out_dir, const std::vector<TrainingDataSource>& sources, bool resume);
 

@@ -134,6 +134,10 @@ mkdir -p "$work/videos" && : >"$work/videos/clip.avi"
 expect_error clip.avi "--camera" -- "$infer" depth --models "$models" --frames "$work/videos/clip.avi" --out "$work/x"
 expect_error clip.avi "cannot open" -- "$infer" depth --models "$models" --frames "$work/videos/clip.avi" \
   --camera "$work/camera.yaml" --out "$work/x"
+# A damaged MP4: FFmpeg's complaint goes into the one line, not beside it.
+head -c 3000 /dev/urandom >"$work/videos/bad.mp4"
+expect_error bad.mp4 "cannot open as a video" -- "$infer" depth --models "$models" --frames "$work/videos/bad.mp4" \
+  --camera "$work/camera.yaml" --out "$work/x"
 
 # Bad inputs.
 printf '# nothing\n' >"$work/empty.txt"
@@ -149,4 +153,35 @@ cp "$work/seq/depth/000000.png" "$work/gap/000000.png"; cp "$work/seq/depth/0000
 expect_error gap 000001.png -- "$infer" "${track[@]/$work\/seq\/depth/$work/gap}" --init-pose "$work/seq/poses.txt" --out "$work/x.txt"
 expect_error models -- "$infer" track --config "$config" --airway "$work/airway/airway.ply" --camera "$work/camera.yaml" \
   --frames "$work/seq/rgb" --init-pose "$work/seq/poses.txt" --out "$work/x.txt"
+
+# An output is never an input, never replaces one and never lies inside a folder the command reads.
+cp "$work/gt.txt" "$work/gt_copy.txt"
+expect_error "--out" "--gt" "overwrite" -- "$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --out "$work/gt.txt"
+cmp -s "$work/gt.txt" "$work/gt_copy.txt" || fail "eval --out overwrote --gt"
+cp "$work/seq/poses.txt" "$work/init.txt" && cp "$work/init.txt" "$work/init_copy.txt"
+expect_error "--init-pose" "overwrite" -- "$infer" "${track[@]}" --init-pose "$work/init.txt" --out "$work/init.txt"
+cmp -s "$work/init.txt" "$work/init_copy.txt" || fail "track --out overwrote --init-pose"
+expect_error "--frames" "inside a folder" -- "$infer" "${track[@]}" --init-pose "$work/init.txt" \
+  --out "$work/seq/rgb/track.txt"
+expect_error "the poses.txt beside --frames" -- "$infer" "${track[@]}" --init-pose "$work/init.txt" \
+  --out "$work/seq/poses.txt"
+expect_error "--gt" "inside a folder" -- "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" \
+  --out "$work/seq/depth/report.json"
+[ ! -e "$work/seq/depth/report.json" ] && [ ! -e "$work/seq/depth/report_mosaic.png" ] || fail "depth-eval wrote into --gt"
+# A folder holding a config.yaml and a user's file is no depth output: before the marker it was replaced whole.
+mkdir -p "$work/paper" && echo "a: 1" >"$work/paper/config.yaml" && echo '\\section{}' >"$work/paper/paper.tex"
+expect_error paper ".ddvnb-output" -- "$infer" depth --models "$models" --frames "$work/seq/rgb" --out "$work/paper"
+[ -f "$work/paper/paper.tex" ] || fail "depth deleted a user's folder"
+expect_error "--frames" "inside the output folder" -- "$infer" depth --models "$models" --frames "$work/seq/rgb" \
+  --out "$work/seq"
+# A text file is no video (FFmpeg's tty decoder "decoded" one and it was tracked, exit 0).
+echo "a study's notes" >"$work/notes.txt"
+expect_error notes.txt "not a frames folder nor a video" -- "$infer" track --config "$config" --models "$models" \
+  --airway "$work/airway/airway.ply" --camera "$work/camera.yaml" --frames "$work/notes.txt" \
+  --init-pose "$work/init.txt" --out "$work/x.txt"
+# Poses out of time order, and NaN in a config, are refused whichever key or flag they come through.
+tac "$work/seq/poses.txt" | grep -v '^#' >"$work/reversed.txt"
+expect_error reversed.txt "timestamps must increase" -- "$infer" "${oracle[@]}" --gt-poses "$work/reversed.txt"
+expect_error "tracker.lost_ncc" "a finite number" -- "$infer" "${track[@]}" --init-pose "$work/init.txt" \
+  --set tracker.lost_ncc=.nan --out "$work/x.txt"
 finish

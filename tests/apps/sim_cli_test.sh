@@ -30,11 +30,49 @@ grep -v '^#' "$work/poses.txt" | head -3 >"$work/three.txt"
 [ "$(ls "$work/seq/rgb" | wc -l)" -eq 3 ] && [ "$(ls "$work/seq/depth" | wc -l)" -eq 3 ] ||
   fail "a second render left the first one's frames: $(ls "$work/seq/rgb")"
 mkdir -p "$work/notes" && echo keep >"$work/notes/todo.txt"
-expect_error notes "poses.txt" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+expect_error notes ".ddvnb-output" "never deleted" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
   --camera "$work/camera.yaml" --out "$work/notes"
 [ -f "$work/notes/todo.txt" ] || fail "render deleted a folder that was not its output"
 "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" \
   --out "$work/seq" --rgb 2>/dev/null || fail "render a third time"
+# A user's study folder that holds a poses.txt is no render output: before the marker it was replaced whole.
+mkdir -p "$work/study" && cp "$work/poses.txt" "$work/study/poses.txt" && echo video >"$work/study/video.mp4" &&
+  echo notes >"$work/study/README"
+expect_error study ".ddvnb-output" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --out "$work/study"
+[ -f "$work/study/video.mp4" ] && [ -f "$work/study/README" ] || fail "render deleted a study folder's files"
+# Nor may an output folder hold the command's own input (--out the folder of --poses), even its own earlier output.
+expect_error "--poses" "inside the output folder" -- "$sim" render --mesh "$work/airway/airway.ply" \
+  --poses "$work/seq/poses.txt" --camera "$work/camera.yaml" --out "$work/seq"
+[ -f "$work/seq/poses.txt" ] || fail "render deleted its own input"
+# A finished output a user added a file to is refused, naming the file.
+echo mine >"$work/seq/notes.tex"
+expect_error seq "notes.tex" "did not write" -- "$sim" render --mesh "$work/airway/airway.ply" \
+  --poses "$work/three.txt" --camera "$work/camera.yaml" --out "$work/seq"
+rm "$work/seq/notes.tex"
+# A killed run's temporary of this output goes with the next run; another output's stays.
+mkdir -p "$work/.seq.tmp999999999/rgb" "$work/.other.tmp999999999"
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/camera.yaml" \
+  --out "$work/seq" 2>/dev/null || fail "render over its own output"
+[ ! -e "$work/.seq.tmp999999999" ] && [ -d "$work/.other.tmp999999999" ] ||
+  fail "render did not remove its own stale temporary alone"
+# A path may be written beside the airway it reads, never over it.
+"$sim" path --airway "$work/airway" --out "$work/airway/poses.txt" --frames 5 2>/dev/null || fail "path beside its airway"
+expect_error "--airway's centerline.yaml" "overwrite" -- "$sim" path --airway "$work/airway" \
+  --out "$work/airway/centerline.yaml" --frames 5
+expect_error "frames" "1000000" -- "$sim" path --airway "$work/airway" --out "$work/long.txt" --frames 100000000
+# A PLY header that declares far more than the file holds is refused at once (it hung assimp's reader).
+{ printf 'ply\nformat ascii 1.0\nelement vertex 50000000\nproperty float x\nproperty float y\nproperty float z\n'
+  printf 'element face 100000000\nproperty list uchar int vertex_indices\nend_header\n'
+  for i in 1 2 3 4 5 6 7 8 9 10; do echo "0 0 0"; done; } >"$work/lies.ply"
+expect_error lies.ply "too little data" -- timeout 20 "$sim" render --mesh "$work/lies.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --out "$work/lies"
+# A YAML alias bomb of under 1 KB is refused at once (it hung every command that reads YAML).
+{ echo 'a: &a [x, x, x, x, x, x, x, x, x]'
+  for l in b c d e f g h i; do p=$(echo "$l" | tr 'b-i' 'a-h'); echo "$l: &$l [*$p, *$p, *$p, *$p, *$p, *$p, *$p, *$p, *$p]"; done
+} >"$work/bomb.yaml"
+expect_error bomb.yaml aliases -- timeout 20 "$sim" dataset --config "$work/bomb.yaml" --print-config
+expect_error "--set path.frames=" "no value" -- "$sim" dataset --config "$work/sim.yaml" --set path.frames= --print-config
 # A dataset records the version --version prints (what the scripts compare before they reuse one).
 "$sim" dataset --config "$work/sim.yaml" --out "$work/data" 2>/dev/null || fail "dataset"
 version=$("$sim" --version) || fail "--version"

@@ -1,5 +1,7 @@
 #include "core/atomic_file.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -47,19 +49,19 @@ int Entries(const std::string& folder) {
 TEST(AtomicFolder, ASecondOutputReplacesTheFirstWholeAndAFailedOneLeavesItAsItWas) {
   testing::TempDir dir;
   const std::string out = dir.Path("out");
-  WriteFolderAtomically(out, "done.txt", [](const std::string& folder) {
-    for (const char* name : {"a.png", "b.png", "c.png", "done.txt"}) WriteFileAtomically(folder + "/" + name, name);
+  WriteFolderAtomically(out, "test write", [](const std::string& folder) {
+    for (const char* name : {"a.png", "b.png", "sub/c.png"}) WriteFileAtomically(folder + "/" + name, name);
   });
-  EXPECT_EQ(Entries(out), 4);
+  EXPECT_EQ(Entries(out), 4);  // a.png, b.png, sub/ and the marker
+  EXPECT_EQ(ReadFile(out + "/" + kOutputMarker).find("file a.png\nfile b.png\nfile sub/c.png\n") == std::string::npos,
+            false);
   // Fewer files the second time: none of the first run's is left.
-  WriteFolderAtomically(out + "/", "done.txt", [](const std::string& folder) {
-    WriteFileAtomically(folder + "/a.png", "new");
-    WriteFileAtomically(folder + "/done.txt", "");
-  });
+  WriteFolderAtomically(out + "/", "test write",
+                        [](const std::string& folder) { WriteFileAtomically(folder + "/a.png", "new"); });
   EXPECT_EQ(Entries(out), 2);
   EXPECT_EQ(ReadFile(out + "/a.png"), "new");
   // Interrupted: the finished output stays, and no temporary is left beside it.
-  EXPECT_THROW(WriteFolderAtomically(out, "done.txt",
+  EXPECT_THROW(WriteFolderAtomically(out, "test write",
                                      [&](const std::string& folder) {
                                        EXPECT_NE(folder, out);
                                        WriteFileAtomically(folder + "/a.png", "half");
@@ -69,7 +71,7 @@ TEST(AtomicFolder, ASecondOutputReplacesTheFirstWholeAndAFailedOneLeavesItAsItWa
   EXPECT_EQ(ReadFile(out + "/a.png"), "new");
   EXPECT_EQ(Entries(dir.Path()), 1);
   // While it is being written, nothing is at the path.
-  WriteFolderAtomically(dir.Path("fresh"), "done.txt", [&](const std::string&) {
+  WriteFolderAtomically(dir.Path("fresh"), "test write", [&](const std::string&) {
     EXPECT_FALSE(std::filesystem::exists(dir.Path("fresh")));
   });
   EXPECT_TRUE(std::filesystem::is_directory(dir.Path("fresh")));
@@ -78,14 +80,57 @@ TEST(AtomicFolder, ASecondOutputReplacesTheFirstWholeAndAFailedOneLeavesItAsItWa
 TEST(AtomicFolder, AFolderThatIsNotSuchAnOutputIsRefusedNotDeleted) {
   testing::TempDir dir;
   WriteFileAtomically(dir.Path("mine/notes.txt"), "keep");
-  const auto write = [](const std::string& folder) { WriteFileAtomically(folder + "/done.txt", ""); };
-  EXPECT_ERROR_MENTIONS(WriteFolderAtomically(dir.Path("mine"), "done.txt", write), "mine", "not empty", "done.txt");
+  const auto write = [](const std::string& folder) { WriteFileAtomically(folder + "/poses.txt", ""); };
+  EXPECT_ERROR_MENTIONS(WriteFolderAtomically(dir.Path("mine"), "test write", write), "mine", "not empty",
+                        kOutputMarker, "never deleted");
   EXPECT_EQ(ReadFile(dir.Path("mine/notes.txt")), "keep");
-  EXPECT_ERROR_MENTIONS(WriteFolderAtomically(dir.Path("mine/notes.txt"), "done.txt", write), "not a folder");
-  EXPECT_ERROR_MENTIONS(WriteFolderAtomically("/", "done.txt", write), "not an output folder");
+  EXPECT_ERROR_MENTIONS(WriteFolderAtomically(dir.Path("mine/notes.txt"), "test write", write), "not a folder");
+  EXPECT_ERROR_MENTIONS(WriteFolderAtomically("/", "test write", write), "not an output folder");
   std::filesystem::create_directories(dir.Path("empty"));
-  WriteFolderAtomically(dir.Path("empty"), "done.txt", write);  // an empty folder is fine
-  EXPECT_TRUE(std::filesystem::exists(dir.Path("empty/done.txt")));
+  WriteFolderAtomically(dir.Path("empty"), "test write", write);  // an empty folder is fine
+  EXPECT_TRUE(std::filesystem::exists(dir.Path("empty/poses.txt")));
+}
+
+// A user's study folder that holds a file the command also writes (poses.txt) is not its output: before the marker,
+// render replaced such a folder whole, video and README with it.
+TEST(AtomicFolder, AFolderHoldingAFileTheCommandWritesIsStillNotItsOutput) {
+  testing::TempDir dir;
+  for (const char* name : {"study/poses.txt", "study/video.mp4", "study/README"}) WriteFileAtomically(dir.Path(name), name);
+  const auto write = [](const std::string& folder) { WriteFileAtomically(folder + "/poses.txt", "new"); };
+  EXPECT_ERROR_MENTIONS(WriteFolderAtomically(dir.Path("study"), "test write", write), "study", kOutputMarker);
+  EXPECT_EQ(ReadFile(dir.Path("study/video.mp4")), "study/video.mp4");
+  EXPECT_EQ(ReadFile(dir.Path("study/poses.txt")), "study/poses.txt");
+}
+
+TEST(AtomicFolder, AnOutputAUserAddedAFileToOrOfAnotherCommandIsRefused) {
+  testing::TempDir dir;
+  const auto write = [](const std::string& folder) { WriteFileAtomically(folder + "/000000.png", "depth"); };
+  WriteFolderAtomically(dir.Path("out"), "test write", write);
+  WriteFileAtomically(dir.Path("out/notes.tex"), "a user's");
+  EXPECT_ERROR_MENTIONS(WriteFolderAtomically(dir.Path("out"), "test write", write), "out", "notes.tex",
+                        "did not write");
+  EXPECT_EQ(ReadFile(dir.Path("out/notes.tex")), "a user's");
+  std::filesystem::remove(dir.Path("out/notes.tex"));
+  EXPECT_ERROR_MENTIONS(WriteFolderAtomically(dir.Path("out"), "other write", write), "out", "test write",
+                        "not of other write");
+  WriteFolderAtomically(dir.Path("out"), "test write", write);  // its own command still may
+}
+
+TEST(AtomicFolder, ARunRemovesItsOwnStaleTemporariesOnly) {
+  testing::TempDir dir;
+  // Process ids above the kernel's pid_max (4194304 at most) run no process.
+  const std::string gone = "999999999";
+  for (const std::string& name : {".out.tmp" + gone, ".out.tmp" + std::to_string(::getppid()), ".other.tmp" + gone})
+    WriteFileAtomically(dir.Path(name + "/000000.png"), "half");
+  WriteFileAtomically(dir.Path(".traj.tmp" + gone + ".txt"), "half");
+  WriteFileAtomically(dir.Path(".traj.tmp" + gone + ".csv"), "half");
+  WriteFolderAtomically(dir.Path("out"), "test write", [](const std::string&) {});
+  WriteFileAtomically(dir.Path("traj.txt"), "whole");
+  EXPECT_FALSE(std::filesystem::exists(dir.Path(".out.tmp" + gone)));
+  EXPECT_TRUE(std::filesystem::exists(dir.Path(".out.tmp" + std::to_string(::getppid()))));  // its process runs
+  EXPECT_TRUE(std::filesystem::exists(dir.Path(".other.tmp" + gone)));                        // another output's
+  EXPECT_FALSE(std::filesystem::exists(dir.Path(".traj.tmp" + gone + ".txt")));
+  EXPECT_TRUE(std::filesystem::exists(dir.Path(".traj.tmp" + gone + ".csv")));                 // another file's
 }
 
 }  // namespace

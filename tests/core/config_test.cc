@@ -129,6 +129,48 @@ TEST(Config, MalformedOverrides) {
   EXPECT_ERROR_MENTIONS(ConfigReader::FromString(kYaml, "lite.yaml", {"name.x=1"}), "--set name.x=1", "not a mapping");
 }
 
+// A "billion laughs" file of under 1 KB: nine levels of nine aliases each expand to 9^9 scalars, which the
+// duplicate-key walk visited one by one (it hung every command that reads YAML).
+TEST(Config, AnAliasIsRefusedBeforeTheTreeIsWalked) {
+  std::string bomb = "a: &a [x, x, x, x, x, x, x, x, x]\n";
+  for (char level = 'b'; level <= 'i'; ++level) {
+    const char below = static_cast<char>(level - 1);
+    bomb += Cat(level, ": &", level, " [");
+    for (int i = 0; i < 9; ++i) bomb += Cat(i ? ", " : "", "*", below);
+    bomb += "]\n";
+  }
+  ASSERT_LT(bomb.size(), 1024u);
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString(bomb, "bomb.yaml"), "bomb.yaml:2", "aliases");
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString("a: 1\n", "ok.yaml", {"b=[&x 1, *x]"}), "--set b=[&x 1, *x]", "aliases");
+  // An anchor alone is harmless and stays accepted.
+  EXPECT_EQ(ConfigReader::FromString("a: &one 1\n", "anchor.yaml").Get<int>("a"), 1);
+}
+
+TEST(Config, ASecondDocumentIsRefused) {
+  EXPECT_ERROR_MENTIONS(ConfigReader::FromString("a: 1\n---\na: 2\n", "two.yaml"), "two.yaml:2", "second YAML document");
+}
+
+// One rule for every number: before, a NaN passed every `x > 0` check some keys made by being false both ways.
+TEST(Config, NotANumberAndInfinityAreRefusedForEveryNumericKey) {
+  for (const char* value : {".nan", ".inf", "-.inf", ".NaN"}) {
+    const ConfigReader reader = ConfigReader::FromString(Cat("lost_ncc: ", value, "\nedges: [1, ", value, "]\n"), "t.yaml");
+    EXPECT_ERROR_MENTIONS(reader.Get<double>("lost_ncc"), "t.yaml", "lost_ncc", "a finite number", value);
+    EXPECT_ERROR_MENTIONS(reader.Get<double>("lost_ncc", 0.5), "lost_ncc", "a finite number");
+    EXPECT_ERROR_MENTIONS(reader.Get<std::vector<double>>("edges"), "edges", "a finite number");
+    EXPECT_ERROR_MENTIONS(ConfigReader::FromString("a: 1\n", "t.yaml", {Cat("a=", value)}).Get<double>("a"),
+                          Cat("--set a=", value), "a finite number");
+  }
+  EXPECT_DOUBLE_EQ(ConfigReader::FromString("x: 1e300\n", "t.yaml").Get<double>("x"), 1e300);
+}
+
+// `--set path.frames=` unset the key, and the default (300) was used where the file said 12.
+TEST(Config, AnOverrideWithoutAValueIsRefused) {
+  for (const char* assignment : {"train.epochs=", "train.epochs=~", "train.epochs=null", "train.epochs=  "})
+    EXPECT_ERROR_MENTIONS(ConfigReader::FromString(kYaml, "lite.yaml", {assignment}), Cat("--set ", assignment),
+                          "no value");
+  EXPECT_EQ(ConfigReader::FromString(kYaml, "lite.yaml", {"name=''"}).Get<std::string>("name"), "");  // a value
+}
+
 TEST(Config, FromFileNamesTheFile) {
   testing::TempDir dir;
   EXPECT_ERROR_MENTIONS(ConfigReader::FromFile(dir.Path("nope.yaml")), "nope.yaml");

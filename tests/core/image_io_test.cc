@@ -49,9 +49,26 @@ TEST(ImageIo, TruncatedPngIsAClearError) {
   WriteDepthPng(dir.Path("d.png"), cv::Mat1f(64, 64, 10.0f));
   const std::string bytes = ReadFile(dir.Path("d.png"));
   WriteFileAtomically(dir.Path("cut.png"), bytes.substr(0, bytes.size() / 2));
-  EXPECT_ERROR_MENTIONS(ReadDepthPng(dir.Path("cut.png")), "cut.png", "decode");
+  // The one line is all a user sees: before the chunks were checked, libpng printed its own complaint too.
+  ::testing::internal::CaptureStderr();
+  EXPECT_ERROR_MENTIONS(ReadDepthPng(dir.Path("cut.png")), "cut.png", "damaged PNG", "truncated");
+  EXPECT_ERROR_MENTIONS(ReadColorImage(dir.Path("cut.png")), "cut.png", "damaged PNG");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
   EXPECT_ERROR_MENTIONS(ReadDepthPng(dir.Path("absent.png")), "absent.png");
-  EXPECT_ERROR_MENTIONS(ReadColorImage(dir.Path("cut.png")), "cut.png");
+}
+
+TEST(ImageIo, APngWhoseDataChangedFailsItsChunkCrc) {
+  testing::TempDir dir;
+  WriteDepthPng(dir.Path("d.png"), cv::Mat1f(64, 64, 10.0f));
+  const std::string intact = ReadFile(dir.Path("d.png"));
+  std::string bytes = intact;
+  const size_t idat = bytes.find("IDAT");
+  ASSERT_NE(idat, std::string::npos);
+  EXPECT_NO_THROW(CheckPngChunks(bytes, "d.png"));
+  bytes[idat + 6] = static_cast<char>(bytes[idat + 6] ^ 0x01);
+  EXPECT_ERROR_MENTIONS(CheckPngChunks(bytes, "flipped.png"), "flipped.png", "IDAT", "fails its CRC");
+  EXPECT_ERROR_MENTIONS(CheckPngChunks(intact.substr(0, intact.size() - 12), "no_end.png"), "no_end.png",
+                        "without an IEND");
 }
 
 TEST(ImageIo, EightBitImageIsNotDepth) {

@@ -66,6 +66,15 @@ TEST(TrajectoryIo, BadLinesNameTheLine) {
   EXPECT_ERROR_MENTIONS(ReadTumTrajectory("/nonexistent/poses.txt"), "/nonexistent/poses.txt");
 }
 
+// Poses pair with frames by their order: `--gt-poses` in decreasing time was accepted and used.
+TEST(TrajectoryIo, TimestampsThatDoNotIncreaseAreRefusedNamingTheLine) {
+  const std::string pose = " 1 2 3 0 0 0 1\n";
+  EXPECT_EQ(ParseTumTrajectory("0.1" + pose + "0.2" + pose, "up.txt").size(), 2u);
+  EXPECT_ERROR_MENTIONS(ParseTumTrajectory("# t\n0.2" + pose + "0.1" + pose, "down.txt"), "down.txt:3",
+                        "timestamps must increase", "0.1 after 0.2");
+  EXPECT_ERROR_MENTIONS(ParseTumTrajectory("5" + pose + "5" + pose, "same.txt"), "same.txt:2", "must increase");
+}
+
 TEST(TrajectoryIo, RefusesToWriteANanPose) {
   Trajectory trajectory = RandomTrajectory(2);
   trajectory[1].world_from_cam.translation().y() = std::nan("");

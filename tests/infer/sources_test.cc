@@ -95,5 +95,19 @@ TEST(NetworkDepthSource, AVideoOfAnotherSizeOrNoneIsAnErrorNamingIt) {
       "empty.avi", "cannot open");
 }
 
+// FFmpeg's tty decoder made a video of a text file's characters, which was then tracked, exit 0.
+TEST(NetworkDepthSource, AFileThatIsNoVideoFormatIsRefusedByItsName) {
+  const testing::TempDir dir;
+  std::ofstream(dir.Path("notes.txt")) << "a study's notes\n";
+  EXPECT_ERROR_MENTIONS(
+      NetworkDepthSource(dir.Path("notes.txt"), SquareCamera(), NarrowDepthNet(), kSide, 150, torch::kCPU),
+      "notes.txt", "not a frames folder nor a video", ".txt");
+  std::ofstream(dir.Path("notes.mp4")) << "a study's notes\n";  // named as a video, it does not open as one
+  EXPECT_ERROR_MENTIONS(
+      NetworkDepthSource(dir.Path("notes.mp4"), SquareCamera(), NarrowDepthNet(), kSide, 150, torch::kCPU),
+      "notes.mp4", "cannot open as a video");
+  EXPECT_NO_THROW(CheckVideoExtension("clip.MP4"));
+}
+
 }  // namespace
 }  // namespace ddvnb

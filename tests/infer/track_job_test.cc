@@ -1,6 +1,7 @@
 #include "infer/track_job.h"
 
 #include <filesystem>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -21,6 +22,9 @@ TEST(FrameTimestamps, FromTheFrameRateTheFileGivenOrTheOneBesideTheFrames) {
   EXPECT_EQ(FrameTimestamps(2, "", dir.Path("seq/rgb"), 20), (std::vector<double>{2, 3}));
   EXPECT_ERROR_MENTIONS(FrameTimestamps(3, "", dir.Path("seq/rgb"), 20), "timestamps.txt", "2 timestamps for 3 frames");
   EXPECT_ERROR_MENTIONS(FrameTimestamps(3, "", dir.Path("video.avi"), 0), "--fps");
+  // An infinite rate gave every frame the time 0.
+  EXPECT_ERROR_MENTIONS(FrameTimestamps(3, "", dir.Path("video.avi"), std::numeric_limits<double>::infinity()),
+                        "--fps", "finite");
 }
 
 TEST(FrameTimestamps, AStampThatIsNotANumberNotFiniteOrNotAfterTheLastNamesItsLine) {

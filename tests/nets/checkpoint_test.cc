@@ -57,6 +57,29 @@ TEST(Checkpoint, AnotherArchitectureIsAClearError) {
                         "pose.pt", "PoseNet");
 }
 
+// LibTorch reads its zip archives without their CRCs: a weight changed inside an intact zip loaded and ran.
+TEST(Checkpoint, AWeightChangedOnDiskIsRefusedByItsChecksum) {
+  testing::TempDir dir;
+  const ResnetGeneratorOptions options{3, 1, 8, 2};
+  ResnetGenerator net(options);
+  SaveNet(*net, options.Describe(), dir.Path("g.pt"));
+  std::string bytes = ReadFile(dir.Path("g.pt"));
+  // The first parameter's first four floats, as the archive stores them, point at its record.
+  const torch::Tensor first = net->parameters().front().contiguous();
+  const std::string weights(static_cast<const char*>(first.data_ptr()), 16);
+  const size_t at = bytes.find(weights);
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 5] = static_cast<char>(bytes[at + 5] ^ 0x10);  // one float's mantissa bit
+  WriteFileAtomically(dir.Path("flipped.pt"), bytes);
+  ResnetGenerator loaded(options);
+  EXPECT_ERROR_MENTIONS(LoadNet(*loaded, options.Describe(), dir.Path("flipped.pt")), "flipped.pt",
+                        "damaged checkpoint", "fails its checksum");
+  // Cut short, it is refused too, and the intact file still loads.
+  WriteFileAtomically(dir.Path("short.pt"), ReadFile(dir.Path("g.pt")).substr(0, at + 8));
+  EXPECT_ERROR_MENTIONS(LoadNet(*loaded, options.Describe(), dir.Path("short.pt")), "short.pt", "checkpoint");
+  EXPECT_NO_THROW(LoadNet(*loaded, options.Describe(), dir.Path("g.pt")));
+}
+
 TEST(Checkpoint, GarbageAndMissingFiles) {
   testing::TempDir dir;
   std::ofstream(dir.Path("junk.pt")) << "not a checkpoint";

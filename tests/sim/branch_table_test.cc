@@ -51,6 +51,10 @@ TEST(BranchTable, BadTablesNameTheProblem) {
                         "t.csv:3", "no parent");
   EXPECT_ERROR_MENTIONS(ParseBranchTable("x1,y1,z1,x2,y2,z2,radius\n0,0,0,0,0,-1\n", "t.csv"), "t.csv:2", "columns");
   EXPECT_ERROR_MENTIONS(ParseBranchTable("", "empty.csv"), "empty.csv");
+  // Found by tests/fuzz: a generation of 4.4e46 was cast to int (undefined behaviour), not refused.
+  EXPECT_ERROR_MENTIONS(ParseBranchTable("x1,y1,z1,x2,y2,z2,radius,generation\n0,0,0,0,0,-1,2,44444444444444444444\n",
+                                         "t.csv"),
+                        "t.csv:2", "'generation'", "at most 9 digits");
 }
 
 }  // namespace

@@ -66,8 +66,14 @@ TEST(DatasetBuilder, ASecondDatasetInTheSameFolderLeavesNothingOfTheFirst) {
   // A folder of something else is refused, and kept.
   WriteFileAtomically(dir.Path("notes/todo.txt"), "keep");
   EXPECT_ERROR_MENTIONS(BuildDataset(ReadDatasetOptions(one), dir.Path("notes"), one.EffectiveYaml(), 2), "notes",
-                        "dataset.yaml");
+                        kOutputMarker);
   EXPECT_EQ(ReadFile(dir.Path("notes/todo.txt")), "keep");
+  // Nor is a folder that holds a dataset.yaml of its own (the mark before): it may be a user's.
+  WriteFileAtomically(dir.Path("mine/dataset.yaml"), "generator_version: mine\n");
+  WriteFileAtomically(dir.Path("mine/paper.tex"), "keep");
+  EXPECT_ERROR_MENTIONS(BuildDataset(ReadDatasetOptions(one), dir.Path("mine"), one.EffectiveYaml(), 2), "mine",
+                        kOutputMarker);
+  EXPECT_EQ(ReadFile(dir.Path("mine/paper.tex")), "keep");
 }
 
 TEST(DatasetBuilder, SameConfigGivesTheSameBytes) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.h"
+
 #include "tests/sim/test_meshes.h"
 #include "tests/test_util.h"
 
@@ -52,6 +54,34 @@ TEST(MeshIo, BadMeshesAreClearErrors) {
   std::ofstream(dir.Path("garbage.ply")) << "this is not a mesh\n";
   EXPECT_ERROR_MENTIONS(LoadMesh(dir.Path("garbage.ply")), "garbage.ply");
   EXPECT_ERROR_MENTIONS(LoadMesh(dir.Path("absent.stl")), "absent.stl");
+  std::ofstream(dir.Path("tet.off")) << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n3 0 2 3\n3 1 2 3\n";
+  EXPECT_ERROR_MENTIONS(LoadMesh(dir.Path("tet.off")), "tet.off", "STL, OBJ or PLY");
+}
+
+// A header that declares 50 M vertices and 100 M faces over ten lines of data hung render inside assimp's reader.
+TEST(MeshIo, APlyHeaderThatDeclaresMoreThanTheFileHoldsIsRefusedAtOnce) {
+  testing::TempDir dir;
+  const std::string header = "ply\nformat ascii 1.0\nelement vertex 50000000\nproperty float x\nproperty float y\n"
+                             "property float z\nelement face 100000000\nproperty list uchar int vertex_indices\n"
+                             "end_header\n";
+  std::string data;
+  for (int i = 0; i < 10; ++i) data += "0 0 0\n";
+  std::ofstream(dir.Path("lies.ply")) << header << data;
+  EXPECT_ERROR_MENTIONS(LoadMesh(dir.Path("lies.ply")), "lies.ply", "50000000 vertex, 100000000 face",
+                        "too little data");
+  // Binary: 12 bytes a vertex, at least 1 a face.
+  std::string binary = "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                       "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  EXPECT_ERROR_MENTIONS(CheckPlyHeader(binary + std::string(4 * 12 + 3, '\0'), "short.ply"), "short.ply",
+                        "bytes: 51 of at least 52");
+  EXPECT_NO_THROW(CheckPlyHeader(binary + std::string(4 * 12 + 4, '\0'), "enough.ply"));
+  EXPECT_ERROR_MENTIONS(CheckPlyHeader("ply\nformat ascii 1.0\nelement vertex lots\nend_header\n", "count.ply"),
+                        "count.ply", "no count");
+  EXPECT_ERROR_MENTIONS(CheckPlyHeader("ply\nformat ascii 1.0\nelement vertex 3\n", "open.ply"), "open.ply",
+                        "no end_header");
+  // The project's own PLY passes.
+  SavePly(testing::Tube(3.25, -1, 7.5, 12, 3), dir.Path("tube.ply"));
+  EXPECT_NO_THROW(CheckPlyHeader(ReadFile(dir.Path("tube.ply")), "tube.ply"));
 }
 
 }  // namespace

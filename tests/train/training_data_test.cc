@@ -89,5 +89,30 @@ TEST(TrainingData, AResumeOnOtherDataIsRefusedNamingTheField) {
             "sim B");
 }
 
+// Another dataset of the same size and version was accepted on --resume, and training_data.yaml kept naming the
+// old one.
+TEST(TrainingData, AResumeOnAnotherDatasetOfTheSameSizeIsRefusedByItsFingerprint) {
+  testing::TempDir dir;
+  WriteFileAtomically(dir.Path("a/dataset.yaml"), "generator_version: sim A\n");
+  WriteFileAtomically(dir.Path("a/case_000/seq_000/depth/000000.png"), "frame of a");
+  const std::vector<TrainingDataSource> data = {{"virtual", dir.Path("a"), 1}};
+  RecordTrainingData(dir.Path("run"), data, false);
+  EXPECT_EQ(ConfigReader::FromFile(dir.Path("run/training_data.yaml")).Get<std::string>("virtual.fingerprint"),
+            DataFingerprint(dir.Path("a")));
+
+  fs::copy(dir.Path("a"), dir.Path("b"), fs::copy_options::recursive);
+  WriteFileAtomically(dir.Path("b/case_000/seq_000/depth/000000.png"), "frame of b");  // same size, other bytes
+  EXPECT_NE(DataFingerprint(dir.Path("b")), DataFingerprint(dir.Path("a")));
+  EXPECT_ERROR_MENTIONS(RecordTrainingData(dir.Path("run"), {{"virtual", dir.Path("b"), 1}}, true),
+                        "training_data.yaml", "virtual.fingerprint", dir.Path("b"), "new --out");
+  // The same data moved is the same data.
+  fs::rename(dir.Path("a"), dir.Path("moved"));
+  EXPECT_NO_THROW(RecordTrainingData(dir.Path("run"), {{"virtual", dir.Path("moved"), 1}}, true));
+  // A file renamed inside it is not.
+  fs::rename(dir.Path("moved/case_000/seq_000/depth/000000.png"), dir.Path("moved/case_000/seq_000/depth/000001.png"));
+  EXPECT_ERROR_MENTIONS(RecordTrainingData(dir.Path("run"), {{"virtual", dir.Path("moved"), 1}}, true),
+                        "virtual.fingerprint");
+}
+
 }  // namespace
 }  // namespace ddvnb

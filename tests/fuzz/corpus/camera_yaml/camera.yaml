@@ -1,0 +1,10 @@
+width: 64
+height: 64
+fx: 26.1
+fy: 26.1
+cx: 31.5
+cy: 31.5
+near: 0.5
+far: 300
+k1: -0.1
+mask: mask.png
