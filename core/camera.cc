@@ -12,8 +12,10 @@
 namespace ddvnb {
 
 void Camera::Check(const std::string& context) const {
-  CheckOption(width > 0, context, "width", "must be > 0", width);
-  CheckOption(height > 0, context, "height", "must be > 0", height);
+  // A bronchoscope's sensor is well under 8K; a typo'd size would end in an allocation failure, not a message.
+  CheckOption(width > 0 && width <= kMaxImageSide, context, "width", Cat("must be in [1, ", kMaxImageSide, "]"), width);
+  CheckOption(height > 0 && height <= kMaxImageSide, context, "height", Cat("must be in [1, ", kMaxImageSide, "]"),
+              height);
   CheckOption(std::isfinite(fx) && fx > 0, context, "fx", "must be > 0", fx);
   CheckOption(std::isfinite(fy) && fy > 0, context, "fy", "must be > 0", fy);
   CheckOption(std::isfinite(cx), context, "cx", "must be finite", cx);

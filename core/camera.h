@@ -10,6 +10,9 @@ namespace ddvnb {
 
 class ConfigReader;
 
+// The largest image side a camera may have, in pixels.
+inline constexpr int kMaxImageSide = 8192;
+
 // Keys of the distortion coefficients, in the order of Camera::distortion (OpenCV's).
 inline constexpr const char* kDistortionKeys[5] = {"k1", "k2", "p1", "p2", "k3"};
 

@@ -187,7 +187,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       }
     };
     const auto registration_done = [&] {
-      return !realtime || pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+      return !registering || !realtime || pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
     };
     const auto ego_reference = [&](const cv::Mat1f& estimate) {
       return options.ego_reference_depth == "model" ? renderer.RenderDepth(depth.DepthCamera(), world_from_ref)

@@ -109,6 +109,22 @@ void CheckPlyHeader(const std::string& bytes, const std::string& path) {
   }
 }
 
+void CheckStlHeader(const std::string& bytes, const std::string& path) {
+  // A binary STL is an 80-byte header, a triangle count and 50 bytes a triangle; anything else must be ASCII.
+  if (bytes.size() >= 84) {
+    uint32_t triangles = 0;
+    std::memcpy(&triangles, bytes.data() + 80, 4);
+    if (84 + 50 * uint64_t(triangles) == bytes.size()) return;
+  }
+  const size_t first = bytes.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && bytes.compare(first, 5, "solid") == 0) return;
+  if (bytes.size() < 84) throw Error(Cat(path, ": not a readable STL file (", bytes.size(), " bytes, no 'solid')"));
+  uint32_t triangles = 0;
+  std::memcpy(&triangles, bytes.data() + 80, 4);
+  throw Error(Cat(path, ": not a readable STL file (binary: its header declares ", triangles, " triangles, ",
+                  84 + 50 * uint64_t(triangles), " bytes, but the file has ", bytes.size(), ")"));
+}
+
 void WeldVertices(TriangleMesh* mesh) {
   std::unordered_map<Eigen::Vector3f, int, PositionHash, PositionEqual> index_of;
   std::vector<Eigen::Vector3f> vertices;
@@ -133,6 +149,7 @@ TriangleMesh LoadMesh(const std::string& path) {
   if (extension != ".ply" && extension != ".stl" && extension != ".obj")
     throw Error(Cat(path, ": a mesh must be STL, OBJ or PLY (.stl, .obj, .ply; got '", extension, "')"));
   if (extension == ".ply") CheckPlyHeader(ReadFile(path), path);
+  if (extension == ".stl") CheckStlHeader(ReadFile(path), path);
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices);
   if (!scene || !scene->mRootNode) throw Error(Cat(path, ": cannot load mesh (", importer.GetErrorString(), ")"));

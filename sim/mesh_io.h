@@ -15,6 +15,9 @@ TriangleMesh LoadMesh(const std::string& path);
 // cannot back.
 void CheckPlyHeader(const std::string& bytes, const std::string& path);
 
+// The same for STL: a binary one's triangle count must give the file's size; else it must be ASCII ("solid").
+void CheckStlHeader(const std::string& bytes, const std::string& path);
+
 // Binary little-endian PLY, written atomically.
 void SavePly(const TriangleMesh& mesh, const std::string& path);
 

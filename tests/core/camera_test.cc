@@ -105,6 +105,9 @@ TEST(Camera, BadYamlNamesFileAndField) {
   EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "far");
   std::ofstream(path) << "width: 64\nheight: 48\nfx: 3\nfy: 31\ncx: 31.5\ncy: 23.5\nfx_typo: 1\n";
   EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "unknown key 'fx_typo'");
+  // A size no image could have is a message, not a failed allocation later on.
+  std::ofstream(path) << "width: 100000000\nheight: 48\nfx: 3\nfy: 31\ncx: 31.5\ncy: 23.5\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "width", "8192", "100000000");
   EXPECT_ERROR_MENTIONS(LoadCamera(dir.Path("missing.yaml")), "missing.yaml");
 }
 

@@ -188,6 +188,19 @@ TEST_F(TrackerTest, OfflineIsDeterministicRealtimeGivesOnePosePerFrame) {
   for (const FrameResult& frame : last_.frames) EXPECT_TRUE(IsValidPose(frame.world_from_cam));
 }
 
+// Every mode runs under every schedule: --mode e with schedule realtime waited on a registration never started
+// (std::future_error).
+TEST_F(TrackerTest, EveryModeRunsUnderEverySchedule) {
+  for (const char* schedule : {"offline", "realtime"})
+    for (const char* mode : {"er", "e", "r"}) {
+      OracleEgoMotion exact(scene_->truth);
+      const TrajectoryMetrics metrics = Run(mode, &exact, schedule);
+      EXPECT_EQ(metrics.frames, int(scene_->truth.size())) << mode << " " << schedule;
+      EXPECT_LT(metrics.ate_mean_mm, 1.0) << mode << " " << schedule;  // true depth and exact ego-motion
+      EXPECT_EQ(last_.registrations == 0, std::string(mode) == "e") << mode << " " << schedule;
+    }
+}
+
 // A CT-derived mesh sits wherever the scanner put the patient: far from the origin and turned. Depth and relative
 // poses are in camera frames, so tracking in that world must give the same track moved there.
 TEST_F(TrackerTest, TheWorldFrameMovesTheTrackAndNothingElse) {

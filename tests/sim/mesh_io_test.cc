@@ -1,5 +1,6 @@
 #include "sim/mesh_io.h"
 
+#include <cstring>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -79,6 +80,15 @@ TEST(MeshIo, APlyHeaderThatDeclaresMoreThanTheFileHoldsIsRefusedAtOnce) {
                         "count.ply", "no count");
   EXPECT_ERROR_MENTIONS(CheckPlyHeader("ply\nformat ascii 1.0\nelement vertex 3\n", "open.ply"), "open.ply",
                         "no end_header");
+  // A binary STL that declares a million triangles in 134 bytes.
+  std::string stl(84 + 50, '\0');
+  const uint32_t declared = 1000000;
+  std::memcpy(&stl[80], &declared, 4);
+  EXPECT_ERROR_MENTIONS(CheckStlHeader(stl, "lies.stl"), "lies.stl", "declares 1000000 triangles", "has 134");
+  const uint32_t one = 1;
+  std::memcpy(&stl[80], &one, 4);
+  EXPECT_NO_THROW(CheckStlHeader(stl, "one.stl"));
+  EXPECT_NO_THROW(CheckStlHeader("solid x\nendsolid x\n", "ascii.stl"));
   // The project's own PLY passes.
   SavePly(testing::Tube(3.25, -1, 7.5, 12, 3), dir.Path("tube.ply"));
   EXPECT_NO_THROW(CheckPlyHeader(ReadFile(dir.Path("tube.ply")), "tube.ply"));
