@@ -27,4 +27,20 @@ torch::Tensor GeometryConsistencyLoss(const WarpResult& warp, const torch::Tenso
   return MaskedMean(difference, Weights(warp, mask));
 }
 
+torch::Tensor GeneratedViewConsistencyLoss(const torch::Tensor& x_hat_prev, const torch::Tensor& x_hat_cur,
+                                           const torch::Tensor& prev_depth_mm, const torch::Tensor& cur_depth_mm,
+                                           const torch::Tensor& prev_from_cur, const torch::Tensor& K) {
+  const WarpResult warp =
+      InverseWarp(x_hat_prev, cur_depth_mm, prev_from_cur, K, {}, (prev_depth_mm > 0).to(x_hat_prev.dtype()));
+  return ViewConsistencyLoss(warp, x_hat_cur);
+}
+
+RealPairLosses RealPairConsistencyLosses(const torch::Tensor& x_prev, const torch::Tensor& x_cur,
+                                         const torch::Tensor& prev_depth_mm, const torch::Tensor& cur_depth_mm,
+                                         const torch::Tensor& prev_from_cur, const torch::Tensor& K,
+                                         const torch::Tensor& mask) {
+  const WarpResult warp = InverseWarp(x_prev, cur_depth_mm, prev_from_cur, K, prev_depth_mm, mask);
+  return {ViewConsistencyLoss(warp, x_cur, mask), GeometryConsistencyLoss(warp, mask)};
+}
+
 }  // namespace ddvnb

@@ -9,7 +9,7 @@ torch::Tensor IntrinsicsTensor(double fx, double fy, double cx, double cy) {
 
 WarpResult InverseWarp(const torch::Tensor& source, const torch::Tensor& target_depth,
                        const torch::Tensor& source_from_target, const torch::Tensor& K,
-                       const torch::Tensor& source_depth) {
+                       const torch::Tensor& source_depth, const torch::Tensor& source_mask) {
   TORCH_CHECK(source.dim() == 4 && target_depth.dim() == 4 && target_depth.size(1) == 1, "warp: bad shapes ",
               source.sizes(), " ", target_depth.sizes());
   TORCH_CHECK(source.size(0) == target_depth.size(0) && source.size(2) == target_depth.size(2) &&
@@ -55,6 +55,8 @@ WarpResult InverseWarp(const torch::Tensor& source, const torch::Tensor& target_
     // Where the source has no surface, the comparison means nothing.
     result.valid = result.valid * (result.sampled_source_depth > 0).to(options.dtype());
   }
+  if (source_mask.defined())  // bilinear weights sum to 1: below it, a sampled neighbour lies outside the mask
+    result.valid = result.valid * (sample(source_mask.to(options.dtype())) > 1 - 1e-3).to(options.dtype());
   return result;
 }
 

@@ -15,10 +15,12 @@ struct WarpResult {
 };
 
 // source (N,C,H,W); target_depth (N,1,H,W) in mm, 0 = invalid; source_from_target (N,4,4); K (3,3) or (N,3,3)
-// at this resolution; source_depth (N,1,H,W) mm, optional (for geometry consistency).
+// at this resolution; source_depth (N,1,H,W) mm, optional (for geometry consistency); source_mask (N,1,H,W), 1
+// where the source sees tissue, optional: warped alike, a pixel stays valid only where all of the source pixels it
+// samples are inside it.
 WarpResult InverseWarp(const torch::Tensor& source, const torch::Tensor& target_depth,
                        const torch::Tensor& source_from_target, const torch::Tensor& K,
-                       const torch::Tensor& source_depth = {});
+                       const torch::Tensor& source_depth = {}, const torch::Tensor& source_mask = {});
 
 // A (3,3) double K as a tensor.
 torch::Tensor IntrinsicsTensor(double fx, double fy, double cx, double cy);

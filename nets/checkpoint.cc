@@ -134,36 +134,66 @@ void LoadArchive(torch::serialize::InputArchive& archive, const std::string& pat
   }
 }
 
-void SaveNet(torch::nn::Module& net, const std::string& architecture, const std::string& path) {
-  torch::serialize::OutputArchive archive;
+namespace {
+
+// A net's weights and the architecture they fit, in `archive`.
+void PutNet(torch::serialize::OutputArchive& archive, torch::nn::Module& net, const std::string& architecture) {
   net.save(archive);
   archive.write(kArchitectureKey, c10::IValue(architecture));
+}
+
+std::string RecordedArchitecture(torch::serialize::InputArchive& archive, const std::string& where) {
+  c10::IValue value;
+  if (!archive.try_read(kArchitectureKey, value) || !value.isString())
+    throw Error(Cat(where, ": checkpoint records no architecture (not written by ddvnb?)"));
+  return value.toStringRef();
+}
+
+void TakeNet(torch::serialize::InputArchive& archive, torch::nn::Module& net, const std::string& architecture,
+             const std::string& where) {
+  const std::string recorded = RecordedArchitecture(archive, where);
+  if (recorded != architecture) throw Error(Cat(where, ": checkpoint is a ", recorded, ", expected a ", architecture));
+  try {
+    net.load(archive);
+  } catch (const c10::Error& e) {
+    throw Error(Cat(where, ": checkpoint does not fit ", architecture, " (",
+                    std::string(e.what_without_backtrace()).substr(0, 120), ")"));
+  }
+}
+
+}  // namespace
+
+void SaveNet(torch::nn::Module& net, const std::string& architecture, const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  PutNet(archive, net, architecture);
   SaveArchive(archive, path);
 }
 
 std::string CheckpointArchitecture(const std::string& path) {
   torch::serialize::InputArchive archive;
   LoadArchive(archive, path);
-  c10::IValue value;
-  if (!archive.try_read(kArchitectureKey, value) || !value.isString())
-    throw Error(Cat(path, ": checkpoint records no architecture (not written by ddvnb?)"));
-  return value.toStringRef();
+  return RecordedArchitecture(archive, path);
 }
 
 void LoadNet(torch::nn::Module& net, const std::string& architecture, const std::string& path) {
   torch::serialize::InputArchive archive;
   LoadArchive(archive, path);
-  c10::IValue value;
-  if (!archive.try_read(kArchitectureKey, value) || !value.isString())
-    throw Error(Cat(path, ": checkpoint records no architecture (not written by ddvnb?)"));
-  if (value.toStringRef() != architecture)
-    throw Error(Cat(path, ": checkpoint is a ", value.toStringRef(), ", expected a ", architecture));
-  try {
-    net.load(archive);
-  } catch (const c10::Error& e) {
-    throw Error(Cat(path, ": checkpoint does not fit ", architecture, " (",
-                    std::string(e.what_without_backtrace()).substr(0, 120), ")"));
-  }
+  TakeNet(archive, net, architecture, path);
+}
+
+void WriteNet(torch::serialize::OutputArchive& archive, const std::string& key, torch::nn::Module& net,
+              const std::string& architecture) {
+  torch::serialize::OutputArchive sub;
+  PutNet(sub, net, architecture);
+  archive.write(key, sub);
+}
+
+bool ReadNet(torch::serialize::InputArchive& archive, const std::string& key, torch::nn::Module& net,
+             const std::string& architecture, const std::string& path) {
+  torch::serialize::InputArchive sub;
+  if (!archive.try_read(key, sub)) return false;
+  TakeNet(sub, net, architecture, Cat(path, " (", key, ")"));
+  return true;
 }
 
 }  // namespace ddvnb

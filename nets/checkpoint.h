@@ -13,6 +13,14 @@ void LoadNet(torch::nn::Module& net, const std::string& architecture, const std:
 // The architecture recorded in a checkpoint.
 std::string CheckpointArchitecture(const std::string& path);
 
+// A net inside a larger archive under `key`, with its architecture: a trainer's checkpoint.pt holds its nets so
+// that one file, written by one rename, is the whole state a resume starts from (nets written one file after
+// another could be of epoch e + 1 beside an optimiser of epoch e). ReadNet returns false when `key` is absent.
+void WriteNet(torch::serialize::OutputArchive& archive, const std::string& key, torch::nn::Module& net,
+              const std::string& architecture);
+bool ReadNet(torch::serialize::InputArchive& archive, const std::string& key, torch::nn::Module& net,
+             const std::string& architecture, const std::string& path);
+
 // Throws Error naming the path unless `bytes` are a zip archive (LibTorch's format) whose every record is whole and
 // matches the CRC-32 the archive recorded when it was written. LoadArchive checks every checkpoint so.
 void VerifyArchiveChecksums(const std::string& bytes, const std::string& path);

@@ -30,6 +30,7 @@
 #include "nets/trained_models.h"
 #include "nets/weight_average.h"
 #include "train/depth_sequences.h"
+#include "train/frame_pairs.h"
 #include "train/frame_sequences.h"
 #include "train/training_data.h"
 #include "train/training_log.h"
@@ -187,10 +188,6 @@ void LoadPool(ImagePool& pool, const std::string& key, torch::serialize::InputAr
   pool.Load(sub);
 }
 
-struct RealPair {
-  int sequence, previous, current;  // frames t - n and t
-};
-
 // Held-out frames with their true depth (mm, at the profile's size).
 struct ValidationSet {
   std::vector<cv::Mat3b> frames;
@@ -239,7 +236,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   PoseNet pose_net{nullptr};
   if (w.NeedsPoseNet()) {
     if (request.pose_net_dir.empty())
-      throw Error(Cat(config.source(), ": losses.tau1/tau2/eta > 0 need a trained pose net (--pose-net DIR)"));
+      throw Error(Cat(config.source(), ": losses.tau2/eta > 0 need a trained pose net (--pose-net DIR)"));
     pose_net = LoadTrainedPoseNet(request.pose_net_dir, options.image_size, options.z_max_mm);
     pose_net->to(device);
     pose_net->eval();
@@ -249,13 +246,15 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   const std::vector<DepthSequence> virtual_depth = LoadDepthSequences(request.virtual_root, options.image_size);
   const ValidationSet validation =
       LoadValidation(request.validation_root, options.image_size, options.validation_frames, request.threads);
-  std::vector<int64_t> virtual_offsets = {0};
+  std::vector<int64_t> virtual_offsets = {0}, real_offsets = {0};
   for (const DepthSequence& s : virtual_depth) virtual_offsets.push_back(virtual_offsets.back() + s.depth.size());
-  int64_t real_frames = 0;
+  for (const FrameSequence& s : real) real_offsets.push_back(real_offsets.back() + s.frames.size());
+  const int64_t real_frames = real_offsets.back();
+  for (const auto& [offsets, root] : {std::pair{&real_offsets, request.real_root}, {&virtual_offsets, request.virtual_root}})
+    if (!HasFramePairs(*offsets)) throw Error(Cat(root, ": no sequence of two frames or more (training draws pairs)"));
   // Per real sequence, once: its intrinsics and scope mask (1 inside) as the losses take them.
   std::vector<torch::Tensor> real_intrinsics, real_masks;
   for (const FrameSequence& s : real) {
-    real_frames += static_cast<int64_t>(s.frames.size());
     real_intrinsics.push_back(IntrinsicsTensor(s.camera.fx, s.camera.fy, s.camera.cx, s.camera.cy));
     real_masks.push_back(s.mask.empty() ? torch::ones({1, options.image_size, options.image_size})
                                         : DepthToTensor({cv::Mat1f(s.mask) / 255.0f})[0]);
@@ -305,9 +304,14 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   int first_epoch = 0;
   double best_rmse_mm = std::numeric_limits<double>::infinity();  // of g_depth_best.pt
   if (request.resume) {
-    for (const CheckpointedNet& n : nets) LoadNet(*n.net, n.architecture, (out / n.file).string());
     torch::serialize::InputArchive archive, g_archive, d_archive;
     LoadArchive(archive, checkpoint_path);
+    for (const CheckpointedNet& n : nets)
+      if (!ReadNet(archive, "net/" + n.file, *n.net, n.architecture, checkpoint_path)) {
+        LogWarning(Cat(checkpoint_path, ": holds no ", n.file, " (a run from before checkpoints held their nets); ",
+                       "resuming from ", n.file));
+        LoadNet(*n.net, n.architecture, (out / n.file).string());
+      }
     archive.read("g_optimizer", g_archive);
     archive.read("d_optimizer", d_archive);
     g_adam.load(g_archive);
@@ -330,26 +334,17 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   const double z_max = options.z_max_mm;
   for (int epoch = first_epoch; epoch < options.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
-    const bool consistency = epoch >= w.warmup_epochs && w.NeedsPoseNet();
-    // The epoch's draws come from (seed, epoch): a resumed run makes the same ones.
+    const bool warmed_up = epoch >= w.warmup_epochs;
+    const bool generated_consistency = warmed_up && w.tau1 > 0;         // true depth and poses: no pose net
+    const bool consistency = warmed_up && w.NeedsPoseNet();             // the real pair's terms
+    // The epoch's draws come from (seed, epoch): a resumed run makes the same ones. A real pair and a virtual
+    // pair (t - n, t) each, n in [1, max_frame_gap].
     std::mt19937_64 rng(uint64_t(options.seed) * 1000003 + uint64_t(epoch));
     const int64_t pair_count = options.pairs_per_epoch > 0 ? options.pairs_per_epoch : real_frames;
-    std::vector<RealPair> pairs;
-    std::vector<std::pair<int, int>> virtual_draws;
-    std::uniform_int_distribution<int64_t> pick_real(0, real_frames - 1), pick_virtual(0, virtual_offsets.back() - 1);
+    std::vector<FramePair> pairs, virtual_pairs;
     while (static_cast<int64_t>(pairs.size()) < pair_count) {
-      // A frame uniformly over all real frames, then n in [1, g] back within its sequence.
-      int64_t index = pick_real(rng);
-      int s = 0;
-      while (index >= static_cast<int64_t>(real[s].frames.size())) index -= real[s++].frames.size();
-      const int n = std::uniform_int_distribution<int>(1, options.max_frame_gap)(rng);
-      const int current = std::max(int(index), std::min(n, int(real[s].frames.size()) - 1));
-      pairs.push_back({s, current - std::min(n, current), current});
-      for (int k = 0; k < 2; ++k) {
-        int64_t v = pick_virtual(rng);
-        const int vs = int(std::upper_bound(virtual_offsets.begin(), virtual_offsets.end(), v) - virtual_offsets.begin()) - 1;
-        virtual_draws.push_back({vs, int(v - virtual_offsets[vs])});
-      }
+      pairs.push_back(DrawFramePair(real_offsets, options.max_frame_gap, rng));
+      virtual_pairs.push_back(DrawFramePair(virtual_offsets, options.max_frame_gap, rng));
     }
     // CycleGAN's schedule: constant, then linearly towards 0 over the last decay_epochs.
     const double lr = options.lr * (1 - std::max(0, epoch + 1 - (options.epochs - options.decay_epochs)) /
@@ -357,7 +352,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     for (torch::optim::Adam* adam : {&g_adam, &d_adam})
       static_cast<torch::optim::AdamOptions&>(adam->param_groups()[0].options()).lr(lr);
     for (const CheckpointedNet& n : nets) n.net->train();
-    const bool warm_up = w.NeedsPoseNet() && !consistency;
+    const bool warm_up = !warmed_up && (w.tau1 > 0 || w.NeedsPoseNet());
     ProgressBar bar(Cat("depth epoch ", epoch + 1, "/", options.epochs, warm_up ? " (warm-up)" : ""), pair_count,
                     "pair");
     DepthEpochReport report;
@@ -366,22 +361,20 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       const int64_t end = std::min<int64_t>(pair_count, begin + options.batch_size);
       const int b = int(end - begin);
       std::vector<cv::Mat3b> frames(2 * b);
-      std::vector<cv::Mat1f> virtual_maps(2 * b);
       std::vector<torch::Tensor> intrinsics, masks;
       for (int i = 0; i < b; ++i) {
-        const RealPair& p = pairs[begin + i];
+        const FramePair& p = pairs[begin + i];
         const FrameSequence& s = real[p.sequence];
         frames[i] = s.frames[p.previous];
         frames[b + i] = s.frames[p.current];
         intrinsics.push_back(real_intrinsics[p.sequence]);
         masks.push_back(real_masks[p.sequence]);
       }
-      for (int i = 0; i < 2 * b; ++i) {
-        const auto& [vs, vf] = virtual_draws[2 * begin + i];
-        virtual_maps[i] = virtual_depth[vs].depth[vf];
-      }
-      const torch::Tensor x = FramesToTensor(frames).to(device);                         // (2b,3,S,S) prev | cur
-      const torch::Tensor z = NormalizeDepth(DepthToTensor(virtual_maps), z_max).to(device);  // (2b,1,S,S)
+      const VirtualPairBatch virtual_batch = MakeVirtualPairBatch(
+          virtual_depth, std::vector<FramePair>(virtual_pairs.begin() + begin, virtual_pairs.begin() + end));
+      const torch::Tensor x = FramesToTensor(frames).to(device);                     // (2b,3,S,S) prev | cur
+      const torch::Tensor virtual_mm = virtual_batch.depth_mm.to(device);           // (2b,1,S,S) prev | cur
+      const torch::Tensor z = NormalizeTrueDepth(virtual_mm, z_max);
       const torch::Tensor K = torch::stack(intrinsics).to(torch::kFloat32).to(device);
       const torch::Tensor mask = torch::stack(masks).to(device);
 
@@ -394,6 +387,13 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       const torch::Tensor identity =
           L1Loss(g_depth->forward(DepthAsImage(z)), z) + L1Loss(g_image->forward(ImageAsDepth(x)), x);
       torch::Tensor generator = w.delta * adversarial + w.beta * cycle + w.gamma * identity;
+      if (generated_consistency) {
+        const torch::Tensor rec_xhat = GeneratedViewConsistencyLoss(
+            x_hat.slice(0, 0, b), x_hat.slice(0, b), virtual_mm.slice(0, 0, b), virtual_mm.slice(0, b),
+            virtual_batch.prev_from_cur.to(device), virtual_batch.K.to(device));
+        generator = generator + w.tau1 * rec_xhat;
+        report.rec_xhat += rec_xhat.item<double>();
+      }
       if (consistency) {
         const torch::Tensor z_prev = z_hat.slice(0, 0, b), z_cur = z_hat.slice(0, b);
         // P^ = PoseNet(z_(t-n), z_t) = (t-n)_from_t: the source_from_target of the inverse warp.
@@ -405,16 +405,12 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
           pose = pose_net->forward(z_prev.detach(), z_cur.detach());
         }
         const torch::Tensor prev_from_cur = PoseVectorToMatrix(pose);
-        const torch::Tensor prev_mm = DenormalizeDepth(z_prev, z_max), cur_mm = DenormalizeDepth(z_cur, z_max);
-        const WarpResult real_warp = InverseWarp(x.slice(0, 0, b), cur_mm, prev_from_cur, K, prev_mm);
-        const WarpResult generated_warp = InverseWarp(x_cycle.slice(0, 0, b), cur_mm, prev_from_cur, K);
-        const torch::Tensor rec_x = ViewConsistencyLoss(real_warp, x.slice(0, b), mask);
-        const torch::Tensor rec_xhat = ViewConsistencyLoss(generated_warp, x_cycle.slice(0, b), mask);
-        const torch::Tensor gc = GeometryConsistencyLoss(real_warp, mask);
-        generator = generator + w.tau1 * rec_xhat + w.tau2 * rec_x + w.eta * gc;
-        report.rec_xhat += rec_xhat.item<double>();
-        report.rec_x += rec_x.item<double>();
-        report.gc += gc.item<double>();
+        const RealPairLosses real_losses =
+            RealPairConsistencyLosses(x.slice(0, 0, b), x.slice(0, b), DenormalizeDepth(z_prev, z_max),
+                                      DenormalizeDepth(z_cur, z_max), prev_from_cur, K, mask);
+        generator = generator + w.tau2 * real_losses.rec_x + w.eta * real_losses.gc;
+        report.rec_x += real_losses.rec_x.item<double>();
+        report.gc += real_losses.gc.item<double>();
       }
       g_adam.zero_grad();
       generator.backward();
@@ -490,7 +486,8 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
                                 : Cat("G ", report.generator));
     summary.epochs.push_back(report);
 
-    // Checkpoint: the nets (g_depth as the tracker loads it), then optimisers, pools and counters; the log last.
+    // The nets for their users (g_depth as the tracker loads it); then the checkpoint, which holds them again with
+    // the optimisers, pools and counters: one file, the whole state a resume starts from. The log last.
     for (const CheckpointedNet& n : nets) SaveNet(*n.net, n.architecture, (out / n.file).string());
     // GAN training wanders from epoch to epoch: keep the G_depth that scored best on the held-out set too.
     if (report.validated && report.validation.rmse_mean_mm < best_rmse_mm) {
@@ -504,6 +501,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       SaveNet(*g_depth_shipped, options.g_depth.Describe(), (out / "epochs" / name).string());
     }
     torch::serialize::OutputArchive archive, g_archive, d_archive;
+    for (const CheckpointedNet& n : nets) WriteNet(archive, "net/" + n.file, *n.net, n.architecture);
     g_adam.save(g_archive);
     d_adam.save(d_archive);
     archive.write("g_optimizer", g_archive);

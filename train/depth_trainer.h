@@ -23,7 +23,8 @@ struct DepthLossWeights {
   double tau1 = 0.3, tau2 = 5, eta = 5;    // L_rec_xhat, L_rec_x, L_gc after the warm-up
   int warmup_epochs = 10;                  // tau1 = tau2 = eta = 0 before
   bool pose_gradients = false;             // false: P^ detached; the pose net is frozen either way
-  bool NeedsPoseNet() const { return tau1 > 0 || tau2 > 0 || eta > 0; }
+  // L_rec_x^ warps virtual pairs with their true poses; only the real pair's terms need the ego-motion net.
+  bool NeedsPoseNet() const { return tau2 > 0 || eta > 0; }
 };
 
 struct DepthTrainOptions {

@@ -84,9 +84,10 @@ struct Pair {
   int sequence, a, b;
 };
 
-// A batch of pairs as normalised depth tensors and 6-vector targets a_from_b.
+// A batch of pairs as normalised depth tensors and 6-vector targets a_from_b. True depth's misses (0) are z_max;
+// a depth net's estimate is taken as it is (its 0 mm is the nearest wall it can say).
 void MakeBatch(const std::vector<DepthSequence>& sequences, const std::vector<Pair>& pairs, size_t begin, size_t end,
-               double z_max_mm, torch::Device device, torch::Tensor* depth_a, torch::Tensor* depth_b,
+               double z_max_mm, bool true_depth, torch::Device device, torch::Tensor* depth_a, torch::Tensor* depth_b,
                torch::Tensor* target) {
   const int n = static_cast<int>(end - begin);
   std::vector<cv::Mat1f> maps_a, maps_b;
@@ -100,8 +101,11 @@ void MakeBatch(const std::vector<DepthSequence>& sequences, const std::vector<Pa
     for (int k = 0; k < 6; ++k) t[i][k] = v[k];
   }
   const torch::Tensor a = DepthToTensor(maps_a), b = DepthToTensor(maps_b);
-  *depth_a = NormalizeDepth(a, z_max_mm).to(device);
-  *depth_b = NormalizeDepth(b, z_max_mm).to(device);
+  const auto normalize = [&](const torch::Tensor& d) {
+    return true_depth ? NormalizeTrueDepth(d, z_max_mm) : NormalizeDepth(d, z_max_mm);
+  };
+  *depth_a = normalize(a).to(device);
+  *depth_b = normalize(b).to(device);
   *target = t.to(torch::kFloat32).to(device);
 }
 
@@ -194,7 +198,12 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
   if (resume) {
     torch::serialize::InputArchive archive;
     LoadArchive(archive, checkpoint_path);
-    LoadNet(*net, options.net.Describe(), (fs::path(out_dir) / "pose_net.pt").string());
+    // The checkpoint holds the net of its epoch; a run from before that loads pose_net.pt.
+    if (!ReadNet(archive, "net/pose_net.pt", *net, options.net.Describe(), checkpoint_path)) {
+      LogWarning(Cat(checkpoint_path, ": holds no pose_net.pt (a run from before checkpoints held their net); ",
+                     "resuming from pose_net.pt"));
+      LoadNet(*net, options.net.Describe(), (fs::path(out_dir) / "pose_net.pt").string());
+    }
     torch::serialize::InputArchive optimizer_archive;
     archive.read("optimizer", optimizer_archive);
     adam.load(optimizer_archive);
@@ -233,7 +242,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
     for (size_t begin = 0; begin < pairs.size(); begin += options.batch_size) {
       const size_t end = std::min(pairs.size(), begin + options.batch_size);
       torch::Tensor a, b, target;
-      MakeBatch(sequences, pairs, begin, end, options.z_max_mm, device, &a, &b, &target);
+      MakeBatch(sequences, pairs, begin, end, options.z_max_mm, !estimated, device, &a, &b, &target);
       adam.zero_grad();
       const torch::Tensor loss = PoseLoss(net->forward(a, b), target, options.rotation_weight);
       loss.backward();
@@ -254,7 +263,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
       for (size_t begin = 0; begin < validation.size(); begin += 16) {
         const size_t end = std::min(validation.size(), begin + 16);
         torch::Tensor a, b, target;
-        MakeBatch(sequences, validation, begin, end, options.z_max_mm, device, &a, &b, &target);
+        MakeBatch(sequences, validation, begin, end, options.z_max_mm, !estimated, device, &a, &b, &target);
         const torch::Tensor predicted = net->forward(a, b).to(torch::kCPU).to(torch::kFloat64);
         const torch::Tensor truth = target.to(torch::kCPU).to(torch::kFloat64);
         for (int64_t i = 0; i < predicted.size(0); ++i) {
@@ -276,6 +285,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
     // Checkpoint: the net (as the tracker loads it), then optimiser and counters; the log last.
     SaveNet(*net, options.net.Describe(), (fs::path(out_dir) / "pose_net.pt").string());
     torch::serialize::OutputArchive archive, optimizer_archive;
+    WriteNet(archive, "net/pose_net.pt", *net, options.net.Describe());
     adam.save(optimizer_archive);
     archive.write("optimizer", optimizer_archive);
     archive.write("epoch_step", torch::tensor({int64_t(epoch + 1), step}));

@@ -13,5 +13,6 @@ train:
   lr: 1.0e-5
   batch_size: 8
   seed: 1
-  max_frame_gap: 10
+  max_frame_gap: 10        # the paper draws n in [-5, 5]; its loop (track.yaml, m = 10 at 30 fps) asks for pairs up to
+                           # 10 frames apart, which a net trained on 5 never saw: kept at 10, as in the lite profile
   rotation_weight: 100

@@ -31,35 +31,34 @@ torch::Tensor Motion() {
   return PoseVectorToMatrix(torch::tensor({{0.5f, -0.2f, 1.0f, 0.01f, 0.02f, -0.01f}}));
 }
 
-TEST(LossGradients, ViewConsistencyOfRealFramesTrainsGDepth) {
+// The real pair's terms as the trainer runs them (RealPairConsistencyLosses), inside a round scope mask.
+TEST(LossGradients, ViewAndGeometryConsistencyOfRealFramesTrainGDepth) {
   torch::manual_seed(5);
-  ResnetGenerator g_depth(ResnetGeneratorOptions{3, 1, 4, 1});
   const torch::Tensor frames = torch::rand({2, 3, 32, 32}) * 2 - 1;
-  const torch::Tensor depth_mm = DenormalizeDepth(g_depth->forward(frames), kZMax);  // (2,1,H,W)
-  const WarpResult warp = InverseWarp(frames.slice(0, 0, 1), depth_mm.slice(0, 1, 2), Motion(), K());
-  ViewConsistencyLoss(warp, frames.slice(0, 1, 2)).backward();
-  EXPECT_TRUE(FiniteNonZeroGradients(*g_depth));
+  const torch::Tensor v = torch::arange(32).view({32, 1}).expand({32, 32}), u = v.t();
+  const torch::Tensor mask = (((u - 15.5).pow(2) + (v - 15.5).pow(2)) < 14.0 * 14.0).to(torch::kFloat32).view({1, 1, 32, 32});
+  for (const bool geometry : {false, true}) {
+    ResnetGenerator g_depth(ResnetGeneratorOptions{3, 1, 4, 1});
+    const torch::Tensor depth_mm = DenormalizeDepth(g_depth->forward(frames), kZMax);  // (2,1,H,W)
+    const RealPairLosses losses = RealPairConsistencyLosses(frames.slice(0, 0, 1), frames.slice(0, 1, 2),
+                                                            depth_mm.slice(0, 0, 1), depth_mm.slice(0, 1, 2),
+                                                            Motion(), K(), mask);
+    (geometry ? losses.gc : losses.rec_x).backward();
+    EXPECT_TRUE(FiniteNonZeroGradients(*g_depth)) << (geometry ? "L_gc" : "L_rec_x");
+  }
 }
 
+// L_rec_x^ as the trainer runs it (GeneratedViewConsistencyLoss): G_image's frames of a virtual pair, warped with
+// the true depth, train G_image.
 TEST(LossGradients, ViewConsistencyOfGeneratedFramesTrainsGImage) {
   torch::manual_seed(6);
   ResnetGenerator g_image(ResnetGeneratorOptions{1, 3, 4, 1});
-  const torch::Tensor depth = torch::rand({2, 1, 32, 32}) * 0.5 - 0.5;
-  const torch::Tensor generated = g_image->forward(depth);
-  const WarpResult warp =
-      InverseWarp(generated.slice(0, 0, 1), DenormalizeDepth(depth.slice(0, 1, 2), kZMax), Motion(), K());
-  ViewConsistencyLoss(warp, generated.slice(0, 1, 2)).backward();
+  const torch::Tensor true_mm = torch::rand({2, 1, 32, 32}) * 25 + 25;
+  const torch::Tensor generated = g_image->forward(NormalizeTrueDepth(true_mm, kZMax));
+  GeneratedViewConsistencyLoss(generated.slice(0, 0, 1), generated.slice(0, 1, 2), true_mm.slice(0, 0, 1),
+                               true_mm.slice(0, 1, 2), Motion(), K())
+      .backward();
   EXPECT_TRUE(FiniteNonZeroGradients(*g_image));
-}
-
-TEST(LossGradients, GeometryConsistencyTrainsGDepth) {
-  torch::manual_seed(7);
-  ResnetGenerator g_depth(ResnetGeneratorOptions{3, 1, 4, 1});
-  const torch::Tensor depth_mm = DenormalizeDepth(g_depth->forward(torch::rand({2, 3, 32, 32}) * 2 - 1), kZMax);
-  const WarpResult warp = InverseWarp(torch::zeros({1, 1, 32, 32}), depth_mm.slice(0, 1, 2), Motion(), K(),
-                                      depth_mm.slice(0, 0, 1));
-  GeometryConsistencyLoss(warp).backward();
-  EXPECT_TRUE(FiniteNonZeroGradients(*g_depth));
 }
 
 TEST(LossGradients, AdversarialCycleAndIdentity) {

@@ -66,6 +66,25 @@ TEST(InverseWarp, RotationFollowsTheHomography) {
   EXPECT_GT(checked, 40);
 }
 
+// The source's scope mask is warped with it: a target pixel counts only where every source pixel it samples is
+// inside. A 3-pixel shift samples the source at u + 3 exactly; half a pixel more makes the sampling straddle two.
+TEST(InverseWarp, TheSourceMaskIsCarriedAlong) {
+  const double z = 40;
+  torch::Tensor source_mask = torch::ones({1, 1, kH, kW}, torch::kFloat64);
+  source_mask.slice(3, 0, 10).zero_();  // the source sees nothing left of column 10
+  const torch::Tensor depth = torch::full({1, 1, kH, kW}, z, torch::kFloat64);
+  const torch::Tensor image = torch::rand({1, 1, kH, kW}, torch::kFloat64);
+  const WarpResult whole = InverseWarp(image, depth, Pose(3 * z / kFx, 0, 0, 0, 0, 0), K(), {}, source_mask);
+  for (int u = 0; u < kW; ++u)  // valid for 10 <= u + 3 <= kW - 1
+    EXPECT_EQ(whole.valid[0][0][5][u].item<double>(), u >= 7 && u <= kW - 4 ? 1.0 : 0.0) << "column " << u;
+  const WarpResult straddling = InverseWarp(image, depth, Pose(2.5 * z / kFx, 0, 0, 0, 0, 0), K(), {}, source_mask);
+  for (int u = 0; u < kW; ++u)  // u + 2.5 samples columns u + 2 and u + 3: both inside from u = 8
+    EXPECT_EQ(straddling.valid[0][0][5][u].item<double>(), u >= 8 && u + 2.5 <= kW - 1 ? 1.0 : 0.0) << "column " << u;
+  // Without a mask nothing changes.
+  const WarpResult unmasked = InverseWarp(image, depth, Pose(3 * z / kFx, 0, 0, 0, 0, 0), K());
+  EXPECT_EQ(unmasked.valid.sum().item<double>(), kH * (kW - 3));
+}
+
 TEST(InverseWarp, InvalidTargetDepthAndPointsBehindAreMasked) {
   torch::Tensor depth = torch::full({1, 1, kH, kW}, 10.0, torch::kFloat64);
   depth[0][0][5][6] = 0;

@@ -1,5 +1,5 @@
 ddvnb_add_tests(ddvnb_train_tests
-  SOURCES depth_sequences_test.cc depth_trainer_test.cc pose_overfit_test.cc pose_trainer_test.cc training_data_test.cc
+  SOURCES depth_sequences_test.cc depth_trainer_test.cc frame_pairs_test.cc pose_overfit_test.cc pose_trainer_test.cc training_data_test.cc
           training_log_test.cc
   LIBS ddvnb_train ddvnb_sim)
 ddvnb_use_torch(ddvnb_train_tests)

@@ -23,11 +23,12 @@ using testing::SameParameters;
 using testing::TempDir;
 using testing::TinyDataset;
 
-// The lite depth profile at 64x64 with few pairs an epoch.
-ConfigReader DepthConfig(const std::string& profile, std::vector<std::string> overrides) {
-  for (const char* o : {"image_size=64", "train.pairs_per_epoch=6", "train.validation_frames=4", "train.decay_epochs=0"})
-    overrides.push_back(o);
-  return ProfileConfig(profile, overrides);
+// The lite depth profile at 64x64 with few pairs an epoch (a test's own overrides come after, and win).
+ConfigReader DepthConfig(const std::string& profile, const std::vector<std::string>& overrides) {
+  std::vector<std::string> all = {"image_size=64", "train.pairs_per_epoch=6", "train.validation_frames=4",
+                                  "train.decay_epochs=0"};
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  return ProfileConfig(profile, all);
 }
 
 // A pose net of the same (64x64) profile, briefly trained.
@@ -57,7 +58,9 @@ class DepthTrainerTest : public ::testing::Test {
 
 TEST_F(DepthTrainerTest, StepsLowerTheGeneratorLosses) {
   const DepthTrainSummary summary = TrainDepthNet(
-      DepthConfig("lite/depth.yaml", {"train.epochs=4", "losses.warmup_epochs=1", "train.keep_epoch_weights=true"}),
+      // 24 pairs an epoch: the epoch means of the consistency terms are of a few pairs each, and 6 drew them noisily.
+      DepthConfig("lite/depth.yaml", {"train.epochs=4", "losses.warmup_epochs=1", "train.keep_epoch_weights=true",
+                                      "train.pairs_per_epoch=24"}),
       Request("out"));
   ASSERT_EQ(summary.epochs.size(), 4u);
   const DepthEpochReport &first = summary.epochs[0], &second = summary.epochs[1], &last = summary.epochs[3];

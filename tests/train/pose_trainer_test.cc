@@ -57,6 +57,28 @@ TEST(PoseTrainer, ResumeGivesTheSameNextStep) {
                         "straight", "holds a training", "--resume");
 }
 
+// A run killed after it wrote epoch 2's pose_net.pt but before epoch 2's checkpoint.pt: the resume starts from
+// the checkpoint's own net of epoch 1, not from the newer file beside it (with epoch 1's optimiser), and ends
+// where a run never killed ends.
+TEST(PoseTrainer, AResumeStartsFromTheCheckpointsOwnNet) {
+  testing::TempDir dir;
+  const std::string data = TinyDataset(dir, 12, 2);
+  const auto with = [](const std::string& epochs) {
+    return PoseConfig({epochs, "image_size=64", "train.pairs_per_epoch=8", "train.batch_size=4"});
+  };
+  TrainPoseNet(with("train.epochs=2"), Request(data, dir.Path("straight"), false));
+  TrainPoseNet(with("train.epochs=1"), Request(data, dir.Path("killed"), false));
+  const std::string epoch_one = ReadFile(dir.Path("killed/checkpoint.pt"));
+  TrainPoseNet(with("train.epochs=2"), Request(data, dir.Path("killed"), true));
+  WriteFileAtomically(dir.Path("killed/checkpoint.pt"), epoch_one);  // as if killed before this write
+  TrainPoseNet(with("train.epochs=2"), Request(data, dir.Path("killed"), true));
+  const PoseTrainOptions options = ReadPoseTrainOptions(with("train.epochs=2"));
+  PoseNet a(options.net), b(options.net);
+  LoadNet(*a, options.net.Describe(), dir.Path("straight/pose_net.pt"));
+  LoadNet(*b, options.net.Describe(), dir.Path("killed/pose_net.pt"));
+  EXPECT_TRUE(SameParameters(*a, *b));
+}
+
 TEST(PoseTrainer, OneSequenceHasNoValidationRatherThanAZeroError) {
   testing::TempDir dir;
   const std::string data = TinyDataset(dir, 12, 1);
