@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
     request.timestamps = timestamps;
     request.fps = fps;
     const ddvnb::TrackOutcome outcome = ddvnb::RunTrackJob(request);
-    std::cout << outcome.summary.BriefReport() << "\nwrote " << track_out << ", " << outcome.csv_path << ", "
+    std::cout << outcome.summary.BriefReport() << "\n" << outcome.EndToEndReport() << "\nwrote " << track_out << ", " << outcome.csv_path << ", "
               << outcome.plot_path << ", " << outcome.mosaic_path << "\n";
   });
 

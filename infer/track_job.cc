@@ -1,6 +1,7 @@
 #include "infer/track_job.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -96,6 +97,12 @@ void CheckOutputsSpareInputs(const TrackRequest& request) {
 
 }  // namespace
 
+std::string TrackOutcome::EndToEndReport() const {
+  const size_t n = summary.frames.size();
+  return Cat("end to end: ", n, " frames in ", end_to_end_seconds, " s (",
+             end_to_end_seconds > 0 ? n / end_to_end_seconds : 0.0, " Hz)");
+}
+
 TrackOutcome RunTrackJob(const TrackRequest& request) {
   CheckOutputsSpareInputs(request);
   // --mode and --m are overrides like --set, so that OUT_config.yaml records what ran.
@@ -132,6 +139,12 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     throw Error(Cat("--models is needed with --depth-source ", request.depth_source, " --mode ", options.mode,
                     " --ego-motion-source ", ego_motion_source));
 
+  // The nets are loaded before the end-to-end clock starts: it times what a user waits for per video.
+  ResnetGenerator depth_net{nullptr};
+  if (request.depth_source != "gt") depth_net = LoadTrainedDepthNet(request.models_dir, image_size, z_max_mm);
+  PoseNet pose_net{nullptr};
+  if (needs_pose_net) pose_net = LoadTrainedPoseNet(request.models_dir, image_size, z_max_mm);
+  const auto decoding_started = std::chrono::steady_clock::now();
   std::unique_ptr<DepthSource> depth;
   if (request.depth_source == "gt") {
     if (request.gt_depth.empty()) throw Error("--depth-source gt needs --gt-depth DIR");
@@ -141,15 +154,12 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
       throw Error(Cat(request.frames, ": ", frames, " frames but ", request.gt_depth, " has ", depth->Frames(),
                       " depth maps"));
   } else {
-    depth = std::make_unique<NetworkDepthSource>(request.frames, camera,
-                                                 LoadTrainedDepthNet(request.models_dir, image_size, z_max_mm),
-                                                 image_size, z_max_mm, device);
+    depth = std::make_unique<NetworkDepthSource>(request.frames, camera, depth_net, image_size, z_max_mm, device);
   }
   std::unique_ptr<EgoMotionSource> ego;
   FlowEgoMotion* flow = nullptr;  // owned by `ego`, for its report
   if (needs_pose_net) {
-    ego = std::make_unique<PoseNetEgoMotion>(LoadTrainedPoseNet(request.models_dir, image_size, z_max_mm), z_max_mm,
-                                             device);
+    ego = std::make_unique<PoseNetEgoMotion>(pose_net, z_max_mm, device);
     if (ego_motion_source == "flow") {  // the pose net answers where the frames give too little texture
       const auto* network = dynamic_cast<const NetworkDepthSource*>(depth.get());
       auto flow_source = std::make_unique<FlowEgoMotion>(
@@ -191,6 +201,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   const cv::Mat1b mask = FramePreparer(camera, image_size).SquareMask();  // the scope mask at the depth maps' size
   TrackOutcome outcome;
   outcome.summary = Track(*depth, ego.get(), renderer, initial, options, mask, [&](int i) { bar.Update(i + 1); });
+  outcome.end_to_end_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - decoding_started).count();
   bar.Finish(outcome.summary.BriefReport());
   if (flow) LogInfo(flow->Stats().BriefReport());
 
@@ -206,7 +218,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   WriteTumTrajectory(request.out, estimate,
                      Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,
                          ", ego-motion ", options.mode == "r" ? "none" : ego_motion_source, "\n",
-                         outcome.summary.BriefReport()));
+                         outcome.summary.BriefReport(), "\n", outcome.EndToEndReport()));
   outcome.csv_path = OutputBeside(request.out, "_frames.csv");
   outcome.plot_path = OutputBeside(request.out, "_plot.png");
   WriteFileAtomically(outcome.csv_path, csv.str());

@@ -30,7 +30,12 @@ struct TrackRequest {
 
 struct TrackOutcome {
   TrackSummary summary;
+  // From the first frame's decoding to the last pose: decoding and preparing the frames included, which the
+  // tracker's own rate (summary) leaves out; the nets, the mesh and the outputs are not in it.
+  double end_to_end_seconds = 0;
   std::string csv_path, plot_path, mosaic_path;
+  // "end to end: N frames in S s (R Hz)", the line beside the summary's "tracker: ..." (scripts read both).
+  std::string EndToEndReport() const;
 };
 
 TrackOutcome RunTrackJob(const TrackRequest& request);

@@ -35,7 +35,14 @@ printf 'width: 64\nheight: 64\nfx: 26.1\nfy: 26.1\ncx: 31.5\ncy: 31.5\n' >"$work
 "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" --out "$work/seq" --rgb 2>/dev/null || fail "render"
 track=(track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
        --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth")
-"$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --out "$work/track.txt" >/dev/null 2>"$work/track.log" || fail "track"
+"$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --out "$work/track.txt" >"$work/track.out" 2>"$work/track.log" || fail "track"
+# The rate a user gets (decoding and preparing the frames included) beside the tracker's own, in the format
+# scripts read; the tracker's line stays the first with a rate in the trajectory's header.
+grep -Eq '^tracker: 12 frames in [0-9.e+-]+ s \([0-9.e+-]+ Hz\)' "$work/track.out" &&
+  grep -Eq '^end to end: 12 frames in [0-9.e+-]+ s \([0-9.e+-]+ Hz\)$' "$work/track.out" ||
+  fail "track's summary lines: $(cat "$work/track.out")"
+grep -m1 'Hz)' "$work/track.txt" | grep -q '^# tracker: ' || fail "the trajectory's first rate is not the tracker's"
+grep -q '^# end to end: 12 frames' "$work/track.txt" || fail "the trajectory does not record the end-to-end rate"
 # The poses beside the frames are the ground truth of a sequence simulated in this airway: summarised against.
 grep -q "against $work/seq/poses.txt" "$work/track.log" || fail "track did not summarise against the true poses: $(cat "$work/track.log")"
 # A mesh without the simulator's centreline beside it (a CT-derived one) cannot start at the trachea on its own.

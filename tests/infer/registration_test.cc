@@ -78,9 +78,16 @@ TEST(Registration, ReportsFailureHonestlyFromFarAway) {
   EXPECT_EQ(claimed_wrongly, 0);
 }
 
-TEST(Registration, NccOfTheTruePoseIsOne) {
+// RenderedNcc is a correlation: the truth scaled and shifted (a depth net's error of scale and offset) still
+// correlates 1 with the model at the true pose, and the model 2 mm to the side correlates less.
+TEST(Registration, RenderedNccIsBlindToScaleAndOffsetButNotToAMovedPose) {
   const testing::TrackingCase scene(10);
-  EXPECT_NEAR(RenderedNcc(scene.depth[3], scene.camera, scene.truth[3].world_from_cam, *scene.renderer, 150), 1.0, 1e-6);
+  const cv::Mat1f affine = ClampDepth(scene.depth[3], 150) * 0.7 + 4.0;  // within z_max: no clamp bends it
+  const Eigen::Isometry3d truth = scene.truth[3].world_from_cam;
+  EXPECT_NEAR(RenderedNcc(affine, scene.camera, truth, *scene.renderer, 150), 1.0, 1e-6);
+  Eigen::Isometry3d aside = truth;
+  aside.translation() += truth.linear() * Eigen::Vector3d(2, 0, 0);
+  EXPECT_LT(RenderedNcc(affine, scene.camera, aside, *scene.renderer, 150), 0.99);
 }
 
 TEST(Registration, BadInput) {

@@ -14,9 +14,12 @@ TEST(NetShapes, GeneratorsAtBothProfiles) {
   ResnetGenerator lite(ResnetGeneratorOptions{3, 1, 16, 4});
   EXPECT_EQ(lite->forward(torch::zeros({2, 3, 128, 128})).sizes(), (std::vector<int64_t>{2, 1, 128, 128}));
   ResnetGenerator paper(ResnetGeneratorOptions{1, 3, 64, 9});
-  const torch::Tensor out = paper->forward(torch::rand({1, 1, 256, 256}) * 2 - 1);
+  const torch::Tensor input = torch::rand({1, 1, 256, 256}) * 2 - 1;
+  const torch::Tensor out = paper->forward(input);
   EXPECT_EQ(out.sizes(), (std::vector<int64_t>{1, 3, 256, 256}));
-  EXPECT_LE(out.abs().max().item<float>(), 1.0f);  // tanh
+  // It answers its input: the same input the same output, another input another one.
+  EXPECT_TRUE(torch::equal(paper->forward(input), out));
+  EXPECT_GT((paper->forward(input.flip({3})) - out).abs().max().item<float>(), 1e-3f);
 }
 
 TEST(NetShapes, GeneratorIsFullyConvolutional) {

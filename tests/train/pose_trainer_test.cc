@@ -8,6 +8,10 @@
 #include "core/atomic_file.h"
 #include "core/image_io.h"
 #include "nets/checkpoint.h"
+#include "train/depth_sequences.h"
+#include "nets/tensor_image.h"
+#include "nets/depth_encoding.h"
+#include "core/se3.h"
 #include "tests/train/tiny_data.h"
 
 namespace ddvnb {
@@ -125,11 +129,31 @@ TEST(PoseTrainer, ResumeOnOtherDataIsRefused) {
 TEST(PoseTrainer, LiteProfileTrainsOnTinyDataResized) {
   testing::TempDir dir;
   const std::string data = TinyDataset(dir, 8, 2);  // 64x64 depth, resized to the profile's 128
-  const PoseTrainSummary summary =
-      TrainPoseNet(PoseConfig({"train.epochs=1", "train.pairs_per_epoch=4", "train.batch_size=4"}),
-                   Request(data, dir.Path("out"), false));
-  EXPECT_EQ(summary.epochs.size(), 1u);
-  EXPECT_GT(summary.epochs[0].val_translation_mm, 0);
+  const ConfigReader config = PoseConfig({"train.epochs=1", "train.pairs_per_epoch=4", "train.batch_size=4"});
+  const PoseTrainSummary summary = TrainPoseNet(config, Request(data, dir.Path("out"), false));
+  ASSERT_EQ(summary.epochs.size(), 1u);
+  ASSERT_TRUE(summary.epochs[0].validated);
+  // The validation error, recomputed by hand from the saved net on the held-out sequence (the last one): its
+  // pairs of frames 5 apart, at the profile's 128 px, true depth's misses at z_max.
+  const PoseTrainOptions options = ReadPoseTrainOptions(config);
+  PoseNet net(options.net);
+  LoadNet(*net, options.net.Describe(), dir.Path("out/pose_net.pt"));
+  net->eval();
+  torch::NoGradGuard no_grad;
+  const DepthSequence held_out = LoadDepthSequences(data, 128).back();
+  ASSERT_EQ(held_out.depth.front().cols, 128);
+  double error_mm = 0;
+  int pairs = 0;
+  for (int a = 0; a + 5 < static_cast<int>(held_out.depth.size()); a += 5, ++pairs) {
+    const auto input = [&](int f) { return NormalizeTrueDepth(DepthToTensor({held_out.depth[f]}), options.z_max_mm); };
+    const torch::Tensor predicted = net->forward(input(a), input(a + 5)).to(torch::kFloat64);
+    Vector6d v;
+    for (int k = 0; k < 6; ++k) v[k] = predicted[0][k].item<double>();
+    const Eigen::Isometry3d truth = RelativePose(held_out.poses[a].world_from_cam, held_out.poses[a + 5].world_from_cam);
+    error_mm += (PoseFromVector(v).translation() - truth.translation()).norm();
+  }
+  ASSERT_GT(pairs, 0);
+  EXPECT_NEAR(summary.epochs[0].val_translation_mm, error_mm / pairs, 1e-4);
 }
 
 TEST(PoseTrainer, TrainsOnADepthNetsEstimatesWhenGivenOne) {
