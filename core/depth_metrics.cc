@@ -36,7 +36,9 @@ double MaskedNcc(const cv::Mat1f& a, const cv::Mat1f& b, const cv::Mat1b& mask, 
 }
 
 namespace {
-// SSIM (Wang et al. 2004) with an 11x11 Gaussian window on images in [0, 1], averaged over the weight mask.
+// SSIM (Wang et al. 2004) with an 11x11 Gaussian window on images in [0, 1], averaged over the weight mask. The
+// window's statistics are of the valid pixels only (normalised convolution: each sum divided by the window's
+// valid weight), so an invalid or masked-out neighbour, whatever it holds, counts for nothing.
 double Ssim(const cv::Mat1f& x, const cv::Mat1f& y, const cv::Mat1f& weight) {
   constexpr double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
   const auto blur = [](const cv::Mat& m) {
@@ -44,8 +46,14 @@ double Ssim(const cv::Mat1f& x, const cv::Mat1f& y, const cv::Mat1f& weight) {
     cv::GaussianBlur(m, out, cv::Size(11, 11), 1.5);
     return out;
   };
-  const cv::Mat mx = blur(x), my = blur(y);
-  const cv::Mat sxx = blur(x.mul(x)) - mx.mul(mx), syy = blur(y.mul(y)) - my.mul(my), sxy = blur(x.mul(y)) - mx.mul(my);
+  const cv::Mat1f valid = cv::max(blur(weight), 1e-12);
+  const auto mean = [&](const cv::Mat& m) {
+    cv::Mat out;
+    cv::divide(blur(m.mul(weight)), valid, out);
+    return out;
+  };
+  const cv::Mat mx = mean(x), my = mean(y);
+  const cv::Mat sxx = mean(x.mul(x)) - mx.mul(mx), syy = mean(y.mul(y)) - my.mul(my), sxy = mean(x.mul(y)) - mx.mul(my);
   cv::Mat num = (2 * mx.mul(my) + c1).mul(2 * sxy + c2);
   cv::Mat den = (mx.mul(mx) + my.mul(my) + c1).mul(sxx + syy + c2);
   cv::Mat1f map;

@@ -168,12 +168,14 @@ int main(int argc, char** argv) {
   auto* depth_eval = app.add_subcommand("depth-eval", "MAE, RMSE, NCC, SSIM and scale drift of depth maps, and the "
                                                      "error by range of true depth");
   ddvnb::ConfigFlags depth_eval_config;
-  std::string gt_dir, est_dir, depth_eval_out;
+  std::string gt_dir, est_dir, depth_eval_out, depth_eval_camera;
   std::vector<double> range_edges_mm;
   depth_eval->add_option("--gt", gt_dir, "Ground-truth depth folder")->required();
   depth_eval->add_option("--est", est_dir, "Estimated depth folder")->required();
   ddvnb::AddConfigFlags(depth_eval, &depth_eval_config, /*required=*/false);
   depth_eval->add_option("--out", depth_eval_out, "JSON report");
+  depth_eval->add_option("--camera", depth_eval_camera,
+                         "Camera YAML whose scope mask bounds the scored pixels (default: camera.yaml beside --gt)");
   depth_eval->add_option("--range-edges", range_edges_mm,
                          "Increasing true-depth edges (mm) of the error breakdown (default: 0 10 20 40 80 z_max)");
   depth_eval->callback([&] {
@@ -182,7 +184,7 @@ int main(int argc, char** argv) {
     };
     if (!depth_eval_out.empty()) {
       const std::vector<ddvnb::CommandInput> inputs = {
-          {"--gt", gt_dir}, {"--est", est_dir}, {"--config", depth_eval_config.path}};
+          {"--gt", gt_dir}, {"--est", est_dir}, {"--config", depth_eval_config.path}, {"--camera", depth_eval_camera}};
       ddvnb::CheckOutputFile("--out", depth_eval_out, inputs);
       ddvnb::CheckOutputFile("--out's _mosaic.png", mosaic_of(depth_eval_out), inputs);
     }
@@ -192,6 +194,14 @@ int main(int argc, char** argv) {
       z_max_mm = config.Get<double>("z_max_mm");
     }
     if (range_edges_mm.empty()) range_edges_mm = ddvnb::DefaultDepthRangeEdges(z_max_mm);
+    // Only pixels inside the scope's image are scored: the mask of the sequence's camera, when it has one.
+    const std::filesystem::path beside = std::filesystem::path(gt_dir).parent_path() / "camera.yaml";
+    if (depth_eval_camera.empty() && std::filesystem::exists(beside)) depth_eval_camera = beside.string();
+    cv::Mat1b scope_mask;
+    if (!depth_eval_camera.empty()) {
+      const ddvnb::Camera camera = ddvnb::LoadCamera(depth_eval_camera);
+      if (!camera.mask_path.empty()) scope_mask = ddvnb::ReadMask(camera.mask_path);
+    }
     const std::vector<std::string> gt_files = ddvnb::ListFrames(gt_dir), est_files = ddvnb::ListFrames(est_dir);
     if (gt_files.size() != est_files.size())
       throw ddvnb::Error(ddvnb::Cat(est_dir, ": ", est_files.size(), " depth maps but ", gt_dir, " has ", gt_files.size()));
@@ -200,13 +210,18 @@ int main(int argc, char** argv) {
     std::vector<cv::Mat3b> tiles;  // estimate | truth | |error| of the shown frames
     for (size_t i = 0; i < gt_files.size(); ++i) {
       cv::Mat1f gt_depth = ddvnb::ReadDepthPng(gt_files[i]), est_depth = ddvnb::ReadDepthPng(est_files[i]);
+      if (!scope_mask.empty() && scope_mask.size() != gt_depth.size())
+        throw ddvnb::Error(ddvnb::Cat(depth_eval_camera, ": its mask is ", scope_mask.cols, "x", scope_mask.rows,
+                                      " but ", gt_files[i], " is ", gt_depth.cols, "x", gt_depth.rows));
+      cv::Mat1b mask = scope_mask;
       if (est_depth.size() != gt_depth.size()) {  // estimates at the net's size: compare on the centred square
         if (est_depth.rows != est_depth.cols)
           throw ddvnb::Error(ddvnb::Cat(est_files[i], ": estimate is ", est_depth.cols, "x", est_depth.rows,
                                         ", neither the truth's size nor a square net input"));
         gt_depth = ddvnb::CenterSquareResize(gt_depth, est_depth.cols, cv::INTER_NEAREST);
+        if (!mask.empty()) mask = ddvnb::CenterSquareResize(mask, est_depth.cols, cv::INTER_NEAREST);
       }
-      frames.push_back(ddvnb::EvaluateDepthFrame(gt_depth, est_depth, z_max_mm, cv::Mat1b(), range_edges_mm));
+      frames.push_back(ddvnb::EvaluateDepthFrame(gt_depth, est_depth, z_max_mm, mask, range_edges_mm));
       if (std::find(shown.begin(), shown.end(), int(i)) != shown.end())
         tiles.insert(tiles.end(), {ddvnb::ColorizeDepth(est_depth, z_max_mm), ddvnb::ColorizeDepth(gt_depth, z_max_mm),
                                    ddvnb::ColorizeDepthError(est_depth, gt_depth, z_max_mm)});

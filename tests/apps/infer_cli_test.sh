@@ -116,6 +116,15 @@ grep -q '"mae_mm": 0' "$work/depth.json" || fail "depth-eval json: $(cat "$work/
   >/dev/null 2>&1 || fail "depth-eval --range-edges"
 [ "$(grep -c '"est_over_true": 1}' "$work/ranges.json")" -eq 2 ] || fail "depth-eval ranges: $(cat "$work/ranges.json")"
 expect_error "must increase" -- "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --range-edges 0 40 20
+# Only pixels inside the scope's image are scored: with a mask that shows nothing (the camera.yaml beside the
+# truth, or --camera), no frame has a pixel to score.
+width=$(sed -n 's/^width: //p' "$work/seq/camera.yaml"); height=$(sed -n 's/^height: //p' "$work/seq/camera.yaml")
+mkdir -p "$work/masked" && cp -r "$work/seq/depth" "$work/masked/" &&
+  { cat "$work/seq/camera.yaml"; echo "mask: blind.pgm"; } >"$work/masked/camera.yaml" &&
+  { printf 'P5\n%s %s\n255\n' "$width" "$height"; head -c $((width * height)) /dev/zero; } >"$work/masked/blind.pgm"
+expect_error "none of the 12 frames" -- "$infer" depth-eval --gt "$work/masked/depth" --est "$work/seq/depth"
+expect_error "none of the 12 frames" -- "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" \
+  --camera "$work/masked/camera.yaml"
 mkdir -p "$work/fewer" && cp "$work/seq/depth/000000.png" "$work/fewer/"
 expect_error fewer "1 depth maps" -- "$infer" depth-eval --gt "$work/seq/depth" --est "$work/fewer"
 

@@ -47,6 +47,23 @@ TEST(DepthMetrics, InvalidTruthAndClampingAndMask) {
   EXPECT_EQ(EvaluateDepthFrame(gt, est, 150, mask).valid_pixels, 15);
 }
 
+// SSIM's windows hold only valid neighbours: an estimate equal to the truth wherever the truth is valid and inside
+// the mask scores 1, whatever it holds elsewhere. Before, a window by an invalid pixel took in its 0 (and the
+// estimate's value there) and the same estimate scored below 1.
+TEST(DepthMetrics, SsimWindowsHoldOnlyValidPixels) {
+  cv::Mat1f gt = Ramp(32, 32, 10), est = gt.clone();
+  gt(cv::Rect(12, 12, 6, 6)).setTo(0);   // no truth: a miss, or the far lumen past the range
+  est(cv::Rect(12, 12, 6, 6)).setTo(120);
+  cv::Mat1b mask(32, 32, uchar(1));
+  mask(cv::Rect(0, 0, 32, 5)).setTo(0);  // outside the scope's image
+  est(cv::Rect(0, 0, 32, 5)).setTo(3);
+  EXPECT_NEAR(EvaluateDepthFrame(gt, est, 150, mask).ssim, 1, 1e-6);
+  // A real difference inside still shows.
+  cv::Mat1f wrong = est.clone();
+  wrong(cv::Rect(20, 20, 8, 8)) += 25;
+  EXPECT_LT(EvaluateDepthFrame(gt, wrong, 150, mask).ssim, 0.99);
+}
+
 TEST(DepthMetrics, MaskedNccAgainstTheFormula) {
   const cv::Mat1f a = Ramp(4, 4, 1);
   cv::Mat1f b(4, 4);
