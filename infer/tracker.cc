@@ -113,16 +113,27 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
   summary.frames.resize(n);
   bool lost = false;
 
+  // An optimum on the face of the search box may lie beyond it: the search is re-centred there once; an optimum
+  // still on its face is not used (the tracker treats it as lost).
+  const auto register_in_box = [&](const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
+                                   const RegistrationOptions& box) {
+    RegistrationSummary found = Register(estimate, camera, guess, renderer, box, mask);
+    if (!found.at_bound) return found;
+    RegistrationSummary again = Register(estimate, camera, found.world_from_cam, renderer, box, mask);
+    again.evaluations += found.evaluations;
+    again.seconds += found.seconds;
+    return again;
+  };
   const auto register_once = [&](const cv::Mat1f& estimate, const Eigen::Isometry3d& guess) {
     RegistrationOutcome outcome;
-    outcome.summary = Register(estimate, camera, guess, renderer, options.registration, mask);
-    if (outcome.summary.ncc < options.lost_ncc && options.recover) {
+    outcome.summary = register_in_box(estimate, guess, options.registration);
+    if ((outcome.summary.ncc < options.lost_ncc || outcome.summary.at_bound) && options.recover) {
       RegistrationOptions wide = options.registration;
       wide.max_translation_mm *= options.recovery_scale;
       wide.max_rotation_deg = std::min(180.0, wide.max_rotation_deg * options.recovery_scale);
       wide.max_evaluations *= 2;
-      const RegistrationSummary retry = Register(estimate, camera, guess, renderer, wide, mask);
-      if (retry.ncc > outcome.summary.ncc) {
+      const RegistrationSummary retry = register_in_box(estimate, guess, wide);
+      if (!retry.at_bound && (retry.ncc > outcome.summary.ncc || outcome.summary.at_bound)) {
         outcome.summary = retry;
         outcome.recovered = retry.ncc >= options.lost_ncc;
       }
@@ -133,7 +144,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
   const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess,
                            double axial_correction) {
     ++summary.registrations;
-    const bool good = outcome.summary.ncc >= options.lost_ncc;
+    const bool good = outcome.summary.ncc >= options.lost_ncc && !outcome.summary.at_bound;
     if (good && lost) ++summary.recoveries;
     lost = !good;
     if (!good) return guess;

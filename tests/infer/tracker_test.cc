@@ -188,6 +188,32 @@ TEST_F(TrackerTest, OfflineIsDeterministicRealtimeGivesOnePosePerFrame) {
   for (const FrameResult& frame : last_.frames) EXPECT_TRUE(IsValidPose(frame.world_from_cam));
 }
 
+// A registration whose optimum lies on the face of its search box is searched again around it; one still on the
+// face is not used. Before, the optimum on the face was taken as it was (its NCC passed 0.6).
+TEST_F(TrackerTest, AnOptimumOnTheSearchBoxIsSearchedAgainAndNotUsedWhenItStaysThere) {
+  const auto first_frame_after = [&](double yaw_deg) {
+    TrackerOptions options;
+    options.mode = "r";
+    options.recover = false;
+    options.registration.max_translation_mm = 2;
+    options.registration.max_rotation_deg = 5;
+    Eigen::Isometry3d start = scene_->truth[0].world_from_cam;
+    start.linear() = start.linear() * Eigen::AngleAxisd(yaw_deg * M_PI / 180, Eigen::Vector3d::UnitY()).matrix();
+    testing::MemoryDepthSource source({scene_->depth[0], scene_->depth[1]}, scene_->camera);
+    const TrackSummary summary = Track(source, nullptr, *scene_->renderer, start, options);
+    return std::pair{summary.frames[1], RotationAngle(summary.frames[1].world_from_cam.linear(),
+                                                      scene_->truth[1].world_from_cam.linear()) * 180 / M_PI};
+  };
+  // 8 degrees off with a 5-degree box: the first search stops on its face, the second reaches the truth.
+  const auto [reached, reached_deg] = first_frame_after(8);
+  EXPECT_FALSE(reached.lost);
+  EXPECT_LT(reached_deg, 1.0);
+  // 16 degrees off: two boxes reach 10; the optimum stays on the face, and the frame keeps its guess, lost.
+  const auto [stuck, stuck_deg] = first_frame_after(16);
+  EXPECT_TRUE(stuck.lost);
+  EXPECT_GT(stuck_deg, 14.0);
+}
+
 // Every mode runs under every schedule: --mode e with schedule realtime waited on a registration never started
 // (std::future_error).
 TEST_F(TrackerTest, EveryModeRunsUnderEverySchedule) {
