@@ -128,7 +128,9 @@ void LoadArchive(torch::serialize::InputArchive& archive, const std::string& pat
   const std::string bytes = ReadFile(path);
   VerifyArchiveChecksums(bytes, path);
   try {
-    archive.load_from(bytes.data(), bytes.size());
+    // To the CPU, whatever device wrote it: a GPU-trained net opens on a CPU-only LibTorch, and each caller moves
+    // what it loaded to its own device (a net's to(), MoveAdamState).
+    archive.load_from(bytes.data(), bytes.size(), torch::Device(torch::kCPU));
   } catch (const c10::Error& e) {
     throw Error(Cat(path, ": not a readable checkpoint (", std::string(e.what_without_backtrace()).substr(0, 120), ")"));
   }
@@ -162,6 +164,15 @@ void TakeNet(torch::serialize::InputArchive& archive, torch::nn::Module& net, co
 }
 
 }  // namespace
+
+void MoveAdamState(torch::optim::Adam& adam, torch::Device device) {
+  for (auto& entry : adam.state()) {
+    auto& state = static_cast<torch::optim::AdamParamState&>(*entry.second);
+    state.exp_avg(state.exp_avg().to(device));
+    state.exp_avg_sq(state.exp_avg_sq().to(device));
+    if (state.max_exp_avg_sq().defined()) state.max_exp_avg_sq(state.max_exp_avg_sq().to(device));
+  }
+}
 
 void SaveNet(torch::nn::Module& net, const std::string& architecture, const std::string& path) {
   torch::serialize::OutputArchive archive;

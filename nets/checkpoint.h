@@ -21,6 +21,10 @@ void WriteNet(torch::serialize::OutputArchive& archive, const std::string& key, 
 bool ReadNet(torch::serialize::InputArchive& archive, const std::string& key, torch::nn::Module& net,
              const std::string& architecture, const std::string& path);
 
+// Checkpoints load to the CPU (LoadArchive): after a resume, the nets (to()) and their optimiser's state go to the
+// run's device, which may not be the one that wrote them.
+void MoveAdamState(torch::optim::Adam& adam, torch::Device device);
+
 // Throws Error naming the path unless `bytes` are a zip archive (LibTorch's format) whose every record is whole and
 // matches the CRC-32 the archive recorded when it was written. LoadArchive checks every checkpoint so.
 void VerifyArchiveChecksums(const std::string& bytes, const std::string& path);

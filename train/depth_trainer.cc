@@ -316,6 +316,9 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     archive.read("d_optimizer", d_archive);
     g_adam.load(g_archive);
     d_adam.load(d_archive);
+    for (const CheckpointedNet& n : nets) n.net->to(device);  // loaded to the CPU; the run may be on CUDA
+    MoveAdamState(g_adam, device);
+    MoveAdamState(d_adam, device);
     LoadPool(depth_pool, "depth_pool", archive);
     LoadPool(image_pool, "image_pool", archive);
     torch::Tensor state;

@@ -207,6 +207,8 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
     torch::serialize::InputArchive optimizer_archive;
     archive.read("optimizer", optimizer_archive);
     adam.load(optimizer_archive);
+    net->to(device);  // loaded to the CPU; the run may be on CUDA
+    MoveAdamState(adam, device);
     torch::Tensor state;
     archive.read("epoch_step", state);
     first_epoch = int(state[0].item<int64_t>());

@@ -80,6 +80,22 @@ TEST(Checkpoint, AWeightChangedOnDiskIsRefusedByItsChecksum) {
   EXPECT_NO_THROW(LoadNet(*loaded, options.Describe(), dir.Path("g.pt")));
 }
 
+// A resume moves the optimiser's state with the nets to the run's device: every Adam tensor goes (the meta device
+// stands in for a GPU on a machine without one).
+TEST(Checkpoint, AdamStateMovesToTheRunsDeviceWhole) {
+  torch::nn::Linear net(3, 2);
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-3).amsgrad(true));
+  net->forward(torch::ones({4, 3})).sum().backward();
+  adam.step();
+  ASSERT_EQ(adam.state().size(), 2u);
+  MoveAdamState(adam, torch::kMeta);
+  for (auto& entry : adam.state()) {
+    const auto& state = static_cast<const torch::optim::AdamParamState&>(*entry.second);
+    for (const torch::Tensor& t : {state.exp_avg(), state.exp_avg_sq(), state.max_exp_avg_sq()})
+      EXPECT_TRUE(t.device().is_meta());
+  }
+}
+
 TEST(Checkpoint, GarbageAndMissingFiles) {
   testing::TempDir dir;
   std::ofstream(dir.Path("junk.pt")) << "not a checkpoint";
