@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/airway_generator.h"
+#include "sim/mesh_io.h"
 #include "tests/test_util.h"
 
 namespace ddvnb {
@@ -35,6 +36,22 @@ TEST(AirwayMesher, GeneratedAirwayIsWatertightAndManifold) {
     EXPECT_TRUE(topology.Manifold()) << topology.BriefReport();
     EXPECT_EQ(topology.misoriented_edges, 0) << topology.BriefReport();
     EXPECT_EQ(topology.euler_characteristic, 2) << "one closed lumen without handles: " << topology.BriefReport();
+  }
+}
+
+// Welded (vertices at one position merged, as a CT pipeline or ddvnb-sim's own LoadMesh does), a generated airway
+// is still a closed 2-manifold: every edge in exactly two faces that use it in opposite directions. Coincident
+// sheets (a simplifier's fin, two end-cap fans on one centre) show only once their vertices are merged.
+TEST(AirwayMesher, WeldedGeneratedAirwaysHaveEveryEdgeInTwoOppositeFaces) {
+  AirwayMesherOptions options;
+  options.voxel_mm = 1.0;
+  for (uint64_t seed : {11, 12, 13, 14, 15, 16}) {
+    TriangleMesh mesh = MeshAirway(SmallTree(seed), options);
+    WeldVertices(&mesh);
+    const MeshTopology topology = AnalyzeTopology(mesh);
+    EXPECT_EQ(topology.boundary_edges + topology.non_manifold_edges + topology.misoriented_edges, 0)
+        << "seed " << seed << ": " << topology.BriefReport();
+    EXPECT_TRUE(topology.Manifold()) << "seed " << seed << ": " << topology.BriefReport();
   }
 }
 
