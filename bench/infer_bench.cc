@@ -6,12 +6,18 @@
 #include <ATen/Parallel.h>
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <numeric>
+#include <random>
+
 #include "core/config.h"
 #include "core/depth_metrics.h"
 #include "core/se3.h"
 #include "infer/flow_ego_motion.h"
 #include "infer/sources.h"
+#include "nets/depth_prediction.h"
 #include "nets/net_config.h"
+#include "nets/trained_models.h"
 #include <opencv2/imgproc.hpp>
 
 #include "tests/infer/tracking_fixture.h"
@@ -43,6 +49,87 @@ void BM_Registration(benchmark::State& state) {
   state.counters["renders"] = double(renders) / runs;
 }
 BENCHMARK(BM_Registration)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The optimisers compared fairly (the paper registers with Powell; NLopt's PRAXIS is Powell's principal-axis
+// method, given its box inside the objective as BOBYQA and Nelder-Mead are given theirs): 24 poses, 8 along
+// each of three airways, each started 3 mm / 5 deg off in its own direction, registered on the true depth or on
+// the lite depth net's depth of patient-style frames. Counters: the position and rotation errors after (mean and
+// median over the 24), the renders, and the share within 1 mm.
+struct OptimizerCase {
+  std::vector<cv::Mat1f> true_depth, net_depth;  // at the registration's 64 px
+  std::vector<Eigen::Isometry3d> truth, start;
+  std::vector<const RaycastRenderer*> renderers;
+  Camera camera;
+};
+const OptimizerCase& OptimizerPoses() {
+  static const OptimizerCase poses = [] {
+    static const testing::TrackingCase scenes[] = {testing::TrackingCase(80, 3), testing::TrackingCase(80, 5),
+                                                   testing::TrackingCase(80, 8)};
+    ResnetGenerator g_depth = LoadTrainedDepthNet(DDVNB_SOURCE_DIR "/weights/lite", 128, 150);
+    OptimizerCase c;
+    RegistrationOptions options;
+    std::mt19937_64 rng(17);
+    for (const testing::TrackingCase& scene : scenes) {
+      const Camera net_camera = scene.camera.Resized(128, 128);
+      const testing::TexturedSequence frames = testing::RenderTexturedSequence(scene, net_camera);
+      for (int k = 0; k < 8; ++k) {
+        const int frame = 5 + 10 * k;
+        Camera registration_camera;
+        c.true_depth.push_back(
+            PrepareRegistrationDepth(scene.depth[frame], scene.camera, options, &registration_camera));
+        c.net_depth.push_back(PrepareRegistrationDepth(PredictDepth(g_depth, {frames.frames[frame]}, 150, torch::kCPU)
+                                                           .front(),
+                                                       net_camera, options, nullptr));
+        c.camera = registration_camera;
+        const auto direction = [&] {
+          std::normal_distribution<double> normal;
+          return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+        };
+        Vector6d delta;
+        delta << direction() * 3, direction() * (5 * M_PI / 180);
+        c.truth.push_back(scene.truth[frame].world_from_cam);
+        c.start.push_back(scene.truth[frame].world_from_cam * PoseFromVector(delta));
+        c.renderers.push_back(scene.renderer.get());
+      }
+    }
+    return c;
+  }();
+  return poses;
+}
+
+void BM_RegistrationOptimizer(benchmark::State& state) {
+  static const char* kAlgorithms[] = {"praxis", "neldermead", "bobyqa"};
+  const OptimizerCase& c = OptimizerPoses();
+  RegistrationOptions options;
+  options.algorithm = kAlgorithms[state.range(0)];
+  const bool net = state.range(1) == 1;
+  state.SetLabel(Cat(options.algorithm, net ? ", depth net" : ", true depth"));
+  std::vector<double> position_mm, rotation_deg;
+  int renders = 0, pose = 0;
+  for (auto _ : state) {
+    const RegistrationSummary summary =
+        Register((net ? c.net_depth : c.true_depth)[pose], c.camera, c.start[pose], *c.renderers[pose], options);
+    position_mm.push_back(testing::PositionError(summary.world_from_cam, c.truth[pose]));
+    rotation_deg.push_back(RotationAngle(summary.world_from_cam.linear(), c.truth[pose].linear()) * 180 / M_PI);
+    renders += summary.evaluations;
+    pose = (pose + 1) % int(c.truth.size());
+  }
+  const auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
+  const auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["mm_mean"] = mean(position_mm);
+  state.counters["mm_median"] = median(position_mm);
+  state.counters["deg_mean"] = mean(rotation_deg);
+  state.counters["within_1mm"] =
+      double(std::count_if(position_mm.begin(), position_mm.end(), [](double e) { return e < 1; })) / position_mm.size();
+  state.counters["renders"] = double(renders) / position_mm.size();
+}
+BENCHMARK(BM_RegistrationOptimizer)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Iterations(24)
+    ->Unit(benchmark::kMillisecond);
 
 // The registration's similarity on its own: masked NCC of two depth maps (size x size), the cost of every render.
 void BM_MaskedNcc(benchmark::State& state) {

@@ -1,5 +1,6 @@
 #include "infer/registration.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -125,8 +126,15 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
   summary.initial_ncc = ncc_of(x);
 
   nlopt::opt optimizer(Algorithm(options.algorithm), 6);
-  optimizer.set_lower_bounds(std::vector<double>(6, -1.0));
-  optimizer.set_upper_bounds(std::vector<double>(6, 1.0));
+  // BOBYQA and Nelder-Mead keep to a box themselves. PRAXIS does not: NLopt answers +inf outside its bounds, which
+  // its documentation calls inefficient (the line searches stall on the face). For it the box lives in the
+  // objective instead: a point outside is evaluated at its nearest point inside, plus a smooth penalty that
+  // grows with the distance, so the minimum stays inside and the slope points back.
+  const bool box_in_objective = options.algorithm == "praxis";
+  if (!box_in_objective) {
+    optimizer.set_lower_bounds(std::vector<double>(6, -1.0));
+    optimizer.set_upper_bounds(std::vector<double>(6, 1.0));
+  }
   optimizer.set_initial_step(0.15);
   optimizer.set_xtol_abs(options.tolerance);
   optimizer.set_maxeval(options.max_evaluations);
@@ -135,9 +143,16 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
   double best_ncc = summary.initial_ncc, best_cost = std::numeric_limits<double>::infinity();
   std::vector<double> best_x = x;
   const auto objective = [&](const std::vector<double>& x) {
-    const double ncc = ncc_of(x);
-    const double cost = std::log(std::max(1e-12, 1 - ncc + options.absolute_weight * last_difference));
-    if (cost < best_cost) best_cost = cost, best_ncc = ncc, best_x = x;
+    std::vector<double> inside = x;
+    double outside = 0;
+    for (double& xi : inside) {
+      const double clamped = std::clamp(xi, -1.0, 1.0);
+      outside += (xi - clamped) * (xi - clamped);
+      xi = clamped;
+    }
+    const double ncc = ncc_of(inside);
+    const double cost = std::log(std::max(1e-12, 1 - ncc + options.absolute_weight * last_difference)) + 10 * outside;
+    if (cost < best_cost) best_cost = cost, best_ncc = ncc, best_x = inside;
     return cost;
   };
   using Objective = decltype(objective);

@@ -18,5 +18,5 @@ tracker:
     tolerance: 0.01
     max_evaluations: 800
     min_ncc: 0.9
-    algorithm: neldermead
+    algorithm: neldermead  # the paper's Powell (praxis) is less accurate and slower here: docs/performance.md
     absolute_weight: 0.0

@@ -90,6 +90,28 @@ TEST(Registration, RenderedNccIsBlindToScaleAndOffsetButNotToAMovedPose) {
   EXPECT_LT(RenderedNcc(affine, scene.camera, aside, *scene.renderer, 150), 0.99);
 }
 
+// PRAXIS (Powell) keeps to its box through the objective: from 3 mm / 5 deg off it registers, and with the truth
+// beyond the box its answer stays on the box, never outside it.
+TEST(Registration, PowellKeepsToItsBoxThroughTheObjective) {
+  const testing::TrackingCase scene(12);
+  RegistrationOptions options;
+  options.algorithm = "praxis";
+  const Eigen::Isometry3d truth = scene.truth[6].world_from_cam;
+  Vector6d delta;
+  delta << 1.8, -1.92, 1.44, 0.052, 0.042, -0.056;  // 3 mm, 5 deg
+  const RegistrationSummary near =
+      Register(scene.depth[6], scene.camera, truth * PoseFromVector(delta), *scene.renderer, options);
+  EXPECT_LT(testing::PositionError(near.world_from_cam, truth), 1.0) << near.BriefReport();
+  options.max_translation_mm = 1;
+  options.max_rotation_deg = 2;
+  const Eigen::Isometry3d start = truth * PoseFromVector(delta);
+  const RegistrationSummary boxed = Register(scene.depth[6], scene.camera, start, *scene.renderer, options);
+  const Vector6d moved = VectorFromPose(start.inverse() * boxed.world_from_cam);
+  for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(moved[k]), 1.0 + 1e-9) << "axis " << k;
+  for (int k = 3; k < 6; ++k) EXPECT_LE(std::abs(moved[k]), 2 * M_PI / 180 + 1e-9) << "axis " << k;
+  EXPECT_TRUE(boxed.at_bound);
+}
+
 TEST(Registration, BadInput) {
   const testing::TrackingCase scene(5);
   Eigen::Isometry3d nan = scene.truth[0].world_from_cam;
