@@ -43,6 +43,19 @@ void RemoveStaleTemporaries(const fs::path& target, const std::string& stem, con
   for (const fs::path& path : stale) fs::remove_all(path, ec);
 }
 
+// Whether `target` lies inside a temporary folder of this process (WriteFolderAtomically's): one it made itself,
+// where nothing is stale, and where scanning the folder at every file written would cost a run of N files N^2.
+bool InsideOwnTemporary(const fs::path& target) {
+  const std::string own = Cat(".tmp", ::getpid());
+  for (const fs::path& part : target.parent_path()) {
+    const std::string name = part.string();
+    if (name.size() > own.size() && name.front() == '.' &&
+        name.compare(name.size() - own.size(), own.size(), own) == 0)
+      return true;
+  }
+  return false;
+}
+
 // The regular files below `folder`, as paths relative to it, sorted.
 std::vector<std::string> FilesBelow(const fs::path& folder) {
   std::vector<std::string> files;
@@ -92,7 +105,7 @@ void WriteAtomically(const std::string& path, const std::function<void(const std
   }
   // Hidden, unique per process, and ending in the target's extension.
   const std::string stem = target.stem().string(), extension = target.extension().string();
-  RemoveStaleTemporaries(target, stem, extension);
+  if (!InsideOwnTemporary(target)) RemoveStaleTemporaries(target, stem, extension);
   const fs::path temporary = TemporaryFor(target, stem, extension);
   try {
     write_to(temporary.string());
