@@ -1,6 +1,7 @@
 #include "core/image_io.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -130,6 +131,12 @@ std::string FrameName(int index) {
   char name[32];
   std::snprintf(name, sizeof(name), "%06d.png", index);
   return name;
+}
+
+std::string LowercaseExtension(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension;
 }
 
 std::vector<std::string> FindSequenceFolders(const std::string& root, const std::vector<std::string>& entries) {

@@ -40,6 +40,8 @@ cv::Mat CenterSquareResize(const cv::Mat& image, int size, int interpolation);
 
 // Frame file name for index i: "000042.png".
 std::string FrameName(int index);
+// The file name's extension, lower-cased (".PNG" is ".png"); "" when it has none.
+std::string LowercaseExtension(const std::string& path);
 // DIR/000000.png, 000001.png, ... in order; a gap in the numbering or an empty folder is an Error naming it.
 std::vector<std::string> ListFrames(const std::string& dir);
 // The sequence folders (DESIGN.md's layout) below `root`, sorted: those holding every entry of

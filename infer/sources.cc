@@ -1,9 +1,7 @@
 #include "infer/sources.h"
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
-#include <set>
 
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
@@ -12,8 +10,8 @@
 #include "core/error.h"
 #include "core/frame_preparation.h"
 #include "core/image_io.h"
-#include "core/stderr_capture.h"
 #include "core/se3.h"
+#include "core/stderr_capture.h"
 #include "nets/depth_encoding.h"
 #include "nets/depth_prediction.h"
 
@@ -29,14 +27,14 @@ cv::Mat1f GroundTruthDepthSource::Depth(int index) {
 }
 
 void CheckVideoExtension(const std::string& path) {
-  static const std::set<std::string> kVideo = {".avi", ".mp4", ".m4v", ".mov", ".mkv", ".mpg", ".mpeg",
-                                               ".wmv", ".webm", ".ts", ".mts", ".m2ts"};
-  std::string extension = fs::path(path).extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (!kVideo.count(extension))
-    throw Error(Cat(path, ": not a frames folder nor a video file (", extension.empty() ? "no extension" : extension,
-                    "; videos: .avi .mp4 .m4v .mov .mkv .mpg .mpeg .wmv .webm .ts .mts .m2ts)"));
+  static const std::vector<std::string> kVideo = {".avi", ".mp4", ".m4v", ".mov", ".mkv", ".mpg",
+                                                  ".mpeg", ".wmv", ".webm", ".ts", ".mts", ".m2ts"};
+  const std::string extension = LowercaseExtension(path);
+  if (std::find(kVideo.begin(), kVideo.end(), extension) != kVideo.end()) return;
+  std::string videos;
+  for (const std::string& known : kVideo) videos += " " + known;
+  throw Error(Cat(path, ": not a frames folder nor a video file (", extension.empty() ? "no extension" : extension,
+                  "; videos:", videos, ")"));
 }
 
 std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size) {

@@ -2,7 +2,6 @@
 
 #include <cctype>
 #include <cstring>
-#include <filesystem>
 #include <map>
 #include <sstream>
 #include <unordered_map>
@@ -13,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/image_io.h"
 
 namespace ddvnb {
 namespace {
@@ -27,11 +27,6 @@ struct PositionHash {
 struct PositionEqual {
   bool operator()(const Eigen::Vector3f& a, const Eigen::Vector3f& b) const { return a == b; }
 };
-
-std::string Lowercase(std::string text) {
-  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return text;
-}
 
 int PlyTypeBytes(const std::string& type) {
   static const std::map<std::string, int> kBytes = {
@@ -111,16 +106,12 @@ void CheckPlyHeader(const std::string& bytes, const std::string& path) {
 
 void CheckStlHeader(const std::string& bytes, const std::string& path) {
   // A binary STL is an 80-byte header, a triangle count and 50 bytes a triangle; anything else must be ASCII.
-  if (bytes.size() >= 84) {
-    uint32_t triangles = 0;
-    std::memcpy(&triangles, bytes.data() + 80, 4);
-    if (84 + 50 * uint64_t(triangles) == bytes.size()) return;
-  }
+  uint32_t triangles = 0;
+  if (bytes.size() >= 84) std::memcpy(&triangles, bytes.data() + 80, 4);
+  if (bytes.size() >= 84 && 84 + 50 * uint64_t(triangles) == bytes.size()) return;
   const size_t first = bytes.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && bytes.compare(first, 5, "solid") == 0) return;
   if (bytes.size() < 84) throw Error(Cat(path, ": not a readable STL file (", bytes.size(), " bytes, no 'solid')"));
-  uint32_t triangles = 0;
-  std::memcpy(&triangles, bytes.data() + 80, 4);
   throw Error(Cat(path, ": not a readable STL file (binary: its header declares ", triangles, " triangles, ",
                   84 + 50 * uint64_t(triangles), " bytes, but the file has ", bytes.size(), ")"));
 }
@@ -145,13 +136,21 @@ void WeldVertices(TriangleMesh* mesh) {
 }
 
 TriangleMesh LoadMesh(const std::string& path) {
-  const std::string extension = Lowercase(std::filesystem::path(path).extension().string());
+  const std::string extension = LowercaseExtension(path);
   if (extension != ".ply" && extension != ".stl" && extension != ".obj")
     throw Error(Cat(path, ": a mesh must be STL, OBJ or PLY (.stl, .obj, .ply; got '", extension, "')"));
-  if (extension == ".ply") CheckPlyHeader(ReadFile(path), path);
-  if (extension == ".stl") CheckStlHeader(ReadFile(path), path);
+  constexpr unsigned kSteps = aiProcess_Triangulate | aiProcess_PreTransformVertices;
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  const aiScene* scene = nullptr;
+  if (extension == ".obj") {
+    scene = importer.ReadFile(path, kSteps);  // from disk: an OBJ may name material files beside it
+  } else {
+    // PLY and STL are read once: their header counts are checked on the bytes assimp then parses.
+    const std::string bytes = ReadFile(path);
+    if (extension == ".ply") CheckPlyHeader(bytes, path);
+    if (extension == ".stl") CheckStlHeader(bytes, path);
+    scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(), kSteps, extension.c_str() + 1);
+  }
   if (!scene || !scene->mRootNode) throw Error(Cat(path, ": cannot load mesh (", importer.GetErrorString(), ")"));
   TriangleMesh mesh;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
