@@ -36,13 +36,17 @@ simulate_dataset() {
 # The unseen airways every depth net is chosen on, in a style (patient or phantom), as `ddvnb-sim dataset`
 # arguments; scripts/train-lite.sh and scripts/reproduce.sh simulate them alike, so weights/lite is chosen as
 # reproduce.sh chooses its variants. Their seeds are neither training (2024, 77) nor test (7000) seeds.
-# validation_args STYLE: one airway, 200 frames; its RMSE is logged every epoch of a depth training.
+# Each a whole procedure (into both lungs and back out), as the nets are used. Tracking one costs ~1 min a depth-net
+# epoch, so scripts/choose-epoch.sh tries the epochs from 12 on (of the lite configs' 16: the learning rate's decay
+# and the epoch before it) unless FIRST_EPOCH says otherwise.
+export FIRST_EPOCH=${FIRST_EPOCH:-12}
+# validation_args STYLE: one airway; its RMSE is logged every epoch of a depth training.
 validation_args() {
   echo "--config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1" \
-       "--set path.frames=200 --set dataset.seed=4242 --set dataset.style=$1 --set dataset.image_size=128"
+       "--set dataset.seed=4242 --set dataset.style=$1 --set dataset.image_size=128"
 }
-# selection_args STYLE: 11 airways, 300 frames each, tracked with every kept epoch by scripts/choose-epoch.sh.
+# selection_args STYLE: 3 airways, tracked with every kept epoch by scripts/choose-epoch.sh (~1 min each and epoch).
 selection_args() {
-  echo "--config configs/sim/patient.yaml --set dataset.cases=11 --set dataset.sequences_per_case=1" \
-       "--set path.frames=300 --set dataset.seed=9100 --set dataset.style=$1 --set dataset.image_size=128"
+  echo "--config configs/sim/patient.yaml --set dataset.cases=3 --set dataset.sequences_per_case=1" \
+       "--set dataset.seed=9100 --set dataset.style=$1 --set dataset.image_size=128"
 }

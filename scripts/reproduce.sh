@@ -9,7 +9,8 @@
 #     phantom       the paper's phantom protocol: one airway, right-lung sequences to train, left-lung ones to test
 #   VARIANTS   depth-net variants to train and test (default "ours no_rec no_rec_xhat cyclegan"); they are
 #              configs/lite/depth.yaml with overrides and configs/lite/cyclegan.yaml, never code forks
-#   FRAMES     frames per test sequence (default 300; the test sequences are simulated again when it changes)
+#   FRAMES     frames per test sequence (default 0: whole procedures; 300: the trachea only; the test sequences are
+#              simulated again when it changes)
 #   STARTS     starts each test sequence is tracked from (default 9, at most 9): its true first pose, and for STARTS > 1
 #              that pose moved by 0.01 mm along the diagonals of a cube (scripts/tracking.sh's moved_start). The
 #              dual loop is chaotic: a start no one could tell apart can move a sequence's ATE by millimetres, so a
@@ -29,7 +30,7 @@
 # protocol's "ours" is weights/lite's depth net when weights/lite was trained on this simulator version
 # (every generator_version in weights/lite/depth_training_data.yaml; otherwise it is trained like the other
 # variants). Every variant keeps every epoch's weights and is tested at the epoch that tracks the protocol's
-# selection sequences best (scripts/choose-epoch.sh), as weights/lite is chosen: for patient and phantom-style, 11
+# selection sequences best (scripts/choose-epoch.sh), as weights/lite is chosen: for patient and phantom-style, 3
 # unseen airways of the style (scripts/datasets.sh's selection_args, seed 9100); for phantom, whose test is
 # another part of its one training airway, 6 right-lung sequences of that airway that the training does not see.
 # The validation airway (seed 4242) gives the RMSE logged per epoch.
@@ -48,7 +49,7 @@ work=${1:-out/reproduce}
 build=${BUILD_DIR:-build}
 protocols=${PROTOCOLS:-patient phantom-style phantom}
 variants=${VARIANTS:-ours no_rec no_rec_xhat cyclegan}
-frames=${FRAMES:-300}
+frames=${FRAMES:-0}
 report_only=${REPORT_ONLY:-0}
 jobs=${JOBS:-1}
 seed=${SEED:-1}
@@ -62,7 +63,7 @@ done
 for v in $variants; do
   one_of "$v" ours no_rec no_rec_xhat cyclegan || bad_env "VARIANTS: no variant '$v' (ours, no_rec, no_rec_xhat, cyclegan)"
 done
-[[ $frames =~ ^[1-9][0-9]*$ ]] || bad_env "FRAMES must be a whole number >= 1 (got '$frames')"
+[[ $frames =~ ^(0|[1-9][0-9]*)$ ]] || bad_env "FRAMES must be 0 (whole procedures) or a whole number >= 1 (got '$frames')"
 [[ $jobs =~ ^[1-9][0-9]*$ ]] || bad_env "JOBS must be a whole number >= 1 (got '$jobs')"
 [[ $seed =~ ^[0-9]+$ ]] || bad_env "SEED must be a whole number (got '$seed')"
 [[ $starts =~ ^[1-9]$ ]] || bad_env "STARTS must be a whole number from 1 to 9 (got '$starts')"
@@ -111,7 +112,7 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation,selection}
              args[test]="--config configs/sim/patient.yaml --set dataset.cases=3 --set dataset.sequences_per_case=1 --set dataset.seed=7000 --set dataset.style=phantom --set path.frames=$frames $common" ;;
     phantom) args[train]="--config configs/sim/phantom.yaml --set dataset.sequences_per_case=$phantom_train_sequences $common"
              args[test]="--config configs/sim/phantom.yaml --set path.side=left --set dataset.sequences_per_case=3 --set path.frames=$frames $common"
-             args[selection]="--config configs/sim/phantom.yaml --set dataset.first_sequence=$phantom_train_sequences --set dataset.sequences_per_case=$phantom_selection_sequences --set path.frames=300 $common" ;;
+             args[selection]="--config configs/sim/phantom.yaml --set dataset.first_sequence=$phantom_train_sequences --set dataset.sequences_per_case=$phantom_selection_sequences $common" ;;
   esac
   # Outputs from an older simulator or of other arguments are never trained on or tested again (checked before
   # anything is added to them); a report of them says so.
@@ -255,7 +256,7 @@ echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test air
 echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test). Nets:"
 echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's); every depth net at the"
 echo "epoch that tracks the protocol's selection sequences best (\`scripts/choose-epoch.sh\`, the table of epochs in"
-echo "MODELS_DIR/epoch_tracking.md): 11 unseen airways of the style (dataset.seed 9100) for patient and"
+echo "MODELS_DIR/epoch_tracking.md): 3 unseen airways of the style (dataset.seed 9100) for patient and"
 echo "phantom-style, the phantom airway's right-lung sequences" \
      "$((phantom_train_sequences + 1))-$((phantom_train_sequences + phantom_selection_sequences)), which its training"
 echo "does not see, for phantom. Means over the test sequences, each tracked from $starts start$([ "$starts" = 1 ] || echo s) (its true first pose$([ "$starts" = 1 ] || echo ", and that pose moved by 0.01 mm along $((starts - 1)) diagonals of a cube")). Rotation: mean angle of R_gt^T R_est, and the part of it that is roll about the optical axis; RPE:"

@@ -2,10 +2,11 @@
 # Trains the shipped lite weights from simulated data and copies them, with their configs and logs, to
 # weights/lite/ (what scripts/demo.sh and the tracker load). Every step resumes: run it again after an interruption.
 #   scripts/train-lite.sh [WORK_DIR]        (default out/train-lite; ~60 min on 2 CPU cores)
-# Steps: 6 patient-style airways x 2 sequences x 400 frames at 128x128 (RGB + depth; the last airway is the pose
-# net's held-out validation), an unseen airway for the depth net's validation RMSE, 11 unseen airways to choose
-# its epoch on (scripts/datasets.sh), the ego-motion net, the depth net (every epoch kept), the epoch that tracks
-# the 11 airways best (scripts/choose-epoch.sh, ~20 min).
+# Steps: 6 patient-style airways, one whole bronchoscopy each (into both lungs and back out, ~3000 frames) at
+# 128x128 (RGB + depth; the last airway is the pose net's held-out validation), an unseen airway for the depth
+# net's validation RMSE, 3 unseen airways to choose its epoch on (scripts/datasets.sh), the ego-motion net, the
+# depth net (every epoch kept), the epoch that tracks the 3 airways' whole procedures best (scripts/choose-epoch.sh,
+# ~15 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-out/train-lite}
@@ -25,7 +26,7 @@ for d in train validation selection; do
   stale=$(dataset_mismatch "$sim" "$work/$d" ${trained_on[$d]})
   [ -z "$stale" ] || { echo "train-lite.sh: $stale: move $work away (its nets were trained on it) or pass another WORK_DIR" >&2; exit 2; }
 done
-echo "== simulating the training airways, an unseen validation airway and 11 unseen airways to choose the depth net's epoch on (kept when simulated before)"
+echo "== simulating the training airways, an unseen validation airway and 3 unseen airways to choose the depth net's epoch on (kept when simulated before)"
 simulate_dataset "$sim" "$work/train" $train_args
 simulate_dataset "$sim" "$work/validation" $(validation_args patient)
 simulate_dataset "$sim" "$work/selection" $(selection_args patient)
@@ -40,7 +41,7 @@ echo "== training the depth net (configs/lite/depth.yaml)"
   --validation "$work/validation" --set train.keep_epoch_weights=true --out "$work/depth" $(resume_flag "$work/depth")
 # GAN training wanders between epochs, and the epoch of lowest depth RMSE is not the one that tracks best
 # (docs/results.md): every kept epoch tracks the selection airways with the ego-motion net, the best is shipped.
-echo "== choosing the depth net's epoch by tracking 11 unseen airways (scripts/choose-epoch.sh)"
+echo "== choosing the depth net's epoch by tracking 3 unseen airways (scripts/choose-epoch.sh)"
 epoch=$(scripts/choose-epoch.sh "$work/depth" "$work/pose" "$work/selection")
 
 echo "== copying to weights/lite"

@@ -115,29 +115,161 @@ bool OnSide(const Branch& branch, const std::string& side) {
          (side == "right" ? (branch.lobe[0] == 'R' || branch.lobe == "BI") : branch.lobe[0] == 'L');
 }
 
-int PickTarget(const AirwayTree& tree, const std::string& side, std::mt19937_64& rng) {
-  std::vector<int> candidates, shallow;
+// The route to `target`, cut before the first branch the scope cannot enter.
+std::vector<int> ReachableRoute(const AirwayTree& tree, int target, double min_radius_mm) {
+  std::vector<int> route = tree.RouteTo(target);
+  for (size_t i = 1; i < route.size(); ++i)
+    if (tree.branches[route[i]].radius_mm < min_radius_mm) {
+      route.resize(i);
+      break;
+    }
+  return route;
+}
+
+// The lung of a branch: its main bronchus (the trachea's child it descends from), -1 for the trachea. Lobe names
+// are not needed, so that a branch table without them still has two lungs.
+int Lung(const AirwayTree& tree, int branch) {
+  const std::vector<int> route = tree.RouteTo(branch);
+  return route.size() > 1 ? route[1] : -1;
+}
+
+// A random target: of the options' generation, or the deepest one the scope reaches, among the ends of reachable
+// routes on `side`, in another lung than `other_than_lung` (and never one of `visited`) where there is one.
+int PickTarget(const AirwayTree& tree, const PathOptions& options, const std::string& side, int other_than_lung,
+               const std::vector<int>& visited, std::mt19937_64& rng) {
+  std::vector<int> ends;
   for (int leaf : tree.Leaves()) {
-    if (!OnSide(tree.branches[leaf], side)) continue;
-    (tree.branches[leaf].generation >= 3 ? candidates : shallow).push_back(leaf);
+    const int end = ReachableRoute(tree, leaf, options.wall_margin_mm + options.scope_clearance_mm).back();
+    if (std::find(ends.begin(), ends.end(), end) == ends.end() &&
+        std::find(visited.begin(), visited.end(), end) == visited.end() && OnSide(tree.branches[end], side))
+      ends.push_back(end);
   }
-  if (candidates.empty()) candidates = shallow;
-  if (candidates.empty()) throw Error(Cat("path: the airway has no leaf branch in the ", side, " lung (lobes unknown?)"));
+  std::sort(ends.begin(), ends.end());  // deterministic whatever the leaves' order
+  std::vector<int> other_lung;
+  for (int end : ends)
+    if (Lung(tree, end) != other_than_lung && Lung(tree, end) >= 0) other_lung.push_back(end);
+  if (!other_lung.empty()) ends = other_lung;
+  if (ends.empty()) return -1;
+  int deepest = 0;
+  for (int end : ends) deepest = std::max(deepest, tree.branches[end].generation);
+  const int wanted = std::min(options.target_generation, deepest);
+  std::vector<int> candidates;
+  for (int end : ends)
+    if (tree.branches[end].generation >= wanted) candidates.push_back(end);
   return candidates[std::uniform_int_distribution<size_t>(0, candidates.size() - 1)(rng)];
 }
+
+// The noise a procedure's motion is drawn from, shared by its legs so that two legs agree where their routes do.
+struct MotionNoise {
+  explicit MotionNoise(std::mt19937_64& rng)
+      : speed(rng), wander_x(rng), wander_y(rng), yaw(rng), pitch(rng), roll(rng) {}
+  Noise1d speed, wander_x, wander_y, yaw, pitch, roll;
+};
+
+// One leg of a procedure: the scope on one route, at the centreline plus a smooth off-axis wander in a frame
+// transported along it, scaled down where it would break the wall margin. The scale is a moving average of a
+// running minimum, so it never exceeds the safe one at any point and changes smoothly.
+class Leg {
+ public:
+  Leg(const AirwayTree& tree, std::vector<int> route, const PathOptions& options, const MotionNoise& noise)
+      : route_(std::move(route)), line_(tree, route_, options.start_depth_mm), look_ahead_mm_(options.look_ahead_mm) {
+    samples_ = int(line_.Length() / kStep) + 2;
+    wander_.resize(samples_);
+    safe_scale_.resize(samples_);
+    Eigen::Vector3d e1 = Eigen::Vector3d::UnitY();
+    for (int k = 0; k < samples_; ++k) {
+      const double sk = std::min(k * kStep, line_.Length());
+      const Eigen::Vector3d tangent = line_.Tangent(sk);
+      e1 = (e1 - e1.dot(tangent) * tangent).normalized();
+      const Eigen::Vector3d e2 = tangent.cross(e1);
+      const double free_radius = std::max(0.0, line_.Radius(sk) - options.wall_margin_mm);
+      wander_[k] = options.lateral_wander * free_radius *
+                   (noise.wander_x(sk / 15.0) * e1 + noise.wander_y(sk / 15.0 + 100) * e2) / std::sqrt(2.0);
+      safe_scale_[k] = 0;
+      for (double scale : {1.0, 0.5, 0.25, 0.125})
+        if (tree.SignedDistance(line_.Point(sk) + scale * wander_[k]) <= -options.wall_margin_mm) {
+          safe_scale_[k] = scale;
+          break;
+        }
+    }
+    safe_scale_ = Filter(Filter(safe_scale_, int(10 / kStep), true), int(5 / kStep), false);
+  }
+
+  const std::vector<int>& Route() const { return route_; }
+  const Centerline& Line() const { return line_; }
+  Eigen::Vector3d Offset(double s) const {
+    const double x = std::clamp(s / kStep, 0.0, double(samples_ - 1));
+    const int k = std::min(int(x), samples_ - 2);
+    const double t = x - k;
+    return (1 - t) * safe_scale_[k] * wander_[k] + t * safe_scale_[k + 1] * wander_[k + 1];
+  }
+  Eigen::Vector3d Position(double s) const { return line_.Point(s) + Offset(s); }
+  // The point the camera looks at: the path look_ahead_mm ahead, straight on along the last tangent past the end.
+  Eigen::Vector3d LookAt(double s) const {
+    const double ahead_s = s + look_ahead_mm_;
+    return line_.Point(std::min(ahead_s, line_.Length())) +
+           std::max(0.0, ahead_s - line_.Length()) * line_.Tangent(line_.Length()) + Offset(s) * 0.5;
+  }
+
+ private:
+  static constexpr double kStep = 0.5;  // mm
+  std::vector<double> Filter(const std::vector<double>& in, int radius, bool minimum) const {
+    std::vector<double> out(in.size());
+    for (int k = 0; k < samples_; ++k) {
+      double acc = minimum ? 1.0 : 0.0;
+      int count = 0;
+      for (int q = std::max(0, k - radius); q <= std::min(samples_ - 1, k + radius); ++q, ++count)
+        acc = minimum ? std::min(acc, in[q]) : acc + in[q];
+      out[k] = minimum ? acc : acc / count;
+    }
+    return out;
+  }
+
+  std::vector<int> route_;
+  Centerline line_;
+  double look_ahead_mm_;
+  int samples_ = 0;
+  std::vector<Eigen::Vector3d> wander_;
+  std::vector<double> safe_scale_;
+};
+
+// Where the scope, withdrawn along `from`, turns into `to`: the deepest point of their shared part above the carina
+// where both legs put the scope at the same place looking at the same point, so that the switch is seamless.
+double SwitchArc(const Leg& from, const Leg& to) {
+  size_t shared = 0;
+  while (shared < from.Route().size() && shared < to.Route().size() && from.Route()[shared] == to.Route()[shared])
+    ++shared;
+  const std::vector<double>& junctions = from.Line().JunctionArcs();
+  double s = shared >= 1 && shared - 1 < junctions.size() ? junctions[shared - 1] : from.Line().Length();
+  constexpr double kSame = 1e-3;  // mm
+  for (; s > 0; s -= 0.25)
+    if ((from.Position(s) - to.Position(s)).norm() < kSame && (from.LookAt(s) - to.LookAt(s)).norm() < kSame) break;
+  return std::max(s, 0.0);
+}
+
+// Where the scope is at a frame: on which leg, at what arc length.
+struct ScopeAt {
+  int leg = 0;
+  double s = 0;
+};
 
 }  // namespace
 
 void PathOptions::Check(const std::string& context) const {
-  CheckOption(frames >= 1 && frames <= kMaxPathFrames, context, "frames",
-              Cat("must be in [1, ", kMaxPathFrames, "] (", kMaxPathFrames, " frames are over 9 hours at 30 fps)"),
+  CheckOption(frames >= 0 && frames <= kMaxPathFrames, context, "frames",
+              Cat("must be 0 (the whole procedure) or in [1, ", kMaxPathFrames, "] (", kMaxPathFrames,
+                  " frames are over 9 hours at 30 fps)"),
               frames);
+  CheckOption(targets >= 1 && targets <= 64, context, "targets", "must be in [1, 64]", targets);
+  CheckOption(target_generation >= 0, context, "target_generation", "must be >= 0", target_generation);
+  CheckOption(std::isfinite(target_pause_s) && target_pause_s >= 0, context, "target_pause_s", "must be >= 0",
+              target_pause_s);
   CheckOption(target_branch >= -1, context, "target_branch", "must be a branch id, or -1 for a random one",
               target_branch);
   CheckOption(side == "any" || side == "right" || side == "left", context, "side", "must be any, right or left", side);
   CheckOption(std::isfinite(fps) && fps > 0, context, "fps", "must be > 0", fps);
-  CheckOption(speed_min_mm_s >= 0 && speed_min_mm_s <= speed_max_mm_s, context, "speed_mm_s",
-              "must be a range 0 <= min <= max", speed_min_mm_s);
+  CheckOption(speed_min_mm_s >= 0 && speed_min_mm_s <= speed_max_mm_s && speed_max_mm_s > 0, context, "speed_mm_s",
+              "must be a range 0 <= min <= max with max > 0", speed_min_mm_s);
   CheckOption(start_depth_mm >= 0, context, "start_depth_mm", "must be >= 0", start_depth_mm);
   CheckOption(wall_margin_mm >= 0, context, "wall_margin_mm", "must be >= 0", wall_margin_mm);
   CheckOption(scope_clearance_mm >= 0, context, "scope_clearance_mm", "must be >= 0", scope_clearance_mm);
@@ -154,7 +286,10 @@ PathOptions ReadPathOptions(const ConfigReader& s) {
   PathOptions o;
   o.frames = s.Get<int>("frames", o.frames);
   o.fps = s.Get<double>("fps", o.fps);
+  o.targets = s.Get<int>("targets", o.targets);
   o.target_branch = s.Get<int>("target_branch", o.target_branch);
+  o.target_generation = s.Get<int>("target_generation", o.target_generation);
+  o.target_pause_s = s.Get<double>("target_pause_s", o.target_pause_s);
   o.side = s.Get<std::string>("side", o.side);
   s.GetRange("speed_mm_s", &o.speed_min_mm_s, &o.speed_max_mm_s);
   o.start_depth_mm = s.Get<double>("start_depth_mm", o.start_depth_mm);
@@ -173,143 +308,137 @@ PathOptions ReadPathOptions(const ConfigReader& s) {
 }
 
 std::string PathSummary::BriefReport() const {
-  return Cat("path: ", route.size(), " branches to ", route.empty() ? -1 : route.back(),
-             requested_target >= 0 && !route.empty() && route.back() != requested_target
-                 ? Cat(" (target ", requested_target, " is too narrow for the scope)")
-                 : std::string(),
-             ", travelled ", travelled_mm,
-             " mm, min wall clearance ", min_wall_clearance_mm, " mm, ", pauses, " pauses, ", backups, " back-ups",
-             reached_target ? ", target reached" : "");
+  std::string targets;
+  for (size_t k = 0; k < routes.size(); ++k) {
+    const bool cut = k < requested_targets.size() && routes[k].back() != requested_targets[k];
+    targets += Cat(k ? ", " : "", routes[k].back(), cut ? Cat(" (for ", requested_targets[k], ", too narrow beyond)") : "");
+  }
+  return Cat("path: ", frames, " frames", whole_procedure ? " (the whole procedure)" : " (truncated)", ", targets ",
+             targets, ", ", targets_reached, " reached, deepest generation ", deepest_generation, ", travelled ",
+             travelled_mm, " mm (", withdrawn_mm, " withdrawn), min wall clearance ", min_wall_clearance_mm, " mm, ",
+             pauses, " pauses, ", backups, " back-ups");
 }
 
 Trajectory PlanPath(const AirwayTree& tree, const PathOptions& options, uint64_t seed, PathSummary* summary) {
   options.Check();
   tree.Check("airway");
   std::mt19937_64 rng(seed);
-  const int target = options.target_branch >= 0 ? options.target_branch : PickTarget(tree, options.side, rng);
-  std::vector<int> route = tree.RouteTo(target);
-  // The scope cannot enter branches narrower than its margin: the route ends before the first one.
-  for (size_t i = 1; i < route.size(); ++i)
-    if (tree.branches[route[i]].radius_mm < options.wall_margin_mm + options.scope_clearance_mm) {
-      route.resize(i);
-      break;
+  const double min_radius_mm = options.wall_margin_mm + options.scope_clearance_mm;
+
+  // The targets: the first one given or drawn on `side`, each next one in another lung than the one before.
+  std::vector<int> requested, reached;
+  for (int k = 0; k < options.targets; ++k) {
+    const int previous_lung = reached.empty() ? -2 : Lung(tree, reached.back());
+    const int target = k == 0 && options.target_branch >= 0
+                           ? options.target_branch
+                           : PickTarget(tree, options, k == 0 ? options.side : "any", previous_lung, reached, rng);
+    if (target < 0) {
+      if (k == 0) throw Error(Cat("path: the airway has no branch in the ", options.side, " lung (lobes unknown?)"));
+      break;  // every reachable end has been visited
     }
-  const Centerline line(tree, route, options.start_depth_mm);
-  const Noise1d speed_noise(rng), wander_x(rng), wander_y(rng), yaw_noise(rng), pitch_noise(rng), roll_noise(rng);
+    requested.push_back(target);
+    reached.push_back(ReachableRoute(tree, target, min_radius_mm).back());
+  }
+  const MotionNoise noise(rng);
+  std::vector<Leg> legs;
+  for (int target : requested) legs.emplace_back(tree, ReachableRoute(tree, target, min_radius_mm), options, noise);
+  // Each leg is entered where the last one was left; the last is withdrawn to the start.
+  std::vector<double> entry(legs.size(), 0.0), exit(legs.size(), 0.0);
+  for (size_t k = 0; k + 1 < legs.size(); ++k) entry[k + 1] = exit[k] = SwitchArc(legs[k], legs[k + 1]);
+
+  // Arc-length position per frame, from a speed that wanders smoothly: in along each leg with pauses and back-ups
+  // at the carinas, a pause at its target, and out to where the next leg turns off, as the hand drives the scope.
   std::uniform_real_distribution<double> unit(0, 1);
   const double dt = 1 / options.fps;
-
-  // Arc-length position per frame, from a speed that wanders smoothly, with events at carinas.
-  std::vector<double> arc(options.frames);
-  double s = 0, velocity = 0, pause_left = 0, backup_left = 0;
-  int direction = 1, pauses = 0, backups = 0;
-  size_t next_junction = 0;
-  const auto& junctions = line.JunctionArcs();
-  for (int i = 0; i < options.frames; ++i) {
-    arc[i] = s;
-    const double t = i * dt;
-    double target_speed = options.speed_min_mm_s + (options.speed_max_mm_s - options.speed_min_mm_s) *
-                                                       (0.5 + 0.5 * speed_noise(t / 2.0));
-    if (pause_left > 0) {
-      pause_left -= dt;
-      target_speed = 0;
-    } else if (backup_left > 0) {
-      target_speed = -0.5 * target_speed;
-    }
-    velocity += (direction * target_speed - velocity) * std::min(1.0, dt / 0.25);  // the hand's inertia
-    s += velocity * dt;
-    if (backup_left > 0 && velocity < 0) backup_left = std::max(0.0, backup_left + velocity * dt);
-    if (direction > 0 && next_junction < junctions.size() && s >= junctions[next_junction] - 2.0) {
-      ++next_junction;
-      if (unit(rng) < options.pause_probability) {
-        pause_left = options.pause_s * (0.5 + unit(rng));
-        ++pauses;
-        if (unit(rng) < options.backup_probability) {
-          backup_left = options.backup_mm * (0.5 + unit(rng));
-          ++backups;
+  const size_t cap = options.frames > 0 ? size_t(options.frames) : size_t(kMaxPathFrames);
+  std::vector<ScopeAt> schedule;
+  double velocity = 0, withdrawn_mm = 0;
+  int pauses = 0, backups = 0, targets_reached = 0;
+  const auto add = [&](int leg, double s) {
+    if (schedule.size() >= cap) return false;
+    schedule.push_back({leg, s});
+    return true;
+  };
+  const auto cruise_speed = [&] {
+    return options.speed_min_mm_s + (options.speed_max_mm_s - options.speed_min_mm_s) *
+                                        (0.5 + 0.5 * noise.speed(schedule.size() * dt / 2.0));
+  };
+  const auto steer = [&](double target_velocity) {  // the hand's inertia
+    velocity += (target_velocity - velocity) * std::min(1.0, dt / 0.25);
+  };
+  bool ended = false;
+  size_t legs_started = 0;
+  for (size_t k = 0; k < legs.size() && !ended; ++k) {
+    legs_started = k + 1;
+    const Centerline& line = legs[k].Line();
+    const std::vector<double>& junctions = line.JunctionArcs();
+    double s = entry[k], pause_left = 0, backup_left = 0;
+    size_t next_junction = 0;
+    while (next_junction < junctions.size() && junctions[next_junction] - 2.0 <= s) ++next_junction;
+    while (s < line.Length() && !ended) {
+      ended = !add(int(k), s);
+      double target_speed = cruise_speed();
+      if (pause_left > 0) {
+        pause_left -= dt;
+        target_speed = 0;
+      } else if (backup_left > 0) {
+        target_speed = -0.5 * target_speed;
+      }
+      steer(target_speed);
+      s = std::max(0.0, s + velocity * dt);
+      if (backup_left > 0 && velocity < 0) backup_left = std::max(0.0, backup_left + velocity * dt);
+      if (next_junction < junctions.size() && s >= junctions[next_junction] - 2.0) {
+        ++next_junction;
+        if (unit(rng) < options.pause_probability) {
+          pause_left = options.pause_s * (0.5 + unit(rng));
+          ++pauses;
+          if (unit(rng) < options.backup_probability) {
+            backup_left = options.backup_mm * (0.5 + unit(rng));
+            ++backups;
+          }
         }
       }
     }
-    if (s >= line.Length()) {  // reached the target: withdraw
-      s = line.Length();
-      direction = -1;
-      velocity = 0;
+    if (ended) break;
+    ++targets_reached;
+    s = line.Length();
+    velocity = 0;
+    const int pause_frames = int(std::ceil(options.target_pause_s * (0.75 + 0.5 * unit(rng)) * options.fps));
+    for (int i = 0; i < pause_frames && !ended; ++i) ended = !add(int(k), s);
+    while (s > exit[k] && !ended) {
+      ended = !add(int(k), s);
+      steer(-cruise_speed());
+      const double step = std::max(velocity * dt, exit[k] - s);
+      s += step;
+      withdrawn_mm -= step;
     }
-    if (s <= 0) {
-      s = 0;
-      direction = 1;
-      velocity = 0;
-    }
+    velocity = 0;  // at the carina the hand stops and turns toward the next lung
   }
+  if (!ended) ended = !add(int(legs.size()) - 1, 0.0);
+  if (options.frames == 0 && schedule.size() >= cap)
+    throw Error(Cat("path: the whole procedure needs more than ", kMaxPathFrames, " frames (speed_mm_s too low?)"));
 
-  // Positions: centreline plus a smooth off-axis wander in a frame transported along the centreline, scaled down
-  // where it would break the wall margin. The scale is a moving average of a running minimum, so it never
-  // exceeds the safe one at any point and changes smoothly.
-  constexpr double kStep = 0.5;  // mm
-  const int samples = int(line.Length() / kStep) + 2;
-  std::vector<Eigen::Vector3d> wander(samples);
-  std::vector<double> safe_scale(samples);
-  Eigen::Vector3d e1 = Eigen::Vector3d::UnitY();
-  for (int k = 0; k < samples; ++k) {
-    const double sk = std::min(k * kStep, line.Length());
-    const Eigen::Vector3d tangent = line.Tangent(sk);
-    e1 = (e1 - e1.dot(tangent) * tangent).normalized();
-    const Eigen::Vector3d e2 = tangent.cross(e1);
-    const double free_radius = std::max(0.0, line.Radius(sk) - options.wall_margin_mm);
-    wander[k] = options.lateral_wander * free_radius * (wander_x(sk / 15.0) * e1 + wander_y(sk / 15.0 + 100) * e2) /
-                std::sqrt(2.0);
-    safe_scale[k] = 0;
-    for (double scale : {1.0, 0.5, 0.25, 0.125})
-      if (tree.SignedDistance(line.Point(sk) + scale * wander[k]) <= -options.wall_margin_mm) {
-        safe_scale[k] = scale;
-        break;
-      }
-  }
-  const auto filter = [&](const std::vector<double>& in, int radius, bool minimum) {
-    std::vector<double> out(in.size());
-    for (int k = 0; k < samples; ++k) {
-      double acc = minimum ? 1.0 : 0.0;
-      int count = 0;
-      for (int q = std::max(0, k - radius); q <= std::min(samples - 1, k + radius); ++q, ++count)
-        acc = minimum ? std::min(acc, in[q]) : acc + in[q];
-      out[k] = minimum ? acc : acc / count;
-    }
-    return out;
-  };
-  safe_scale = filter(filter(safe_scale, int(10 / kStep), true), int(5 / kStep), false);
-  const auto offset_at = [&](double sk) {
-    const double x = std::clamp(sk / kStep, 0.0, double(samples - 1));
-    const int k = std::min(int(x), samples - 2);
-    const double t = x - k;
-    return Eigen::Vector3d((1 - t) * safe_scale[k] * wander[k] + t * safe_scale[k + 1] * wander[k + 1]);
-  };
-
-  Trajectory trajectory(options.frames);
+  // Orientation: look ahead along the path, with tremor and roll.
+  const int n = int(schedule.size());
+  Trajectory trajectory(n);
   Eigen::Vector3d up_reference = Eigen::Vector3d::UnitY();  // posterior; parallel-transported over the frames
   double min_clearance = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < options.frames; ++i) {
-    const double si = arc[i];
-    const Eigen::Vector3d tangent = line.Tangent(si);
-    const Eigen::Vector3d offset = offset_at(si);
-    const Eigen::Vector3d position = line.Point(si) + offset;
+  for (int i = 0; i < n; ++i) {
+    const Leg& leg = legs[schedule[i].leg];
+    const double si = schedule[i].s;
+    const Eigen::Vector3d position = leg.Position(si);
     min_clearance = std::min(min_clearance, -tree.SignedDistance(position));
-
-    // Orientation: look ahead along the path, with tremor and roll.
-    // Near the route's end the look-ahead point continues straight along the last tangent.
-    const double ahead_s = si + options.look_ahead_mm;
-    const Eigen::Vector3d ahead = line.Point(std::min(ahead_s, line.Length())) +
-                                  std::max(0.0, ahead_s - line.Length()) * line.Tangent(line.Length()) +
-                                  offset * 0.5;
-    Eigen::Vector3d z_axis = (ahead - position).norm() > 1e-3 ? (ahead - position).normalized() : tangent;
+    const Eigen::Vector3d ahead = leg.LookAt(si);
+    Eigen::Vector3d z_axis = (ahead - position).norm() > 1e-3 ? (ahead - position).normalized() : leg.Line().Tangent(si);
     const double time = i * dt;
     const Eigen::Vector3d y_axis0 = (up_reference - up_reference.dot(z_axis) * z_axis).normalized();
     const Eigen::Vector3d x_axis0 = y_axis0.cross(z_axis);
-    z_axis = (Eigen::AngleAxisd(options.jitter_deg * kDeg * yaw_noise(time * 1.5), y_axis0) *
-              Eigen::AngleAxisd(options.jitter_deg * kDeg * pitch_noise(time * 1.5), x_axis0) * z_axis)
+    z_axis = (Eigen::AngleAxisd(options.jitter_deg * kDeg * noise.yaw(time * 1.5), y_axis0) *
+              Eigen::AngleAxisd(options.jitter_deg * kDeg * noise.pitch(time * 1.5), x_axis0) * z_axis)
                  .normalized();
     Eigen::Vector3d y_axis = (up_reference - up_reference.dot(z_axis) * z_axis).normalized();
     up_reference = y_axis;  // parallel transport: no flips, whatever the path does
-    y_axis = Eigen::AngleAxisd(options.roll_deg * kDeg * roll_noise(time / 3.0), z_axis) * y_axis;
+    y_axis = Eigen::AngleAxisd(options.roll_deg * kDeg * noise.roll(time / 3.0), z_axis) * y_axis;
     Eigen::Matrix3d rotation;
     rotation.col(0) = y_axis.cross(z_axis);
     rotation.col(1) = y_axis;
@@ -319,15 +448,20 @@ Trajectory PlanPath(const AirwayTree& tree, const PathOptions& options, uint64_t
     trajectory[i].world_from_cam.translation() = position;
   }
   if (summary) {
-    summary->route = route;
-    summary->requested_target = target;
-    summary->travelled_mm = 0;
-    for (int i = 1; i < options.frames; ++i)
+    *summary = PathSummary();
+    for (size_t k = 0; k < legs_started; ++k) summary->routes.push_back(legs[k].Route());
+    summary->requested_targets = requested;
+    summary->frames = n;
+    summary->whole_procedure = !ended;
+    for (int i = 1; i < n; ++i)
       summary->travelled_mm += (trajectory[i].world_from_cam.translation() - trajectory[i - 1].world_from_cam.translation()).norm();
+    summary->withdrawn_mm = withdrawn_mm;
     summary->min_wall_clearance_mm = min_clearance;
     summary->pauses = pauses;
     summary->backups = backups;
-    summary->reached_target = *std::max_element(arc.begin(), arc.end()) >= line.Length() - 1e-6;
+    summary->targets_reached = targets_reached;
+    for (int k = 0; k < targets_reached; ++k)
+      summary->deepest_generation = std::max(summary->deepest_generation, tree.branches[legs[k].Route().back()].generation);
   }
   return trajectory;
 }

@@ -1,7 +1,8 @@
 #pragma once
-// Bronchoscope trajectories: from the trachea along the centreline into a target branch, as a smooth spline
-// inside the lumen with a margin from the wall, looking ahead along the path with hand jitter and roll, at a
-// varying speed with pauses at carinas and small back-and-forth motions, as clinicians drive a scope.
+// Bronchoscope trajectories as a bronchoscopist surveys: from the trachea along the centreline to a peripheral
+// target, a pause there, withdrawal to the carina and on to a target in the other lung, and out again. Each leg
+// is a smooth spline inside the lumen with a margin from the wall; the camera looks ahead (distally, also while
+// withdrawn) with hand jitter and roll, at a varying speed with pauses at carinas and small back-ups.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,10 +18,13 @@ class ConfigReader;
 inline constexpr int kMaxPathFrames = 1000000;
 
 struct PathOptions {
-  int frames = 300;
+  int frames = 0;                      // 0: the whole procedure (its length follows from the route); N: its first N
   double fps = 30;
-  int target_branch = -1;              // -1: a random leaf of generation >= 3 where possible
-  std::string side = "any";            // random targets in the "right" or "left" lung, or "any"
+  int targets = 2;                     // peripheral targets, each in another lung than the one before
+  int target_branch = -1;              // the first target; -1: random
+  int target_generation = 5;           // random targets: of this generation, or the deepest the scope reaches
+  std::string side = "any";            // the first random target in the "right" or "left" lung, or "any"
+  double target_pause_s = 2.0;         // at each target
   double speed_min_mm_s = 3, speed_max_mm_s = 15;
   double start_depth_mm = 15;          // first pose, below the trachea's entry
   double wall_margin_mm = 2.0;         // camera centre at least this far from the wall; the route ends before
@@ -41,12 +45,15 @@ struct PathOptions {
 PathOptions ReadPathOptions(const ConfigReader& section);
 
 struct PathSummary {
-  std::vector<int> route;             // branch ids, trachea first (cut where branches get too narrow)
-  int requested_target = -1;
-  double travelled_mm = 0;
-  double min_wall_clearance_mm = 0;   // of the camera centre, from the tree's signed distance
+  std::vector<std::vector<int>> routes;  // per target entered: branch ids, trachea first (cut where branches get
+                                         // too narrow for the scope)
+  std::vector<int> requested_targets;
+  int frames = 0;
+  bool whole_procedure = false;          // false where `frames` truncated it
+  int targets_reached = 0, deepest_generation = 0;
+  double travelled_mm = 0, withdrawn_mm = 0;  // of the camera centre; of the arc length travelled back out
+  double min_wall_clearance_mm = 0;      // of the camera centre, from the tree's signed distance
   int pauses = 0, backups = 0;
-  bool reached_target = false;
   std::string BriefReport() const;
 };
 

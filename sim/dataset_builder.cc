@@ -143,7 +143,7 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
       YAML::Node sequence_node;
       sequence_node["name"] = sequence_name;
       sequence_node["seed"] = sequence_seed;
-      sequence_node["target_branch"] = path_summary.route.back();
+      for (const std::vector<int>& route : path_summary.routes) sequence_node["targets"].push_back(route.back());
       sequence_node["frames"] = written.frames;
       sequence_node["fx"] = camera.fx;
       case_node["sequences"].push_back(sequence_node);

@@ -13,7 +13,7 @@ namespace ddvnb {
 
 class ConfigReader;
 
-inline constexpr const char* kGeneratorVersion = "ddvnb-sim 0.1 (airway 1, path 1, shading 2)";
+inline constexpr const char* kGeneratorVersion = "ddvnb-sim 0.1 (airway 1, path 2, shading 2)";
 
 struct DatasetOptions {
   int cases = 1;

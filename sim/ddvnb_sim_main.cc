@@ -64,7 +64,8 @@ int main(int argc, char** argv) {
   path->add_option("--out", path_out, "Output TUM file")->required();
   path->add_option("--seed", path_seed, "Random seed");
   ddvnb::AddConfigFlags(path, &path_config, /*required=*/false);
-  auto* frames_flag = path->add_option("--frames", path_options.frames, "Number of poses");
+  auto* frames_flag =
+      path->add_option("--frames", path_options.frames, "Only the first N poses (default: the whole procedure)");
   auto* fps_flag = path->add_option("--fps", path_options.fps, "Frame rate");
   auto* target_flag = path->add_option("--target", path_options.target_branch, "Target branch id (default: random)");
   path->callback([&] {

@@ -1,7 +1,8 @@
-# Patient-style dataset: realistic red mucosa with vessels and rings, 9 airways ("patients") x 2 sequences.
+# Patient-style dataset: realistic red mucosa with vessels and rings, 9 airways ("patients"), one whole
+# bronchoscopy each (into both lungs to generation 5 and back out, ~3000 frames).
 dataset:
   cases: 9
-  sequences_per_case: 2
+  sequences_per_case: 1
   seed: 2024
   style: patient
   rgb: true
@@ -19,7 +20,7 @@ mesher:
   voxel_mm: 0.5
   blend_mm: 1.0
 path:
-  frames: 400
+  frames: 0                    # the whole procedure; N: its first N frames
   fps: 30
   speed_mm_s: [3, 15]
   wall_margin_mm: 2.0

@@ -16,6 +16,7 @@ airway:
 mesher:
   voxel_mm: 0.5
 path:
-  frames: 400
+  frames: 0                    # the whole procedure: into the one lung and back out
+  targets: 1
   fps: 30
   side: right

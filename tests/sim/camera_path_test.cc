@@ -1,5 +1,8 @@
 #include "sim/camera_path.h"
 
+#include <algorithm>
+#include <map>
+
 #include <gtest/gtest.h>
 
 #include "core/se3.h"
@@ -15,57 +18,120 @@ AirwayTree Tree(uint64_t seed) {
   return GenerateAirwayTree(options, seed);
 }
 
-TEST(CameraPath, StaysInsideTheLumenWithTheMargin) {
+// The lung a route is in: the trachea's child it passes through.
+int LungOf(const std::vector<int>& route) { return route.size() > 1 ? route[1] : -1; }
+
+TEST(CameraPath, AWholeProcedureGoesDeepInBothLungsAndComesBackOut) {
   for (uint64_t seed : {1, 2, 3}) {
     const AirwayTree tree = Tree(seed);
-    PathOptions options;
-    options.frames = 900;  // 30 s: deep into the tree
+    const PathOptions options;  // frames 0: the whole procedure
     PathSummary summary;
     const Trajectory path = PlanPath(tree, options, seed, &summary);
-    ASSERT_EQ(path.size(), 900u);
+    SCOPED_TRACE(summary.BriefReport());
+    ASSERT_EQ(int(path.size()), summary.frames);
+    EXPECT_TRUE(summary.whole_procedure);
     for (const StampedPose& pose : path)
-      ASSERT_LT(tree.SignedDistance(pose.world_from_cam.translation()), -options.wall_margin_mm + 1e-9)
-          << summary.BriefReport();
+      ASSERT_LT(tree.SignedDistance(pose.world_from_cam.translation()), -options.wall_margin_mm + 1e-9);
     EXPECT_GE(summary.min_wall_clearance_mm, options.wall_margin_mm);
-    EXPECT_GT(summary.travelled_mm, 50);
+    ASSERT_EQ(summary.routes.size(), 2u);
+    EXPECT_EQ(summary.targets_reached, 2);
+    EXPECT_NE(LungOf(summary.routes[0]), LungOf(summary.routes[1]));
+    // Generation 5 where the scope reaches one in that lung, else the deepest it reaches.
+    std::map<int, int> deepest;  // by lung
+    for (const Branch& b : tree.branches) {
+      const std::vector<int> route = tree.RouteTo(b.id);
+      const bool reachable = std::all_of(route.begin(), route.end(), [&](int id) {
+        return tree.branches[id].radius_mm >= options.wall_margin_mm + options.scope_clearance_mm;
+      });
+      if (reachable) deepest[LungOf(route)] = std::max(deepest[LungOf(route)], b.generation);
+    }
+    for (const std::vector<int>& route : summary.routes)
+      EXPECT_GE(tree.branches[route.back()].generation, std::min(5, deepest[LungOf(route)]));
+    // As far out as in, and back where it started.
+    EXPECT_NEAR(summary.withdrawn_mm * 2, summary.travelled_mm, 0.15 * summary.travelled_mm);
+    EXPECT_LT((path.back().world_from_cam.translation() - path.front().world_from_cam.translation()).norm(), 1e-6);
+    // The scope reaches each target's branch: some frame lies within it.
+    for (const std::vector<int>& route : summary.routes) {
+      const Branch& target = tree.branches[route.back()];
+      double nearest = 1e9;
+      for (const StampedPose& pose : path)
+        nearest = std::min(nearest, DistanceToSegment(pose.world_from_cam.translation(), target.start_mm, target.end_mm));
+      EXPECT_LT(nearest, target.radius_mm);
+    }
   }
 }
 
-TEST(CameraPath, SpeedTimestampsAndSmoothness) {
+TEST(CameraPath, WhereTheTreeStopsAtGenerationFourTheTargetsAreThere) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 4;
+  const AirwayTree tree = GenerateAirwayTree(generator, 8);
+  PathSummary summary;
+  PlanPath(tree, PathOptions(), 1, &summary);
+  EXPECT_EQ(summary.deepest_generation, 4) << summary.BriefReport();
+}
+
+TEST(CameraPath, SpeedTimestampsAndSmoothnessOverTheWholeProcedure) {
   const AirwayTree tree = Tree(4);
   PathOptions options;
-  options.frames = 600;
   options.fps = 25;
   const Trajectory path = PlanPath(tree, options, 9);
   for (size_t i = 1; i < path.size(); ++i) {
     EXPECT_DOUBLE_EQ(path[i].timestamp_s, i / 25.0);
     const double step = (path[i].world_from_cam.translation() - path[i - 1].world_from_cam.translation()).norm();
-    // The centreline moves at most speed_max; the off-axis wander adds a little.
-    EXPECT_LT(step * options.fps, 1.5 * options.speed_max_mm_s);
+    // The centreline moves at most speed_max; the off-axis wander adds a little. Where the scope turns from one
+    // lung's route into the other's there is no jump.
+    ASSERT_LT(step * options.fps, 1.5 * options.speed_max_mm_s) << "frame " << i;
     const double turn = RotationAngle(path[i].world_from_cam.linear(), path[i - 1].world_from_cam.linear());
     // Entering an upper lobe turns the view by ~90 deg within half a second; a flip would be ~180 deg at once.
-    EXPECT_LT(turn * 180 / M_PI, 10.0) << "frame " << i;
+    ASSERT_LT(turn * 180 / M_PI, 10.0) << "frame " << i;
     EXPECT_TRUE(IsValidPose(path[i].world_from_cam));
   }
 }
 
-TEST(CameraPath, LooksAlongThePathAndReachesTheTarget) {
+TEST(CameraPath, WithdrawnLookingAhead) {
+  // A bronchoscope is pulled back, not turned round: while it moves out it still looks into the periphery.
+  const Trajectory path = PlanPath(Tree(5), PathOptions(), 3);
+  int backward = 0, looking_ahead = 0;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector3d step = path[i].world_from_cam.translation() - path[i - 1].world_from_cam.translation();
+    if (step.norm() * 30 < 2) continue;  // slow: pauses and turns
+    const double along = step.normalized().dot(path[i].world_from_cam.linear().col(2));
+    if (along < 0) ++backward;
+    if (along < -0.7) ++looking_ahead;
+  }
+  EXPECT_GT(backward, int(path.size()) / 4);
+  EXPECT_GT(looking_ahead, 0.9 * backward);
+}
+
+TEST(CameraPath, FramesTruncateTheProcedure) {
   const AirwayTree tree = Tree(5);
   PathOptions options;
-  options.frames = 3000;
+  PathSummary whole;
+  const Trajectory full = PlanPath(tree, options, 2, &whole);
+  options.frames = 500;
+  PathSummary cut;
+  const Trajectory opening = PlanPath(tree, options, 2, &cut);
+  ASSERT_EQ(opening.size(), 500u);
+  EXPECT_FALSE(cut.whole_procedure);
+  for (size_t i = 0; i < opening.size(); ++i) ASSERT_TRUE(opening[i].world_from_cam.isApprox(full[i].world_from_cam, 0));
+  options.frames = int(full.size()) + 100;  // a procedure shorter than asked simply ends
+  EXPECT_EQ(PlanPath(tree, options, 2).size(), full.size());
+}
+
+TEST(CameraPath, AGivenTargetIsTheFirst) {
+  const AirwayTree tree = Tree(5);
+  PathOptions options;
   options.target_branch = tree.Leaves().front();
   PathSummary summary;
-  const Trajectory path = PlanPath(tree, options, 2, &summary);
-  EXPECT_TRUE(summary.reached_target) << summary.BriefReport();
+  PlanPath(tree, options, 2, &summary);
+  EXPECT_EQ(summary.targets_reached, 2) << summary.BriefReport();
   // The route leads to the target, or to its last ancestor wide enough for the scope.
   const std::vector<int> full = tree.RouteTo(options.target_branch);
-  ASSERT_LE(summary.route.size(), full.size());
-  EXPECT_TRUE(std::equal(summary.route.begin(), summary.route.end(), full.begin()));
-  if (summary.route.size() < full.size())
-    EXPECT_LT(tree.branches[full[summary.route.size()]].radius_mm, options.wall_margin_mm + options.scope_clearance_mm);
-  // In the trachea the optical axis points down the trachea within the jitter and the look-ahead's turn.
-  const Eigen::Vector3d down = tree.branches[0].Direction();
-  EXPECT_GT(path[0].world_from_cam.linear().col(2).dot(down), std::cos(15 * M_PI / 180));
+  const std::vector<int>& route = summary.routes.front();
+  ASSERT_LE(route.size(), full.size());
+  EXPECT_TRUE(std::equal(route.begin(), route.end(), full.begin()));
+  if (route.size() < full.size())
+    EXPECT_LT(tree.branches[full[route.size()]].radius_mm, options.wall_margin_mm + options.scope_clearance_mm);
 }
 
 TEST(CameraPath, DeterministicAndSideRespected) {
@@ -75,12 +141,18 @@ TEST(CameraPath, DeterministicAndSideRespected) {
   const Trajectory a = PlanPath(tree, options, 3), b = PlanPath(tree, options, 3), c = PlanPath(tree, options, 4);
   for (size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(a[i].world_from_cam.isApprox(b[i].world_from_cam, 0));
   EXPECT_FALSE(a.back().world_from_cam.isApprox(c.back().world_from_cam, 1e-6));
+  // In the trachea the optical axis points down the trachea within the jitter and the look-ahead's turn.
+  EXPECT_GT(a[0].world_from_cam.linear().col(2).dot(tree.branches[0].Direction()), std::cos(15 * M_PI / 180));
+  options.frames = 0;
   for (const char* side : {"left", "right"}) {
     options.side = side;
     PathSummary summary;
     PlanPath(tree, options, 7, &summary);
-    const std::string& lobe = tree.branches[summary.route.back()].lobe;
-    EXPECT_EQ(lobe[0] == 'L', std::string(side) == "left") << lobe;
+    ASSERT_EQ(summary.routes.size(), 2u);
+    const std::string& first = tree.branches[summary.routes[0].back()].lobe;
+    const std::string& second = tree.branches[summary.routes[1].back()].lobe;
+    EXPECT_EQ(first[0] == 'L', std::string(side) == "left") << first;
+    EXPECT_NE(second[0] == 'L', std::string(side) == "left") << second;  // then the other lung
   }
 }
 
@@ -93,6 +165,15 @@ TEST(CameraPath, BadOptions) {
   EXPECT_ERROR_MENTIONS(PlanPath(Tree(1), options, 1), "100000");
   options.target_branch = -2;  // only -1 means "random"
   EXPECT_ERROR_MENTIONS(PlanPath(Tree(1), options, 1), "target_branch", "-2");
+  options = PathOptions();
+  options.frames = -1;
+  EXPECT_ERROR_MENTIONS(PlanPath(Tree(1), options, 1), "frames", "-1");
+  options = PathOptions();
+  options.targets = 0;
+  EXPECT_ERROR_MENTIONS(PlanPath(Tree(1), options, 1), "targets", "0");
+  options = PathOptions();
+  options.speed_min_mm_s = options.speed_max_mm_s = 0;  // a scope that never moves never ends its procedure
+  EXPECT_ERROR_MENTIONS(PlanPath(Tree(1), options, 1), "speed_mm_s");
 }
 
 }  // namespace
