@@ -269,22 +269,25 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
   std::vector<int> inliers;
   Eigen::Isometry3d cur_from_ref;  // of this frame's solve
   bool solved = false;
-  if (static_cast<int>(pixels_.size()) >= options_.min_inliers) {
+  // From the last solve (the motion so far), then, where that lands on a mirror solution (seen on the first frame
+  // of a loop, whose flow is a pixel or less), from EPnP's closed form without a guess.
+  for (const bool from_last_solve : {true, false}) {
+    if (solved || static_cast<int>(pixels_.size()) < options_.min_inliers) break;
     cv::Mat rvec = rvec_.clone(), tvec = tvec_.clone();
-    solved = cv::solvePnPRansac(points_in_ref_, pixels_, camera_matrix_, cv::noArray(), rvec, tvec, true, 200,
-                                float(options_.reprojection_px), 0.999, inliers, cv::SOLVEPNP_ITERATIVE) &&
+    solved = cv::solvePnPRansac(points_in_ref_, pixels_, camera_matrix_, cv::noArray(), rvec, tvec, from_last_solve,
+                                200, float(options_.reprojection_px), 0.999, inliers,
+                                from_last_solve ? cv::SOLVEPNP_ITERATIVE : cv::SOLVEPNP_EPNP) &&
              static_cast<int>(inliers.size()) >= options_.min_inliers;
+    if (!solved) continue;
+    std::vector<cv::Point3f> object;
+    std::vector<cv::Point2f> image;
+    for (int j : inliers) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
+    cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
+    cur_from_ref = IsometryOf(rvec, tvec);
+    solved = Plausible(cur_from_ref, object, cur_index - ref_index);
     if (solved) {
-      std::vector<cv::Point3f> object;
-      std::vector<cv::Point2f> image;
-      for (int j : inliers) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
-      cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
-      cur_from_ref = IsometryOf(rvec, tvec);
-      solved = Plausible(cur_from_ref, object, cur_index - ref_index);
-      if (solved) {
-        rvec_ = rvec, tvec_ = tvec;
-        if (static_cast<int>(pixels_.size()) < options_.top_up_below) TopUp(cur_index, cur_from_ref);
-      }
+      rvec_ = rvec, tvec_ = tvec;
+      if (static_cast<int>(pixels_.size()) < options_.top_up_below) TopUp(cur_index, cur_from_ref);
     }
   }
   if (!solved) {

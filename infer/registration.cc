@@ -125,6 +125,9 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
   std::vector<double> x(6, 0.0);
   summary.initial_ncc = ncc_of(x);
 
+  // PRAXIS draws random search directions from NLopt's generator, seeded from the clock unless set: a fixed seed
+  // keeps a registration, and so an offline track, the same from run to run.
+  nlopt::srand(1);
   nlopt::opt optimizer(Algorithm(options.algorithm), 6);
   // BOBYQA and Nelder-Mead keep to a box themselves. PRAXIS does not: NLopt answers +inf outside its bounds, which
   // its documentation calls inefficient (the line searches stall on the face). For it the box lives in the

@@ -62,7 +62,7 @@ TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   FlowEgoMotion flow(c.frames, c.camera, cv::Mat1b(), FlowEgoMotionOptions());
   testing::MemoryDepthSource memory = c.Source();
   testing::CountingDepthSource depth(memory);
-  // Loops of 10 frames as the tracker pairs them; the scope advances 1.9-3.8 mm a loop here.
+  // Loops of 10 frames as the tracker pairs them; the scope advances 2.0-4.1 mm a loop here.
   double error_mm = 0, still_error_mm = 0, axial_error_mm = 0, rotation_error_deg = 0;
   for (int ref : {0, 10, 20}) {
     for (int cur = ref + 1; cur <= ref + 10; ++cur) {
@@ -136,7 +136,7 @@ TEST(FlowEgoMotionTest, FollowsAFaintTextureUnderAVignettingThatStandsStill) {
 
 TEST(FlowEgoMotionTest, FramesThatLoseTheTextureGoOnAtTheLoopsRate) {
   TexturedCase c(31);
-  // A loop from frame 20, where the scope has reached a nearly steady speed (0.36-0.39 mm a frame), whose texture
+  // A loop from frame 20, where the scope has reached a nearly steady speed (0.40-0.42 mm a frame), whose texture
   // is gone after frame 25 (a blurred or washed-out stretch): frames 26-30 are one grey.
   for (int k = 26; k <= 30; ++k) c.frames[k] = cv::Mat3b(c.frames[k].size(), cv::Vec3b(90, 90, 90));
   FlowEgoMotion flow(c.frames, c.camera, cv::Mat1b(), FlowEgoMotionOptions());
@@ -160,9 +160,9 @@ TEST(FlowEgoMotionTest, FramesThatLoseTheTextureGoOnAtTheLoopsRate) {
 
 TEST(FlowEgoMotionTest, CornersLostOnTheWayAreReplacedWithTheCarriedDepth) {
   TexturedCase c(31);
-  // Frame 22 of the loop from frame 20 keeps its texture on its left fifth only (a flare over the rest): the
-  // corners elsewhere are lost, and the loop's last frames have a fifth of the view to go on without new ones.
-  c.frames[22].colRange(25, c.frames[22].cols).setTo(cv::Vec3b(90, 90, 90));
+  // Frame 22 of the loop from frame 20 keeps its texture on its left quarter only (a flare over the rest): the
+  // corners elsewhere are lost, and the loop's last frames have a quarter of the view to go on without new ones.
+  c.frames[22].colRange(30, c.frames[22].cols).setTo(cv::Vec3b(90, 90, 90));
   testing::MemoryDepthSource depth = c.Source();
   const auto error_at_30 = [&](int top_up_below, double* mean_inliers) {
     FlowEgoMotionOptions options;
@@ -173,11 +173,12 @@ TEST(FlowEgoMotionTest, CornersLostOnTheWayAreReplacedWithTheCarriedDepth) {
     *mean_inliers = flow.Stats().mean_inliers;
     return (estimate.translation() - c.TrueRefFromCur(20, 30).translation()).norm();
   };
-  const double motion_mm = c.TrueRefFromCur(20, 30).translation().norm();  // 3.8 mm
+  const double motion_mm = c.TrueRefFromCur(20, 30).translation().norm();  // 4.1 mm
   double inliers_kept = 0, inliers_topped_up = 0;
   const double without_mm = error_at_30(0, &inliers_kept);
   const double with_mm = error_at_30(FlowEgoMotionOptions().top_up_below, &inliers_topped_up);
-  // Measured: 4.08 mm without, 0.69 with (most of it the pose at frame 22, which the new corners inherit).
+  // Measured: 1.36 mm without, 0.34 with (most of it the pose at frame 22, which the new corners inherit); 54 and
+  // 76 inliers on average.
   EXPECT_GT(without_mm, 0.3 * motion_mm);
   EXPECT_LT(with_mm, 0.25 * motion_mm);
   EXPECT_LT(with_mm, 0.5 * without_mm);
