@@ -2,7 +2,7 @@ find_package(NLopt REQUIRED)
 
 add_library(ddvnb_infer
   flow_ego_motion.cc
-  initialisation.cc
+  centreline_search.cc
   registration.cc
   sources.cc
   track_job.cc

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <opencv2/imgproc.hpp>
@@ -20,7 +21,7 @@
 #include "core/image_io.h"
 #include "core/input_guard.h"
 #include "infer/flow_ego_motion.h"
-#include "infer/initialisation.h"
+#include "infer/centreline_search.h"
 #include "infer/sources.h"
 #include "nets/device.h"
 #include "nets/trained_models.h"
@@ -177,22 +178,30 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   }
   const std::vector<double> stamps = FrameTimestamps(depth->Frames(), request.timestamps, request.frames, request.fps);
 
+  // The centreline beside the mesh: the lumen every pose is kept in, where a lost scope is searched for, and the
+  // trachea a track without --init-pose starts in.
+  const fs::path centreline_file = fs::path(request.airway).parent_path() / "centerline.yaml";
+  std::optional<AirwayTree> airway;
+  if (fs::exists(centreline_file)) airway = LoadCenterline(centreline_file.string());
+  else
+    LogWarning(Cat("no ", centreline_file.string(), " beside --airway: poses are not kept inside the lumen and a lost "
+                   "scope is searched for only around its estimate (ddvnb-sim airway writes one)"));
+
   Eigen::Isometry3d initial;
   if (!request.init_pose.empty()) {
     const Trajectory init = ReadTumTrajectory(request.init_pose);
     if (init.empty()) throw Error(Cat(request.init_pose, ": no poses (the first one is the first frame's)"));
     initial = init.front().world_from_cam;
   } else {
-    const fs::path centreline = fs::path(request.airway).parent_path() / "centerline.yaml";
-    if (!fs::exists(centreline))
-      throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline.string(),
+    if (!airway)
+      throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline_file.string(),
                       " (ddvnb-sim airway writes one beside its mesh, also from a --branches table in the mesh's "
                       "frame); for another mesh give --init-pose"));
     Camera registration_camera;
     const cv::Mat1f first = PrepareRegistrationDepth(depth->Depth(0), depth->DepthCamera(), options.registration,
                                                      &registration_camera);
-    const RegistrationSummary found = InitializeAtTrachea(LoadCenterline(centreline.string()), first,
-                                                          registration_camera, renderer, options.registration);
+    const RegistrationSummary found =
+        InitializeAtTrachea(*airway, first, registration_camera, renderer, options.registration);
     LogInfo("initialisation at the trachea: " + found.BriefReport());
     initial = found.world_from_cam;
   }
@@ -200,7 +209,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   ProgressBar bar("track", depth->Frames(), "frame");
   const cv::Mat1b mask = FramePreparer(camera, image_size).SquareMask();  // the scope mask at the depth maps' size
   TrackOutcome outcome;
-  outcome.summary = Track(*depth, ego.get(), renderer, initial, options, mask, [&](int i) { bar.Update(i + 1); });
+  outcome.summary = Track(*depth, ego.get(), renderer, initial, options, mask, [&](int i) { bar.Update(i + 1); },
+                          airway ? &*airway : nullptr);
   outcome.end_to_end_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - decoding_started).count();
   bar.Finish(outcome.summary.BriefReport());
@@ -208,12 +218,12 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
 
   Trajectory estimate;
   std::ostringstream csv;
-  csv << "timestamp,mode,ncc,registered,lost,depth_ms,ego_ms,registration_ms\n";
+  csv << "timestamp,mode,ncc,registered,lost,searched,outside_mm,depth_ms,ego_ms,registration_ms\n";
   for (size_t i = 0; i < outcome.summary.frames.size(); ++i) {
     const FrameResult& f = outcome.summary.frames[i];
     estimate.push_back({stamps[i], f.world_from_cam});
     csv << FormatExact(stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.registered << ',' << f.lost << ','
-        << f.depth_ms << ',' << f.ego_ms << ',' << f.registration_ms << '\n';
+        << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ',' << f.ego_ms << ',' << f.registration_ms << '\n';
   }
   WriteTumTrajectory(request.out, estimate,
                      Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,
@@ -242,9 +252,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     }
   }
   std::vector<Segment3d> centreline;
-  const fs::path centreline_file = fs::path(request.airway).parent_path() / "centerline.yaml";
-  if (fs::exists(centreline_file))
-    for (const Branch& b : LoadCenterline(centreline_file.string()).branches) centreline.emplace_back(b.start_mm, b.end_mm);
+  if (airway)
+    for (const Branch& b : airway->branches) centreline.emplace_back(b.start_mm, b.end_mm);
   WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline, mesh.vertices));
 
   // Mosaic of six evenly spaced frames: frame | estimated depth | depth rendered at the estimated pose.

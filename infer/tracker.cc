@@ -1,6 +1,8 @@
 #include "infer/tracker.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <future>
 #include <thread>
 #include <utility>
@@ -45,11 +47,27 @@ class OnDemandDepth : public DepthSource {
   double milliseconds_ = 0;
 };
 
-// One registration, with a wider retry from the same guess when it fails and recovery is on.
+// One registration, with a wider retry from the same guess and a centreline search when it fails and recovery
+// is on.
 struct RegistrationOutcome {
   RegistrationSummary summary;
-  bool recovered = false;
+  bool searched = false;  // along the centreline
 };
+
+// Stretches of one branch that overlap are searched once.
+std::vector<AxisStretch> MergedStretches(std::vector<AxisStretch> stretches) {
+  std::sort(stretches.begin(), stretches.end(), [](const AxisStretch& a, const AxisStretch& b) {
+    return a.branch != b.branch ? a.branch < b.branch : a.from_mm < b.from_mm;
+  });
+  std::vector<AxisStretch> merged;
+  for (const AxisStretch& s : stretches) {
+    if (!merged.empty() && merged.back().branch == s.branch && s.from_mm <= merged.back().to_mm)
+      merged.back().to_mm = std::max(merged.back().to_mm, s.to_mm);
+    else
+      merged.push_back(s);
+  }
+  return merged;
+}
 
 }  // namespace
 
@@ -64,6 +82,14 @@ void TrackerOptions::Check(const std::string& context) const {
               "must be estimate or model", ego_reference_depth);
   CheckOption(axial_correction >= 0 && axial_correction <= 1, context, "axial_correction", "must be in [0, 1]",
               axial_correction);
+  CheckOption(std::isfinite(lumen_margin_mm) && lumen_margin_mm >= 0, context, "lumen_margin_mm", "must be >= 0",
+              lumen_margin_mm);
+  CheckOption(std::isfinite(lost_outside_mm) && lost_outside_mm >= 0, context, "lost_outside_mm", "must be >= 0",
+              lost_outside_mm);
+  CheckOption(lost_correction_mm > 0, context, "lost_correction_mm", "must be > 0", lost_correction_mm);
+  CheckOption(std::isfinite(search_radius_mm) && search_radius_mm > 0, context, "search_radius_mm", "must be > 0",
+              search_radius_mm);
+  search.Check(context + ": search");
   registration.Check(context);
 }
 
@@ -78,14 +104,28 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
   o.realtime_fps = s.Get<double>("realtime_fps", o.realtime_fps);
   o.axial_correction = s.Get<double>("axial_correction", o.axial_correction);
   o.ego_reference_depth = s.Get<std::string>("ego_reference_depth", o.ego_reference_depth);
+  o.lumen_margin_mm = s.Get<double>("lumen_margin_mm", o.lumen_margin_mm);
+  o.lost_outside_mm = s.Get<double>("lost_outside_mm", o.lost_outside_mm);
+  o.lost_correction_mm = s.Get<double>("lost_correction_mm", o.lost_correction_mm);
+  o.search_radius_mm = s.Get<double>("search_radius_mm", o.search_radius_mm);
+  if (s.Has("search")) {
+    const ConfigReader search = s.Section("search");
+    o.search.step_mm = search.Get<double>("step_mm", o.search.step_mm);
+    o.search.rolls = search.Get<int>("rolls", o.search.rolls);
+    o.search.refine = search.Get<int>("refine", o.search.refine);
+  }
   if (s.Has("registration")) o.registration = ReadRegistrationOptions(s.Section("registration"));
   o.Check(s.source());
   return o;
 }
 
 std::string TrackSummary::BriefReport() const {
+  const int slowest = frames_to_recover.empty() ? 0 : *std::max_element(frames_to_recover.begin(), frames_to_recover.end());
   return Cat("tracker: ", frames.size(), " frames in ", seconds, " s (", Hz(), " Hz), ", registrations,
-             " registrations, ", lost_frames, " frames lost, ", recoveries, " recoveries");
+             " registrations, ", lost_frames, " frames lost, ", recoveries, " recoveries",
+             recoveries ? Cat(" (within ", slowest, " frames)") : "",
+             unrecovered_frames ? Cat(", lost for the last ", unrecovered_frames, " frames") : "", ", ", searches,
+             " centreline searches, ", kept_inside, " poses kept inside the lumen");
 }
 
 cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const RegistrationOptions& options) {
@@ -97,7 +137,7 @@ cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const Re
 
 TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
-                   const cv::Mat1b& depth_mask, const TrackCallback& callback) {
+                   const cv::Mat1b& depth_mask, const TrackCallback& callback, const AirwayTree* airway) {
   options.Check();
   OnDemandDepth depth(depth_source);
   const Camera camera = depth.DepthCamera().CenterSquare(options.registration.size);
@@ -124,31 +164,75 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     again.seconds += found.seconds;
     return again;
   };
-  const auto register_once = [&](const cv::Mat1f& estimate, const Eigen::Isometry3d& guess) {
+  // `suspect`: ego-motion left the lumen since the last registration, which a good NCC here need not contradict.
+  const auto register_once = [&](const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
+                                 const Eigen::Isometry3d& last_good, bool suspect) {
+    const auto started = std::chrono::steady_clock::now();
     RegistrationOutcome outcome;
     outcome.summary = register_in_box(estimate, guess, options.registration);
-    if ((outcome.summary.ncc < options.lost_ncc || outcome.summary.at_bound) && options.recover) {
+    const auto failed = [&](const RegistrationSummary& r) { return r.ncc < options.lost_ncc || r.at_bound; };
+    if (failed(outcome.summary) && options.recover) {
       RegistrationOptions wide = options.registration;
       wide.max_translation_mm *= options.recovery_scale;
       wide.max_rotation_deg = std::min(180.0, wide.max_rotation_deg * options.recovery_scale);
       wide.max_evaluations *= 2;
       const RegistrationSummary retry = register_in_box(estimate, guess, wide);
-      if (!retry.at_bound && (retry.ncc > outcome.summary.ncc || outcome.summary.at_bound)) {
-        outcome.summary = retry;
-        outcome.recovered = retry.ncc >= options.lost_ncc;
+      if (!retry.at_bound && (retry.ncc > outcome.summary.ncc || outcome.summary.at_bound)) outcome.summary = retry;
+    }
+    const bool jumped =
+        (outcome.summary.world_from_cam.translation() - guess.translation()).norm() > options.lost_correction_mm;
+    if (options.recover && airway && (failed(outcome.summary) || jumped || suspect)) {
+      // The scope may be anywhere near where it was last seen or where ego-motion has taken the estimate since.
+      std::vector<AxisStretch> stretches = StretchesNear(*airway, last_good.translation(), options.search_radius_mm);
+      for (const AxisStretch& s : StretchesNear(*airway, guess.translation(), options.search_radius_mm))
+        stretches.push_back(s);
+      stretches = MergedStretches(std::move(stretches));
+      if (!stretches.empty()) {
+        const RegistrationSummary found = SearchCentreline(*airway, stretches, estimate, camera, renderer,
+                                                           options.registration, options.search, mask);
+        outcome.searched = true;
+        if (!found.at_bound && (found.ncc > outcome.summary.ncc || failed(outcome.summary))) {
+          const int evaluations = outcome.summary.evaluations + found.evaluations;
+          outcome.summary = found;
+          outcome.summary.evaluations = evaluations;
+        }
       }
     }
+    outcome.summary.seconds = Milliseconds(started) / 1e3;  // all of it: the retry and the search too
     return outcome;
   };
-  // Applies a registration outcome: a lost registration keeps the guess (ego-motion carries on).
+  // Every output pose inside the lumen: a pose outside is moved to the nearest point that is not.
+  const auto keep_inside = [&](Eigen::Isometry3d pose, FrameResult& frame) {
+    if (!airway) return pose;
+    const Eigen::Vector3d inside = airway->KeepInside(pose.translation(), options.lumen_margin_mm);
+    frame.outside_mm = (inside - pose.translation()).norm();
+    if (frame.outside_mm > 0) ++summary.kept_inside;
+    pose.translation() = inside;
+    return pose;
+  };
+  int lost_since = -1;  // the frame at which the current loss began
+  Eigen::Isometry3d last_good = initial_world_from_cam;
+  const auto mark_lost = [&](int frame) {
+    if (!lost) lost_since = frame;
+    lost = true;
+  };
+  // Applies a registration outcome at `frame`: a lost registration keeps the guess (ego-motion carries on).
   const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess,
-                           double axial_correction) {
+                           double axial_correction, int frame) {
     ++summary.registrations;
+    if (outcome.searched) ++summary.searches;
     const bool good = outcome.summary.ncc >= options.lost_ncc && !outcome.summary.at_bound;
-    if (good && lost) ++summary.recoveries;
-    lost = !good;
-    if (!good) return guess;
-    if (axial_correction == 1) return outcome.summary.world_from_cam;
+    if (!good) {
+      mark_lost(frame);
+      return guess;
+    }
+    if (lost) {
+      ++summary.recoveries;
+      summary.frames_to_recover.push_back(frame - lost_since);
+    }
+    lost = false;
+    // A centreline search found the pose anew: none of the guess is kept.
+    if (axial_correction == 1 || outcome.searched) return outcome.summary.world_from_cam;
     Eigen::Isometry3d guess_from_registered = guess.inverse() * outcome.summary.world_from_cam;
     guess_from_registered.translation().z() *= axial_correction;
     Eigen::Isometry3d refined = guess * guess_from_registered;
@@ -156,9 +240,18 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     refined.linear() = Eigen::Quaterniond(refined.linear()).normalized().toRotationMatrix();
     return refined;
   };
+  // Ego-motion that leaves the lumen is a loss, and makes the next registration search the centreline.
+  bool suspect = false;
+  const auto check_outside = [&](const FrameResult& frame, int i) {
+    if (frame.outside_mm <= options.lost_outside_mm) return;
+    mark_lost(i);
+    suspect = true;
+  };
   const auto report = [&](int i) {
-    summary.frames[i].lost = lost;
+    FrameResult& frame = summary.frames[i];
+    frame.lost = lost;
     if (lost) ++summary.lost_frames;
+    if (frame.registered && !lost) last_good = frame.world_from_cam;
     if (callback) callback(i);
   };
 
@@ -174,11 +267,12 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const cv::Mat1f current = depth.Depth(i);
       frame.depth_ms = depth.TakeMilliseconds();
       const auto t0 = std::chrono::steady_clock::now();
-      const RegistrationOutcome outcome = register_once(for_registration(current), previous);
+      const RegistrationOutcome outcome = register_once(for_registration(current), previous, last_good, false);
       frame.registration_ms = Milliseconds(t0);
-      previous = accept(outcome, previous, 1.0);  // no ego-motion to carry the axial step
+      previous = keep_inside(accept(outcome, previous, 1.0, i), frame);  // no ego-motion to carry the axial step
       frame.world_from_cam = previous;
       frame.registered = true;
+      frame.searched = outcome.searched;
       frame.ncc = outcome.summary.ncc;
       report(i);
     }
@@ -191,10 +285,13 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     RegistrationOutcome offline_outcome;
     const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess) {
       if (!registering) return;
+      const bool searching = std::exchange(suspect, false);
       if (realtime) {
-        pending = std::async(std::launch::async, [&register_once, reference, guess] { return register_once(reference, guess); });
+        pending = std::async(std::launch::async, [&register_once, reference, guess, good = last_good, searching] {
+          return register_once(reference, guess, good, searching);
+        });
       } else {
-        offline_outcome = register_once(reference, guess);
+        offline_outcome = register_once(reference, guess, last_good, searching);
       }
     };
     const auto registration_done = [&] {
@@ -215,14 +312,17 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const Eigen::Isometry3d ref_from_cur = ego_motion->RefFromCur(ref, ego_ref_depth, i, depth);
       frame.depth_ms = depth.TakeMilliseconds();  // when the ego-motion asked for frame i's depth
       frame.ego_ms = Milliseconds(t0) - frame.depth_ms;
-      frame.world_from_cam = world_from_ref * ref_from_cur;
+      frame.world_from_cam = keep_inside(world_from_ref * ref_from_cur, frame);
+      check_outside(frame, i);
       if (i - ref >= options.m && registration_done()) {
         if (registering) {
           const RegistrationOutcome outcome = realtime ? pending.get() : offline_outcome;
           frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
-          const Eigen::Isometry3d refined_world_from_ref = accept(outcome, world_from_ref, options.axial_correction);
-          frame.world_from_cam = refined_world_from_ref * ref_from_cur;
+          const Eigen::Isometry3d refined_world_from_ref =
+              accept(outcome, world_from_ref, options.axial_correction, i);
+          frame.world_from_cam = keep_inside(refined_world_from_ref * ref_from_cur, frame);
           frame.registered = true;
+          frame.searched = outcome.searched;
           frame.ncc = outcome.summary.ncc;
         }
         ref = i;
@@ -237,6 +337,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     }
     if (realtime && pending.valid()) pending.wait();
   }
+  if (lost) summary.unrecovered_frames = n - lost_since;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

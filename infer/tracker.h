@@ -14,7 +14,9 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "infer/centreline_search.h"
 #include "infer/registration.h"
+#include "sim/airway_tree.h"
 
 namespace ddvnb {
 
@@ -45,8 +47,18 @@ struct TrackerOptions {
   std::string schedule = "offline";  // offline, realtime
   int m = 10;                        // frames per registration loop
   double lost_ncc = 0.6;             // a registration below this marks tracking as lost
-  bool recover = true;               // on loss, search wider around the last good pose
-  double recovery_scale = 2.0;       // search box multiplier of a recovery
+  bool recover = true;               // on loss, search wider around the guess, then along the centreline
+  double recovery_scale = 2.0;       // search box multiplier of the wider search
+  // With the airway's centreline (the tracker's `airway`): every output pose is kept this far inside the lumen
+  // (the scope's radius, less what the model may be off by) ...
+  double lumen_margin_mm = 1.5;
+  // ... an ego-motion pose further outside than this before it is kept in marks a loss, and so does a
+  // registration that fails or moves the pose further than lost_correction_mm; a loss is searched for along the
+  // centreline within search_radius_mm of the last good pose and of the guess.
+  double lost_outside_mm = 3.0;
+  double lost_correction_mm = 10.0;
+  double search_radius_mm = 30.0;
+  CentrelineSearchOptions search;
   double realtime_fps = 30;          // realtime: frames arrive at this rate (a live feed); 0 = as fast as possible
   // Share of a registration's step along the optical axis that is applied (1 = all, the paper). In a tube that
   // step is the one registration is least sure of, and on estimated depth it is biased (docs/results.md); an
@@ -66,13 +78,19 @@ struct FrameResult {
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
   bool registered = false;  // a registration result was applied at this frame
   bool lost = false;
+  bool searched = false;    // the registration applied here searched the centreline
   double ncc = 0;           // of the registration applied here (0 if none)
+  double outside_mm = 0;    // how far the pose was moved back inside the lumen
   double depth_ms = 0, ego_ms = 0, registration_ms = 0;
 };
 
 struct TrackSummary {
   std::vector<FrameResult> frames;
   int registrations = 0, lost_frames = 0, recoveries = 0;
+  int searches = 0;                 // centreline searches
+  int kept_inside = 0;              // frames whose pose was moved back inside the lumen
+  std::vector<int> frames_to_recover;  // per recovery: frames from the loss to it
+  int unrecovered_frames = 0;       // lost at the end, never recovered
   double seconds = 0;
   double Hz() const { return seconds > 0 ? frames.size() / seconds : 0; }
   std::string BriefReport() const;
@@ -81,10 +99,12 @@ struct TrackSummary {
 // Progress: called after each frame with its index.
 using TrackCallback = std::function<void(int frame)>;
 
-// `mask` (optional) at the depth maps' resolution. Registration runs at options.registration.size.
+// `mask` (optional) at the depth maps' resolution. Registration runs at options.registration.size. `airway`
+// (optional): the model's centreline, for the lumen constraint and the centreline search.
 TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
-                   const cv::Mat1b& mask = cv::Mat1b(), const TrackCallback& callback = nullptr);
+                   const cv::Mat1b& mask = cv::Mat1b(), const TrackCallback& callback = nullptr,
+                   const AirwayTree* airway = nullptr);
 
 // The mask resized (nearest) to the registration resolution, cropped like PrepareRegistrationDepth; empty stays
 // empty.

@@ -11,11 +11,15 @@
 
 namespace ddvnb {
 
-double DistanceToSegment(const Eigen::Vector3d& point, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+Eigen::Vector3d NearestOnSegment(const Eigen::Vector3d& point, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double length2 = ab.squaredNorm();
   const double t = length2 > 0 ? std::clamp((point - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
-  return (point - (a + t * ab)).norm();
+  return a + t * ab;
+}
+
+double DistanceToSegment(const Eigen::Vector3d& point, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return (point - NearestOnSegment(point, a, b)).norm();
 }
 
 void AirwayTree::Check(const std::string& source) const {
@@ -69,6 +73,20 @@ double AirwayTree::SignedDistance(const Eigen::Vector3d& point) const {
   for (const Branch& b : branches)
     distance = std::min(distance, DistanceToSegment(point, b.start_mm, b.end_mm) - b.radius_mm);
   return distance;
+}
+
+Eigen::Vector3d AirwayTree::KeepInside(const Eigen::Vector3d& point, double margin_mm) const {
+  const Branch* nearest = nullptr;
+  double distance = std::numeric_limits<double>::infinity();
+  for (const Branch& b : branches) {
+    const double d = DistanceToSegment(point, b.start_mm, b.end_mm) - b.radius_mm;
+    if (d < distance) distance = d, nearest = &b;
+  }
+  if (!nearest || distance <= -margin_mm) return point;
+  const Eigen::Vector3d axis_point = NearestOnSegment(point, nearest->start_mm, nearest->end_mm);
+  const Eigen::Vector3d off_axis = point - axis_point;
+  const double allowed = std::max(0.0, nearest->radius_mm - margin_mm);
+  return off_axis.norm() > allowed ? Eigen::Vector3d(axis_point + off_axis.normalized() * allowed) : point;
 }
 
 namespace {

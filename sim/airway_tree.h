@@ -35,13 +35,17 @@ struct AirwayTree {
 
   // Signed distance (mm) to the lumen wall of the union of the branches as capsules: negative inside.
   double SignedDistance(const Eigen::Vector3d& point_mm) const;
+  // `point_mm` where it lies `margin_mm` or more inside the lumen; else the nearest point that does of the branch
+  // whose wall is nearest (on its axis where the branch is narrower than twice the margin).
+  Eigen::Vector3d KeepInside(const Eigen::Vector3d& point_mm, double margin_mm) const;
 };
 
 // centerline.yaml: `branches:` list of {id, parent, children, start, end, radius, generation, lobe}.
 void SaveCenterline(const AirwayTree& tree, const std::string& path);
 AirwayTree LoadCenterline(const std::string& path);
 
-// Distance from `point` to the segment [a, b].
+// Distance from `point` to the segment [a, b], and the segment's point nearest to it.
 double DistanceToSegment(const Eigen::Vector3d& point, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+Eigen::Vector3d NearestOnSegment(const Eigen::Vector3d& point, const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 
 }  // namespace ddvnb

@@ -84,6 +84,36 @@ TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   EXPECT_TRUE(depth.asked.empty());
 }
 
+// Withdrawal is as common as insertion: the same frames in reverse order are a scope pulled back while it still
+// looks ahead, and flow must follow them as well as it follows the scope pushed in.
+TEST(FlowEgoMotionTest, FollowsAWithdrawalAsWellAsAnInsertion) {
+  const TexturedCase c(61);
+  const auto loop_error = [&](bool withdrawn, double* motion_mm) {
+    const auto at = [&](int i) { return withdrawn ? 60 - i : i; };
+    std::vector<cv::Mat3b> frames;
+    std::vector<cv::Mat1f> depth;
+    for (int i = 0; i <= 60; ++i) frames.push_back(c.frames[at(i)]), depth.push_back(c.depth[at(i)]);
+    FlowEgoMotion flow(frames, c.camera, cv::Mat1b(), FlowEgoMotionOptions());
+    testing::MemoryDepthSource source(depth, c.camera);
+    double error_mm = 0;
+    *motion_mm = 0;
+    for (int ref = 0; ref < 60; ref += 10) {
+      Eigen::Isometry3d estimate;
+      for (int cur = ref + 1; cur <= ref + 10; ++cur) estimate = flow.RefFromCur(ref, depth[ref], cur, source);
+      const Eigen::Isometry3d truth = c.TrueRefFromCur(at(ref), at(ref + 10));
+      error_mm += (estimate.translation() - truth.translation()).norm();
+      *motion_mm += truth.translation().norm();
+    }
+    return error_mm;
+  };
+  double in_mm = 0, out_mm = 0;
+  const double in_error = loop_error(false, &in_mm), out_error = loop_error(true, &out_mm);
+  // Measured: 1.95 mm in and 2.59 mm out over 22.3 mm of six loops.
+  EXPECT_NEAR(out_mm, in_mm, 1e-9);
+  EXPECT_LT(out_error, 0.2 * out_mm);
+  EXPECT_LT(out_error, 1.5 * in_error + 0.02 * in_mm);
+}
+
 // A faint texture (a few grey levels, as on a silicone phantom) sliding sideways by `step_px` a frame under a
 // vignetting that stands still, with fresh sensor noise on each frame: what a scope moving sideways over a flat
 // wall sees.

@@ -303,6 +303,103 @@ TEST_F(TrackerTest, ModesNeedTheirSources) {
 
 // The shipped configs read cleanly, the paper's loop is the paper's (all of the axial step, depth compared), and
 // the flow loop keeps most of the axial step to the flow and compares log depth.
+// Ego-motion that is right except over frames [from, to), where each frame adds 1 mm sideways, 1 mm back and
+// 2 deg of yaw to the truth: what flow that follows a glare, or a pose net shown another airway, gives.
+class CorruptedEgoMotion : public EgoMotionSource {
+ public:
+  CorruptedEgoMotion(Trajectory truth, int from, int to) : truth_(std::move(truth)), from_(from), to_(to) {}
+  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f&, int cur_index, DepthSource&) override {
+    Vector6d bias;
+    bias << 1.0, 0.0, -1.0, 0.0, 2 * M_PI / 180, 0.0;
+    Eigen::Isometry3d ref_from_cur = Eigen::Isometry3d::Identity();
+    for (int i = ref_index + 1; i <= cur_index; ++i) {
+      ref_from_cur = ref_from_cur * RelativePose(truth_[i - 1].world_from_cam, truth_[i].world_from_cam);
+      if (i >= from_ && i < to_) ref_from_cur = ref_from_cur * PoseFromVector(bias);
+    }
+    return ref_from_cur;
+  }
+
+ private:
+  Trajectory truth_;
+  int from_, to_;
+};
+
+// Longer sequences from near the carina into a main bronchus and on, where the centreline matters.
+class LumenTrackingTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scene_ = new testing::TrackingCase(150);
+    elsewhere_ = new testing::TrackingCase(40, 5);  // another airway
+  }
+  static void TearDownTestSuite() {
+    delete scene_;
+    delete elsewhere_;
+  }
+  static testing::TrackingCase *scene_, *elsewhere_;
+};
+testing::TrackingCase* LumenTrackingTest::scene_ = nullptr;
+testing::TrackingCase* LumenTrackingTest::elsewhere_ = nullptr;
+
+TEST_F(LumenTrackingTest, EveryPoseStaysInsideTheLumen) {
+  // Ego-motion alone, drifting 0.4 mm a frame sideways: without the centreline it leaves the airway.
+  Vector6d bias;
+  bias << 0.4, 0.0, 0.0, 0.0, 0.0, 0.0;
+  TrackerOptions options;
+  options.mode = "e";
+  const auto run = [&](const AirwayTree* airway) {
+    OracleEgoMotion biased(scene_->truth, PoseFromVector(bias));
+    testing::MemoryDepthSource source = scene_->Source();
+    return Track(source, &biased, *scene_->renderer, scene_->truth[0].world_from_cam, options, cv::Mat1b(), nullptr,
+                 airway);
+  };
+  const auto deepest_outside_mm = [&](const TrackSummary& summary) {
+    double outside = -1e9;
+    for (const FrameResult& frame : summary.frames)
+      outside = std::max(outside, scene_->tree.SignedDistance(frame.world_from_cam.translation()));
+    return outside;
+  };
+  EXPECT_GT(deepest_outside_mm(run(nullptr)), 5.0);
+  const TrackSummary kept = run(&scene_->tree);
+  EXPECT_LE(deepest_outside_mm(kept), -options.lumen_margin_mm + 1e-9);
+  EXPECT_GT(kept.kept_inside, 0);
+  EXPECT_GT(kept.lost_frames, 0);  // leaving the lumen is a loss
+}
+
+TEST_F(LumenTrackingTest, ACorruptedStretchIsFoundAgainAlongTheCentreline) {
+  // Frames 40-69 are another airway's, and the ego-motion over them goes 30 mm and 60 deg astray: once the frames
+  // are this airway's again, registration from the estimate cannot reach the scope; a search along the centreline
+  // around the last good pose can.
+  constexpr int kFrom = 40, kTo = 70;
+  std::vector<cv::Mat1f> depth = scene_->depth;
+  for (int i = kFrom; i < kTo; ++i) depth[i] = elsewhere_->depth[i - kFrom];
+  TrackerOptions options;
+  options.m = 10;
+  const auto run = [&](const AirwayTree* airway) {
+    CorruptedEgoMotion ego(scene_->truth, kFrom, kTo);
+    testing::MemoryDepthSource source(depth, scene_->camera);
+    return Track(source, &ego, *scene_->renderer, scene_->truth[0].world_from_cam, options, cv::Mat1b(), nullptr,
+                 airway);
+  };
+  const TrackSummary found = run(&scene_->tree);
+  SCOPED_TRACE(found.BriefReport());
+  EXPECT_TRUE(found.frames[kTo - 1].lost);
+  EXPECT_GE(found.searches, 1);
+  EXPECT_GE(found.recoveries, 1);
+  EXPECT_EQ(found.unrecovered_frames, 0);
+  int back_on_track = -1;  // the first frame from which the error stays under 2 mm
+  for (int i = int(found.frames.size()) - 1; i >= kTo; --i) {
+    if (testing::PositionError(found.frames[i].world_from_cam, scene_->truth[i].world_from_cam) >= 2.0) break;
+    back_on_track = i;
+  }
+  ASSERT_GE(back_on_track, kTo) << "never back on track";
+  EXPECT_LE(back_on_track - kTo, 30) << "frames after the stretch before the track holds again";
+  for (const FrameResult& frame : found.frames)
+    ASSERT_LE(scene_->tree.SignedDistance(frame.world_from_cam.translation()), -options.lumen_margin_mm + 1e-9);
+  // Without the centreline the wider box alone does not find it.
+  const TrackSummary astray = run(nullptr);
+  EXPECT_GT(testing::PositionError(astray.frames.back().world_from_cam, scene_->truth.back().world_from_cam), 5.0);
+}
+
 TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
   const std::string configs = std::string(DDVNB_SOURCE_DIR) + "/configs/";
   for (const std::string path : {"lite/track.yaml", "paper/track.yaml", "lite/track-flow.yaml"}) {

@@ -1,0 +1,98 @@
+#include "infer/centreline_search.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/depth_metrics.h"
+#include "core/error.h"
+
+namespace ddvnb {
+
+void CentrelineSearchOptions::Check(const std::string& context) const {
+  CheckOption(std::isfinite(step_mm) && step_mm > 0, context, "step_mm", "must be > 0", step_mm);
+  CheckOption(rolls >= 1 && rolls <= 360, context, "rolls", "must be in [1, 360]", rolls);
+  CheckOption(refine >= 1, context, "refine", "must be >= 1", refine);
+}
+
+std::vector<AxisStretch> TracheaStretch(const AirwayTree& tree, double first_mm, double last_mm) {
+  tree.Check("airway");
+  return {{0, first_mm, std::min(last_mm, tree.branches[0].Length() - 5)}};
+}
+
+std::vector<AxisStretch> StretchesNear(const AirwayTree& tree, const Eigen::Vector3d& point_mm, double radius_mm) {
+  std::vector<AxisStretch> stretches;
+  for (const Branch& b : tree.branches) {
+    // The axis' points within the ball: an interval of the axis parameter around the point's projection.
+    const Eigen::Vector3d axis = b.Direction();
+    const double centre = (point_mm - b.start_mm).dot(axis);
+    const double half2 = radius_mm * radius_mm - (point_mm - (b.start_mm + centre * axis)).squaredNorm();
+    if (half2 < 0) continue;
+    const double from = std::max(0.0, centre - std::sqrt(half2)), to = std::min(b.Length(), centre + std::sqrt(half2));
+    if (from <= to) stretches.push_back({b.id, from, to});
+  }
+  return stretches;
+}
+
+RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<AxisStretch>& stretches,
+                                     const cv::Mat1f& depth, const Camera& camera, const DepthRenderer& renderer,
+                                     const RegistrationOptions& registration, const CentrelineSearchOptions& options,
+                                     const cv::Mat1b& mask) {
+  options.Check();
+  const cv::Mat1f target = ClampDepth(depth, registration.z_max_mm);
+  std::vector<std::pair<double, Eigen::Isometry3d>> scored;
+  for (const AxisStretch& stretch : stretches) {
+    const Branch& branch = tree.branches.at(stretch.branch);
+    const Eigen::Vector3d axis = branch.Direction();
+    const Eigen::Vector3d helper = std::abs(axis.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d y0 = (helper - helper.dot(axis) * axis).normalized();
+    // Stretches shorter than a step still get their middle.
+    const int positions = std::max(1, int(std::floor((stretch.to_mm - stretch.from_mm) / options.step_mm)) + 1);
+    const double first = positions == 1 ? 0.5 * (stretch.from_mm + stretch.to_mm) : stretch.from_mm;
+    for (int p = 0; p < positions; ++p)
+      for (int r = 0; r < options.rolls; ++r) {
+        const Eigen::Vector3d y = Eigen::AngleAxisd(2 * M_PI * r / options.rolls, axis) * y0;
+        Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+        pose.linear().col(0) = y.cross(axis);
+        pose.linear().col(1) = y;
+        pose.linear().col(2) = axis;
+        pose.translation() = branch.start_mm + (first + p * options.step_mm) * axis;
+        // NCC is blind to a depth offset, which is what a step along a straight tube mostly is; the absolute
+        // difference (DD-VNB's depth is scale-aware) tells the candidates along the axis apart.
+        const cv::Mat1f clamped = ClampDepth(renderer.RenderDepth(camera, pose), registration.z_max_mm);
+        cv::Mat1f difference = cv::abs(target - clamped);
+        const double mean_difference =
+            (mask.empty() ? cv::mean(difference)[0] : cv::mean(difference, mask)[0]) / registration.z_max_mm;
+        scored.emplace_back(MaskedNcc(target, clamped, mask) - mean_difference, pose);
+      }
+  }
+  if (scored.empty()) throw Error("centreline search: no candidate poses (the stretches are empty)");
+  const int keep = std::min<int>(options.refine, scored.size());
+  std::partial_sort(scored.begin(), scored.begin() + keep, scored.end(),
+                    [](const auto& a, const auto& b) { return a.first > b.first; });
+  RegistrationOptions wide = registration;
+  wide.max_translation_mm = std::max(wide.max_translation_mm, 10.0);
+  wide.max_rotation_deg = std::max(wide.max_rotation_deg, 30.0);
+  wide.absolute_weight = std::max(wide.absolute_weight, 1.0);
+  RegistrationSummary best;
+  best.ncc = -2;
+  int evaluations = 0;
+  double seconds = 0;
+  for (int k = 0; k < keep; ++k) {
+    const RegistrationSummary candidate = Register(depth, camera, scored[k].second, renderer, wide, mask);
+    evaluations += candidate.evaluations;
+    seconds += candidate.seconds;
+    if (candidate.ncc > best.ncc) best = candidate;
+  }
+  best.evaluations = evaluations + int(scored.size());
+  best.seconds = seconds;
+  return best;
+}
+
+RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,
+                                        const DepthRenderer& renderer, const RegistrationOptions& registration) {
+  const std::vector<AxisStretch> trachea = TracheaStretch(tree);
+  if (trachea.front().to_mm < trachea.front().from_mm) throw Error("initialisation: the trachea is too short to search");
+  return SearchCentreline(tree, trachea, depth, camera, renderer, registration);
+}
+
+}  // namespace ddvnb

@@ -1,0 +1,46 @@
+#pragma once
+// Finding the scope from the airway's centreline, where the tracker has no pose to start from (the first frame
+// without --init-pose) or has lost it: candidate poses on stretches of the branches' axes (every step_mm, looking
+// down the branch, as a scope looks also while it is withdrawn, at `rolls` rolls) are scored by NCC minus the mean
+// absolute depth difference (NCC alone cannot tell positions along a straight tube apart); the best few are
+// registered with a wide search box and the same absolute term, and the best registration wins.
+#include <string>
+#include <vector>
+
+#include "infer/registration.h"
+#include "sim/airway_tree.h"
+
+namespace ddvnb {
+
+struct CentrelineSearchOptions {
+  double step_mm = 5;  // between candidate positions along an axis
+  int rolls = 12;
+  int refine = 3;      // candidates that get a full registration
+  void Check(const std::string& context = "centreline search") const;
+};
+
+// A stretch of one branch's axis, in mm from the branch's start.
+struct AxisStretch {
+  int branch = 0;
+  double from_mm = 0, to_mm = 0;
+};
+
+// The trachea's axis from `first_mm` below its entry to `last_mm` (capped 5 mm short of the carina).
+std::vector<AxisStretch> TracheaStretch(const AirwayTree& tree, double first_mm = 5, double last_mm = 1000);
+
+// The parts of the branches' axes within `radius_mm` of `point_mm`: around a last good pose, the branch it was
+// in and those that join it nearby (parent, children, siblings), where a lost scope can have gone.
+std::vector<AxisStretch> StretchesNear(const AirwayTree& tree, const Eigen::Vector3d& point_mm, double radius_mm);
+
+// `depth` and `camera` at the registration resolution (PrepareRegistrationDepth); `mask` optional, same size.
+// Throws when the stretches hold no candidate.
+RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<AxisStretch>& stretches,
+                                     const cv::Mat1f& depth, const Camera& camera, const DepthRenderer& renderer,
+                                     const RegistrationOptions& registration,
+                                     const CentrelineSearchOptions& options = {}, const cv::Mat1b& mask = cv::Mat1b());
+
+// The first pose, from the trachea (where a scope starts).
+RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,
+                                        const DepthRenderer& renderer, const RegistrationOptions& registration);
+
+}  // namespace ddvnb

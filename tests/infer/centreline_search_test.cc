@@ -1,0 +1,106 @@
+#include "infer/centreline_search.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "sim/airway_generator.h"
+#include "sim/airway_mesher.h"
+#include "sim/camera_path.h"
+#include "sim/raycast_renderer.h"
+
+namespace ddvnb {
+namespace {
+
+TEST(Initialisation, FindsTheFirstPoseOfASequenceInTheTrachea) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 4;
+  const AirwayTree tree = GenerateAirwayTree(generator, 12);
+  AirwayMesherOptions mesher;
+  mesher.voxel_mm = 1.0;
+  const RaycastRenderer renderer(MeshAirway(tree, mesher));
+  Camera camera;
+  camera.width = camera.height = 64;
+  camera.fx = camera.fy = 26.1;
+  camera.cx = camera.cy = 31.5;
+  PathOptions path;
+  path.frames = 1;
+  // 40 mm above the carina: the bifurcation ahead is what fixes a pose in a straight trachea (a cylinder's depth
+  // is the same at every point of its axis).
+  path.start_depth_mm = tree.branches[0].Length() - 40;
+  const Eigen::Isometry3d truth = PlanPath(tree, path, 4).front().world_from_cam;
+  const cv::Mat1f depth = renderer.RenderDepth(camera, truth);
+  const RegistrationSummary found = InitializeAtTrachea(tree, depth, camera, renderer, RegistrationOptions());
+  EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
+  EXPECT_GT(found.world_from_cam.linear().col(2).dot(truth.linear().col(2)), std::cos(2 * M_PI / 180));
+  EXPECT_GT(found.ncc, 0.95);
+}
+
+// A ball around a point clips each axis to a chord: 2 sqrt(r^2 - d^2) long, centred on the point's projection.
+TEST(CentrelineSearch, StretchesNearAPointAreTheAxesChordsInItsBall) {
+  AirwayTree tree;
+  Branch trachea;
+  trachea.start_mm = {0, 0, 0};
+  trachea.end_mm = {0, 0, 100};
+  trachea.radius_mm = 8;
+  trachea.children = {1};
+  Branch bronchus;
+  bronchus.id = 1;
+  bronchus.parent = 0;
+  bronchus.start_mm = {0, 0, 100};
+  bronchus.end_mm = {40, 0, 100};
+  bronchus.radius_mm = 5;
+  bronchus.generation = 1;
+  tree.branches = {trachea, bronchus};
+  const std::vector<AxisStretch> near = StretchesNear(tree, {3, 0, 50}, 5);  // 3 mm off the trachea's axis
+  ASSERT_EQ(near.size(), 1u);
+  EXPECT_EQ(near[0].branch, 0);
+  EXPECT_NEAR(near[0].from_mm, 46, 1e-9);
+  EXPECT_NEAR(near[0].to_mm, 54, 1e-9);
+  const std::vector<AxisStretch> at_carina = StretchesNear(tree, {0, 0, 95}, 10);
+  ASSERT_EQ(at_carina.size(), 2u);
+  EXPECT_NEAR(at_carina[0].from_mm, 85, 1e-9);
+  EXPECT_NEAR(at_carina[0].to_mm, 100, 1e-9);  // clipped at the trachea's end
+  EXPECT_NEAR(at_carina[1].from_mm, 0, 1e-9);
+  EXPECT_NEAR(at_carina[1].to_mm, std::sqrt(100.0 - 25.0), 1e-9);
+  EXPECT_TRUE(StretchesNear(tree, {30, 0, 50}, 5).empty());
+}
+
+// A scope lost 20 mm from where it was last seen, in a main bronchus, is found from the centreline around there.
+TEST(CentrelineSearch, FindsALostScopeAroundItsLastGoodPose) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 4;
+  const AirwayTree tree = GenerateAirwayTree(generator, 12);
+  AirwayMesherOptions mesher;
+  mesher.voxel_mm = 1.0;
+  const RaycastRenderer renderer(MeshAirway(tree, mesher));
+  Camera camera;
+  camera.width = camera.height = 64;
+  camera.fx = camera.fy = 26.1;
+  camera.cx = camera.cy = 31.5;
+  PathOptions path;
+  path.start_depth_mm = tree.branches[0].Length() - 10;
+  path.frames = 120;
+  path.pause_probability = 0;
+  const Trajectory poses = PlanPath(tree, path, 4);
+  const Eigen::Isometry3d last_good = poses[0].world_from_cam;
+  int lost = 1;  // the first frame 20 mm on
+  while ((poses[lost].world_from_cam.translation() - last_good.translation()).norm() < 20) ++lost;
+  const Eigen::Isometry3d truth = poses[lost].world_from_cam;
+  const auto wall_distance = [&](const Branch& b) {
+    return DistanceToSegment(truth.translation(), b.start_mm, b.end_mm) - b.radius_mm;
+  };
+  const Branch& trachea = tree.branches[0];
+  ASSERT_TRUE(std::any_of(trachea.children.begin(), trachea.children.end(),
+                          [&](int c) { return wall_distance(tree.branches[c]) < wall_distance(trachea); }))
+      << "still in the trachea";
+  const RegistrationSummary found =
+      SearchCentreline(tree, StretchesNear(tree, last_good.translation(), 30), renderer.RenderDepth(camera, truth),
+                       camera, renderer, RegistrationOptions());
+  EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
+  EXPECT_GT(found.ncc, 0.95);
+}
+
+}  // namespace
+}  // namespace ddvnb
