@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <sstream>
 
@@ -143,7 +144,7 @@ std::string TrajectoryMetrics::Table() const {
   return buffer;
 }
 
-std::string TrajectoryMetrics::Json() const {
+std::string TrajectoryMetrics::Json(const std::string& members) const {
   std::ostringstream out;
   out.precision(10);
   out << "{\n  \"frames\": " << frames << ",\n  \"ground_truth_frames\": " << ground_truth_frames
@@ -156,8 +157,68 @@ std::string TrajectoryMetrics::Json() const {
       << ",\n  \"rpe_frames\": " << rpe_frames << ",\n  \"rpe_pairs\": " << rpe_pairs
       << ",\n  \"rpe_translation_mean_mm\": " << JsonNumber(rpe_translation_mean_mm)
       << ",\n  \"rpe_rotation_mean_deg\": " << JsonNumber(rpe_rotation_mean_deg)
-      << ",\n  \"rpe_roll_mean_deg\": " << JsonNumber(rpe_roll_mean_deg)
-      << "\n}\n";
+      << ",\n  \"rpe_roll_mean_deg\": " << JsonNumber(rpe_roll_mean_deg) << (members.empty() ? "" : ",\n  ")
+      << members << "\n}\n";
+  return out.str();
+}
+
+std::vector<GroupMetrics> EvaluateTrajectoryGroups(const Trajectory& gt, const Trajectory& est,
+                                                   const std::vector<int>& group_of_gt,
+                                                   const std::vector<std::string>& names,
+                                                   const TrajectoryEvalOptions& options) {
+  options.Check();
+  if (group_of_gt.size() != gt.size())
+    throw Error(Cat("trajectory groups: ", group_of_gt.size(), " labels for ", gt.size(), " ground-truth poses"));
+  for (int g : group_of_gt)
+    if (g < 0 || g >= static_cast<int>(names.size())) throw Error(Cat("trajectory groups: no group ", g));
+  // Each estimate goes with its partner's group (AssociateByTimestamp has checked that every one has a partner).
+  const auto pairs = AssociateByTimestamp(gt, est, options.max_dt_s);
+  std::vector<Trajectory> gt_parts(names.size()), est_parts(names.size());
+  std::map<double, int> group_at;  // ground-truth timestamps are unique (AssociateByTimestamp checks)
+  for (size_t i = 0; i < gt.size(); ++i) {
+    gt_parts[group_of_gt[i]].push_back(gt[i]);
+    group_at[gt[i].timestamp_s] = group_of_gt[i];
+  }
+  for (const auto& [g, e] : pairs) est_parts[group_at.at(g.timestamp_s)].push_back(e);
+  std::vector<GroupMetrics> groups;
+  for (size_t k = 0; k < names.size(); ++k) {
+    if (est_parts[k].empty()) continue;
+    GroupMetrics group{names[k], EvaluateTrajectory(gt_parts[k], est_parts[k], options)};
+    group.metrics.rpe_pairs = 0;
+    group.metrics.rpe_translation_mean_mm = group.metrics.rpe_rotation_mean_deg = group.metrics.rpe_roll_mean_deg =
+        std::numeric_limits<double>::quiet_NaN();
+    groups.push_back(std::move(group));
+  }
+  return groups;
+}
+
+std::string GroupTable(const std::vector<GroupMetrics>& groups, const std::string& title) {
+  std::ostringstream out;
+  char row[256];
+  std::snprintf(row, sizeof(row), "%-14s %7s %9s %7s %7s %9s %9s\n", title.c_str(), "frames", "ATE mm", "SR-5",
+                "SR-10", "rot deg", "roll deg");
+  out << row;
+  for (const GroupMetrics& g : groups) {
+    const TrajectoryMetrics& m = g.metrics;
+    std::snprintf(row, sizeof(row), "%-14s %7d %9.3f %6.1f%% %6.1f%% %9.3f %9.3f\n", g.name.c_str(), m.frames,
+                  m.ate_mean_mm, m.sr5_percent, m.sr10_percent, m.rotation_mean_deg, m.roll_mean_deg);
+    out << row;
+  }
+  return out.str();
+}
+
+std::string GroupJson(const std::vector<GroupMetrics>& groups) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "{";
+  for (size_t k = 0; k < groups.size(); ++k) {
+    const TrajectoryMetrics& m = groups[k].metrics;
+    out << (k ? ",\n  " : "\n  ") << '"' << groups[k].name << "\": {\"frames\": " << m.frames
+        << ", \"ate_mean_mm\": " << m.ate_mean_mm << ", \"sr5_percent\": " << m.sr5_percent
+        << ", \"sr10_percent\": " << m.sr10_percent << ", \"rotation_mean_deg\": " << m.rotation_mean_deg
+        << ", \"roll_mean_deg\": " << m.roll_mean_deg << "}";
+  }
+  out << "\n}";
   return out.str();
 }
 

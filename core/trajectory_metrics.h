@@ -21,7 +21,8 @@ struct TrajectoryMetrics {
   double rpe_translation_mean_mm = 0, rpe_rotation_mean_deg = 0, rpe_roll_mean_deg = 0;  // NaN without pairs
   std::vector<double> position_errors_mm, rotation_errors_deg;  // per associated frame
   std::string Table() const;  // a human-readable table
-  std::string Json() const;
+  // `members`: more members of the object, as JSON text ("\"name\": value, ...").
+  std::string Json(const std::string& members = "") const;
 };
 
 // Pairs each estimated pose with the ground-truth pose of the same timestamp (within `max_dt_s`); an estimate
@@ -38,5 +39,20 @@ struct TrajectoryEvalOptions {
 
 TrajectoryMetrics EvaluateTrajectory(const Trajectory& gt, const Trajectory& est,
                                      const TrajectoryEvalOptions& options = {});
+
+// The metrics of a part of the frames (e.g. the frames in one airway generation).
+struct GroupMetrics {
+  std::string name;
+  TrajectoryMetrics metrics;  // without RPE: a group's frames need not follow one another
+};
+
+// Frame i of `gt` is in group group_of_gt[i], an index into `names`; groups without estimated frames are left out.
+std::vector<GroupMetrics> EvaluateTrajectoryGroups(const Trajectory& gt, const Trajectory& est,
+                                                   const std::vector<int>& group_of_gt,
+                                                   const std::vector<std::string>& names,
+                                                   const TrajectoryEvalOptions& options = {});
+// A row a group: frames, ATE, SR-5, SR-10, rotation and roll; and the same as a JSON object of objects.
+std::string GroupTable(const std::vector<GroupMetrics>& groups, const std::string& title);
+std::string GroupJson(const std::vector<GroupMetrics>& groups);
 
 }  // namespace ddvnb

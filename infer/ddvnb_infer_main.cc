@@ -22,6 +22,7 @@
 #include "nets/net_config.h"
 #include "nets/trained_models.h"
 #include "infer/track_job.h"
+#include "sim/airway_tree.h"
 
 int main(int argc, char** argv) {
   // Debian's LibTorch starts with one thread; set the budget before any tensor work.
@@ -157,12 +158,24 @@ int main(int argc, char** argv) {
   eval->add_option("--out", eval_out, "JSON report");
   ddvnb::TrajectoryEvalOptions eval_options;
   eval->add_option("--rpe-frames", eval_options.rpe_frames, "Frame gap of the relative pose error");
+  std::string eval_centerline;
+  eval->add_option("--centerline", eval_centerline,
+                   "The airway's centerline.yaml: the metrics also by generation (trachea, 1-2, 3-4, 5+)");
   eval->callback([&] {
-    if (!eval_out.empty()) ddvnb::CheckOutputFile("--out", eval_out, {{"--gt", gt}, {"--est", est}});
-    const ddvnb::TrajectoryMetrics metrics =
-        ddvnb::EvaluateTrajectory(ddvnb::ReadTumTrajectory(gt), ddvnb::ReadTumTrajectory(est), eval_options);
+    if (!eval_out.empty())
+      ddvnb::CheckOutputFile("--out", eval_out, {{"--gt", gt}, {"--est", est}, {"--centerline", eval_centerline}});
+    const ddvnb::Trajectory truth = ddvnb::ReadTumTrajectory(gt), estimate = ddvnb::ReadTumTrajectory(est);
+    const ddvnb::TrajectoryMetrics metrics = ddvnb::EvaluateTrajectory(truth, estimate, eval_options);
     std::cout << metrics.Table();
-    if (!eval_out.empty()) ddvnb::WriteFileAtomically(eval_out, metrics.Json());
+    std::string by_generation;
+    if (!eval_centerline.empty()) {
+      const std::vector<ddvnb::GroupMetrics> groups = ddvnb::EvaluateTrajectoryGroups(
+          truth, estimate, ddvnb::GenerationGroups(ddvnb::LoadCenterline(eval_centerline), truth),
+          ddvnb::GenerationGroupNames(), eval_options);
+      std::cout << ddvnb::GroupTable(groups, "generation");
+      by_generation = "\"by_generation\": " + ddvnb::GroupJson(groups);
+    }
+    if (!eval_out.empty()) ddvnb::WriteFileAtomically(eval_out, metrics.Json(by_generation));
   });
 
   auto* depth_eval = app.add_subcommand("depth-eval", "MAE, RMSE, NCC, SSIM and scale drift of depth maps, and the "

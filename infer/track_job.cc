@@ -276,8 +276,14 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     tiles.push_back(ColorizeDepth(renderer.RenderDepth(depth_camera, estimate[i].world_from_cam), z_max_mm));
   }
   WriteImage(outcome.mosaic_path, TileImages(tiles, 3, std::min(depth_camera.width, 160)));
-  if (!truth.empty())
-    LogInfo("against " + poses.string() + ":\n" + EvaluateTrajectory(truth, estimate).Table());
+  if (!truth.empty()) {
+    std::string table = EvaluateTrajectory(truth, estimate).Table();
+    if (airway)
+      table += GroupTable(EvaluateTrajectoryGroups(truth, estimate, GenerationGroups(*airway, truth),
+                                                   GenerationGroupNames()),
+                          "generation");
+    LogInfo("against " + poses.string() + ":\n" + table);
+  }
   return outcome;
 }
 

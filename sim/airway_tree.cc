@@ -75,18 +75,37 @@ double AirwayTree::SignedDistance(const Eigen::Vector3d& point) const {
   return distance;
 }
 
-Eigen::Vector3d AirwayTree::KeepInside(const Eigen::Vector3d& point, double margin_mm) const {
-  const Branch* nearest = nullptr;
+int AirwayTree::BranchAt(const Eigen::Vector3d& point) const {
+  int nearest = 0;
   double distance = std::numeric_limits<double>::infinity();
   for (const Branch& b : branches) {
     const double d = DistanceToSegment(point, b.start_mm, b.end_mm) - b.radius_mm;
-    if (d < distance) distance = d, nearest = &b;
+    if (d < distance) distance = d, nearest = b.id;
   }
-  if (!nearest || distance <= -margin_mm) return point;
+  return nearest;
+}
+
+Eigen::Vector3d AirwayTree::KeepInside(const Eigen::Vector3d& point, double margin_mm) const {
+  if (branches.empty() || SignedDistance(point) <= -margin_mm) return point;
+  const Branch* nearest = &branches[BranchAt(point)];
   const Eigen::Vector3d axis_point = NearestOnSegment(point, nearest->start_mm, nearest->end_mm);
   const Eigen::Vector3d off_axis = point - axis_point;
   const double allowed = std::max(0.0, nearest->radius_mm - margin_mm);
   return off_axis.norm() > allowed ? Eigen::Vector3d(axis_point + off_axis.normalized() * allowed) : point;
+}
+
+const std::vector<std::string>& GenerationGroupNames() {
+  static const std::vector<std::string> names = {"trachea (0)", "1-2", "3-4", "5+"};
+  return names;
+}
+
+std::vector<int> GenerationGroups(const AirwayTree& tree, const Trajectory& poses) {
+  std::vector<int> groups;
+  for (const StampedPose& pose : poses) {
+    const int generation = tree.branches[tree.BranchAt(pose.world_from_cam.translation())].generation;
+    groups.push_back(generation == 0 ? 0 : generation <= 2 ? 1 : generation <= 4 ? 2 : 3);
+  }
+  return groups;
 }
 
 namespace {

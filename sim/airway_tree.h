@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "core/trajectory_io.h"
+
 namespace ddvnb {
 
 struct Branch {
@@ -35,10 +37,17 @@ struct AirwayTree {
 
   // Signed distance (mm) to the lumen wall of the union of the branches as capsules: negative inside.
   double SignedDistance(const Eigen::Vector3d& point_mm) const;
+  // The branch whose wall is nearest to the point from inside (where it lies inside one; otherwise the nearest).
+  int BranchAt(const Eigen::Vector3d& point_mm) const;
   // `point_mm` where it lies `margin_mm` or more inside the lumen; else the nearest point that does of the branch
   // whose wall is nearest (on its axis where the branch is narrower than twice the margin).
   Eigen::Vector3d KeepInside(const Eigen::Vector3d& point_mm, double margin_mm) const;
 };
+
+// Generations as the tables group them: the trachea (0), 1-2, 3-4 and 5+ (the periphery, where targets lie).
+const std::vector<std::string>& GenerationGroupNames();
+// Per pose, its group (an index into GenerationGroupNames) by the branch it is in.
+std::vector<int> GenerationGroups(const AirwayTree& tree, const Trajectory& poses);
 
 // centerline.yaml: `branches:` list of {id, parent, children, start, end, radius, generation, lobe}.
 void SaveCenterline(const AirwayTree& tree, const std::string& path);

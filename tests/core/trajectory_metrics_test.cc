@@ -116,5 +116,30 @@ TEST(TrajectoryMetrics, GapLongerThanTheTrajectoryHasNoRelativePoseErrorRatherTh
   EXPECT_NE(two.Json().find("\"rpe_translation_mean_mm\": 0"), std::string::npos) << two.Json();
 }
 
+TEST(TrajectoryMetrics, GroupsAreScoredOnTheirOwnFrames) {
+  // Frames 0 and 2 in group 1 (errors 1 and 3 mm), frames 1 and 3 in group 0 (errors 6 and 12 mm); group 2 empty.
+  const Trajectory gt = {At(0, 0, 0, 0), At(1, 10, 0, 0), At(2, 20, 0, 0), At(3, 30, 0, 0)};
+  const Trajectory est = {At(0, 1, 0, 0), At(1, 16, 0, 0), At(2, 23, 0, 0), At(3, 42, 0, 0)};
+  const std::vector<GroupMetrics> groups =
+      EvaluateTrajectoryGroups(gt, est, {1, 0, 1, 0}, {"deep", "shallow", "unseen"});
+  ASSERT_EQ(groups.size(), 2u);
+  EXPECT_EQ(groups[0].name, "deep");
+  EXPECT_EQ(groups[0].metrics.frames, 2);
+  EXPECT_DOUBLE_EQ(groups[0].metrics.ate_mean_mm, 9.0);
+  EXPECT_DOUBLE_EQ(groups[0].metrics.sr10_percent, 50.0);
+  EXPECT_EQ(groups[1].name, "shallow");
+  EXPECT_DOUBLE_EQ(groups[1].metrics.ate_mean_mm, 2.0);
+  EXPECT_DOUBLE_EQ(groups[1].metrics.sr5_percent, 100.0);
+  EXPECT_EQ(groups[1].metrics.rpe_pairs, 0);  // its frames 0 and 2 are not neighbours
+  // The estimate's own order does not matter: it goes by timestamp.
+  const Trajectory shuffled = {est[3], est[0], est[2], est[1]};
+  EXPECT_DOUBLE_EQ(EvaluateTrajectoryGroups(gt, shuffled, {1, 0, 1, 0}, {"a", "b"})[1].metrics.ate_mean_mm, 2.0);
+  EXPECT_NE(GroupTable(groups, "generation").find("shallow"), std::string::npos);
+  EXPECT_NE(GroupJson(groups).find("\"deep\": {\"frames\": 2, \"ate_mean_mm\": 9,"), std::string::npos)
+      << GroupJson(groups);
+  EXPECT_ERROR_MENTIONS(EvaluateTrajectoryGroups(gt, est, {0, 0}, {"a"}), "2 labels for 4");
+  EXPECT_ERROR_MENTIONS(EvaluateTrajectoryGroups(gt, est, {0, 0, 0, 5}, {"a"}), "no group 5");
+}
+
 }  // namespace
 }  // namespace ddvnb
