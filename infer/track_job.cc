@@ -182,8 +182,22 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   // trachea a track without --init-pose starts in.
   const fs::path centreline_file = fs::path(request.airway).parent_path() / "centerline.yaml";
   std::optional<AirwayTree> airway;
-  if (fs::exists(centreline_file)) airway = LoadCenterline(centreline_file.string());
-  else
+  if (fs::exists(centreline_file)) {
+    airway = LoadCenterline(centreline_file.string());
+    // A centreline of another frame than the mesh (a mesh moved to CT coordinates beside its old centreline) would
+    // pull every pose into the wrong place.
+    Eigen::AlignedBox3d box = mesh.Bounds().cast<double>();
+    box.extend(box.min() - Eigen::Vector3d::Constant(1.0)).extend(box.max() + Eigen::Vector3d::Constant(1.0));
+    for (const Branch& b : airway->branches)
+      if (!box.contains(b.start_mm) || !box.contains(b.end_mm))
+        throw Error(Cat(centreline_file.string(), ": branch ", b.id, " lies outside ", request.airway,
+                        "'s bounds: the centreline is not of this mesh, or not in its frame"));
+  }
+  if (!airway && request.init_pose.empty())
+    throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline_file.string(),
+                    " (ddvnb-sim airway writes one beside its mesh, also from a --branches table in the mesh's "
+                    "frame); for another mesh give --init-pose"));
+  if (!airway)
     LogWarning(Cat("no ", centreline_file.string(), " beside --airway: poses are not kept inside the lumen and a lost "
                    "scope is searched for only around its estimate (ddvnb-sim airway writes one)"));
 
@@ -193,10 +207,6 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     if (init.empty()) throw Error(Cat(request.init_pose, ": no poses (the first one is the first frame's)"));
     initial = init.front().world_from_cam;
   } else {
-    if (!airway)
-      throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline_file.string(),
-                      " (ddvnb-sim airway writes one beside its mesh, also from a --branches table in the mesh's "
-                      "frame); for another mesh give --init-pose"));
     Camera registration_camera;
     const cv::Mat1f first = PrepareRegistrationDepth(depth->Depth(0), depth->DepthCamera(), options.registration,
                                                      &registration_camera);

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The main job on built-in defaults: install and build, simulate an unseen airway and a bronchoscopy sequence in
-# it, track the sequence with the shipped lite weights (weights/lite/, the dual loop with flow ego-motion,
-# configs/lite/track-flow.yaml; PAPER=1 for the paper's dual loop, configs/lite/track.yaml), print
-# ATE / SR-5 / SR-10 / Hz and leave the trajectory plot and the depth mosaic in OUT (default out/demo).
+# The main job on built-in defaults: install and build, simulate an unseen airway and a whole bronchoscopy in it
+# (into both lungs to generation 5 and back out), track the sequence with the shipped lite weights (weights/lite/,
+# the dual loop with flow ego-motion, configs/lite/track-flow.yaml; PAPER=1 for the paper's dual loop,
+# configs/lite/track.yaml), print ATE / SR-5 / SR-10 / Hz, overall and by airway generation, and leave the
+# trajectory plot and the depth mosaic in OUT (default out/demo).
 # Without weights/lite (a checkout that removed them) the tracker runs on the simulator's true depth with
 # registration only (--mode r --depth-source gt).
 set -euo pipefail
@@ -18,9 +19,9 @@ infer="$build/infer/ddvnb-infer"
 
 rm -rf "$out"
 mkdir -p "$out"
-echo "== simulating an unseen airway (seed 9001) and a 300-frame sequence"
+echo "== simulating an unseen airway (seed 9001) and a whole bronchoscopy in it"
 "$sim" airway --seed 9001 --out "$out/airway"
-"$sim" path --airway "$out/airway" --out "$out/poses.txt" --seed 7 --frames 300 --fps 30
+"$sim" path --airway "$out/airway" --out "$out/poses.txt" --seed 7 --fps 30
 "$sim" render --mesh "$out/airway/airway.ply" --poses "$out/poses.txt" --camera configs/camera.yaml \
   --out "$out/sequence" --rgb --style patient --seed 9001
 
@@ -38,5 +39,6 @@ else
 fi
 
 echo "== accuracy against the simulator's ground truth"
-"$infer" eval --gt "$out/sequence/poses.txt" --est "$out/trajectory.txt" --out "$out/metrics.json"
+"$infer" eval --gt "$out/sequence/poses.txt" --est "$out/trajectory.txt" --centerline "$out/airway/centerline.yaml" \
+  --out "$out/metrics.json"
 echo "trajectory plot: $out/trajectory_plot.png; frame | estimated depth | rendered depth: $out/trajectory_mosaic.png"
