@@ -53,9 +53,11 @@ moved_start() {
     !moved {printf "%s %.12f %.12f %.12f %s %s %s %s\n", $1, $2 + dx, $3 + dy, $4 + dz, $5, $6, $7, $8; moved = 1; next}
     {print}' "$1"
 }
-# evaluate_track INFER SEQUENCE OUT: OUT.txt against SEQUENCE's true poses into OUT.json.
+# evaluate_track INFER SEQUENCE OUT: OUT.txt against SEQUENCE's true poses into OUT.json, also by airway generation
+# (its "by_generation" object) where the airway's centerline.yaml is one folder up.
 evaluate_track() {
-  "$1" eval --gt "$2/poses.txt" --est "$3.txt" --out "$3.json.tmp" >/dev/null ||
+  local centerline=(); [ ! -f "$(dirname "$2")/centerline.yaml" ] || centerline=(--centerline "$(dirname "$2")/centerline.yaml")
+  "$1" eval --gt "$2/poses.txt" --est "$3.txt" "${centerline[@]}" --out "$3.json.tmp" >/dev/null ||
     { echo "evaluating $3.txt failed" >&2; return 1; }
   mv "$3.json.tmp" "$3.json"
 }
