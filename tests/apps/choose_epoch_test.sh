@@ -13,7 +13,9 @@ source "$(dirname "$0")/cli_test_lib.sh"
 choose=("$source_dir/scripts/choose-epoch.sh")
 export INFER=$infer
 
-"$sim" dataset --config "$source_dir/configs/sim/tiny.yaml" --out "$work/data" 2>/dev/null || fail "dataset"
+# 40 frames at the lite nets' 128 px: on 12 frames at 64 px a barely trained net tracked as well as the shipped one.
+sequence_args="--set path.frames=40 --set dataset.image_size=128"
+"$sim" dataset --config "$source_dir/configs/sim/tiny.yaml" $sequence_args --out "$work/data" 2>/dev/null || fail "dataset"
 # Two epochs of a barely trained depth net of the lite profile (kept weights, no averaging).
 "$train" depth --config "$source_dir/configs/lite/depth.yaml" --set device=cpu --set train.epochs=2 \
   --set train.pairs_per_epoch=2 --set train.decay_epochs=0 --set train.ema_decay=0 \
@@ -55,7 +57,7 @@ chosen=$("${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" 2>"$work/
 grep -q 'made again' "$work/log" || fail "no word of the changed nets: $(cat "$work/log")"
 # The dataset simulated again into the same folder (another seed: other paths): tracked again, not read back.
 rm -rf "$work/data"
-"$sim" dataset --config "$source_dir/configs/sim/tiny.yaml" --set dataset.seed=5 --out "$work/data" 2>/dev/null ||
+"$sim" dataset --config "$source_dir/configs/sim/tiny.yaml" $sequence_args --set dataset.seed=5 --out "$work/data" 2>/dev/null ||
   fail "second dataset"
 "${choose[@]}" "$run" "$source_dir/weights/lite" "$work/data" >/dev/null 2>"$work/log" ||
   fail "choose-epoch.sh on the new dataset: $(cat "$work/log")"

@@ -1,4 +1,5 @@
 data:
   root: out/train-lite/train
-  generator_version: ddvnb-sim 0.1 (airway 1, path 1, shading 2)
-  frames: 4800
+  generator_version: ddvnb-sim 0.1 (airway 1, path 2, shading 2)
+  frames: 16264
+  fingerprint: 32567 files, 770485973 bytes, crc32 38937204
