@@ -1,6 +1,7 @@
 #include "infer/tracker.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <future>
@@ -51,8 +52,15 @@ class OnDemandDepth : public DepthSource {
 // is on.
 struct RegistrationOutcome {
   RegistrationSummary summary;
-  bool searched = false;  // along the centreline
+  bool searched = false;  // the pose is a centreline search's
 };
+
+// Frames after a loss began in which the tracker's state is not trusted yet.
+constexpr int kRecentLossFrames = 60;
+
+// How much better than the registration's NCC a centreline search's must be to replace a registration that did not
+// fail.
+constexpr double kSearchNccMargin = 0.05;
 
 // Stretches of one branch that overlap are searched once.
 std::vector<AxisStretch> MergedStretches(std::vector<AxisStretch> stretches) {
@@ -164,9 +172,13 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     again.seconds += found.seconds;
     return again;
   };
+  std::atomic<int> searches_run{0};  // counted on the realtime schedule's worker thread too
   // `suspect`: ego-motion left the lumen since the last registration, which a good NCC here need not contradict.
+  // `was_lost`: the tracker was lost within the last kRecentLossFrames frames (a recovery then may have been to the
+  // wrong place); any other loss is just seen, and searched for within half of search_radius_mm: a scope tracked a
+  // moment ago is near its estimate.
   const auto register_once = [&](const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
-                                 const Eigen::Isometry3d& last_good, bool suspect) {
+                                 const Eigen::Isometry3d& last_good, bool suspect, bool was_lost) {
     const auto started = std::chrono::steady_clock::now();
     RegistrationOutcome outcome;
     outcome.summary = register_in_box(estimate, guess, options.registration);
@@ -183,18 +195,27 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
         (outcome.summary.world_from_cam.translation() - guess.translation()).norm() > options.lost_correction_mm;
     if (options.recover && airway && (failed(outcome.summary) || jumped || suspect)) {
       // The scope may be anywhere near where it was last seen or where ego-motion has taken the estimate since.
-      std::vector<AxisStretch> stretches = StretchesNear(*airway, last_good.translation(), options.search_radius_mm);
-      for (const AxisStretch& s : StretchesNear(*airway, guess.translation(), options.search_radius_mm))
+      const double radius_mm = was_lost ? options.search_radius_mm : 0.5 * options.search_radius_mm;
+      std::vector<AxisStretch> stretches = StretchesNear(*airway, last_good.translation(), radius_mm);
+      for (const AxisStretch& s : StretchesNear(*airway, guess.translation(), radius_mm))
         stretches.push_back(s);
       stretches = MergedStretches(std::move(stretches));
       if (!stretches.empty()) {
         const RegistrationSummary found = SearchCentreline(*airway, stretches, estimate, camera, renderer,
                                                            options.registration, options.search, mask);
-        outcome.searched = true;
-        if (!found.at_bound && (found.ncc > outcome.summary.ncc || failed(outcome.summary))) {
+        ++searches_run;
+        // Along a straight tube NCC is nearly flat, so a search finds poses as good as the registration's far along
+        // the axis (measured: 32 mm along a trachea at NCC 0.992 against 0.989, and 34 mm at 0.963 where the
+        // registration had stopped on its box). It replaces a registration whose match holds (NCC above lost_ncc,
+        // on the box or not) only when clearly better.
+        const bool match_lost = outcome.summary.ncc < options.lost_ncc;
+        const bool taken = !found.at_bound && (match_lost || suspect ||
+                                               found.ncc > outcome.summary.ncc + kSearchNccMargin);
+        if (taken) {
           const int evaluations = outcome.summary.evaluations + found.evaluations;
           outcome.summary = found;
           outcome.summary.evaluations = evaluations;
+          outcome.searched = true;
         }
       }
     }
@@ -212,6 +233,9 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
   };
   int lost_since = -1;  // the frame at which the current loss began
   Eigen::Isometry3d last_good = initial_world_from_cam;
+  const auto recently_lost = [&](int frame) {
+    return lost || (lost_since >= 0 && frame - lost_since <= kRecentLossFrames);
+  };
   const auto mark_lost = [&](int frame) {
     if (!lost) lost_since = frame;
     lost = true;
@@ -220,7 +244,6 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
   const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess,
                            double axial_correction, int frame) {
     ++summary.registrations;
-    if (outcome.searched) ++summary.searches;
     const bool good = outcome.summary.ncc >= options.lost_ncc && !outcome.summary.at_bound;
     if (!good) {
       mark_lost(frame);
@@ -267,7 +290,8 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const cv::Mat1f current = depth.Depth(i);
       frame.depth_ms = depth.TakeMilliseconds();
       const auto t0 = std::chrono::steady_clock::now();
-      const RegistrationOutcome outcome = register_once(for_registration(current), previous, last_good, false);
+      const RegistrationOutcome outcome =
+          register_once(for_registration(current), previous, last_good, false, recently_lost(i));
       frame.registration_ms = Milliseconds(t0);
       previous = keep_inside(accept(outcome, previous, 1.0, i), frame);  // no ego-motion to carry the axial step
       frame.world_from_cam = previous;
@@ -283,15 +307,17 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     const bool realtime = options.schedule == "realtime";
     std::future<RegistrationOutcome> pending;
     RegistrationOutcome offline_outcome;
-    const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess) {
+    const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess, int frame) {
       if (!registering) return;
       const bool searching = std::exchange(suspect, false);
+      const bool was_lost = recently_lost(frame);
       if (realtime) {
-        pending = std::async(std::launch::async, [&register_once, reference, guess, good = last_good, searching] {
-          return register_once(reference, guess, good, searching);
-        });
+        pending = std::async(std::launch::async,
+                             [&register_once, reference, guess, good = last_good, searching, was_lost] {
+                               return register_once(reference, guess, good, searching, was_lost);
+                             });
       } else {
-        offline_outcome = register_once(reference, guess, last_good, searching);
+        offline_outcome = register_once(reference, guess, last_good, searching, was_lost);
       }
     };
     const auto registration_done = [&] {
@@ -303,7 +329,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     };
     cv::Mat1f ego_ref_depth = ego_reference(ref_depth);
     auto registration_started = std::chrono::steady_clock::now();
-    start_registration(for_registration(ref_depth), world_from_ref);
+    start_registration(for_registration(ref_depth), world_from_ref, 0);
     for (int i = 1; i < n; ++i) {
       if (realtime && options.realtime_fps > 0)  // a live feed: frame i is not there before its time
         std::this_thread::sleep_until(start + std::chrono::duration<double>(i / options.realtime_fps));
@@ -331,13 +357,14 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
         world_from_ref = frame.world_from_cam;
         ego_ref_depth = ego_reference(ref_depth);
         registration_started = std::chrono::steady_clock::now();
-        start_registration(for_registration(ref_depth), world_from_ref);
+        start_registration(for_registration(ref_depth), world_from_ref, i);
       }
       report(i);
     }
     if (realtime && pending.valid()) pending.wait();
   }
   if (lost) summary.unrecovered_frames = n - lost_since;
+  summary.searches = searches_run;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

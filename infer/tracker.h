@@ -54,7 +54,7 @@ struct TrackerOptions {
   double lumen_margin_mm = 1.5;
   // ... an ego-motion pose further outside than this before it is kept in marks a loss, and so does a
   // registration that fails or moves the pose further than lost_correction_mm; a loss is searched for along the
-  // centreline within search_radius_mm of the last good pose and of the guess.
+  // centreline within search_radius_mm of the last good pose and of the guess (half that for a loss just seen).
   double lost_outside_mm = 3.0;
   double lost_correction_mm = 10.0;
   double search_radius_mm = 30.0;
@@ -78,7 +78,7 @@ struct FrameResult {
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
   bool registered = false;  // a registration result was applied at this frame
   bool lost = false;
-  bool searched = false;    // the registration applied here searched the centreline
+  bool searched = false;    // the pose applied here is a centreline search's
   double ncc = 0;           // of the registration applied here (0 if none)
   double outside_mm = 0;    // how far the pose was moved back inside the lumen
   double depth_ms = 0, ego_ms = 0, registration_ms = 0;
@@ -87,7 +87,7 @@ struct FrameResult {
 struct TrackSummary {
   std::vector<FrameResult> frames;
   int registrations = 0, lost_frames = 0, recoveries = 0;
-  int searches = 0;                 // centreline searches
+  int searches = 0;                 // centreline searches run (whether or not their pose was taken)
   int kept_inside = 0;              // frames whose pose was moved back inside the lumen
   std::vector<int> frames_to_recover;  // per recovery: frames from the loss to it
   int unrecovered_frames = 0;       // lost at the end, never recovered

@@ -365,6 +365,30 @@ TEST_F(LumenTrackingTest, EveryPoseStaysInsideTheLumen) {
   EXPECT_GT(kept.lost_frames, 0);  // leaving the lumen is a loss
 }
 
+TEST_F(LumenTrackingTest, ASearchDoesNotReplaceARegistrationThatHolds) {
+  // Every registration searched (any correction counts as too large): along the straight trachea NCC is nearly flat
+  // and a search finds poses about as good far along the axis; none may replace a registration that did not fail.
+  TrackerOptions options;
+  options.m = 10;
+  Vector6d bias;  // a little drift, so that every registration corrects something
+  bias << 0.05, 0.0, 0.0, 0.0, 0.0, 0.0;
+  const auto run = [&](const AirwayTree* airway) {
+    OracleEgoMotion biased(scene_->truth, PoseFromVector(bias));
+    testing::MemoryDepthSource source = scene_->Source();
+    return Track(source, &biased, *scene_->renderer, scene_->truth[0].world_from_cam, options, cv::Mat1b(), nullptr,
+                 airway);
+  };
+  const TrackSummary plain = run(nullptr);
+  options.lost_correction_mm = 1e-6;
+  const TrackSummary searched = run(&scene_->tree);
+  EXPECT_EQ(searched.searches, searched.registrations);
+  for (size_t i = 0; i < plain.frames.size(); ++i) {
+    ASSERT_FALSE(searched.frames[i].searched) << "frame " << i;
+    ASSERT_LT(testing::PositionError(searched.frames[i].world_from_cam, plain.frames[i].world_from_cam), 1e-9)
+        << "frame " << i;
+  }
+}
+
 TEST_F(LumenTrackingTest, ACorruptedStretchIsFoundAgainAlongTheCentreline) {
   // Frames 40-69 are another airway's, and the ego-motion over them goes 30 mm and 60 deg astray: once the frames
   // are this airway's again, registration from the estimate cannot reach the scope; a search along the centreline
