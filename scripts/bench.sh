@@ -12,6 +12,7 @@ for bench in "$build"/bench/ddvnb_*_bench; do
 done
 echo "== dataset throughput (configs/sim/patient.yaml, 1 case x 2 sequences x 400 frames, 256x256 RGB + depth)"
 out=$(mktemp -d)
-"$build"/sim/ddvnb-sim dataset --config configs/sim/patient.yaml --set dataset.cases=1 --out "$out" 2>&1 |
+"$build"/sim/ddvnb-sim dataset --config configs/sim/patient.yaml --set dataset.cases=1 \
+  --set dataset.sequences_per_case=2 --set path.frames=400 --out "$out" 2>&1 |
   grep -E "dataset:|sequence:"
 rm -rf "$out"

@@ -13,7 +13,7 @@
 # Environment: FIRST_EPOCH (default: the first after the run's warm-up, losses.warmup_epochs + 1 of RUN_DIR/depth.yaml;
 # the warm-up trains every variant without its consistency losses, so its epochs are no variant's), TRACK_CONFIG
 # (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build).
-# Cost: ~8 s per 300-frame sequence and epoch on 2 CPU cores.
+# Cost: ~8 s per 300-frame sequence and epoch on 2 CPU cores, ~1 min per whole procedure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 check=0; [ "${1:-}" != --check ] || { check=1; shift; }
