@@ -9,21 +9,40 @@
 #include "sim/airway_mesher.h"
 #include "sim/camera_path.h"
 #include "sim/raycast_renderer.h"
+#include "tests/sim/test_airways.h"
 
 namespace ddvnb {
 namespace {
 
+// A generated airway to generation 4, its mesh and a 64 px camera.
+struct SmallAirway {
+  static AirwayTree Tree() {
+    AirwayGeneratorOptions generator;
+    generator.max_generation = 4;
+    return GenerateAirwayTree(generator, 12);
+  }
+  static TriangleMesh Mesh(const AirwayTree& tree) {
+    AirwayMesherOptions mesher;
+    mesher.voxel_mm = 1.0;
+    return MeshAirway(tree, mesher);
+  }
+  static Camera SmallCamera() {
+    Camera camera;
+    camera.width = camera.height = 64;
+    camera.fx = camera.fy = 26.1;
+    camera.cx = camera.cy = 31.5;
+    return camera;
+  }
+  AirwayTree tree = Tree();
+  RaycastRenderer renderer{Mesh(tree)};
+  Camera camera = SmallCamera();
+};
+
 TEST(Initialisation, FindsTheFirstPoseOfASequenceInTheTrachea) {
-  AirwayGeneratorOptions generator;
-  generator.max_generation = 4;
-  const AirwayTree tree = GenerateAirwayTree(generator, 12);
-  AirwayMesherOptions mesher;
-  mesher.voxel_mm = 1.0;
-  const RaycastRenderer renderer(MeshAirway(tree, mesher));
-  Camera camera;
-  camera.width = camera.height = 64;
-  camera.fx = camera.fy = 26.1;
-  camera.cx = camera.cy = 31.5;
+  const SmallAirway airway;
+  const AirwayTree& tree = airway.tree;
+  const RaycastRenderer& renderer = airway.renderer;
+  const Camera& camera = airway.camera;
   PathOptions path;
   path.frames = 1;
   // 40 mm above the carina: the bifurcation ahead is what fixes a pose in a straight trachea (a cylinder's depth
@@ -39,20 +58,7 @@ TEST(Initialisation, FindsTheFirstPoseOfASequenceInTheTrachea) {
 
 // A ball around a point clips each axis to a chord: 2 sqrt(r^2 - d^2) long, centred on the point's projection.
 TEST(CentrelineSearch, StretchesNearAPointAreTheAxesChordsInItsBall) {
-  AirwayTree tree;
-  Branch trachea;
-  trachea.start_mm = {0, 0, 0};
-  trachea.end_mm = {0, 0, 100};
-  trachea.radius_mm = 8;
-  trachea.children = {1};
-  Branch bronchus;
-  bronchus.id = 1;
-  bronchus.parent = 0;
-  bronchus.start_mm = {0, 0, 100};
-  bronchus.end_mm = {40, 0, 100};
-  bronchus.radius_mm = 5;
-  bronchus.generation = 1;
-  tree.branches = {trachea, bronchus};
+  const AirwayTree tree = testing::TwoTubes();
   const std::vector<AxisStretch> near = StretchesNear(tree, {3, 0, 50}, 5);  // 3 mm off the trachea's axis
   ASSERT_EQ(near.size(), 1u);
   EXPECT_EQ(near[0].branch, 0);
@@ -69,16 +75,10 @@ TEST(CentrelineSearch, StretchesNearAPointAreTheAxesChordsInItsBall) {
 
 // A scope lost 20 mm from where it was last seen, in a main bronchus, is found from the centreline around there.
 TEST(CentrelineSearch, FindsALostScopeAroundItsLastGoodPose) {
-  AirwayGeneratorOptions generator;
-  generator.max_generation = 4;
-  const AirwayTree tree = GenerateAirwayTree(generator, 12);
-  AirwayMesherOptions mesher;
-  mesher.voxel_mm = 1.0;
-  const RaycastRenderer renderer(MeshAirway(tree, mesher));
-  Camera camera;
-  camera.width = camera.height = 64;
-  camera.fx = camera.fy = 26.1;
-  camera.cx = camera.cy = 31.5;
+  const SmallAirway airway;
+  const AirwayTree& tree = airway.tree;
+  const RaycastRenderer& renderer = airway.renderer;
+  const Camera& camera = airway.camera;
   PathOptions path;
   path.start_depth_mm = tree.branches[0].Length() - 10;
   path.frames = 120;

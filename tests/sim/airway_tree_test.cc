@@ -2,31 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/sim/test_airways.h"
+
 namespace ddvnb {
 namespace {
 
-// A trachea along z (radius 8) and one bronchus along x from its end (radius 5, generation 3 for the test).
-AirwayTree TwoTubes() {
-  AirwayTree tree;
-  Branch trachea;
-  trachea.start_mm = {0, 0, 0};
-  trachea.end_mm = {0, 0, 100};
-  trachea.radius_mm = 8;
-  trachea.children = {1};
-  Branch bronchus;
-  bronchus.id = 1;
-  bronchus.parent = 0;
-  bronchus.start_mm = {0, 0, 100};
-  bronchus.end_mm = {40, 0, 100};
-  bronchus.radius_mm = 5;
-  bronchus.generation = 3;
-  tree.branches = {trachea, bronchus};
-  tree.Check("test");
-  return tree;
-}
-
 TEST(AirwayTree, KeepInsideMovesAPointOutsideOntoTheShrunkenTube) {
-  const AirwayTree tree = TwoTubes();
+  const AirwayTree tree = testing::TwoTubes();
   // Inside with the margin: unchanged.
   EXPECT_EQ(tree.KeepInside({3, 0, 50}, 2), Eigen::Vector3d(3, 0, 50));
   // 7 mm off the trachea's axis with a 2 mm margin: radially in to 6 mm.
@@ -42,7 +24,7 @@ TEST(AirwayTree, KeepInsideMovesAPointOutsideOntoTheShrunkenTube) {
 }
 
 TEST(AirwayTree, PosesAreGroupedByTheGenerationOfTheirBranch) {
-  const AirwayTree tree = TwoTubes();
+  const AirwayTree tree = testing::TwoTubes();
   EXPECT_EQ(tree.BranchAt({0, 0, 50}), 0);
   EXPECT_EQ(tree.BranchAt({30, 0, 100}), 1);
   Trajectory poses(2);
