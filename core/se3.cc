@@ -71,6 +71,15 @@ ViewAndRoll SplitViewAndRoll(const Eigen::Matrix3d& cam_rotation) {
   return {std::atan2(axis.cross(turned).norm(), axis.dot(turned)), 2 * std::atan2(std::abs(q.z()), std::abs(q.w()))};
 }
 
+Eigen::Matrix3d ScaleRoll(const Eigen::Matrix3d& cam_rotation, double share) {
+  const Eigen::Quaterniond q = Eigen::Quaterniond(cam_rotation).normalized();
+  const double norm = std::hypot(q.w(), q.z());
+  if (norm < 1e-12) return cam_rotation;  // a half turn about an axis in the image plane: it has no twist
+  const Eigen::Quaterniond twist(q.w() / norm, 0, 0, q.z() / norm);
+  const Eigen::Quaterniond swing = q * twist.conjugate();
+  return (swing * Eigen::Quaterniond::Identity().slerp(share, twist)).toRotationMatrix();
+}
+
 bool IsValidPose(const Eigen::Isometry3d& pose, double tolerance) {
   if (!pose.matrix().allFinite()) return false;
   const Eigen::Matrix3d r = pose.linear();

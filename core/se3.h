@@ -34,6 +34,9 @@ struct ViewAndRoll {
 };
 ViewAndRoll SplitViewAndRoll(const Eigen::Matrix3d& cam_rotation);
 
+// The same R = swing * twist with only `share` (in [0, 1]) of the twist kept: swing * twist^share.
+Eigen::Matrix3d ScaleRoll(const Eigen::Matrix3d& cam_rotation, double share);
+
 // True when every entry is finite and the linear part is a rotation within `tolerance`.
 bool IsValidPose(const Eigen::Isometry3d& pose, double tolerance = 1e-6);
 

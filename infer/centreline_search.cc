@@ -12,6 +12,7 @@ void CentrelineSearchOptions::Check(const std::string& context) const {
   CheckOption(std::isfinite(step_mm) && step_mm > 0, context, "step_mm", "must be > 0", step_mm);
   CheckOption(rolls >= 1 && rolls <= 360, context, "rolls", "must be in [1, 360]", rolls);
   CheckOption(refine >= 1, context, "refine", "must be >= 1", refine);
+  CheckOption(std::isfinite(prior_margin) && prior_margin >= 0, context, "prior_margin", "must be >= 0", prior_margin);
 }
 
 std::vector<AxisStretch> TracheaStretch(const AirwayTree& tree, double first_mm, double last_mm) {
@@ -36,14 +37,24 @@ std::vector<AxisStretch> StretchesNear(const AirwayTree& tree, const Eigen::Vect
 RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<AxisStretch>& stretches,
                                      const cv::Mat1f& depth, const Camera& camera, const DepthRenderer& renderer,
                                      const RegistrationOptions& registration, const CentrelineSearchOptions& options,
-                                     const cv::Mat1b& mask) {
+                                     const cv::Mat1b& mask, const std::optional<Eigen::Matrix3d>& world_from_cam_prior) {
   options.Check();
   const cv::Mat1f target = ClampDepth(depth, registration.z_max_mm);
+  // The share of prior_margin a rotation owes: its angle from the prior over 180 deg.
+  const auto prior_cost = [&](const Eigen::Matrix3d& world_from_cam) {
+    if (!world_from_cam_prior) return 0.0;
+    return options.prior_margin * Eigen::AngleAxisd(world_from_cam_prior->transpose() * world_from_cam).angle() / M_PI;
+  };
   std::vector<std::pair<double, Eigen::Isometry3d>> scored;
   for (const AxisStretch& stretch : stretches) {
     const Branch& branch = tree.branches.at(stretch.branch);
     const Eigen::Vector3d axis = branch.Direction();
-    const Eigen::Vector3d helper = std::abs(axis.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+    // The first roll is the prior's (its image y axis, made perpendicular to the branch) where it has one.
+    Eigen::Vector3d helper = std::abs(axis.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+    if (world_from_cam_prior) {
+      const Eigen::Vector3d prior_y = world_from_cam_prior->col(1);
+      if ((prior_y - prior_y.dot(axis) * axis).norm() > 0.1) helper = prior_y;
+    }
     const Eigen::Vector3d y0 = (helper - helper.dot(axis) * axis).normalized();
     // Stretches shorter than a step still get their middle.
     const int positions = std::max(1, int(std::floor((stretch.to_mm - stretch.from_mm) / options.step_mm)) + 1);
@@ -62,7 +73,7 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
         cv::Mat1f difference = cv::abs(target - clamped);
         const double mean_difference =
             (mask.empty() ? cv::mean(difference)[0] : cv::mean(difference, mask)[0]) / registration.z_max_mm;
-        scored.emplace_back(MaskedNcc(target, clamped, mask) - mean_difference, pose);
+        scored.emplace_back(MaskedNcc(target, clamped, mask) - mean_difference - prior_cost(pose.linear()), pose);
       }
   }
   if (scored.empty()) throw Error("centreline search: no candidate poses (the stretches are empty)");
@@ -74,14 +85,18 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
   wide.max_rotation_deg = std::max(wide.max_rotation_deg, 30.0);
   wide.absolute_weight = std::max(wide.absolute_weight, 1.0);
   RegistrationSummary best;
-  best.ncc = -2;
+  double best_score = -1e9;
   int evaluations = 0;
   double seconds = 0;
   for (int k = 0; k < keep; ++k) {
     const RegistrationSummary candidate = Register(depth, camera, scored[k].second, renderer, wide, mask);
     evaluations += candidate.evaluations;
     seconds += candidate.seconds;
-    if (candidate.ncc > best.ncc) best = candidate;
+    const double score = candidate.ncc - prior_cost(candidate.world_from_cam.linear());
+    if (score > best_score) {
+      best = candidate;
+      best_score = score;
+    }
   }
   best.evaluations = evaluations + int(scored.size());
   best.seconds = seconds;

@@ -4,6 +4,10 @@
 // down the branch, as a scope looks also while it is withdrawn, at `rolls` rolls) are scored by NCC minus the mean
 // absolute depth difference (NCC alone cannot tell positions along a straight tube apart); the best few are
 // registered with a wide search box and the same absolute term, and the best registration wins.
+// Depth does not see roll in a round tube, so the search can be given the rotation the tracker believed in: the
+// candidates' rolls then start from its roll, and a candidate is ranked down by prior_margin x (its angle from the
+// prior / 180 deg); a bifurcation, which does see roll, still overrides it.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +20,7 @@ struct CentrelineSearchOptions {
   double step_mm = 5;  // between candidate positions along an axis
   int rolls = 12;
   int refine = 3;      // candidates that get a full registration
+  double prior_margin = 0.005;  // the score a candidate turned 180 deg from the rotation prior must gain
   void Check(const std::string& context = "centreline search") const;
 };
 
@@ -32,12 +37,13 @@ std::vector<AxisStretch> TracheaStretch(const AirwayTree& tree, double first_mm 
 // in and those that join it nearby (parent, children, siblings), where a lost scope can have gone.
 std::vector<AxisStretch> StretchesNear(const AirwayTree& tree, const Eigen::Vector3d& point_mm, double radius_mm);
 
-// `depth` and `camera` at the registration resolution (PrepareRegistrationDepth); `mask` optional, same size.
-// Throws when the stretches hold no candidate.
+// `depth` and `camera` at the registration resolution (PrepareRegistrationDepth); `mask` optional, same size;
+// `world_from_cam_prior` optional, only its rotation is used. Throws when the stretches hold no candidate.
 RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<AxisStretch>& stretches,
                                      const cv::Mat1f& depth, const Camera& camera, const DepthRenderer& renderer,
                                      const RegistrationOptions& registration,
-                                     const CentrelineSearchOptions& options = {}, const cv::Mat1b& mask = cv::Mat1b());
+                                     const CentrelineSearchOptions& options = {}, const cv::Mat1b& mask = cv::Mat1b(),
+                                     const std::optional<Eigen::Matrix3d>& world_from_cam_prior = std::nullopt);
 
 // The first pose, from the trachea (where a scope starts).
 RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/log.h"
+#include "core/se3.h"
 
 namespace ddvnb {
 namespace {
@@ -90,6 +91,8 @@ void TrackerOptions::Check(const std::string& context) const {
               "must be estimate or model", ego_reference_depth);
   CheckOption(axial_correction >= 0 && axial_correction <= 1, context, "axial_correction", "must be in [0, 1]",
               axial_correction);
+  CheckOption(roll_correction >= 0 && roll_correction <= 1, context, "roll_correction", "must be in [0, 1]",
+              roll_correction);
   CheckOption(std::isfinite(lumen_margin_mm) && lumen_margin_mm >= 0, context, "lumen_margin_mm", "must be >= 0",
               lumen_margin_mm);
   CheckOption(std::isfinite(lost_outside_mm) && lost_outside_mm >= 0, context, "lost_outside_mm", "must be >= 0",
@@ -111,6 +114,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
   o.recovery_scale = s.Get<double>("recovery_scale", o.recovery_scale);
   o.realtime_fps = s.Get<double>("realtime_fps", o.realtime_fps);
   o.axial_correction = s.Get<double>("axial_correction", o.axial_correction);
+  o.roll_correction = s.Get<double>("roll_correction", o.roll_correction);
   o.ego_reference_depth = s.Get<std::string>("ego_reference_depth", o.ego_reference_depth);
   o.lumen_margin_mm = s.Get<double>("lumen_margin_mm", o.lumen_margin_mm);
   o.lost_outside_mm = s.Get<double>("lost_outside_mm", o.lost_outside_mm);
@@ -121,6 +125,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
     o.search.step_mm = search.Get<double>("step_mm", o.search.step_mm);
     o.search.rolls = search.Get<int>("rolls", o.search.rolls);
     o.search.refine = search.Get<int>("refine", o.search.refine);
+    o.search.prior_margin = search.Get<double>("prior_margin", o.search.prior_margin);
   }
   if (s.Has("registration")) o.registration = ReadRegistrationOptions(s.Section("registration"));
   o.Check(s.source());
@@ -202,7 +207,8 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       stretches = MergedStretches(std::move(stretches));
       if (!stretches.empty()) {
         const RegistrationSummary found = SearchCentreline(*airway, stretches, estimate, camera, renderer,
-                                                           options.registration, options.search, mask);
+                                                           options.registration, options.search, mask,
+                                                           guess.linear());
         ++searches_run;
         // Along a straight tube NCC is nearly flat, so a search finds poses as good as the registration's far along
         // the axis (measured: 32 mm along a trachea at NCC 0.992 against 0.989, and 34 mm at 0.963 where the
@@ -240,9 +246,10 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     if (!lost) lost_since = frame;
     lost = true;
   };
-  // Applies a registration outcome at `frame`: a lost registration keeps the guess (ego-motion carries on).
-  const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess,
-                           double axial_correction, int frame) {
+  // Applies a registration outcome at `frame`: a lost registration keeps the guess (ego-motion carries on). With
+  // ego-motion carrying them, only shares of registration's step along the optical axis and turn about it are taken.
+  const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess, bool ego_carries,
+                          int frame) {
     ++summary.registrations;
     const bool good = outcome.summary.ncc >= options.lost_ncc && !outcome.summary.at_bound;
     if (!good) {
@@ -255,9 +262,11 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     }
     lost = false;
     // A centreline search found the pose anew: none of the guess is kept.
-    if (axial_correction == 1 || outcome.searched) return outcome.summary.world_from_cam;
+    if (!ego_carries || outcome.searched || (options.axial_correction == 1 && options.roll_correction == 1))
+      return outcome.summary.world_from_cam;
     Eigen::Isometry3d guess_from_registered = guess.inverse() * outcome.summary.world_from_cam;
-    guess_from_registered.translation().z() *= axial_correction;
+    guess_from_registered.translation().z() *= options.axial_correction;
+    guess_from_registered.linear() = ScaleRoll(guess_from_registered.linear(), options.roll_correction);
     Eigen::Isometry3d refined = guess * guess_from_registered;
     // The step is taken out of the registered pose and put back: rounding that would compound loop after loop.
     refined.linear() = Eigen::Quaterniond(refined.linear()).normalized().toRotationMatrix();
@@ -293,7 +302,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const RegistrationOutcome outcome =
           register_once(for_registration(current), previous, last_good, false, recently_lost(i));
       frame.registration_ms = Milliseconds(t0);
-      previous = keep_inside(accept(outcome, previous, 1.0, i), frame);  // no ego-motion to carry the axial step
+      previous = keep_inside(accept(outcome, previous, false, i), frame);  // no ego-motion to carry the axial step
       frame.world_from_cam = previous;
       frame.registered = true;
       frame.searched = outcome.searched;
@@ -345,7 +354,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
           const RegistrationOutcome outcome = realtime ? pending.get() : offline_outcome;
           frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
           const Eigen::Isometry3d refined_world_from_ref =
-              accept(outcome, world_from_ref, options.axial_correction, i);
+              accept(outcome, world_from_ref, true, i);
           frame.world_from_cam = keep_inside(refined_world_from_ref * ref_from_cur, frame);
           frame.registered = true;
           frame.searched = outcome.searched;

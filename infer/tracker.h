@@ -64,6 +64,9 @@ struct TrackerOptions {
   // step is the one registration is least sure of, and on estimated depth it is biased (docs/results.md); an
   // ego-motion that measures it (flow) can carry it instead.
   double axial_correction = 1.0;
+  // Share of a registration's turn about the optical axis (roll) that is applied (1 = all, the paper). Depth does
+  // not see roll in a round tube, and on estimated depth registration's roll wanders there; flow measures it.
+  double roll_correction = 1.0;
   // The reference depth map ego-motion is given: "estimate" (the depth net's, the paper) or "model" (the airway
   // model rendered at the reference's estimated pose). The model has the scale the depth net gets wrong; an error
   // of the pose along a tube hardly changes what it renders.

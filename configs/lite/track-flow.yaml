@@ -1,8 +1,8 @@
 # Dual-loop tracker with flow ego-motion, lite profile: configs/lite/track.yaml (the paper's dual loop) with the
 # ego-motion measured from the frames' texture (infer/flow_ego_motion.h) on the airway model's depth at the
-# reference, most of the registration's step along the optical axis left to it, and log depth compared. Corners
-# lost within a loop are replaced, and frames whose texture gives out go on at their loop's rate (the faint
-# silicone of the phantom styles; docs/results.md).
+# reference, most of the registration's step along the optical axis and half its roll left to it, and log depth
+# compared. Corners lost within a loop are replaced, and frames whose texture gives out go on at their loop's rate
+# (the faint silicone of the phantom styles; docs/results.md).
 profile: lite
 image_size: 128
 z_max_mm: 150
@@ -19,6 +19,8 @@ tracker:
   ego_reference_depth: model   # estimate (the depth net's) or model (the airway model at the reference's pose)
   axial_correction: 0.03       # share of registration's step along the optical axis applied (1 = the paper);
                                # chosen on the three protocols' selection sets at once (docs/results.md)
+  roll_correction: 0.5         # share of registration's turn about the optical axis applied (1 = the paper): depth
+                               # does not see roll in a round tube; chosen on 6 whole procedures (CHANGELOG.md)
   flow:
     max_corners: 300
     window_px: 11              # Lucas-Kanade window side (odd)

@@ -128,6 +128,26 @@ TEST(Se3, ViewAndRollOfASwingAfterATwist) {
   }
 }
 
+// Of R = swing * twist, ScaleRoll keeps the swing and turns the twist's angle down to its share.
+TEST(Se3, ScaleRollKeepsTheSwingAndAShareOfTheTwist) {
+  const auto about = [](double angle, const Eigen::Vector3d& axis) {
+    return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
+  };
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> angle(-3.1, 3.1), share(0, 1);
+  for (int trial = 0; trial < 50; ++trial) {
+    const double swing = angle(rng), twist = angle(rng), heading = angle(rng), kept = share(rng);
+    const Eigen::Matrix3d swing_rotation = about(swing, {std::cos(heading), std::sin(heading), 0});
+    const Eigen::Matrix3d scaled = ScaleRoll(swing_rotation * about(twist, Eigen::Vector3d::UnitZ()), kept);
+    EXPECT_LT(RotationAngle(scaled, swing_rotation * about(kept * twist, Eigen::Vector3d::UnitZ())), 1e-9)
+        << "trial " << trial;
+  }
+  const Eigen::Matrix3d r = about(0.7, {1, 2, 3});
+  EXPECT_LT(RotationAngle(ScaleRoll(r, 1), r), 1e-12);
+  EXPECT_NEAR(SplitViewAndRoll(ScaleRoll(r, 0)).roll_rad, 0.0, 1e-9);
+  EXPECT_NEAR(SplitViewAndRoll(ScaleRoll(r, 0)).view_direction_rad, SplitViewAndRoll(r).view_direction_rad, 1e-9);
+}
+
 TEST(Se3, ValidPose) {
   Eigen::Isometry3d pose = PoseFromVector((Vector6d() << 1, 2, 3, 0.1, 0.2, 0.3).finished());
   EXPECT_TRUE(IsValidPose(pose));

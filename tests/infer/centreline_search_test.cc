@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/se3.h"
 #include "sim/airway_generator.h"
 #include "sim/airway_mesher.h"
 #include "sim/camera_path.h"
@@ -100,6 +101,38 @@ TEST(CentrelineSearch, FindsALostScopeAroundItsLastGoodPose) {
                        camera, renderer, RegistrationOptions());
   EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
   EXPECT_GT(found.ncc, 0.95);
+  // Given a rotation prior a quarter turn off in roll, the bifurcation, which does see roll, still decides.
+  const Eigen::Matrix3d rolled = truth.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  const RegistrationSummary against_prior =
+      SearchCentreline(tree, StretchesNear(tree, last_good.translation(), 30), renderer.RenderDepth(camera, truth),
+                       camera, renderer, RegistrationOptions(), {}, cv::Mat1b(), rolled);
+  EXPECT_LT((against_prior.world_from_cam.translation() - truth.translation()).norm(), 1.0)
+      << against_prior.BriefReport() << " against " << found.BriefReport();
+  EXPECT_LT(RotationAngle(against_prior.world_from_cam.linear(), truth.linear()) * 180 / M_PI, 5.0);
+}
+
+// In a round tube with a flat end, depth is the same at every roll: the search keeps the roll it is given. (Without
+// the prior, the candidates' rolls start from a fixed direction 100 deg away from the truth's.)
+TEST(CentrelineSearch, KeepsThePriorsRollWhereDepthCannotSeeRoll) {
+  AirwayTree tube;
+  tube.branches.resize(1);
+  tube.branches[0].end_mm = {0, 0, 120};
+  tube.branches[0].radius_mm = 8;
+  tube.Check("tube");
+  const RaycastRenderer renderer(SmallAirway::Mesh(tube));
+  const Camera camera = SmallAirway::SmallCamera();
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();  // looking down +z from 40 mm in, rolled 100 deg
+  truth.linear() = Eigen::AngleAxisd(100 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  truth.translation() = Eigen::Vector3d(0, 0, 40);
+  const cv::Mat1f depth = renderer.RenderDepth(camera, truth);
+  const auto roll_error_deg = [&](const RegistrationSummary& found) {
+    return SplitViewAndRoll(truth.linear().transpose() * found.world_from_cam.linear()).roll_rad * 180 / M_PI;
+  };
+  const RegistrationSummary found = SearchCentreline(tube, StretchesNear(tube, truth.translation(), 10), depth,
+                                                     camera, renderer, RegistrationOptions(), {}, cv::Mat1b(),
+                                                     truth.linear());
+  EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
+  EXPECT_LT(roll_error_deg(found), 5.0) << found.BriefReport();
 }
 
 }  // namespace

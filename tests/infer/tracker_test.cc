@@ -28,10 +28,11 @@ class TrackerTest : public ::testing::Test {
   static testing::TrackingCase* scene_;
 
   TrajectoryMetrics Run(const std::string& mode, EgoMotionSource* ego, const std::string& schedule = "offline",
-                        double axial_correction = 1) {
+                        double axial_correction = 1, double roll_correction = 1) {
     TrackerOptions options;
     options.mode = mode;
     options.axial_correction = axial_correction;
+    options.roll_correction = roll_correction;
     options.m = 10;
     options.schedule = schedule;
     testing::MemoryDepthSource source = scene_->Source();
@@ -90,6 +91,25 @@ TEST_F(TrackerTest, WithoutTheAxialCorrectionRegistrationFixesAllButTheStepAlong
   // The camera looks along the airway, so the forward drift stays, bent a little by the path's turns.
   EXPECT_GT(forwards_kept.ate_mean_mm, 0.7 * forwards_drift.ate_mean_mm) << forwards_kept.Table();
   EXPECT_GT(forwards_kept.ate_mean_mm, 2 * forwards_corrected.ate_mean_mm);
+}
+
+// The same for the turn about the optical axis: the bifurcation ahead shows roll, and registration fixes a drifting
+// roll unless roll_correction leaves it to ego-motion; the rest of the rotation is corrected either way.
+TEST_F(TrackerTest, WithoutTheRollCorrectionRegistrationFixesAllButTheRoll) {
+  Vector6d rolling, tilting;
+  rolling << 0.0, 0.0, 0.0, 0.0, 0.0, 0.4 * M_PI / 180;
+  tilting << 0.0, 0.0, 0.0, 0.0, 0.2 * M_PI / 180, 0.0;
+  OracleEgoMotion drifting_roll(scene_->truth, PoseFromVector(rolling));
+  OracleEgoMotion drifting_tilt(scene_->truth, PoseFromVector(tilting));
+  const TrajectoryMetrics roll_drift = Run("e", &drifting_roll);
+  const TrajectoryMetrics roll_corrected = Run("er", &drifting_roll, "offline", 1, 1);
+  const TrajectoryMetrics roll_kept = Run("er", &drifting_roll, "offline", 1, 0);
+  EXPECT_LT(roll_corrected.roll_mean_deg, 0.5 * roll_drift.roll_mean_deg) << roll_corrected.Table();
+  EXPECT_GT(roll_kept.roll_mean_deg, 0.8 * roll_drift.roll_mean_deg) << roll_kept.Table();
+  const TrajectoryMetrics tilt_drift = Run("e", &drifting_tilt);
+  const TrajectoryMetrics tilt_corrected = Run("er", &drifting_tilt, "offline", 1, 0);
+  EXPECT_LT(tilt_corrected.view_direction_mean_deg, 0.5 * tilt_drift.view_direction_mean_deg)
+      << tilt_corrected.Table();
 }
 
 // Another source's estimates, with the reference depth of every call kept.
@@ -434,8 +454,11 @@ TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
     if (flow) {
       EXPECT_GT(options.axial_correction, 0) << path;
       EXPECT_LT(options.axial_correction, 0.1) << path;
+      EXPECT_GT(options.roll_correction, 0) << path;
+      EXPECT_LT(options.roll_correction, 1) << path;
     } else {
       EXPECT_EQ(options.axial_correction, 1.0) << path;
+      EXPECT_EQ(options.roll_correction, 1.0) << path;
     }
   }
 }
