@@ -16,6 +16,7 @@ packages=(
   libnlopt-cxx-dev                  # derivative-free optimisers (registration)
   zlib1g-dev                        # PNG chunk and checkpoint CRCs
   clang libclang-rt-14-dev          # libFuzzer targets of the loaders (tests/fuzz)
+  jq                                # reading the metrics JSON in scripts
   libgtest-dev libgmock-dev         # tests
   libbenchmark-dev                  # benchmarks
 )

@@ -312,6 +312,7 @@ for p in $protocols; do
     echo "|---|---|---|---|---|---|---|---|---|---|---|"
   } >> "$work/results.md"
   rows=("true depth + R|gt|r")
+  generation_rows=()
   unset row_ate row_sr5 row_sr10 row_hz
   declare -A row_ate row_sr5 row_sr10 row_hz
   for v in $variants; do
@@ -371,7 +372,18 @@ for p in $protocols; do
          "$(mean_of "${runs[@]}" rpe_translation_mean_mm) / $(mean_of "${runs[@]}" rpe_rotation_mean_deg) | $hz |" \
          "$by_sequence | ${by_start[0]} | $starts_range |" \
          >> "$work/results.md"
+    generation_rows+=("$(generation_row "$label" "${runs[@]}")")
   done
+  if [ ${#generation_rows[@]} -gt 0 ]; then
+    {
+      echo
+      echo "By airway generation (ATE mm / SR-5 %, the frames of each group of every run), and the tracker's losses:"
+      echo
+      echo "| method | trachea (0) | 1-2 | 3-4 | 5+ | rotation / roll past the trachea (deg) | frames lost (a run) | recoveries (slowest, frames) | lost at the end (frames, a run) |"
+      echo "|---|---|---|---|---|---|---|---|---|"
+      printf '%s\n' "${generation_rows[@]}"
+    } >> "$work/results.md"
+  fi
   { echo; goals_line; [ -z "${row_ate[$flow_row]:-}" ] || { echo; goals_line "$flow_row"; }; } >> "$work/results.md"
 done
 cat >> "$work/results.md" <<'PAPER'

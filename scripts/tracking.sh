@@ -9,6 +9,32 @@ mean_of() {  # FILES... KEY: the mean of KEY over the reports FILES (2 decimals;
   local key=${*: -1}
   for f in "${@:1:$#-1}"; do json "$f" "$key"; done | average
 }
+# generation_of FILE GROUP KEY: KEY of the airway-generation group GROUP ("trachea (0)", "1-2", "3-4", "5+") in
+# an eval report's "by_generation" object; nothing where the report has no such group or the figure is null.
+generation_of() { jq -r --arg g "$2" --arg k "$3" '.by_generation[$g][$k] // empty' "$1"; }
+# past_trachea FILE KEY: the frame-weighted mean of KEY over the groups beyond the trachea that have it; nothing
+# without them.
+past_trachea() {
+  jq -r --arg k "$2" '[(.by_generation // {}) | to_entries[] | select(.key != "trachea (0)" and .value.frames > 0 and .value[$k] != null)
+                       | .value] | if length == 0 then empty
+                                   else (map(.frames * .[$k]) | add) / (map(.frames) | add) end' "$1"
+}
+# mean_by FUNCTION ARGS... -- FILES...: the mean of `FUNCTION FILE ARGS...` over FILES (n/a when none has one).
+mean_by() {
+  local function=$1 args=() f; shift
+  while [ "$1" != -- ]; do args+=("$1"); shift; done
+  shift
+  for f in "$@"; do "$function" "$f" "${args[@]}"; done | average
+}
+# tracker_losses LOG: "LOST RECOVERIES SLOWEST UNRECOVERED" (frames lost, recoveries, the frames the slowest took,
+# frames still lost at the end) from the `tracker:` line of a `ddvnb-infer track` log.
+tracker_losses() {
+  sed -n 's/.*tracker: .* \([0-9]*\) frames lost, \([0-9]*\) recoveries\(.*\)/\1 \2 \3/p' "$1" | tail -1 |
+    awk '{slowest = 0; unrecovered = 0
+          if (match($0, /within [0-9]+ frames/)) slowest = substr($0, RSTART + 7, RLENGTH - 14)
+          if (match($0, /lost for the last [0-9]+ frames/)) unrecovered = substr($0, RSTART + 18, RLENGTH - 25)
+          print $1, $2, slowest + 0, unrecovered + 0}'
+}
 # Kept results (tracks, depth maps) are of the nets, configs and sequences they were made from; these tell when
 # those changed.
 # sequence_inputs SEQUENCE...: the files that say which simulated sequences they are (true poses, camera), a line each.
@@ -28,6 +54,20 @@ fresh_results() {
     { echo "$dir: made from other nets, configs or sequences than now; made again" >&2; rm -rf "$dir"; }
   mkdir -p "$dir" && inputs_sum "$@" > "$dir/inputs.sha1"
 }
+# generation_row LABEL REPORTS...: a markdown row of reproduce.sh's by-generation table: ATE / SR-5 by group,
+# rotation / roll past the trachea, mean frames lost a run, recoveries (the slowest), mean frames lost at the end;
+# each report's track log is beside it (NAME.json, NAME.log).
+generation_row() {
+  local label=$1 group cells="" f; shift
+  for group in "trachea (0)" 1-2 3-4 5+; do
+    cells+=" $(mean_by generation_of "$group" ate_mean_mm -- "$@") / $(mean_by generation_of "$group" sr5_percent -- "$@") |"
+  done
+  local losses; losses=$(for f in "$@"; do tracker_losses "${f%.json}.log"; done |
+    awk '{lost += $1; recovered += $2; if ($3 > slowest) slowest = $3; end += $4; n++}
+         END {if (n) printf "%.1f | %d (%d) | %.1f", lost / n, recovered, slowest, end / n; else printf "n/a | n/a | n/a"}')
+  echo "| $label |$cells $(mean_by past_trachea rotation_mean_deg -- "$@") / $(mean_by past_trachea roll_mean_deg -- "$@") | $losses |"
+}
+
 # track_sequence INFER TRACK_CONFIG SEQUENCE OUT [TRACK_ARGS...]: tracks a simulated sequence (its airway.ply one
 # folder up) from its true first pose into OUT.txt (log OUT.log) and evaluates it against the true poses into
 # OUT.json; prints one line and fails when either step does. OUT.json appears only complete.
