@@ -108,6 +108,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
   TrackerOptions o;
   o.mode = s.Get<std::string>("mode", o.mode);
   o.schedule = s.Get<std::string>("schedule", o.schedule);
+  o.overlap = s.Get<bool>("overlap", o.overlap);
   o.m = s.Get<int>("m", o.m);
   o.lost_ncc = s.Get<double>("lost_ncc", o.lost_ncc);
   o.recover = s.Get<bool>("recover", o.recover);
@@ -177,7 +178,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     again.seconds += found.seconds;
     return again;
   };
-  std::atomic<int> searches_run{0};  // counted on the realtime schedule's worker thread too
+  std::atomic<int> searches_run{0};  // counted on the registration's worker thread too
   // `suspect`: ego-motion left the lumen since the last registration, which a good NCC here need not contradict.
   // `was_lost`: the tracker was lost within the last kRecentLossFrames frames (a recovery then may have been to the
   // wrong place); any other loss is just seen, and searched for within half of search_radius_mm: a scope tracked a
@@ -314,13 +315,14 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     Eigen::Isometry3d world_from_ref = initial_world_from_cam;
     const bool registering = options.mode == "er";
     const bool realtime = options.schedule == "realtime";
+    const bool overlapped = realtime || options.overlap;
     std::future<RegistrationOutcome> pending;
     RegistrationOutcome offline_outcome;
     const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess, int frame) {
       if (!registering) return;
       const bool searching = std::exchange(suspect, false);
       const bool was_lost = recently_lost(frame);
-      if (realtime) {
+      if (overlapped) {
         pending = std::async(std::launch::async,
                              [&register_once, reference, guess, good = last_good, searching, was_lost] {
                                return register_once(reference, guess, good, searching, was_lost);
@@ -351,7 +353,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       check_outside(frame, i);
       if (i - ref >= options.m && registration_done()) {
         if (registering) {
-          const RegistrationOutcome outcome = realtime ? pending.get() : offline_outcome;
+          const RegistrationOutcome outcome = overlapped ? pending.get() : offline_outcome;
           frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
           const Eigen::Isometry3d refined_world_from_ref =
               accept(outcome, world_from_ref, true, i);
@@ -370,7 +372,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       }
       report(i);
     }
-    if (realtime && pending.valid()) pending.wait();
+    if (pending.valid()) pending.wait();
   }
   if (lost) summary.unrecovered_frames = n - lost_since;
   summary.searches = searches_run;

@@ -45,6 +45,9 @@ class EgoMotionSource {
 struct TrackerOptions {
   std::string mode = "er";           // er, e, r
   std::string schedule = "offline";  // offline, realtime
+  // Offline: a loop's registration runs on a worker while ego-motion follows the loop's frames, and its result is
+  // taken at ref + m as without it (the trajectory is the same, byte for byte). Realtime always overlaps.
+  bool overlap = true;
   int m = 10;                        // frames per registration loop
   double lost_ncc = 0.6;             // a registration below this marks tracking as lost
   bool recover = true;               // on loss, search wider around the guess, then along the centreline

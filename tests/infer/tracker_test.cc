@@ -35,6 +35,7 @@ class TrackerTest : public ::testing::Test {
     options.roll_correction = roll_correction;
     options.m = 10;
     options.schedule = schedule;
+    options.overlap = overlap_;
     testing::MemoryDepthSource source = scene_->Source();
     const TrackSummary summary = Track(source, ego, *scene_->renderer, scene_->truth[0].world_from_cam, options);
     EXPECT_EQ(summary.frames.size(), scene_->truth.size());
@@ -42,6 +43,7 @@ class TrackerTest : public ::testing::Test {
     return EvaluateTrajectory(scene_->truth, ToTrajectory(summary, scene_->truth));
   }
   TrackSummary last_;
+  bool overlap_ = true;
 };
 testing::TrackingCase* TrackerTest::scene_ = nullptr;
 
@@ -193,7 +195,7 @@ TEST_F(TrackerTest, AFramesDepthIsComputedOnceAndOnlyWhereItIsNeeded) {
     ASSERT_TRUE(asking_summary.frames[i].world_from_cam.isApprox(not_asking.frames[i].world_from_cam, 0)) << i;
 }
 
-TEST_F(TrackerTest, OfflineIsDeterministicRealtimeGivesOnePosePerFrame) {
+TEST_F(TrackerTest, OfflineIsDeterministicOverlappedOrNotRealtimeGivesOnePosePerFrame) {
   Vector6d bias;
   bias << 0.1, 0.05, 0.0, 0.0, 0.0, 0.1 * M_PI / 180;
   OracleEgoMotion biased(scene_->truth, PoseFromVector(bias));
@@ -202,6 +204,13 @@ TEST_F(TrackerTest, OfflineIsDeterministicRealtimeGivesOnePosePerFrame) {
   Run("er", &biased);
   for (size_t i = 0; i < first.frames.size(); ++i)
     ASSERT_TRUE(first.frames[i].world_from_cam.isApprox(last_.frames[i].world_from_cam, 0)) << "frame " << i;
+  // The offline schedule's registration on a worker gives the very same poses as on the main thread.
+  overlap_ = false;
+  Run("er", &biased);
+  EXPECT_GE(last_.registrations, 8);
+  for (size_t i = 0; i < first.frames.size(); ++i)
+    ASSERT_TRUE(first.frames[i].world_from_cam.isApprox(last_.frames[i].world_from_cam, 0)) << "frame " << i;
+  overlap_ = true;
   const TrajectoryMetrics realtime = Run("er", &biased, "realtime");
   EXPECT_EQ(realtime.frames, int(scene_->truth.size()));
   EXPECT_GE(last_.registrations, 1);
