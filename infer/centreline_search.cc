@@ -104,10 +104,11 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
 }
 
 RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,
-                                        const DepthRenderer& renderer, const RegistrationOptions& registration) {
+                                        const DepthRenderer& renderer, const RegistrationOptions& registration,
+                                        const CentrelineSearchOptions& options, const cv::Mat1b& mask) {
   const std::vector<AxisStretch> trachea = TracheaStretch(tree);
   if (trachea.front().to_mm < trachea.front().from_mm) throw Error("initialisation: the trachea is too short to search");
-  return SearchCentreline(tree, trachea, depth, camera, renderer, registration);
+  return SearchCentreline(tree, trachea, depth, camera, renderer, registration, options, mask);
 }
 
 }  // namespace ddvnb

@@ -47,6 +47,8 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
 
 // The first pose, from the trachea (where a scope starts).
 RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,
-                                        const DepthRenderer& renderer, const RegistrationOptions& registration);
+                                        const DepthRenderer& renderer, const RegistrationOptions& registration,
+                                        const CentrelineSearchOptions& options = {},
+                                        const cv::Mat1b& mask = cv::Mat1b());
 
 }  // namespace ddvnb

@@ -201,6 +201,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     LogWarning(Cat("no ", centreline_file.string(), " beside --airway: poses are not kept inside the lumen and a lost "
                    "scope is searched for only around its estimate (ddvnb-sim airway writes one)"));
 
+  const cv::Mat1b mask = FramePreparer(camera, image_size).SquareMask();  // the scope mask at the depth maps' size
   Eigen::Isometry3d initial;
   if (!request.init_pose.empty()) {
     const Trajectory init = ReadTumTrajectory(request.init_pose);
@@ -210,14 +211,14 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     Camera registration_camera;
     const cv::Mat1f first = PrepareRegistrationDepth(depth->Depth(0), depth->DepthCamera(), options.registration,
                                                      &registration_camera);
-    const RegistrationSummary found =
-        InitializeAtTrachea(*airway, first, registration_camera, renderer, options.registration);
+    const cv::Mat1b registration_mask = RegistrationMask(mask, depth->DepthCamera(), options.registration);
+    const RegistrationSummary found = InitializeAtTrachea(*airway, first, registration_camera, renderer,
+                                                          options.registration, options.search, registration_mask);
     LogInfo("initialisation at the trachea: " + found.BriefReport());
     initial = found.world_from_cam;
   }
 
   ProgressBar bar("track", depth->Frames(), "frame");
-  const cv::Mat1b mask = FramePreparer(camera, image_size).SquareMask();  // the scope mask at the depth maps' size
   TrackOutcome outcome;
   outcome.summary = Track(*depth, ego.get(), renderer, initial, options, mask, [&](int i) { bar.Update(i + 1); },
                           airway ? &*airway : nullptr);

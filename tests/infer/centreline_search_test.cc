@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/se3.h"
 #include "sim/airway_generator.h"
@@ -55,6 +56,26 @@ TEST(Initialisation, FindsTheFirstPoseOfASequenceInTheTrachea) {
   EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
   EXPECT_GT(found.world_from_cam.linear().col(2).dot(truth.linear().col(2)), std::cos(2 * M_PI / 180));
   EXPECT_GT(found.ncc, 0.95);
+}
+
+// The scope mask's hidden corners do not count: what lies there (here, a wall 3 mm off) leaves the pose as it is.
+TEST(Initialisation, WhatTheScopeMaskHidesDoesNotCount) {
+  const SmallAirway airway;
+  PathOptions path;
+  path.frames = 1;
+  path.start_depth_mm = airway.tree.branches[0].Length() - 40;
+  const Eigen::Isometry3d truth = PlanPath(airway.tree, path, 4).front().world_from_cam;
+  cv::Mat1f depth = airway.renderer.RenderDepth(airway.camera, truth);
+  cv::Mat1b mask(depth.size(), uchar(0));
+  cv::circle(mask, {32, 32}, 30, 255, -1);
+  depth.setTo(3.0f, mask == 0);
+  const RegistrationSummary masked = InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer,
+                                                         RegistrationOptions(), {}, mask);
+  EXPECT_LT((masked.world_from_cam.translation() - truth.translation()).norm(), 1.0) << masked.BriefReport();
+  EXPECT_GT(masked.ncc, 0.95);
+  const RegistrationSummary unmasked =
+      InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer, RegistrationOptions());
+  EXPECT_LT(unmasked.ncc, masked.ncc - 0.01) << unmasked.BriefReport();  // the same corners counted
 }
 
 // A ball around a point clips each axis to a chord: 2 sqrt(r^2 - d^2) long, centred on the point's projection.
