@@ -1,5 +1,5 @@
 #pragma once
-// Airway meshes on disk: STL, OBJ and PLY in world millimetres via assimp; PLY out (binary, indexed, shared
+// Airway meshes on disk: STL and OBJ in world millimetres via assimp, PLY by our own reader (ASCII and binary); PLY out (binary, indexed, shared
 // vertices, so a watertight surface stays watertight by index).
 #include <string>
 
@@ -14,6 +14,10 @@ TriangleMesh LoadMesh(const std::string& path);
 // hold (every element at least its scalars and its lists' counts), so that no reader is sized by a count the file
 // cannot back.
 void CheckPlyHeader(const std::string& bytes, const std::string& path);
+
+// The vertices and faces of a PLY file's bytes (ASCII or binary, either byte order; polygons split into fans),
+// as they are: not welded, not checked. Malformed data is an Error naming the path.
+TriangleMesh ParsePly(const std::string& bytes, const std::string& path);
 
 // The same for STL: a binary one's triangle count must give the file's size; else it must be ASCII ("solid").
 void CheckStlHeader(const std::string& bytes, const std::string& path);
