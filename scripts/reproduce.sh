@@ -209,13 +209,15 @@ run_path() {  # PROTOCOL NAME SEQUENCE START -> WORK/PROTOCOL/runs/NAME/<case>_<
   echo "$work/$1/runs/$2/$(echo "$3" | sed "s|$work/$1/test/||; s|/|_|g")$([ "$4" = 0 ] || echo "_start$4")"
 }
 
+# START 0 is the true first pose, K >= 1 a moved one, "auto" none: the tracker finds it (its paths are start 0's).
 track() {  # PROTOCOL NAME SEQUENCE START CONFIG ARGS... -> <run_path>.{txt,hz,json}
   local p=$1 name=$2 seq=$3 start=$4 config=$5; shift 5
+  local init="$seq/poses.txt"
+  if [ "$start" = auto ]; then init="" start=0; fi
   local out; out=$(run_path "$p" "$name" "$seq" "$start")
   if [ ! -f "$out.json" ]; then
     [ "$report_only" = 1 ] && return 1
     mkdir -p "$(dirname "$out")"
-    local init="$seq/poses.txt"
     if [ "$start" != 0 ]; then init="$out.start.txt"; moved_start "$seq/poses.txt" "$start" > "$init"; fi
     track_from "$infer" "$config" "$seq" "$init" "$out" "$@" || exit 1
   fi
@@ -225,12 +227,14 @@ track() {  # PROTOCOL NAME SEQUENCE START CONFIG ARGS... -> <run_path>.{txt,hz,j
 }
 
 # The tracker config of a row: the paper's dual loop, or the one with flow ego-motion (EGO flow).
-row_config() { if [ "$1" = flow ]; then echo configs/lite/track-flow.yaml; else echo configs/lite/track.yaml; fi; }
+row_config() { if [[ $1 == flow* ]]; then echo configs/lite/track-flow.yaml; else echo configs/lite/track.yaml; fi; }
 
 track_row() {  # PROTOCOL NAME DEPTH_NET MODE EGO SEQUENCE START: one run of a localisation row
   local p=$1 name=$2 v=$3 mode=$4 ego=$5 seq=$6 start=$7 config; config=$(row_config "$5")
   if [ "$v" = gt ]; then
     track "$p" "$name" "$seq" "$start" "$config" --mode r --depth-source gt --gt-depth "$seq/depth"
+  elif [ "$ego" = flow_auto ]; then
+    track "$p" "$name" "$seq" auto "$config" --mode "$mode" --models "$models"
   elif [ "$ego" = true_ego ]; then
     track "$p" "$name" "$seq" "$start" "$config" --mode "$mode" --models "$models" --ego-motion-source gt \
       --gt-poses "$seq/poses.txt"
@@ -318,7 +322,7 @@ for p in $protocols; do
   for v in $variants; do
     case $v in
       ours) rows+=("ours w/o R|ours|e" "ours w/o E|ours|r" "ours|ours|er" "ours, true ego-motion|ours|er|true_ego"
-                   "$flow_row|ours|er|flow") ;;
+                   "$flow_row|ours|er|flow" "$flow_row, automatic start (no first pose)|ours|er|flow_auto") ;;
       cyclegan) rows+=("CycleGAN+R|cyclegan|r" "CycleGAN+E|cyclegan|e" "CycleGAN+E+R|cyclegan|er"
                        "CycleGAN, flow ego-motion (F+R)|cyclegan|er|flow") ;;
     esac
@@ -332,10 +336,12 @@ for p in $protocols; do
       inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})
     fi
     keep_results "$work/$p/runs/$name" "${inputs[@]}" || { not_run "$label" 10 >> "$work/results.md"; continue; }
+    row_starts=$starts  # an automatic start has no first pose to move
+    [ "$ego" != flow_auto ] || row_starts=1
     # The true start of every sequence one at a time on every core (its rate is the row's Hz), then the moved
     # starts JOBS at a time, one thread each.
     for seq in "${seqs[@]}"; do track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" 0 || true; done
-    for ((k = 1; k < starts; k++)); do
+    for ((k = 1; k < row_starts; k++)); do
       for seq in "${seqs[@]}"; do
         if [ "$jobs" -le 1 ] || [ "$report_only" = 1 ]; then
           track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" $k || true; continue
@@ -346,7 +352,7 @@ for p in $protocols; do
     done
     wait_for_slot 1
     runs=() by_sequence="" by_start=()
-    for ((k = 0; k < starts; k++)); do
+    for ((k = 0; k < row_starts; k++)); do
       start_runs=()
       for seq in "${seqs[@]}"; do
         f="$(run_path "$p" "$name" "$seq" $k).json"
@@ -354,12 +360,12 @@ for p in $protocols; do
       done
       by_start+=("$(mean_of "${start_runs[@]}" ate_mean_mm)")
     done
-    if [ ${#seqs[@]} -eq 0 ] || [ ${#runs[@]} -lt $((${#seqs[@]} * starts)) ]; then
+    if [ ${#seqs[@]} -eq 0 ] || [ ${#runs[@]} -lt $((${#seqs[@]} * row_starts)) ]; then
       not_run "$label" 10 >> "$work/results.md"; continue
     fi
     for seq in "${seqs[@]}"; do
       seq_runs=()
-      for ((k = 0; k < starts; k++)); do seq_runs+=("$(run_path "$p" "$name" "$seq" $k).json"); done
+      for ((k = 0; k < row_starts; k++)); do seq_runs+=("$(run_path "$p" "$name" "$seq" $k).json"); done
       by_sequence+="${by_sequence:+ / }$(mean_of "${seq_runs[@]}" ate_mean_mm)"
     done
     hz=$(for seq in "${seqs[@]}"; do cat "$(run_path "$p" "$name" "$seq" 0).hz"; done | average 1)

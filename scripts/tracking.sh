@@ -75,11 +75,13 @@ track_sequence() {
   local infer=$1 config=$2 seq=$3 out=$4; shift 4
   track_from "$infer" "$config" "$seq" "$seq/poses.txt" "$out" "$@"
 }
-# track_from INFER TRACK_CONFIG SEQUENCE INIT_POSES OUT [TRACK_ARGS...]: the same from INIT_POSES' first pose.
+# track_from INFER TRACK_CONFIG SEQUENCE INIT_POSES OUT [TRACK_ARGS...]: the same from INIT_POSES' first pose
+# (INIT_POSES empty: from none, the tracker finds it in the trachea).
 track_from() {
   local infer=$1 config=$2 seq=$3 init=$4 out=$5; shift 5
+  local init_args=(); [ -z "$init" ] || init_args=(--init-pose "$init")
   "$infer" track --config "$config" --airway "$(dirname "$seq")/airway.ply" --camera "$seq/camera.yaml" \
-    --frames "$seq/rgb" --init-pose "$init" --out "$out.txt" "$@" >/dev/null 2>"$out.log" ||
+    --frames "$seq/rgb" "${init_args[@]}" --out "$out.txt" "$@" >/dev/null 2>"$out.log" ||
     { echo "tracking $seq failed, see $out.log" >&2; return 1; }
   evaluate_track "$infer" "$seq" "$out"
 }
