@@ -229,12 +229,13 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
 
   Trajectory estimate;
   std::ostringstream csv;
-  csv << "timestamp,mode,ncc,registered,lost,searched,outside_mm,depth_ms,ego_ms,registration_ms\n";
+  csv << "timestamp,mode,ncc,guess_ncc,registered,lost,searched,outside_mm,depth_ms,ego_ms,registration_ms\n";
   for (size_t i = 0; i < outcome.summary.frames.size(); ++i) {
     const FrameResult& f = outcome.summary.frames[i];
     estimate.push_back({stamps[i], f.world_from_cam});
-    csv << FormatExact(stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.registered << ',' << f.lost << ','
-        << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ',' << f.ego_ms << ',' << f.registration_ms << '\n';
+    csv << FormatExact(stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.guess_ncc << ',' << f.registered
+        << ',' << f.lost << ',' << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ',' << f.ego_ms << ','
+        << f.registration_ms << '\n';
   }
   WriteTumTrajectory(request.out, estimate,
                      Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,

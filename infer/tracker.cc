@@ -308,6 +308,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       frame.registered = true;
       frame.searched = outcome.searched;
       frame.ncc = outcome.summary.ncc;
+      frame.guess_ncc = outcome.summary.initial_ncc;
       report(i);
     }
   } else {
@@ -361,6 +362,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
           frame.registered = true;
           frame.searched = outcome.searched;
           frame.ncc = outcome.summary.ncc;
+          frame.guess_ncc = outcome.summary.initial_ncc;
         }
         ref = i;
         ref_depth = depth.Depth(i);

@@ -86,6 +86,7 @@ struct FrameResult {
   bool lost = false;
   bool searched = false;    // the pose applied here is a centreline search's
   double ncc = 0;           // of the registration applied here (0 if none)
+  double guess_ncc = 0;     // the same registration's at its guess, where it started
   double outside_mm = 0;    // how far the pose was moved back inside the lumen
   double depth_ms = 0, ego_ms = 0, registration_ms = 0;
 };

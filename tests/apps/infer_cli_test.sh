@@ -62,6 +62,13 @@ grep -q "against" "$work/moved.log" && fail "summarised against poses of another
 [ "$(grep -vc '^#' "$work/track.txt")" -eq 12 ] || fail "track wrote not 12 poses"
 [ -f "$work/track_frames.csv" ] && [ -f "$work/track_plot.png" ] && [ -f "$work/track_mosaic.png" ] ||
   fail "track csv/plot/mosaic missing"
+# Every registered frame records the NCC at its guess and at its optimum, which is never worse (the start is a
+# candidate of every registration).
+[ "$(head -1 "$work/track_frames.csv")" = \
+  "timestamp,mode,ncc,guess_ncc,registered,lost,searched,outside_mm,depth_ms,ego_ms,registration_ms" ] ||
+  fail "track csv header: $(head -1 "$work/track_frames.csv")"
+awk -F, 'NR > 1 && $5 == 1 {n++; if ($4 > $3 + 1e-9 || $4 == 0) bad++} END {exit !(n > 0 && !bad)}' \
+  "$work/track_frames.csv" || fail "track csv: guess_ncc missing or above ncc: $(sed -n 1,4p "$work/track_frames.csv")"
 # --mode and --m are what ran, and what the recorded config says (the config file has mode er, m 10); --m 0 is
 # refused, not taken for "the config's".
 grep -q "^  mode: r$" "$work/track_config.yaml" || fail "track_config.yaml does not record --mode r: $(cat "$work/track_config.yaml")"

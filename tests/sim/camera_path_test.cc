@@ -130,8 +130,9 @@ TEST(CameraPath, AGivenTargetIsTheFirst) {
   const std::vector<int>& route = summary.routes.front();
   ASSERT_LE(route.size(), full.size());
   EXPECT_TRUE(std::equal(route.begin(), route.end(), full.begin()));
-  if (route.size() < full.size())
+  if (route.size() < full.size()) {
     EXPECT_LT(tree.branches[full[route.size()]].radius_mm, options.wall_margin_mm + options.scope_clearance_mm);
+  }
 }
 
 TEST(CameraPath, DeterministicAndSideRespected) {
