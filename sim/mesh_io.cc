@@ -151,8 +151,7 @@ class PlyValues {
 // vertex_indices, polygons split into fans); other elements and properties are read past. Our own reader: assimp
 // 5's binary PLY parser misreads faces of some files (a face of 0 or 1 indices, an index out of range) and then
 // aborts in its triangulation.
-TriangleMesh ReadPlyBody(const std::string& bytes, const std::string& path) {
-  const PlyHeader ply = ParsePlyHeader(bytes, path);
+TriangleMesh ReadPlyBody(const std::string& bytes, const PlyHeader& ply, const std::string& path) {
   PlyValues values(bytes, ply, path);
   TriangleMesh mesh;
   bool vertices_read = false;
@@ -202,10 +201,8 @@ TriangleMesh ReadPlyBody(const std::string& bytes, const std::string& path) {
   return mesh;
 }
 
-}  // namespace
-
-void CheckPlyHeader(const std::string& bytes, const std::string& path) {
-  const PlyHeader ply = ParsePlyHeader(bytes, path);
+// Throws unless the data after the header can hold the element counts it declares.
+void CheckPlyCounts(const std::string& bytes, const PlyHeader& ply, const std::string& path) {
   const std::string& format = ply.format;
   const size_t body = ply.body;
   // The counts a header declares must fit in what follows it: a reader sized by them (50 M vertices declared in
@@ -229,6 +226,12 @@ void CheckPlyHeader(const std::string& bytes, const std::string& path) {
                     format == "ascii" ? "values" : "bytes", ": ", available, " of at least ", needed,
                     "); truncated or not a mesh"));
   }
+}
+
+}  // namespace
+
+void CheckPlyHeader(const std::string& bytes, const std::string& path) {
+  CheckPlyCounts(bytes, ParsePlyHeader(bytes, path), path);
 }
 
 void CheckStlHeader(const std::string& bytes, const std::string& path) {
@@ -263,8 +266,9 @@ void WeldVertices(TriangleMesh* mesh) {
 }
 
 TriangleMesh ParsePly(const std::string& bytes, const std::string& path) {
-  CheckPlyHeader(bytes, path);
-  return ReadPlyBody(bytes, path);
+  const PlyHeader ply = ParsePlyHeader(bytes, path);
+  CheckPlyCounts(bytes, ply, path);
+  return ReadPlyBody(bytes, ply, path);
 }
 
 TriangleMesh LoadMesh(const std::string& path) {

@@ -1,6 +1,6 @@
 #pragma once
-// Airway meshes on disk: STL and OBJ in world millimetres via assimp, PLY by our own reader (ASCII and binary); PLY out (binary, indexed, shared
-// vertices, so a watertight surface stays watertight by index).
+// Airway meshes on disk, in world millimetres: STL and OBJ in via assimp, PLY in by our own reader (ASCII and
+// binary); PLY out (binary, indexed, shared vertices, so a watertight surface stays watertight by index).
 #include <string>
 
 #include "sim/triangle_mesh.h"
