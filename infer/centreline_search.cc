@@ -49,13 +49,12 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
   for (const AxisStretch& stretch : stretches) {
     const Branch& branch = tree.branches.at(stretch.branch);
     const Eigen::Vector3d axis = branch.Direction();
+    const auto across_axis = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - v.dot(axis) * axis); };
     // The first roll is the prior's (its image y axis, made perpendicular to the branch) where it has one.
-    Eigen::Vector3d helper = std::abs(axis.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
-    if (world_from_cam_prior) {
-      const Eigen::Vector3d prior_y = world_from_cam_prior->col(1);
-      if ((prior_y - prior_y.dot(axis) * axis).norm() > 0.1) helper = prior_y;
-    }
-    const Eigen::Vector3d y0 = (helper - helper.dot(axis) * axis).normalized();
+    Eigen::Vector3d y0 = across_axis(std::abs(axis.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX());
+    if (world_from_cam_prior && across_axis(world_from_cam_prior->col(1)).norm() > 0.1)
+      y0 = across_axis(world_from_cam_prior->col(1));
+    y0.normalize();
     // Stretches shorter than a step still get their middle.
     const int positions = std::max(1, int(std::floor((stretch.to_mm - stretch.from_mm) / options.step_mm)) + 1);
     const double first = positions == 1 ? 0.5 * (stretch.from_mm + stretch.to_mm) : stretch.from_mm;

@@ -303,7 +303,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const RegistrationOutcome outcome =
           register_once(for_registration(current), previous, last_good, false, recently_lost(i));
       frame.registration_ms = Milliseconds(t0);
-      previous = keep_inside(accept(outcome, previous, false, i), frame);  // no ego-motion to carry the axial step
+      previous = keep_inside(accept(outcome, previous, false, i), frame);  // no ego-motion to carry a share
       frame.world_from_cam = previous;
       frame.registered = true;
       frame.searched = outcome.searched;
