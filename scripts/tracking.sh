@@ -5,9 +5,15 @@ json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\),\{0,1\}$/\1/p" "$1"; }
 average() {  # [DECIMALS]: the mean of the numbers on stdin, one a line; n/a when there are none
   awk -v d="${1:-2}" '{s += $1; n++} END {if (n) printf "%." d "f", s / n; else printf "n/a"}'
 }
+# mean_by FUNCTION ARGS... -- FILES...: the mean of `FUNCTION FILE ARGS...` over FILES (n/a when none has one).
+mean_by() {
+  local function=$1 args=() f; shift
+  while [ $# -gt 0 ] && [ "$1" != -- ]; do args+=("$1"); shift; done
+  [ $# -gt 0 ] && shift
+  for f in "$@"; do "$function" "$f" "${args[@]}"; done | average
+}
 mean_of() {  # FILES... KEY: the mean of KEY over the reports FILES (2 decimals; n/a when none has it)
-  local key=${*: -1}
-  for f in "${@:1:$#-1}"; do json "$f" "$key"; done | average
+  mean_by json "${*: -1}" -- "${@:1:$#-1}"
 }
 # generation_of FILE GROUP KEY: KEY of the airway-generation group GROUP ("trachea (0)", "1-2", "3-4", "5+") in
 # an eval report's "by_generation" object; nothing where the report has no such group or the figure is null.
@@ -15,16 +21,9 @@ generation_of() { jq -r --arg g "$2" --arg k "$3" '.by_generation[$g][$k] // emp
 # past_trachea FILE KEY: the frame-weighted mean of KEY over the groups beyond the trachea that have it; nothing
 # without them.
 past_trachea() {
-  jq -r --arg k "$2" '[(.by_generation // {}) | to_entries[] | select(.key != "trachea (0)" and .value.frames > 0 and .value[$k] != null)
-                       | .value] | if length == 0 then empty
-                                   else (map(.frames * .[$k]) | add) / (map(.frames) | add) end' "$1"
-}
-# mean_by FUNCTION ARGS... -- FILES...: the mean of `FUNCTION FILE ARGS...` over FILES (n/a when none has one).
-mean_by() {
-  local function=$1 args=() f; shift
-  while [ "$1" != -- ]; do args+=("$1"); shift; done
-  shift
-  for f in "$@"; do "$function" "$f" "${args[@]}"; done | average
+  jq -r --arg k "$2" '[(.by_generation // {}) | to_entries[]
+                       | select(.key != "trachea (0)" and .value.frames > 0 and .value[$k] != null) | .value]
+                      | if length == 0 then empty else (map(.frames * .[$k]) | add) / (map(.frames) | add) end' "$1"
 }
 # tracker_losses LOG: "LOST RECOVERIES SLOWEST UNRECOVERED" (frames lost, recoveries, the frames the slowest took,
 # frames still lost at the end) from the `tracker:` line of a `ddvnb-infer track` log.
