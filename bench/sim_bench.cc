@@ -1,13 +1,16 @@
 // Simulator benchmarks: depth rendering of both backends at registration (64x64) and network (256x256) sizes on a
 // full-size generated airway, one thread, camera inside the lumen along a planned path; and the shading of one
 // realistic frame. Scene 0 is simplified to 0.005 mm (>= 100k triangles), scene 1 is the raw marching-tetrahedra
-// surface at 0.5 mm (~1.4 M triangles).
+// surface at 0.5 mm (~1.4 M triangles). And the import of a CT-like airway surface (repair and centreline).
 #include <benchmark/benchmark.h>
 
 #include "sim/airway_generator.h"
 #include "sim/airway_mesher.h"
 #include "sim/camera_path.h"
+#include "sim/centerline_extractor.h"
+#include "sim/ct_like_surface.h"
 #include "sim/frame_shader.h"
+#include "sim/mesh_repair.h"
 #include "sim/osmesa_renderer.h"
 #include "sim/raycast_renderer.h"
 
@@ -73,6 +76,26 @@ void BM_ShadeFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(ShadeFrame(surface, camera, scene.poses[100].world_from_cam, material, rings, 0));
 }
 BENCHMARK(BM_ShadeFrame)->Arg(256)->Unit(benchmark::kMillisecond);
+
+// Importing a CT airway: the full-size airway as a segmentation gives it (0.5 mm voxels, not decimated: >= 200k
+// triangles), repaired and its centreline extracted, as `ddvnb-sim airway --mesh` does.
+void BM_ImportAirway(benchmark::State& state) {
+  const Scene& scene = GetScene();
+  CtLikeSurfaceOptions ct;
+  ct.voxel_mm = 0.5;
+  ct.simplify_error_mm = 0;
+  const TriangleMesh surface =
+      CtLikeSurface(scene.mesh, scene.tree.branches[0].start_mm, scene.tree.branches[0].Direction(), ct, 1);
+  for (auto _ : state) {
+    TriangleMesh mesh = surface;
+    RepairMesh(&mesh, MeshRepairOptions(), "bench");
+    CenterlineExtractionSummary summary;
+    benchmark::DoNotOptimize(ExtractCenterline(mesh, CenterlineExtractionOptions(), "bench", &summary));
+    state.counters["branches"] = summary.branches;
+  }
+  state.counters["triangles"] = double(surface.faces.size());
+}
+BENCHMARK(BM_ImportAirway)->Iterations(3)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace ddvnb

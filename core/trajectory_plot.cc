@@ -6,7 +6,8 @@ namespace ddvnb {
 
 cv::Mat3b PlotTrajectories(const Trajectory& estimate, const Trajectory& ground_truth,
                            const std::vector<Segment3d>& centreline,
-                           const std::vector<Eigen::Vector3f>& surface_points_mm, int panel_size) {
+                           const std::vector<Eigen::Vector3f>& surface_points_mm, int panel_size,
+                           const std::vector<cv::Scalar>& centreline_colors) {
   Eigen::AlignedBox3d box;
   for (const Eigen::Vector3f& x : surface_points_mm) box.extend(x.cast<double>());
   for (const auto* trajectory : {&estimate, &ground_truth})
@@ -32,7 +33,9 @@ cv::Mat3b PlotTrajectories(const Trajectory& estimate, const Trajectory& ground_
       if (q.x >= p * panel_size && q.x < (p + 1) * panel_size && q.y >= 0 && q.y < panel_size)
         canvas(q) = cv::Vec3b(225, 225, 225);
     }
-    for (const Segment3d& s : centreline) cv::line(canvas, pixel(s.first), pixel(s.second), cv::Scalar(200, 200, 200), 2);
+    for (size_t i = 0; i < centreline.size(); ++i)
+      cv::line(canvas, pixel(centreline[i].first), pixel(centreline[i].second),
+               i < centreline_colors.size() ? centreline_colors[i] : cv::Scalar(200, 200, 200), 2);
     const auto draw = [&](const Trajectory& t, const cv::Scalar& color) {
       for (size_t i = 1; i < t.size(); ++i)
         cv::line(canvas, pixel(t[i - 1].world_from_cam.translation()), pixel(t[i].world_from_cam.translation()), color,
@@ -54,7 +57,7 @@ cv::Mat3b PlotTrajectories(const Trajectory& estimate, const Trajectory& ground_
     legend_y -= 16;
   };
   if (!ground_truth.empty()) legend("ground truth", cv::Scalar(60, 170, 60));
-  legend("estimate", cv::Scalar(0, 140, 255));
+  if (!estimate.empty()) legend("estimate", cv::Scalar(0, 140, 255));
   return canvas;
 }
 

@@ -15,8 +15,10 @@ namespace ddvnb {
 
 using Segment3d = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
 
+// `centreline_colors` (BGR, one per segment) colour the centreline; empty, it is grey.
 cv::Mat3b PlotTrajectories(const Trajectory& estimate, const Trajectory& ground_truth,
                            const std::vector<Segment3d>& centreline,
-                           const std::vector<Eigen::Vector3f>& surface_points_mm = {}, int panel_size = 400);
+                           const std::vector<Eigen::Vector3f>& surface_points_mm = {}, int panel_size = 400,
+                           const std::vector<cv::Scalar>& centreline_colors = {});
 
 }  // namespace ddvnb

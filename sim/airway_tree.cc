@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
@@ -133,6 +134,15 @@ void SaveCenterline(const AirwayTree& tree, const std::string& path) {
     node["radius"] = b.radius_mm;
     node["generation"] = b.generation;
     node["lobe"] = b.lobe;
+    if (!b.polyline.empty()) {
+      YAML::Node polyline(YAML::NodeType::Sequence);
+      for (const CenterlinePoint& point : b.polyline) {
+        YAML::Node row = VectorNode(point.position_mm);
+        row.push_back(point.radius_mm);
+        polyline.push_back(row);
+      }
+      node["polyline"] = polyline;
+    }
     root["branches"].push_back(node);
   }
   YAML::Emitter out;
@@ -161,12 +171,35 @@ AirwayTree LoadCenterline(const std::string& path) {
     b.radius_mm = branch.Get<double>("radius");
     b.generation = branch.Get<int>("generation");
     b.lobe = branch.Get<std::string>("lobe", "");
+    for (const std::vector<double>& row : branch.Get<std::vector<std::vector<double>>>("polyline", {})) {
+      if (row.size() != 4 || !std::isfinite(row[0] + row[1] + row[2] + row[3]) || !(row[3] > 0))
+        throw Error(Cat(path, ": branches[", i, "].polyline: each point needs x, y, z and a radius > 0"));
+      b.polyline.push_back({Eigen::Vector3d(row[0], row[1], row[2]), row[3]});
+    }
     branch.CheckNoUnknownKeys();
     tree.branches.push_back(b);
   }
   reader.CheckNoUnknownKeys();
   tree.Check(path);
   return tree;
+}
+
+void SaveCenterlineCsv(const AirwayTree& tree, const std::string& path) {
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "branch,parent,generation,lobe,x,y,z,radius\n";
+  for (const Branch& b : tree.branches) {
+    std::vector<CenterlinePoint> points = b.polyline;
+    if (points.empty()) {
+      const int segments = std::max(1, int(std::ceil(b.Length())));
+      for (int k = 0; k <= segments; ++k)
+        points.push_back({b.start_mm + (b.end_mm - b.start_mm) * (double(k) / segments), b.radius_mm});
+    }
+    for (const CenterlinePoint& p : points)
+      csv << b.id << ',' << b.parent << ',' << b.generation << ',' << b.lobe << ',' << p.position_mm.x() << ','
+          << p.position_mm.y() << ',' << p.position_mm.z() << ',' << p.radius_mm << '\n';
+  }
+  WriteFileAtomically(path, csv.str());
 }
 
 }  // namespace ddvnb

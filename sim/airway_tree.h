@@ -11,6 +11,12 @@
 
 namespace ddvnb {
 
+// A point of a curved branch's axis and the lumen's radius there.
+struct CenterlinePoint {
+  Eigen::Vector3d position_mm;
+  double radius_mm = 0;
+};
+
 struct Branch {
   int id = 0;
   int parent = -1;                    // -1 for the trachea
@@ -18,7 +24,10 @@ struct Branch {
   Eigen::Vector3d start_mm, end_mm;   // world frame
   double radius_mm = 0;
   int generation = 0;                 // trachea 0, main bronchi 1, ...
-  std::string lobe;                   // "trachea", "right", "left", "RUL", ... or "" where unknown
+  std::string lobe;                   // "trachea", "RMB", "LMB", "RUL", "BI", ... or "" where unknown
+  // A curved branch's axis from start_mm to end_mm (a point every <= 1 mm, as extracted from a surface);
+  // empty for a straight one. radius_mm is then the typical radius along it.
+  std::vector<CenterlinePoint> polyline;
 
   double Length() const { return (end_mm - start_mm).norm(); }
   Eigen::Vector3d Direction() const { return (end_mm - start_mm).normalized(); }
@@ -49,9 +58,13 @@ const std::vector<std::string>& GenerationGroupNames();
 // Per pose, its group (an index into GenerationGroupNames) by the branch it is in.
 std::vector<int> GenerationGroups(const AirwayTree& tree, const Trajectory& poses);
 
-// centerline.yaml: `branches:` list of {id, parent, children, start, end, radius, generation, lobe}.
+// centerline.yaml: `branches:` list of {id, parent, children, start, end, radius, generation, lobe} and, for a
+// curved branch, `polyline: [[x, y, z, radius], ...]`.
 void SaveCenterline(const AirwayTree& tree, const std::string& path);
 AirwayTree LoadCenterline(const std::string& path);
+// centerline.csv: `branch,parent,generation,lobe,x,y,z,radius`, one row per centreline point (a straight branch
+// sampled every <= 1 mm), written atomically.
+void SaveCenterlineCsv(const AirwayTree& tree, const std::string& path);
 
 // Distance from `point` to the segment [a, b], and the segment's point nearest to it.
 double DistanceToSegment(const Eigen::Vector3d& point, const Eigen::Vector3d& a, const Eigen::Vector3d& b);

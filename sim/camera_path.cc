@@ -35,7 +35,32 @@ class Noise1d {
   std::vector<double> values_;
 };
 
-// The route's centreline: a Catmull-Rom spline through the branch junctions, sampled by arc length.
+// Knots along a branch after `from`, up to `trim_mm` short of its end: thirds of a straight branch (they keep the
+// spline straight along it and bend it only near junctions), a curved branch's axis every 4 mm or so.
+std::vector<CenterlinePoint> AxisKnots(const Branch& b, const Eigen::Vector3d& from, double trim_mm) {
+  std::vector<CenterlinePoint> knots;
+  if (b.polyline.size() < 2) {
+    const Eigen::Vector3d end = b.end_mm - b.Direction() * trim_mm;
+    for (double f : {1.0 / 3, 2.0 / 3, 1.0}) knots.push_back({from + f * (end - from), b.radius_mm});
+    return knots;
+  }
+  std::vector<double> arc(b.polyline.size(), 0);
+  for (size_t i = 1; i < arc.size(); ++i)
+    arc[i] = arc[i - 1] + (b.polyline[i].position_mm - b.polyline[i - 1].position_mm).norm();
+  const double length = std::max(arc.back() - trim_mm, 0.5 * arc.back());
+  const int spans = std::max(3, int(std::round(length / 4.0)));
+  for (int k = 1, i = 0; k <= spans; ++k) {
+    const double s = length * k / spans;
+    while (i + 2 < int(arc.size()) && arc[i + 1] < s) ++i;
+    const double t = std::clamp((s - arc[i]) / std::max(arc[i + 1] - arc[i], 1e-9), 0.0, 1.0);
+    knots.push_back({(1 - t) * b.polyline[i].position_mm + t * b.polyline[i + 1].position_mm,
+                     std::min(b.polyline[i].radius_mm, b.polyline[i + 1].radius_mm)});
+  }
+  return knots;
+}
+
+// The route's centreline: a Catmull-Rom spline through the branch junctions (and a curved branch's axis), sampled
+// by arc length.
 class Centerline {
  public:
   Centerline(const AirwayTree& tree, const std::vector<int>& route, double start_depth_mm) {
@@ -45,12 +70,10 @@ class Centerline {
     for (size_t i = 0; i < route.size(); ++i) {
       const Branch& b = tree.branches[route[i]];
       // The last branch ends one radius short of its closed tip.
-      const Eigen::Vector3d end = i + 1 == route.size() ? b.end_mm - b.Direction() * std::min(b.radius_mm, 0.4 * b.Length()) : b.end_mm;
-      const Eigen::Vector3d from = knots.back();
-      // Thirds keep the spline straight along branches and bend it only near junctions.
-      for (double f : {1.0 / 3, 2.0 / 3, 1.0}) {
-        knots.push_back(from + f * (end - from));
-        knot_radius.push_back(b.radius_mm);
+      const double trim = i + 1 == route.size() ? std::min(b.radius_mm, 0.4 * b.Length()) : 0.0;
+      for (const CenterlinePoint& knot : AxisKnots(b, knots.back(), trim)) {
+        knots.push_back(knot.position_mm);
+        knot_radius.push_back(knot.radius_mm);
       }
       if (i + 1 < route.size()) junction_knots_.push_back(knots.size() - 1);
     }

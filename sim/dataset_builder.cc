@@ -57,7 +57,16 @@ void DatasetOptions::Check(const std::string& context) const {
 DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   DatasetOptions o;
   const ConfigReader dataset = config.Section("dataset");
-  o.cases = dataset.Get<int>("cases");
+  const fs::path config_dir = fs::path(config.source()).parent_path();
+  for (const std::string& airway : dataset.Get<std::vector<std::string>>("airways", {})) {
+    const fs::path path(airway);
+    o.airways.push_back((path.is_absolute() ? path : config_dir / path).string());
+    if (!fs::exists(o.airways.back()))
+      throw Error(Cat(config.source(), ": dataset.airways: no such folder or mesh: ", o.airways.back()));
+  }
+  o.cases = o.airways.empty() ? dataset.Get<int>("cases") : dataset.Get<int>("cases", int(o.airways.size()));
+  if (!o.airways.empty() && o.cases != int(o.airways.size()))
+    throw Error(Cat(config.source(), ": dataset.cases is ", o.cases, " but dataset.airways names ", o.airways.size()));
   o.sequences_per_case = dataset.Get<int>("sequences_per_case");
   o.first_sequence = dataset.Get<int>("first_sequence", o.first_sequence);
   o.seed = static_cast<uint64_t>(dataset.Get<int64_t>("seed"));
@@ -65,7 +74,6 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   o.rgb = dataset.Get<bool>("rgb", o.rgb);
   o.depth = dataset.Get<bool>("depth", o.depth);
   const fs::path camera_path(dataset.Get<std::string>("camera"));
-  const fs::path config_dir = fs::path(config.source()).parent_path();
   o.camera = LoadCamera((camera_path.is_absolute() ? camera_path : config_dir / camera_path).string());
   if (dataset.Has("image_size")) {
     const int size = dataset.Get<int>("image_size");
@@ -77,6 +85,7 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   if (config.Has("airway")) o.airway = ReadAirwayGeneratorOptions(config.Section("airway"));
   if (config.Has("mesher")) o.mesher = ReadAirwayMesherOptions(config.Section("mesher"));
   if (config.Has("path")) o.path = ReadPathOptions(config.Section("path"));
+  if (config.Has("centerline")) o.import.centerline = ReadCenterlineExtractionOptions(config.Section("centerline"));
   config.CheckNoUnknownKeys();
   o.Check(config.source());
   return o;
@@ -98,6 +107,30 @@ std::string DatasetSummary::BriefReport() const {
 
 namespace {
 
+// Case c's airway, written into its folder: grown from its seed, copied from a folder `ddvnb-sim airway` wrote, or
+// imported from a CT surface.
+std::pair<AirwayTree, TriangleMesh> CaseAirway(const DatasetOptions& options, int c, uint64_t case_seed,
+                                              const std::string& case_dir) {
+  if (options.airways.empty()) {
+    LogInfo(Cat(IndexedName("case", c), ": growing and meshing the airway"));
+    const AirwayTree tree = GenerateAirwayTree(options.airway, case_seed);
+    return {tree, WriteAirway(tree, options.mesher, case_dir)};
+  }
+  const fs::path source(options.airways[c]), dir(case_dir);
+  fs::create_directories(dir);
+  if (fs::is_directory(source)) {
+    LogInfo(Cat(IndexedName("case", c), ": the airway of ", source.string()));
+    const AirwayTree tree = LoadCenterline((source / "centerline.yaml").string());
+    const TriangleMesh mesh = LoadMesh((source / "airway.ply").string());
+    SavePly(mesh, (dir / "airway.ply").string());
+    SaveCenterline(tree, (dir / "centerline.yaml").string());
+    return {tree, mesh};
+  }
+  LogInfo(Cat(IndexedName("case", c), ": importing ", source.string()));
+  LogInfo(ImportAirway(source.string(), options.import, case_dir).BriefReport());
+  return {LoadCenterline((dir / "centerline.yaml").string()), LoadMesh((dir / "airway.ply").string())};
+}
+
 // BuildDataset into `root`, a fresh folder.
 DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& root, const std::string& effective_yaml,
                             int threads) {
@@ -108,15 +141,14 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
     const uint64_t case_seed = CaseSeed(options.seed, c);
     const std::string case_name = IndexedName("case", c);
     const fs::path case_dir = fs::path(root) / case_name;
-    LogInfo(Cat(case_name, ": growing and meshing the airway"));
-    const AirwayTree tree = GenerateAirwayTree(options.airway, case_seed);
-    const TriangleMesh mesh = WriteAirway(tree, options.mesher, case_dir.string());
+    const auto [tree, mesh] = CaseAirway(options, c, case_seed, case_dir.string());
     const std::unique_ptr<DepthRenderer> renderer = MakeRenderer(options.backend, mesh);
     const Material material = DrawMaterial(options.style, case_seed);
     const std::vector<RingedSegment> rings = RingedSegments(tree);
     YAML::Node case_node;
     case_node["name"] = case_name;
     case_node["seed"] = case_seed;
+    if (!options.airways.empty()) case_node["airway"] = options.airways[c];
     case_node["branches"] = tree.branches.size();
     case_node["faces"] = mesh.faces.size();
     for (int s = options.first_sequence; s < options.first_sequence + options.sequences_per_case; ++s) {

@@ -3,9 +3,11 @@
 // One config (configs/sim/*.yaml) describes everything; the same config gives the same bytes.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/camera.h"
 #include "sim/airway_generator.h"
+#include "sim/airway_import.h"
 #include "sim/airway_mesher.h"
 #include "sim/camera_path.h"
 
@@ -27,6 +29,10 @@ struct DatasetOptions {
   Camera camera;                   // nominal camera at the dataset's resolution
   double intrinsics_jitter = 0.0;  // focal lengths of each sequence scaled by 1 +- this (varied intrinsics)
   std::string backend = "raycast";
+  // The cases' airways, instead of generated ones: folders `ddvnb-sim airway` wrote (airway.ply and
+  // centerline.yaml) or CT surfaces (STL, OBJ, PLY) to import, one case each; empty: generated from the seed.
+  std::vector<std::string> airways;
+  AirwayImportOptions import;
   AirwayGeneratorOptions airway;
   AirwayMesherOptions mesher;
   PathOptions path;
@@ -34,7 +40,8 @@ struct DatasetOptions {
   void Check(const std::string& context = "dataset") const;
 };
 
-// The sim config: sections dataset (camera is a path relative to the config file), airway, mesher, path.
+// The sim config: sections dataset (camera and airways are paths relative to the config file), airway, mesher,
+// path, and centerline (for imported surfaces). With dataset.airways, dataset.cases may be left out.
 DatasetOptions ReadDatasetOptions(const ConfigReader& config);
 
 // Meshes `tree` and writes DIR/airway.ply and DIR/centerline.yaml.

@@ -5,14 +5,17 @@
 #include <CLI/CLI.hpp>
 
 #include "core/app.h"
+#include "core/config.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/input_guard.h"
 #include "core/log.h"
 #include "core/trajectory_io.h"
 #include "sim/airway_generator.h"
+#include "sim/airway_import.h"
 #include "sim/branch_table.h"
 #include "sim/camera_path.h"
+#include "sim/ct_like_surface.h"
 #include "sim/dataset_builder.h"
 #include "sim/depth_renderer.h"
 #include "sim/mesh_io.h"
@@ -27,19 +30,50 @@ int main(int argc, char** argv) {
   // The version the datasets record (generator_version): scripts compare the two before they reuse a dataset.
   app.set_version_flag("--version", ddvnb::kGeneratorVersion, "Print the generator version datasets record, and exit");
 
-  auto* airway = app.add_subcommand("airway", "Make an airway model: DIR/airway.ply + DIR/centerline.yaml");
+  auto* airway = app.add_subcommand(
+      "airway", "Make an airway model (generated, from a branch table, or imported from a CT surface): DIR/airway.ply + DIR/centerline.yaml");
   int64_t airway_seed = 0;
-  std::string airway_out, branches;
+  std::string airway_out, branches, imported_mesh;
+  std::vector<double> trachea_point;
   ddvnb::ConfigFlags airway_config;
-  airway->add_option("--seed", airway_seed, "Patient seed of the procedural generator");
-  airway->add_option("--branches", branches, "Branch table CSV (x1,y1,z1,x2,y2,z2,radius[,id,parent,generation])")
-      ->check(CLI::ExistingFile);
+  auto* seed_flag = airway->add_option("--seed", airway_seed, "Patient seed of the procedural generator");
+  auto* branches_flag =
+      airway->add_option("--branches", branches, "Branch table CSV (x1,y1,z1,x2,y2,z2,radius[,id,parent,generation])")
+          ->check(CLI::ExistingFile);
+  auto* mesh_flag = airway
+                        ->add_option("--mesh", imported_mesh,
+                                     "Import a CT airway surface (STL, OBJ, PLY; mm, any frame): repair it, extract its "
+                                     "centreline (also centerline.csv, centerline.png)")
+                        ->check(CLI::ExistingFile)
+                        ->excludes(seed_flag)
+                        ->excludes(branches_flag);
+  airway->add_option("--trachea-point", trachea_point, "With --mesh: a point in the trachea, X,Y,Z (mm)")
+      ->delimiter(',')
+      ->expected(3)
+      ->needs(mesh_flag);
   airway->add_option("--out", airway_out, "Output folder")->required();
   ddvnb::AddConfigFlags(airway, &airway_config, /*required=*/false);
   airway->callback([&] {
-    for (const char* written : {"airway.ply", "centerline.yaml", "config.yaml"})
-      ddvnb::CheckOutputFile(ddvnb::Cat("--out's ", written), (fs::path(airway_out) / written).string(),
-                             {{"--branches", branches}, {"--config", airway_config.path}});
+    const std::vector<const char*> written =
+        imported_mesh.empty() ? std::vector<const char*>{"airway.ply", "centerline.yaml", "config.yaml"}
+                              : std::vector<const char*>{"airway.ply", "centerline.yaml", "centerline.csv", "centerline.png"};
+    for (const char* file : written)
+      ddvnb::CheckOutputFile(ddvnb::Cat("--out's ", file), (fs::path(airway_out) / file).string(),
+                             {{"--branches", branches}, {"--config", airway_config.path}, {"--mesh", imported_mesh}});
+    if (!imported_mesh.empty()) {
+      ddvnb::AirwayImportOptions options;
+      if (!airway_config.path.empty()) {
+        const ddvnb::ConfigReader config = airway_config.Read();
+        options.centerline = ddvnb::ReadCenterlineExtractionOptions(config.Section("centerline"));
+        config.CheckNoUnknownKeys();
+      }
+      if (!trachea_point.empty())
+        options.centerline.trachea_point_mm = Eigen::Vector3d(trachea_point[0], trachea_point[1], trachea_point[2]);
+      const ddvnb::AirwayImportSummary summary = ddvnb::ImportAirway(imported_mesh, options, airway_out);
+      ddvnb::LogInfo(summary.BriefReport());
+      ddvnb::LogInfo(ddvnb::Cat("wrote ", airway_out, "/airway.ply, centerline.yaml, centerline.csv and centerline.png"));
+      return;
+    }
     ddvnb::AirwayGeneratorOptions generator;
     ddvnb::AirwayMesherOptions mesher;
     if (!airway_config.path.empty()) {
@@ -53,6 +87,37 @@ int main(int argc, char** argv) {
     if (!airway_config.path.empty()) airway_config.Read().SaveEffective((fs::path(airway_out) / "config.yaml").string());
     ddvnb::LogInfo(ddvnb::Cat("wrote ", airway_out, "/airway.ply and centerline.yaml (", tree.branches.size(),
                               " branches, ", tree.MaxGeneration(), " generations)"));
+  });
+
+  auto* ct_surface = app.add_subcommand(
+      "ct-surface", "An airway's surface as a CT segmentation gives it (voxelised, noisy, smoothed, cut open), as STL");
+  std::string ct_airway, ct_out;
+  int64_t ct_seed = 0;
+  bool ct_ras = false;
+  std::vector<double> ct_offset;
+  ddvnb::CtLikeSurfaceOptions ct_options;
+  ct_surface->add_option("--airway", ct_airway, "Airway folder (airway.ply, centerline.yaml)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  ct_surface->add_option("--out", ct_out, "Output STL")->required();
+  ct_surface->add_option("--seed", ct_seed, "Noise seed");
+  ct_surface->add_option("--voxel", ct_options.voxel_mm, "The scan's voxel (mm)");
+  ct_surface->add_flag("--ras", ct_ras, "Turn the model's LPS axes into RAS (180 deg about z)");
+  ct_surface->add_option("--offset", ct_offset, "Then move it by X,Y,Z (mm), into a scanner's frame")
+      ->delimiter(',')
+      ->expected(3);
+  ct_surface->callback([&] {
+    const std::string mesh_file = (fs::path(ct_airway) / "airway.ply").string(),
+                      centerline_file = (fs::path(ct_airway) / "centerline.yaml").string();
+    ddvnb::CheckOutputFile("--out", ct_out, {{"--airway's airway.ply", mesh_file}});
+    const ddvnb::AirwayTree tree = ddvnb::LoadCenterline(centerline_file);
+    if (ct_ras) ct_options.scanner_from_model.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    if (!ct_offset.empty()) ct_options.scanner_from_model.translation() = Eigen::Vector3d(ct_offset[0], ct_offset[1], ct_offset[2]);
+    const ddvnb::TriangleMesh surface =
+        ddvnb::CtLikeSurface(ddvnb::LoadMesh(mesh_file), tree.branches[0].start_mm, tree.branches[0].Direction(),
+                             ct_options, uint64_t(ct_seed));
+    ddvnb::SaveStl(surface, ct_out);
+    ddvnb::LogInfo(ddvnb::Cat("wrote ", ct_out, " (", surface.faces.size(), " faces)"));
   });
 
   auto* path = app.add_subcommand("path", "Plan a bronchoscope trajectory along the centreline (TUM)");

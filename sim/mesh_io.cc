@@ -330,4 +330,19 @@ void SavePly(const TriangleMesh& mesh, const std::string& path) {
   WriteFileAtomically(path, bytes);
 }
 
+void SaveStl(const TriangleMesh& mesh, const std::string& path) {
+  mesh.Check(path);
+  std::string bytes(80, ' ');
+  bytes.replace(0, 27, "ddvnb surface, world mm    ");
+  const uint32_t count = static_cast<uint32_t>(mesh.faces.size());
+  bytes.append(reinterpret_cast<const char*>(&count), 4);
+  for (const Eigen::Vector3i& f : mesh.faces) {
+    const Eigen::Vector3f &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+    const Eigen::Vector3f normal = (b - a).cross(c - a).normalized();
+    for (const Eigen::Vector3f* v : {&normal, &a, &b, &c}) bytes.append(reinterpret_cast<const char*>(v->data()), 12);
+    bytes.append(2, '\0');
+  }
+  WriteFileAtomically(path, bytes);
+}
+
 }  // namespace ddvnb

@@ -22,6 +22,9 @@ TriangleMesh ParsePly(const std::string& bytes, const std::string& path);
 // The same for STL: a binary one's triangle count must give the file's size; else it must be ASCII ("solid").
 void CheckStlHeader(const std::string& bytes, const std::string& path);
 
+// Binary STL (a triangle soup, as segmentation tools export surfaces), written atomically.
+void SaveStl(const TriangleMesh& mesh, const std::string& path);
+
 // Binary little-endian PLY, written atomically.
 void SavePly(const TriangleMesh& mesh, const std::string& path);
 

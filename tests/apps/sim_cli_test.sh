@@ -108,6 +108,36 @@ simulate_dataset "$sim" "$work/data" --config "$work/sim.yaml" --set path.frames
   [ ! -f "$work/data/kept" ] && [ -f "$work/data/case_000/seq_000/rgb/000005.png" ] ||
   fail "simulate_dataset: did not simulate a dataset of other arguments again"
 
+# A CT-like surface of the airway, in a scanner's frame, imported without its centreline: the four files, the CSV's
+# header, and every point in the scanner's frame (the model's x and y turned, 500 mm off).
+"$sim" ct-surface --airway "$work/airway" --out "$work/ct.stl" --voxel 1 --ras --offset 0,0,-500 2>/dev/null || fail "ct-surface"
+"$sim" airway --mesh "$work/ct.stl" --out "$work/imported" 2>"$work/import.log" || fail "airway --mesh: $(cat "$work/import.log")"
+for f in airway.ply centerline.yaml centerline.csv centerline.png; do [ -s "$work/imported/$f" ] || fail "import: no $f"; done
+[ "$(head -1 "$work/imported/centerline.csv")" = "branch,parent,generation,lobe,x,y,z,radius" ] || fail "centerline.csv header"
+awk -F, 'NR > 1 && ($7 > -500 || $7 < -700) { bad = 1 } END { exit bad }' "$work/imported/centerline.csv" ||
+  fail "centerline.csv points are not in the scanner's frame"
+grep -q "lobes \[RMB LMB" "$work/import.log" || fail "import: main bronchi not labelled: $(cat "$work/import.log")"
+"$sim" path --airway "$work/imported" --out "$work/imported_poses.txt" --frames 5 2>/dev/null || fail "path on an import"
+# A dataset of the patient's own airway: one case copied from the imported folder, one imported from the STL.
+cat >"$work/patient.yaml" <<YAML
+dataset: {sequences_per_case: 1, seed: 1, camera: $work/camera.yaml, airways: [imported, ct.stl]}
+path: {frames: 3}
+YAML
+"$sim" dataset --config "$work/patient.yaml" --out "$work/patient" 2>"$work/patient.log" || fail "dataset of airways: $(tail -1 "$work/patient.log")"
+cmp -s "$work/patient/case_000/centerline.yaml" "$work/imported/centerline.yaml" &&
+  cmp -s "$work/patient/case_001/centerline.yaml" "$work/imported/centerline.yaml" &&
+  [ -f "$work/patient/case_001/seq_000/depth/000002.png" ] || fail "dataset of airways: not the imported airway's cases"
+sed 's/airways: \[imported, ct.stl\]/airways: [imported, none.stl]/' "$work/patient.yaml" >"$work/missing.yaml"
+expect_error missing.yaml "dataset.airways" "none.stl" -- "$sim" dataset --config "$work/missing.yaml" --print-config
+echo "solid nothing" >"$work/text.stl"
+expect_error text.stl -- "$sim" airway --mesh "$work/text.stl" --out "$work/i1"
+printf 'v 0 0 0\nv 0.02 0 0\nv 0 0.02 0\nv 0 0 0.02\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n' >"$work/metres.obj"
+expect_error metres.obj "millimetres" -- "$sim" airway --mesh "$work/metres.obj" --out "$work/i2"
+printf 'v 0 0 0\nv 40 0 0\nv 0 40 0\nv 40 40 0\nv 0 0 40\nv 40 0 40\nv 0 40 40\nv 40 40 40\n' >"$work/box.obj"
+printf 'f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\nf 3 5 7\nf 2 4 6\nf 4 8 6\n' >>"$work/box.obj"
+expect_error box.obj "no airway-like tube" -- "$sim" airway --mesh "$work/box.obj" --out "$work/i3"
+expect_error ct.stl "trachea point" -- "$sim" airway --mesh "$work/ct.stl" --trachea-point 0,0,0 --out "$work/i4"
+
 # Bad inputs.
 printf 'ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n' >"$work/no_faces.ply"
 expect_error no_faces.ply -- "$sim" render --mesh "$work/no_faces.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" --out "$work/x"

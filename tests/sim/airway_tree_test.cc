@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "tests/sim/test_airways.h"
+#include "tests/test_util.h"
 
 namespace ddvnb {
 namespace {
@@ -32,6 +35,33 @@ TEST(AirwayTree, PosesAreGroupedByTheGenerationOfTheirBranch) {
   poses[1].world_from_cam.translation() = Eigen::Vector3d(30, 1, 100);
   EXPECT_EQ(GenerationGroups(tree, poses), (std::vector<int>{0, 2}));
   EXPECT_EQ(GenerationGroupNames()[2], "3-4");
+}
+
+TEST(AirwayTree, ACurvedBranchsPolylineRoundTripsAndEveryPointIsARowOfTheCsv) {
+  AirwayTree tree = testing::TwoTubes();
+  // The bronchus as a quarter circle of radius 40 from the trachea's end, narrowing from 5 to 3 mm.
+  for (int k = 0; k <= 8; ++k) {
+    const double a = M_PI / 2 * k / 8;
+    tree.branches[1].polyline.push_back({Eigen::Vector3d(40 * std::sin(a), 0, 100 + 40 * (1 - std::cos(a))), 5 - 0.25 * k});
+  }
+  const testing::TempDir dir;
+  SaveCenterline(tree, dir.Path("centerline.yaml"));
+  const AirwayTree back = LoadCenterline(dir.Path("centerline.yaml"));
+  ASSERT_EQ(back.branches[1].polyline.size(), 9u);
+  EXPECT_TRUE(back.branches[0].polyline.empty());
+  for (int k = 0; k <= 8; ++k) {
+    EXPECT_TRUE(back.branches[1].polyline[k].position_mm.isApprox(tree.branches[1].polyline[k].position_mm, 1e-9));
+    EXPECT_DOUBLE_EQ(back.branches[1].polyline[k].radius_mm, tree.branches[1].polyline[k].radius_mm);
+  }
+  SaveCenterlineCsv(tree, dir.Path("centerline.csv"));
+  std::ifstream csv(dir.Path("centerline.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "branch,parent,generation,lobe,x,y,z,radius");
+  int trachea_rows = 0, bronchus_rows = 0;
+  while (std::getline(csv, line)) (line.rfind("0,-1,", 0) == 0 ? trachea_rows : bronchus_rows)++;
+  EXPECT_EQ(trachea_rows, 101) << "the straight trachea sampled every 1 mm over 100 mm";
+  EXPECT_EQ(bronchus_rows, 9);
 }
 
 }  // namespace

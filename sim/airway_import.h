@@ -1,0 +1,34 @@
+#pragma once
+// A patient's airway from a surface segmented from CT (STL, OBJ or PLY, in mm, in the scanner's frame): the
+// surface repaired, its centreline extracted, and the folder every command reads written: airway.ply (the
+// repaired surface, in the input's frame), centerline.yaml, centerline.csv and centerline.png.
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include "sim/centerline_extractor.h"
+#include "sim/mesh_repair.h"
+
+namespace ddvnb {
+
+struct AirwayImportOptions {
+  MeshRepairOptions repair;
+  CenterlineExtractionOptions centerline;
+};
+
+struct AirwayImportSummary {
+  int input_vertices = 0, input_faces = 0;
+  MeshRepairSummary repair;
+  CenterlineExtractionSummary centerline;
+  std::string BriefReport() const;  // three lines: input, repair, centreline
+};
+
+// Throws Error naming `mesh_path` for an unreadable or empty mesh, one whose size says it is not in millimetres
+// (an airway is 30-1000 mm across), one non-manifold beyond repair, or one with no airway-like tube in it.
+AirwayImportSummary ImportAirway(const std::string& mesh_path, const AirwayImportOptions& options,
+                                 const std::string& out_dir);
+
+// The surface's vertices and the centreline from three sides, each branch coloured by its generation.
+cv::Mat3b PlotCenterline(const AirwayTree& tree, const TriangleMesh& surface);
+
+}  // namespace ddvnb
