@@ -128,6 +128,14 @@ int main(int argc, char** argv) {
   track->add_option("--gt-poses", gt_poses, "True TUM trajectory, one pose per frame (with --ego-motion-source gt)");
   track->add_option("--timestamps", timestamps, "Frame timestamps file");
   track->add_option("--fps", fps, "Frame rate when no timestamps are given");
+  int target_branch = -1;
+  std::vector<double> target_point;
+  auto* target_flag = track->add_option("--target", target_branch,
+                                        "Navigate to this branch's end: _frames.csv gains to_target_mm, next_branch");
+  track->add_option("--target-point", target_point, "Navigate to the centreline nearest to X,Y,Z (mm)")
+      ->delimiter(',')
+      ->expected(3)
+      ->excludes(target_flag);
   track->callback([&] {
     ddvnb::TrackRequest request;
     request.config_path = track_config.path;
@@ -146,6 +154,8 @@ int main(int argc, char** argv) {
     request.gt_poses = gt_poses;
     request.timestamps = timestamps;
     request.fps = fps;
+    if (*target_flag) request.target_branch = target_branch;
+    if (!target_point.empty()) request.target_point_mm = Eigen::Vector3d(target_point[0], target_point[1], target_point[2]);
     const ddvnb::TrackOutcome outcome = ddvnb::RunTrackJob(request);
     std::cout << outcome.summary.BriefReport() << "\n" << outcome.EndToEndReport() << "\nwrote " << track_out << ", " << outcome.csv_path << ", "
               << outcome.plot_path << ", " << outcome.mosaic_path << "\n";

@@ -25,6 +25,7 @@
 #include "infer/sources.h"
 #include "nets/device.h"
 #include "nets/trained_models.h"
+#include "sim/airway_navigation.h"
 #include "sim/mesh_io.h"
 #include "sim/raycast_renderer.h"
 
@@ -196,10 +197,16 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   if (!airway && request.init_pose.empty())
     throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline_file.string(),
                     " (ddvnb-sim airway writes one beside its mesh, also from a --branches table in the mesh's "
-                    "frame); for another mesh give --init-pose"));
+                    "frame, and --mesh imports a CT surface with its centreline); or give --init-pose"));
   if (!airway)
     LogWarning(Cat("no ", centreline_file.string(), " beside --airway: poses are not kept inside the lumen and a lost "
                    "scope is searched for only around its estimate (ddvnb-sim airway writes one)"));
+
+  std::optional<AirwayLocation> target;
+  if (request.target_branch || request.target_point_mm) {
+    if (!airway) throw Error(Cat("--target and --target-point need the centreline ", centreline_file.string()));
+    target = request.target_branch ? EndOf(*airway, *request.target_branch) : Locate(*airway, *request.target_point_mm);
+  }
 
   const cv::Mat1b mask = FramePreparer(camera, image_size).SquareMask();  // the scope mask at the depth maps' size
   Eigen::Isometry3d initial;
@@ -229,13 +236,26 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
 
   Trajectory estimate;
   std::ostringstream csv;
-  csv << "timestamp,mode,ncc,guess_ncc,registered,lost,searched,outside_mm,depth_ms,ego_ms,registration_ms\n";
+  csv << "timestamp,mode,ncc,guess_ncc,registered,lost,searched,outside_mm,depth_ms,ego_ms,registration_ms";
+  if (airway) csv << ",branch,generation,lobe,from_carina_mm";
+  if (target) csv << ",to_target_mm,next_branch";
+  csv << '\n';
   for (size_t i = 0; i < outcome.summary.frames.size(); ++i) {
     const FrameResult& f = outcome.summary.frames[i];
     estimate.push_back({stamps[i], f.world_from_cam});
     csv << FormatExact(stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.guess_ncc << ',' << f.registered
         << ',' << f.lost << ',' << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ',' << f.ego_ms << ','
-        << f.registration_ms << '\n';
+        << f.registration_ms;
+    if (airway) {
+      const AirwayLocation at = Locate(*airway, f.world_from_cam.translation());
+      const Branch& branch = airway->branches[at.branch];
+      csv << ',' << at.branch << ',' << branch.generation << ',' << branch.lobe << ',' << FromCarinaMm(*airway, at);
+      if (target) {
+        const Guidance guidance = GuideTo(*airway, at, *target);
+        csv << ',' << guidance.to_target_mm << ',' << guidance.next_branch;
+      }
+    }
+    csv << '\n';
   }
   WriteTumTrajectory(request.out, estimate,
                      Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,
@@ -263,10 +283,23 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
       truth.clear();
     }
   }
+  // The centreline in grey, the route to the target in blue.
   std::vector<Segment3d> centreline;
-  if (airway)
-    for (const Branch& b : airway->branches) centreline.emplace_back(b.start_mm, b.end_mm);
-  WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline, mesh.vertices));
+  std::vector<cv::Scalar> colors;
+  if (airway) {
+    const std::vector<int> route = target ? airway->RouteTo(target->branch) : std::vector<int>();
+    for (const Branch& b : airway->branches) {
+      const bool on_route = std::find(route.begin(), route.end(), b.id) != route.end();
+      std::vector<Eigen::Vector3d> axis = {b.start_mm};
+      for (const CenterlinePoint& p : b.polyline) axis.push_back(p.position_mm);
+      axis.push_back(b.end_mm);
+      for (size_t k = 1; k < axis.size(); ++k) {
+        centreline.emplace_back(axis[k - 1], axis[k]);
+        colors.push_back(on_route ? cv::Scalar(220, 120, 30) : cv::Scalar(200, 200, 200));
+      }
+    }
+  }
+  WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline, mesh.vertices, 400, colors));
 
   // Mosaic of six evenly spaced frames: frame | estimated depth | depth rendered at the estimated pose.
   outcome.mosaic_path = OutputBeside(request.out, "_mosaic.png");

@@ -1,8 +1,8 @@
 #pragma once
 // `ddvnb-infer track` as a library call: loads the airway, camera, frames (or true depth), nets and config, finds
 // or reads the first pose, runs the dual-loop tracker and writes the TUM trajectory and, beside it, a per-frame
-// CSV, a trajectory plot, a mosaic (frame | estimated depth | depth rendered at the estimate) and the effective
-// config.
+// CSV (with the centreline: where the scope is, and the way to a target), a trajectory plot, a mosaic (frame |
+// estimated depth | depth rendered at the estimate) and the effective config.
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +26,9 @@ struct TrackRequest {
   std::string gt_poses;                    // TUM, one pose per frame
   std::string timestamps;
   double fps = 30;
+  // Navigation to a target (needs the centreline): a branch's end, or the centreline place nearest to a point.
+  std::optional<int> target_branch;
+  std::optional<Eigen::Vector3d> target_point_mm;
 };
 
 struct TrackOutcome {

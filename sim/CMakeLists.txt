@@ -7,6 +7,7 @@ add_library(ddvnb_sim
   airway_generator.cc
   airway_import.cc
   airway_mesher.cc
+  airway_navigation.cc
   airway_tree.cc
   branch_table.cc
   camera_path.cc

@@ -23,6 +23,39 @@ double DistanceToSegment(const Eigen::Vector3d& point, const Eigen::Vector3d& a,
   return (point - NearestOnSegment(point, a, b)).norm();
 }
 
+double Branch::AxisLength() const {
+  if (polyline.size() < 2) return Length();
+  double length = 0;
+  for (size_t i = 1; i < polyline.size(); ++i) length += (polyline[i].position_mm - polyline[i - 1].position_mm).norm();
+  return length;
+}
+
+Branch::AxisProjection Branch::Project(const Eigen::Vector3d& point_mm) const {
+  const auto on_segment = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra, double rb, double arc0) {
+    const Eigen::Vector3d ab = b - a;
+    const double length2 = ab.squaredNorm();
+    const double t = length2 > 0 ? std::clamp((point_mm - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+    AxisProjection projection;
+    projection.axis_point_mm = a + t * ab;
+    projection.arc_mm = arc0 + t * std::sqrt(length2);
+    projection.distance_mm = (point_mm - projection.axis_point_mm).norm();
+    projection.radius_mm = (1 - t) * ra + t * rb;
+    return projection;
+  };
+  if (polyline.size() < 2) return on_segment(start_mm, end_mm, radius_mm, radius_mm, 0);
+  AxisProjection best;
+  best.distance_mm = std::numeric_limits<double>::infinity();
+  double arc = 0;
+  for (size_t i = 1; i < polyline.size(); ++i) {
+    const CenterlinePoint &a = polyline[i - 1], &b = polyline[i];
+    const AxisProjection candidate = on_segment(a.position_mm, b.position_mm, a.radius_mm, b.radius_mm, arc);
+    // Nearest to the wall from inside: a point where two segments meet belongs to the one it is deeper in.
+    if (candidate.distance_mm - candidate.radius_mm < best.distance_mm - best.radius_mm) best = candidate;
+    arc += (b.position_mm - a.position_mm).norm();
+  }
+  return best;
+}
+
 void AirwayTree::Check(const std::string& source) const {
   if (branches.empty()) throw Error(Cat(source, ": airway has no branches"));
   const int n = static_cast<int>(branches.size());
@@ -71,8 +104,10 @@ int AirwayTree::MaxGeneration() const {
 
 double AirwayTree::SignedDistance(const Eigen::Vector3d& point) const {
   double distance = std::numeric_limits<double>::infinity();
-  for (const Branch& b : branches)
-    distance = std::min(distance, DistanceToSegment(point, b.start_mm, b.end_mm) - b.radius_mm);
+  for (const Branch& b : branches) {
+    const Branch::AxisProjection projection = b.Project(point);
+    distance = std::min(distance, projection.distance_mm - projection.radius_mm);
+  }
   return distance;
 }
 
@@ -80,7 +115,8 @@ int AirwayTree::BranchAt(const Eigen::Vector3d& point) const {
   int nearest = 0;
   double distance = std::numeric_limits<double>::infinity();
   for (const Branch& b : branches) {
-    const double d = DistanceToSegment(point, b.start_mm, b.end_mm) - b.radius_mm;
+    const Branch::AxisProjection projection = b.Project(point);
+    const double d = projection.distance_mm - projection.radius_mm;
     if (d < distance) distance = d, nearest = b.id;
   }
   return nearest;
@@ -88,11 +124,10 @@ int AirwayTree::BranchAt(const Eigen::Vector3d& point) const {
 
 Eigen::Vector3d AirwayTree::KeepInside(const Eigen::Vector3d& point, double margin_mm) const {
   if (branches.empty() || SignedDistance(point) <= -margin_mm) return point;
-  const Branch* nearest = &branches[BranchAt(point)];
-  const Eigen::Vector3d axis_point = NearestOnSegment(point, nearest->start_mm, nearest->end_mm);
-  const Eigen::Vector3d off_axis = point - axis_point;
-  const double allowed = std::max(0.0, nearest->radius_mm - margin_mm);
-  return off_axis.norm() > allowed ? Eigen::Vector3d(axis_point + off_axis.normalized() * allowed) : point;
+  const Branch::AxisProjection nearest = branches[BranchAt(point)].Project(point);
+  const Eigen::Vector3d off_axis = point - nearest.axis_point_mm;
+  const double allowed = std::max(0.0, nearest.radius_mm - margin_mm);
+  return off_axis.norm() > allowed ? Eigen::Vector3d(nearest.axis_point_mm + off_axis.normalized() * allowed) : point;
 }
 
 const std::vector<std::string>& GenerationGroupNames() {

@@ -31,6 +31,15 @@ struct Branch {
 
   double Length() const { return (end_mm - start_mm).norm(); }
   Eigen::Vector3d Direction() const { return (end_mm - start_mm).normalized(); }
+  // Along the axis: the polyline where there is one, else the straight segment.
+  double AxisLength() const;
+  // The axis' point nearest to `point_mm`: its arc length from the start, its distance and the lumen's radius
+  // there (interpolated along a polyline).
+  struct AxisProjection {
+    double arc_mm = 0, distance_mm = 0, radius_mm = 0;
+    Eigen::Vector3d axis_point_mm = Eigen::Vector3d::Zero();
+  };
+  AxisProjection Project(const Eigen::Vector3d& point_mm) const;
 };
 
 struct AirwayTree {
@@ -44,7 +53,8 @@ struct AirwayTree {
   std::vector<int> RouteTo(int branch_id) const;
   int MaxGeneration() const;
 
-  // Signed distance (mm) to the lumen wall of the union of the branches as capsules: negative inside.
+  // Signed distance (mm) to the lumen wall of the union of the branches as capsules (as tubes along a curved
+  // branch's polyline, of its radii): negative inside.
   double SignedDistance(const Eigen::Vector3d& point_mm) const;
   // The branch whose wall is nearest to the point from inside (where it lies inside one; otherwise the nearest).
   int BranchAt(const Eigen::Vector3d& point_mm) const;
