@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/depth_metrics.h"
 #include "core/error.h"
@@ -17,18 +18,30 @@ void CentrelineSearchOptions::Check(const std::string& context) const {
 
 std::vector<AxisStretch> TracheaStretch(const AirwayTree& tree, double first_mm, double last_mm) {
   tree.Check("airway");
-  return {{0, first_mm, std::min(last_mm, tree.branches[0].Length() - 5)}};
+  return {{0, first_mm, std::min(last_mm, tree.branches[0].AxisLength() - 5)}};
 }
 
 std::vector<AxisStretch> StretchesNear(const AirwayTree& tree, const Eigen::Vector3d& point_mm, double radius_mm) {
   std::vector<AxisStretch> stretches;
   for (const Branch& b : tree.branches) {
-    // The axis' points within the ball: an interval of the axis parameter around the point's projection.
-    const Eigen::Vector3d axis = b.Direction();
-    const double centre = (point_mm - b.start_mm).dot(axis);
-    const double half2 = radius_mm * radius_mm - (point_mm - (b.start_mm + centre * axis)).squaredNorm();
-    if (half2 < 0) continue;
-    const double from = std::max(0.0, centre - std::sqrt(half2)), to = std::min(b.Length(), centre + std::sqrt(half2));
+    // The axis' points within the ball: on each straight piece an interval around the point's projection; their
+    // span along the branch.
+    std::vector<CenterlinePoint> axis = b.polyline;
+    if (axis.size() < 2) axis = {{b.start_mm, b.radius_mm}, {b.end_mm, b.radius_mm}};
+    double from = std::numeric_limits<double>::infinity(), to = -from, arc = 0;
+    for (size_t i = 1; i < axis.size(); ++i) {
+      const Eigen::Vector3d start = axis[i - 1].position_mm, direction = axis[i].position_mm - start;
+      const double length = direction.norm();
+      if (length > 0) {
+        const Eigen::Vector3d unit = direction / length;
+        const double centre = (point_mm - start).dot(unit);
+        const double half2 = radius_mm * radius_mm - (point_mm - (start + centre * unit)).squaredNorm();
+        const double lo = std::max(0.0, centre - std::sqrt(std::max(half2, 0.0)));
+        const double hi = std::min(length, centre + std::sqrt(std::max(half2, 0.0)));
+        if (half2 >= 0 && lo <= hi) from = std::min(from, arc + lo), to = std::max(to, arc + hi);
+      }
+      arc += length;
+    }
     if (from <= to) stretches.push_back({b.id, from, to});
   }
   return stretches;
@@ -48,24 +61,25 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
   std::vector<std::pair<double, Eigen::Isometry3d>> scored;
   for (const AxisStretch& stretch : stretches) {
     const Branch& branch = tree.branches.at(stretch.branch);
-    const Eigen::Vector3d axis = branch.Direction();
-    const auto across_axis = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - v.dot(axis) * axis); };
-    // The first roll is the prior's (its image y axis, made perpendicular to the branch) where it has one.
-    Eigen::Vector3d y0 = across_axis(std::abs(axis.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX());
-    if (world_from_cam_prior && across_axis(world_from_cam_prior->col(1)).norm() > 0.1)
-      y0 = across_axis(world_from_cam_prior->col(1));
-    y0.normalize();
     // Stretches shorter than a step still get their middle.
     const int positions = std::max(1, int(std::floor((stretch.to_mm - stretch.from_mm) / options.step_mm)) + 1);
     const double first = positions == 1 ? 0.5 * (stretch.from_mm + stretch.to_mm) : stretch.from_mm;
-    for (int p = 0; p < positions; ++p)
+    for (int p = 0; p < positions; ++p) {
+      const double arc = first + p * options.step_mm;
+      const Eigen::Vector3d axis = branch.AxisDirection(arc);
+      const auto across_axis = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - v.dot(axis) * axis); };
+      // The first roll is the prior's (its image y axis, made perpendicular to the branch) where it has one.
+      Eigen::Vector3d y0 = across_axis(std::abs(axis.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX());
+      if (world_from_cam_prior && across_axis(world_from_cam_prior->col(1)).norm() > 0.1)
+        y0 = across_axis(world_from_cam_prior->col(1));
+      y0.normalize();
       for (int r = 0; r < options.rolls; ++r) {
         const Eigen::Vector3d y = Eigen::AngleAxisd(2 * M_PI * r / options.rolls, axis) * y0;
         Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
         pose.linear().col(0) = y.cross(axis);
         pose.linear().col(1) = y;
         pose.linear().col(2) = axis;
-        pose.translation() = branch.start_mm + (first + p * options.step_mm) * axis;
+        pose.translation() = branch.AxisPoint(arc);
         // NCC is blind to a depth offset, which is what a step along a straight tube mostly is; the absolute
         // difference (DD-VNB's depth is scale-aware) tells the candidates along the axis apart.
         const cv::Mat1f clamped = ClampDepth(renderer.RenderDepth(camera, pose), registration.z_max_mm);
@@ -74,6 +88,7 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
             (mask.empty() ? cv::mean(difference)[0] : cv::mean(difference, mask)[0]) / registration.z_max_mm;
         scored.emplace_back(MaskedNcc(target, clamped, mask) - mean_difference - prior_cost(pose.linear()), pose);
       }
+    }
   }
   if (scored.empty()) throw Error("centreline search: no candidate poses (the stretches are empty)");
   const int keep = std::min<int>(options.refine, scored.size());

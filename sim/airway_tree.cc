@@ -56,6 +56,40 @@ Branch::AxisProjection Branch::Project(const Eigen::Vector3d& point_mm) const {
   return best;
 }
 
+namespace {
+// The polyline segment holding `arc_mm` and the arc where it starts.
+size_t SegmentAt(const std::vector<CenterlinePoint>& polyline, double arc_mm, double* segment_start_mm) {
+  double arc = 0;
+  for (size_t i = 1; i < polyline.size(); ++i) {
+    const double length = (polyline[i].position_mm - polyline[i - 1].position_mm).norm();
+    if (arc + length >= arc_mm || i + 1 == polyline.size()) {
+      *segment_start_mm = arc;
+      return i;
+    }
+    arc += length;
+  }
+  *segment_start_mm = 0;
+  return 1;
+}
+}  // namespace
+
+Eigen::Vector3d Branch::AxisPoint(double arc_mm) const {
+  if (polyline.size() < 2) return start_mm + std::clamp(arc_mm, 0.0, Length()) * Direction();
+  double segment_start = 0;
+  const size_t i = SegmentAt(polyline, arc_mm, &segment_start);
+  const Eigen::Vector3d &a = polyline[i - 1].position_mm, &b = polyline[i].position_mm;
+  const double length = (b - a).norm();
+  const double t = length > 0 ? std::clamp((arc_mm - segment_start) / length, 0.0, 1.0) : 0.0;
+  return a + t * (b - a);
+}
+
+Eigen::Vector3d Branch::AxisDirection(double arc_mm) const {
+  if (polyline.size() < 2) return Direction();
+  double segment_start = 0;
+  const size_t i = SegmentAt(polyline, arc_mm, &segment_start);
+  return (polyline[i].position_mm - polyline[i - 1].position_mm).normalized();
+}
+
 void AirwayTree::Check(const std::string& source) const {
   if (branches.empty()) throw Error(Cat(source, ": airway has no branches"));
   const int n = static_cast<int>(branches.size());

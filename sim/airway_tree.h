@@ -40,6 +40,9 @@ struct Branch {
     Eigen::Vector3d axis_point_mm = Eigen::Vector3d::Zero();
   };
   AxisProjection Project(const Eigen::Vector3d& point_mm) const;
+  // The axis' point at `arc_mm` from the start (clamped to the axis), and its direction there.
+  Eigen::Vector3d AxisPoint(double arc_mm) const;
+  Eigen::Vector3d AxisDirection(double arc_mm) const;
 };
 
 struct AirwayTree {

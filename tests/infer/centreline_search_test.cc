@@ -96,6 +96,27 @@ TEST(CentrelineSearch, StretchesNearAPointAreTheAxesChordsInItsBall) {
 }
 
 // A scope lost 20 mm from where it was last seen, in a main bronchus, is found from the centreline around there.
+TEST(CentrelineSearch, OnACurvedBranchTheStretchIsAnArcOfItsPolyline) {
+  AirwayTree tree = testing::TwoTubes();
+  // The bronchus as a half circle of radius 10 from the trachea's end (0, 0, 100) to (20, 0, 100), through (10, 0, 110).
+  Branch& bronchus = tree.branches[1];
+  bronchus.end_mm = {20, 0, 100};
+  for (int k = 0; k <= 90; ++k) {
+    const double a = M_PI * k / 90;
+    bronchus.polyline.push_back({Eigen::Vector3d(10 - 10 * std::cos(a), 0, 100 + 10 * std::sin(a)), 3.0});
+  }
+  // The circle's points within 3 mm of its top lie 2 asin(3 / 20) radians of arc either side of it.
+  const std::vector<AxisStretch> stretches = StretchesNear(tree, {10, 0, 110}, 3);
+  ASSERT_EQ(stretches.size(), 1u);
+  EXPECT_EQ(stretches[0].branch, 1);
+  const double half = 10 * 2 * std::asin(3.0 / 20);
+  EXPECT_NEAR(stretches[0].from_mm, 5 * M_PI - half, 0.02);
+  EXPECT_NEAR(stretches[0].to_mm, 5 * M_PI + half, 0.02);
+  // Along it the axis is the circle's, not the chord's.
+  EXPECT_LT((bronchus.AxisPoint(5 * M_PI) - Eigen::Vector3d(10, 0, 110)).norm(), 0.01);
+  EXPECT_LT(std::abs(bronchus.AxisDirection(5 * M_PI).dot(Eigen::Vector3d::UnitZ())), 0.04);
+}
+
 TEST(CentrelineSearch, FindsALostScopeAroundItsLastGoodPose) {
   const SmallAirway airway;
   const AirwayTree& tree = airway.tree;
