@@ -13,6 +13,7 @@ void CentrelineSearchOptions::Check(const std::string& context) const {
   CheckOption(std::isfinite(step_mm) && step_mm > 0, context, "step_mm", "must be > 0", step_mm);
   CheckOption(rolls >= 1 && rolls <= 360, context, "rolls", "must be in [1, 360]", rolls);
   CheckOption(refine >= 1, context, "refine", "must be >= 1", refine);
+  CheckOption(hops >= 0 && hops <= 20, context, "hops", "must be in [0, 20]", hops);
   CheckOption(std::isfinite(prior_margin) && prior_margin >= 0, context, "prior_margin", "must be >= 0", prior_margin);
 }
 
@@ -53,6 +54,7 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
                                      const cv::Mat1b& mask, const std::optional<Eigen::Matrix3d>& world_from_cam_prior) {
   options.Check();
   const cv::Mat1f target = ClampDepth(depth, registration.z_max_mm);
+  const cv::Mat1f compared_target = options.absolute ? cv::Mat1f() : ComparedMap(target, registration.compared);
   // The share of prior_margin a rotation owes: its angle from the prior over 180 deg.
   const auto prior_cost = [&](const Eigen::Matrix3d& world_from_cam) {
     if (!world_from_cam_prior) return 0.0;
@@ -83,10 +85,16 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
         // NCC is blind to a depth offset, which is what a step along a straight tube mostly is; the absolute
         // difference (DD-VNB's depth is scale-aware) tells the candidates along the axis apart.
         const cv::Mat1f clamped = ClampDepth(renderer.RenderDepth(camera, pose), registration.z_max_mm);
-        cv::Mat1f difference = cv::abs(target - clamped);
-        const double mean_difference =
-            (mask.empty() ? cv::mean(difference)[0] : cv::mean(difference, mask)[0]) / registration.z_max_mm;
-        scored.emplace_back(MaskedNcc(target, clamped, mask) - mean_difference - prior_cost(pose.linear()), pose);
+        double score = 0;
+        if (options.absolute) {
+          cv::Mat1f difference = cv::abs(target - clamped);
+          const double mean_difference =
+              (mask.empty() ? cv::mean(difference)[0] : cv::mean(difference, mask)[0]) / registration.z_max_mm;
+          score = MaskedNcc(target, clamped, mask) - mean_difference;
+        } else {
+          score = MaskedNcc(compared_target, ComparedMap(clamped, registration.compared), mask);
+        }
+        scored.emplace_back(score - prior_cost(pose.linear()), pose);
       }
     }
   }
@@ -97,15 +105,20 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
   RegistrationOptions wide = registration;
   wide.max_translation_mm = std::max(wide.max_translation_mm, 10.0);
   wide.max_rotation_deg = std::max(wide.max_rotation_deg, 30.0);
-  wide.absolute_weight = std::max(wide.absolute_weight, 1.0);
+  if (options.absolute) wide.absolute_weight = std::max(wide.absolute_weight, 1.0);
   RegistrationSummary best;
   double best_score = -1e9;
   int evaluations = 0;
   double seconds = 0;
   for (int k = 0; k < keep; ++k) {
-    const RegistrationSummary candidate = Register(depth, camera, scored[k].second, renderer, wide, mask);
+    RegistrationSummary candidate = Register(depth, camera, scored[k].second, renderer, wide, mask);
     evaluations += candidate.evaluations;
     seconds += candidate.seconds;
+    for (int hop = 0; hop < options.hops && candidate.at_bound; ++hop) {
+      candidate = Register(depth, camera, candidate.world_from_cam, renderer, wide, mask);
+      evaluations += candidate.evaluations;
+      seconds += candidate.seconds;
+    }
     const double score = candidate.ncc - prior_cost(candidate.world_from_cam.linear());
     if (score > best_score) {
       best = candidate;

@@ -20,6 +20,13 @@ struct CentrelineSearchOptions {
   double step_mm = 5;  // between candidate positions along an axis
   int rolls = 12;
   int refine = 3;      // candidates that get a full registration
+  // A refinement whose optimum lies on its search box goes on from there, up to this many times (the box stopped
+  // it a step or more along the tube from where NCC peaks).
+  int hops = 0;
+  // Whether the candidates are also scored by their mean absolute depth difference, and refined with at least
+  // registration's absolute term at 1. Off, they are scored by NCC alone, in registration's compared space: a
+  // depth net that reads the far field short then does not pull the search deeper.
+  bool absolute = true;
   double prior_margin = 0.005;  // the score a candidate turned 180 deg from the rotation prior must gain
   void Check(const std::string& context = "centreline search") const;
 };

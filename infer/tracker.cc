@@ -126,6 +126,8 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
     o.search.step_mm = search.Get<double>("step_mm", o.search.step_mm);
     o.search.rolls = search.Get<int>("rolls", o.search.rolls);
     o.search.refine = search.Get<int>("refine", o.search.refine);
+    o.search.hops = search.Get<int>("hops", o.search.hops);
+    o.search.absolute = search.Get<bool>("absolute", o.search.absolute);
     o.search.prior_margin = search.Get<double>("prior_margin", o.search.prior_margin);
   }
   if (s.Has("registration")) o.registration = ReadRegistrationOptions(s.Section("registration"));

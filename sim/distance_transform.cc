@@ -37,13 +37,13 @@ void Transform1d(std::vector<double>& f, std::vector<double>& d, std::vector<int
 VoxelGrid<float> DistanceToOutside(const VoxelGrid<uint8_t>& mask) {
   // Padding by one voxel of outside on every side makes the grid's border a source.
   const int n[3] = {mask.nx + 2, mask.ny + 2, mask.nz + 2};
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  std::vector<double> squared(size_t(n[0]) * n[1] * n[2], 0);
-  const auto at = [&](int x, int y, int z) -> double& { return squared[(size_t(z) * n[1] + y) * n[0] + x]; };
+  // Squared distances in voxels are integers (exact in float up to 2^24): half the memory of doubles.
+  std::vector<float> squared(size_t(n[0]) * n[1] * n[2], 0);
+  const auto at = [&](int x, int y, int z) -> float& { return squared[(size_t(z) * n[1] + y) * n[0] + x]; };
   for (int z = 0; z < mask.nz; ++z)
     for (int y = 0; y < mask.ny; ++y)
       for (int x = 0; x < mask.nx; ++x)
-        if (mask.values[mask.Index(x, y, z)]) at(x + 1, y + 1, z + 1) = kInf;
+        if (mask.values[mask.Index(x, y, z)]) at(x + 1, y + 1, z + 1) = std::numeric_limits<float>::infinity();
   const int longest = std::max({n[0], n[1], n[2]});
   std::vector<double> f, d(longest), z(longest + 1);
   std::vector<int> v(longest);
@@ -56,7 +56,7 @@ VoxelGrid<float> DistanceToOutside(const VoxelGrid<uint8_t>& mask) {
       for (i[a] = 0; i[a] < n[a]; ++i[a]) {
         for (i[axis] = 0; i[axis] < n[axis]; ++i[axis]) f[i[axis]] = at(i[0], i[1], i[2]);
         Transform1d(f, d, v, z);
-        for (i[axis] = 0; i[axis] < n[axis]; ++i[axis]) at(i[0], i[1], i[2]) = f[i[axis]];
+        for (i[axis] = 0; i[axis] < n[axis]; ++i[axis]) at(i[0], i[1], i[2]) = float(f[i[axis]]);
       }
   }
   VoxelGrid<float> distance;

@@ -71,8 +71,9 @@ void VoteAlongAxis(const TriangleMesh& mesh, int a, VoxelGrid<uint8_t>* inside_v
 VoxelGrid<uint8_t> VoxelizeInside(const TriangleMesh& mesh, double voxel_mm, double margin_mm) {
   const Eigen::AlignedBox3f bounds = mesh.Bounds();
   VoxelGrid<uint8_t> votes;
+  // 2e8 voxels (a 290 mm cube at 0.5 mm) bound what the centreline's grids take, ~18 bytes a voxel in all.
   votes.Cover(Eigen::AlignedBox3d(bounds.min().cast<double>(), bounds.max().cast<double>()), voxel_mm, margin_mm, 0,
-              "voxelizer (raise the voxel size)");
+              "voxelizer (raise the voxel size)", 2e8);
   VoxelGrid<uint8_t> inside = votes;
   for (int axis = 0; axis < 3; ++axis) VoteAlongAxis(mesh, axis, &inside, &votes);
   for (int64_t i = 0; i < inside.Size(); ++i) inside.values[i] = 2 * inside.values[i] > votes.values[i];

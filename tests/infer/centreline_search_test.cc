@@ -58,6 +58,32 @@ TEST(Initialisation, FindsTheFirstPoseOfASequenceInTheTrachea) {
   EXPECT_GT(found.ncc, 0.95);
 }
 
+// From the upper trachea, 8 mm below its entry, with true depth: scored with the absolute term, the search picks
+// a candidate 10 mm or more deeper; with NCC alone (of log depth) and refinements that go on past their search
+// box, it finds the first pose.
+TEST(Initialisation, FromTheUpperTracheaNccAloneAndHopsFindWhatTheAbsoluteTermMisses) {
+  const SmallAirway airway;
+  for (uint64_t seed : {2, 5}) {
+    PathOptions path;
+    path.frames = 1;
+    path.start_depth_mm = 8;
+    const Eigen::Isometry3d truth = PlanPath(airway.tree, path, seed).front().world_from_cam;
+    const cv::Mat1f depth = airway.renderer.RenderDepth(airway.camera, truth);
+    RegistrationOptions registration;
+    registration.compared = "log_depth";
+    CentrelineSearchOptions search;
+    const RegistrationSummary absolute =
+        InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer, registration, search);
+    EXPECT_GT((absolute.world_from_cam.translation() - truth.translation()).norm(), 10.0) << absolute.BriefReport();
+    search.absolute = false;
+    search.hops = 5;
+    const RegistrationSummary found =
+        InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer, registration, search);
+    EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
+    EXPECT_GT(found.world_from_cam.linear().col(2).dot(truth.linear().col(2)), std::cos(5 * M_PI / 180));
+  }
+}
+
 // The scope mask's hidden corners do not count: what lies there (here, a wall 3 mm off) leaves the pose as it is.
 TEST(Initialisation, WhatTheScopeMaskHidesDoesNotCount) {
   const SmallAirway airway;
