@@ -485,7 +485,12 @@ AirwayTree ExtractCenterline(const TriangleMesh& surface, const CenterlineExtrac
                              const std::string& source, CenterlineExtractionSummary* summary) {
   options.Check();
   const auto start_time = std::chrono::steady_clock::now();
-  VoxelGrid<uint8_t> inside = VoxelizeInside(surface, options.voxel_mm, 2 * options.voxel_mm);
+  VoxelGrid<uint8_t> inside;
+  try {
+    inside = VoxelizeInside(surface, options.voxel_mm, 2 * options.voxel_mm);
+  } catch (const Error& error) {
+    throw Error(Cat(source, ": ", error.what(), " (centerline.voxel_mm)"));
+  }
   KeepLargestLumen(&inside);
   const VoxelGrid<float> distance = DistanceToOutside(inside);
   const Lumen lumen(inside, distance);

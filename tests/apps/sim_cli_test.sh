@@ -136,6 +136,8 @@ expect_error metres.obj "millimetres" -- "$sim" airway --mesh "$work/metres.obj"
 printf 'v 0 0 0\nv 40 0 0\nv 0 40 0\nv 40 40 0\nv 0 0 40\nv 40 0 40\nv 0 40 40\nv 40 40 40\n' >"$work/box.obj"
 printf 'f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\nf 3 5 7\nf 2 4 6\nf 4 8 6\n' >>"$work/box.obj"
 expect_error box.obj "no airway-like tube" -- "$sim" airway --mesh "$work/box.obj" --out "$work/i3"
+printf 'v 0 0 0\nv 900 0 0\nv 0 900 0\nv 0 0 900\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n' >"$work/huge.obj"
+expect_error huge.obj "too large" "centerline.voxel_mm" -- "$sim" airway --mesh "$work/huge.obj" --out "$work/i5"
 expect_error ct.stl "trachea point" -- "$sim" airway --mesh "$work/ct.stl" --trachea-point 0,0,0 --out "$work/i4"
 
 # Bad inputs.
