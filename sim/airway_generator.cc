@@ -181,6 +181,8 @@ void AirwayGeneratorOptions::Check(const std::string& context) const {
   CheckOption(length_to_diameter > 0, context, "length_to_diameter", "must be > 0", length_to_diameter);
   CheckOption(length_jitter >= 0 && length_jitter < 1, context, "length_jitter", "must be in [0, 1)", length_jitter);
   CheckOption(min_wall_gap_mm >= 0, context, "min_wall_gap_mm", "must be >= 0", min_wall_gap_mm);
+  CheckOption(curvature >= 0 && curvature <= 0.2, context, "curvature", "must be in [0, 0.2]", curvature);
+  CheckOption(taper >= 0 && taper <= 0.6, context, "taper", "must be in [0, 0.6]", taper);
 }
 
 AirwayGeneratorOptions ReadAirwayGeneratorOptions(const ConfigReader& section) {
@@ -197,13 +199,41 @@ AirwayGeneratorOptions ReadAirwayGeneratorOptions(const ConfigReader& section) {
   o.length_jitter = section.Get<double>("length_jitter", o.length_jitter);
   o.plane_rotation_jitter_deg = section.Get<double>("plane_rotation_jitter_deg", o.plane_rotation_jitter_deg);
   o.min_wall_gap_mm = section.Get<double>("min_wall_gap_mm", o.min_wall_gap_mm);
+  o.curvature = section.Get<double>("curvature", o.curvature);
+  o.taper = section.Get<double>("taper", o.taper);
   o.Check(section.source());
   return o;
 }
 
+namespace {
+
+// Bows and tapers every bronchus along a polyline with a point every <= 1 mm, its ends where they were. Its own
+// random stream: a tree without curvature or taper is the one the seed always gave.
+void CurveAndTaper(const AirwayGeneratorOptions& options, uint64_t seed, AirwayTree* tree) {
+  if (options.curvature <= 0 && options.taper <= 0) return;
+  std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ull);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (Branch& b : tree->branches) {
+    if (b.parent < 0) continue;
+    const Eigen::Vector3d chord = b.end_mm - b.start_mm;
+    const Eigen::Vector3d side = Eigen::AngleAxisd(2 * M_PI * unit(rng), b.Direction()) * AnyPerpendicular(b.Direction());
+    const double bow = options.curvature * b.Length() * (0.3 + 0.7 * unit(rng));
+    // The bow's arc is at most ~10 % longer than its chord (0.2 of the length, the most curvature allows).
+    const int segments = std::max(2, int(std::ceil(1.15 * b.Length())));
+    for (int k = 0; k <= segments; ++k) {
+      const double t = double(k) / segments;
+      b.polyline.push_back({b.start_mm + t * chord + bow * std::sin(M_PI * t) * side,
+                            b.radius_mm * (1 + options.taper * (0.5 - t))});
+    }
+  }
+}
+
+}  // namespace
+
 AirwayTree GenerateAirwayTree(const AirwayGeneratorOptions& options, uint64_t seed) {
   options.Check();
   AirwayTree tree = Grower(options, seed).Grow();
+  CurveAndTaper(options, seed, &tree);
   tree.Check("generated airway");
   return tree;
 }

@@ -23,6 +23,11 @@ struct AirwayGeneratorOptions {
   double length_jitter = 0.25;          // relative, uniform +-
   double plane_rotation_jitter_deg = 20;  // around the 90 deg plane rotation
   double min_wall_gap_mm = 1.0;         // branches that would touch non-adjacent ones are tried again or cut
+  // Real bronchi curve and taper. Each bronchus (the trachea stays straight) bows sideways by up to this fraction
+  // of its length (a half sine wave; 0.08 turns its ends ~14 deg from its chord), and narrows from (1 + taper / 2)
+  // to (1 - taper / 2) times its radius; either makes it a polyline in centerline.yaml. 0 and 0: straight tubes.
+  double curvature = 0;
+  double taper = 0;
 
   void Check(const std::string& context = "airway") const;
 };

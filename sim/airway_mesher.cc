@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "core/config.h"
 #include "core/error.h"
@@ -39,23 +40,54 @@ VoxelGrid<float> SampleDistanceField(const AirwayTree& tree, const AirwayMesherO
     const Eigen::Vector3d axis = b.Direction();
     const Eigen::Vector3d posterior = (Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY().dot(axis) * axis).normalized();
     const double wall_mm = (1 - options.trachea_flattening) * b.radius_mm;
-    const double reach = b.radius_mm + band;
-    Eigen::AlignedBox3d box(b.start_mm.cwiseMin(b.end_mm), b.start_mm.cwiseMax(b.end_mm));
-    box.min().array() -= reach;
-    box.max().array() += reach;
-    const Eigen::Vector3i lo = ((box.min() - grid.origin_mm) / grid.voxel_mm).array().floor().cast<int>().max(0);
-    const Eigen::Vector3i hi = ((box.max() - grid.origin_mm) / grid.voxel_mm)
-                                   .array()
-                                   .ceil()
-                                   .cast<int>()
-                                   .min(Eigen::Array3i(grid.nx - 1, grid.ny - 1, grid.nz - 1));
+    // A curved branch is the plain union of its polyline's tapered pieces (a smooth one would bulge at every
+    // joint), gathered in a box of its own before it joins the tree smoothly.
+    std::vector<CenterlinePoint> axis_points = b.polyline;
+    if (axis_points.size() < 2) axis_points = {{b.start_mm, b.radius_mm}, {b.end_mm, b.radius_mm}};
+    const auto voxel_box = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double reach) {
+      Eigen::AlignedBox3d box(from.cwiseMin(to), from.cwiseMax(to));
+      box.min().array() -= reach;
+      box.max().array() += reach;
+      const Eigen::Vector3i lo = ((box.min() - grid.origin_mm) / grid.voxel_mm).array().floor().cast<int>().max(0);
+      const Eigen::Vector3i hi = ((box.max() - grid.origin_mm) / grid.voxel_mm)
+                                     .array()
+                                     .ceil()
+                                     .cast<int>()
+                                     .min(Eigen::Array3i(grid.nx - 1, grid.ny - 1, grid.nz - 1));
+      return std::make_pair(lo, hi);
+    };
+    double widest = 0;
+    Eigen::AlignedBox3d extent;
+    for (const CenterlinePoint& point : axis_points) {
+      widest = std::max(widest, point.radius_mm);
+      extent.extend(point.position_mm);
+    }
+    const auto [lo, hi] = voxel_box(extent.min(), extent.max(), widest + band);
+    const Eigen::Vector3i size = (hi - lo).array() + 1;
+    std::vector<float> branch(size_t(size.prod()), std::numeric_limits<float>::infinity());
+    const auto local = [&](int x, int y, int z) -> float& {
+      return branch[(size_t(z - lo.z()) * size.y() + (y - lo.y())) * size.x() + (x - lo.x())];
+    };
+    for (size_t i = 1; i < axis_points.size(); ++i) {
+      const CenterlinePoint &a = axis_points[i - 1], &c = axis_points[i];
+      const auto [plo, phi] = voxel_box(a.position_mm, c.position_mm, std::max(a.radius_mm, c.radius_mm) + band);
+      const Eigen::Vector3d ac = c.position_mm - a.position_mm;
+      const double length2 = ac.squaredNorm();
+      for (int z = plo.z(); z <= phi.z(); ++z)
+        for (int y = plo.y(); y <= phi.y(); ++y)
+          for (int x = plo.x(); x <= phi.x(); ++x) {
+            const Eigen::Vector3d p = grid.Point(x, y, z);
+            const double t = length2 > 0 ? std::clamp((p - a.position_mm).dot(ac) / length2, 0.0, 1.0) : 0.0;
+            double distance = (p - (a.position_mm + t * ac)).norm() - ((1 - t) * a.radius_mm + t * c.radius_mm);
+            if (flat_back) distance = std::max(distance, posterior.dot(p - b.start_mm) - wall_mm);
+            float& d = local(x, y, z);
+            d = std::min(d, float(distance));
+          }
+    }
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
         for (int x = lo.x(); x <= hi.x(); ++x) {
-          const Eigen::Vector3d p = grid.Point(x, y, z);
-          double distance = DistanceToSegment(p, b.start_mm, b.end_mm) - b.radius_mm;
-          if (flat_back) distance = std::max(distance, posterior.dot(p - b.start_mm) - wall_mm);
-          const float d = float(distance);
+          const float d = local(x, y, z);
           if (d > band) continue;
           float& v = grid.values[grid.Index(x, y, z)];
           v = SmoothMin(v, d, k);

@@ -96,5 +96,32 @@ TEST(AirwayGenerator, BadOptions) {
   EXPECT_ERROR_MENTIONS(options.Check("sim.yaml"), "sim.yaml", "flow_ratio");
 }
 
+TEST(AirwayGenerator, CurvatureAndTaperBowAndNarrowTheBronchiBetweenTheSameEnds) {
+  AirwayGeneratorOptions options;
+  options.max_generation = 5;
+  const AirwayTree straight = GenerateAirwayTree(options, 8);
+  for (const Branch& b : straight.branches) EXPECT_TRUE(b.polyline.empty());
+  options.curvature = 0.08;
+  options.taper = 0.3;
+  const AirwayTree curved = GenerateAirwayTree(options, 8);
+  ASSERT_EQ(curved.branches.size(), straight.branches.size());
+  EXPECT_TRUE(curved.branches[0].polyline.empty()) << "the trachea stays straight";
+  for (size_t i = 1; i < curved.branches.size(); ++i) {
+    const Branch &b = curved.branches[i], &s = straight.branches[i];
+    EXPECT_TRUE(b.start_mm.isApprox(s.start_mm) && b.end_mm.isApprox(s.end_mm)) << "branch " << i;
+    ASSERT_GE(b.polyline.size(), 3u);
+    EXPECT_TRUE(b.polyline.front().position_mm.isApprox(b.start_mm, 1e-9));
+    EXPECT_TRUE(b.polyline.back().position_mm.isApprox(b.end_mm, 1e-9));
+    EXPECT_NEAR(b.polyline.front().radius_mm, 1.15 * b.radius_mm, 1e-9);
+    EXPECT_NEAR(b.polyline.back().radius_mm, 0.85 * b.radius_mm, 1e-9);
+    double bow = 0;
+    for (const CenterlinePoint& p : b.polyline) bow = std::max(bow, DistanceToSegment(p.position_mm, b.start_mm, b.end_mm));
+    EXPECT_GE(bow, 0.3 * 0.08 * b.Length() - 0.01) << "branch " << i;
+    EXPECT_LE(bow, 0.08 * b.Length() + 1e-9) << "branch " << i;
+    for (size_t k = 1; k < b.polyline.size(); ++k)
+      EXPECT_LE((b.polyline[k].position_mm - b.polyline[k - 1].position_mm).norm(), 1.0 + 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace ddvnb

@@ -1,5 +1,7 @@
 #include "sim/airway_mesher.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "sim/airway_generator.h"
@@ -114,6 +116,32 @@ TEST(AirwayMesher, BifurcationsAreSmoothNotSlit) {
     ASSERT_GT(distance, -options.blend_mm / 4 - 0.6 * options.voxel_mm);
     ASSERT_LT(distance, 0.6 * options.voxel_mm);
   }
+}
+
+// Curved, tapered bronchi: the surface lies on the tubes of their polylines' radii (the smooth union at
+// bifurcations moves it by up to a quarter of blend_mm), watertight.
+TEST(AirwayMesher, CurvedTaperedBranchesSurfaceLiesOnTheirPolylinesTubes) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 4;
+  generator.curvature = 0.1;
+  generator.taper = 0.4;
+  const AirwayTree tree = GenerateAirwayTree(generator, 5);
+  AirwayMesherOptions options;
+  options.voxel_mm = 0.5;
+  const TriangleMesh mesh = MeshAirway(tree, options);
+  EXPECT_TRUE(AnalyzeTopology(mesh).Manifold());
+  std::vector<double> off;
+  for (const Eigen::Vector3f& v : mesh.vertices) off.push_back(std::abs(tree.SignedDistance(v.cast<double>())));
+  std::sort(off.begin(), off.end());
+  EXPECT_LT(off[off.size() / 2], 0.05);
+  EXPECT_LT(off[off.size() * 95 / 100], 0.3);
+  // The chords' tubes are not the surface: a bowed branch's middle lies off its chord.
+  AirwayTree straight = tree;
+  for (Branch& b : straight.branches) b.polyline.clear();
+  std::vector<double> chord_off;
+  for (const Eigen::Vector3f& v : mesh.vertices) chord_off.push_back(std::abs(straight.SignedDistance(v.cast<double>())));
+  std::sort(chord_off.begin(), chord_off.end());
+  EXPECT_GT(chord_off[chord_off.size() * 95 / 100], 0.6);
 }
 
 TEST(AirwayMesher, Deterministic) {

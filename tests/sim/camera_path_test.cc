@@ -70,6 +70,23 @@ TEST(CameraPath, WhereTheTreeStopsAtGenerationFourTheTargetsAreThere) {
   EXPECT_EQ(summary.deepest_generation, 4) << summary.BriefReport();
 }
 
+TEST(CameraPath, InCurvedTaperedBronchiAWholeProcedureKeepsItsMargin) {
+  AirwayGeneratorOptions generator;
+  generator.curvature = 0.1;
+  generator.taper = 0.3;
+  for (uint64_t seed : {1, 4}) {
+    const AirwayTree tree = GenerateAirwayTree(generator, seed);
+    const PathOptions options;
+    PathSummary summary;
+    const Trajectory path = PlanPath(tree, options, seed, &summary);
+    SCOPED_TRACE(summary.BriefReport());
+    EXPECT_EQ(summary.targets_reached, 2);
+    EXPECT_GE(summary.deepest_generation, 4);
+    for (const StampedPose& pose : path)
+      ASSERT_LT(tree.SignedDistance(pose.world_from_cam.translation()), -options.wall_margin_mm + 1e-9);
+  }
+}
+
 TEST(CameraPath, SpeedTimestampsAndSmoothnessOverTheWholeProcedure) {
   const AirwayTree tree = Tree(4);
   PathOptions options;

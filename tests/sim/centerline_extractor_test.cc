@@ -39,6 +39,7 @@ Accuracy Compare(const AirwayTree& truth_model, const AirwayTree& extracted, con
   for (Branch& b : truth.branches) {
     b.start_mm = scanner_from_model * b.start_mm;
     b.end_mm = scanner_from_model * b.end_mm;
+    for (CenterlinePoint& p : b.polyline) p.position_mm = scanner_from_model * p.position_mm;
   }
   Accuracy accuracy;
   int near = 0, points = 0;
@@ -47,7 +48,7 @@ Accuracy Compare(const AirwayTree& truth_model, const AirwayTree& extracted, con
       ++points;
       double best = 1e9;
       for (const Branch& t : truth.branches)
-        best = std::min(best, DistanceToSegment(p.position_mm, t.start_mm, t.end_mm) / std::max(1.0, 0.3 * t.radius_mm));
+        best = std::min(best, t.Project(p.position_mm).distance_mm / std::max(1.0, 0.3 * t.radius_mm));
       near += best <= 1;
     }
   accuracy.points_near_axis = double(near) / std::max(points, 1);
@@ -60,8 +61,8 @@ Accuracy Compare(const AirwayTree& truth_model, const AirwayTree& extracted, con
     if (t.generation == last) continue;
     // The true axis from where it leaves its parent's lumen to where its children leave it (or to its end).
     int covered = 0, samples = 0;
-    for (double s = 0; s <= t.Length(); s += 0.5) {
-      const Eigen::Vector3d q = t.start_mm + s * t.Direction();
+    for (double s = 0; s <= t.AxisLength(); s += 0.5) {
+      const Eigen::Vector3d q = t.AxisPoint(s);
       if (t.parent >= 0 && s < truth.branches[t.parent].radius_mm) continue;
       ++samples;
       double best = 1e9;
@@ -85,10 +86,19 @@ struct Imported {
   CtLikeSurfaceOptions ct;
 };
 
-Imported Import(uint64_t seed) {
+// Generated airways of a seed, straight or (curvature > 0) curved and tapered.
+struct Case {
+  uint64_t seed;
+  double curvature;
+};
+
+Imported Import(const Case& c) {
+  const uint64_t seed = c.seed;
   Imported imported;
   AirwayGeneratorOptions generator;
   generator.max_generation = 4;
+  generator.curvature = c.curvature;
+  generator.taper = c.curvature > 0 ? 0.3 : 0.0;
   imported.truth = GenerateAirwayTree(generator, seed);
   AirwayMesherOptions mesher;
   mesher.voxel_mm = 0.7;
@@ -104,13 +114,14 @@ Imported Import(uint64_t seed) {
   return imported;
 }
 
-const Imported& ImportedAirway(uint64_t seed) {
-  static std::map<uint64_t, Imported> cache;
-  if (!cache.count(seed)) cache[seed] = Import(seed);
-  return cache[seed];
+const Imported& ImportedAirway(const Case& c) {
+  static std::map<std::pair<uint64_t, double>, Imported> cache;
+  const std::pair<uint64_t, double> key(c.seed, c.curvature);
+  if (!cache.count(key)) cache[key] = Import(c);
+  return cache[key];
 }
 
-class ImportedAirwayTest : public ::testing::TestWithParam<uint64_t> {};
+class ImportedAirwayTest : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ImportedAirwayTest, TheCentrelineIsTheGeneratorsAxes) {
   const Imported& imported = ImportedAirway(GetParam());
@@ -128,7 +139,7 @@ TEST_P(ImportedAirwayTest, TheCentrelineIsTheGeneratorsAxes) {
     const Branch& t = imported.truth.branches[imported.truth.BranchAt(
         model_from_scanner * b.polyline[3 * b.polyline.size() / 4].position_mm)];
     EXPECT_EQ(b.lobe, t.lobe) << "branch " << b.id;
-    EXPECT_NEAR(b.radius_mm, t.radius_mm, imported.ct.voxel_mm) << "branch " << b.id;
+    EXPECT_NEAR(b.radius_mm, t.radius_mm, imported.ct.voxel_mm) << "branch " << b.id;  // medians, both
   }
 }
 
@@ -148,7 +159,10 @@ TEST_P(ImportedAirwayTest, PathsStayInsideTheLumen) {
         << "at t = " << pose.timestamp_s;
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, ImportedAirwayTest, ::testing::Values(3, 11));
+INSTANTIATE_TEST_SUITE_P(Airways, ImportedAirwayTest, ::testing::Values(Case{3, 0}, Case{11, 0}, Case{5, 0.1}),
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return Cat("seed", info.param.seed, info.param.curvature > 0 ? "_curved" : "_straight");
+                         });
 
 }  // namespace
 }  // namespace ddvnb

@@ -1,0 +1,28 @@
+# Patient-style dataset of curved, tapered bronchi (airway.curvature, airway.taper): the patient style otherwise,
+# for evaluating on airways unlike the straight ones the lite nets were trained on (README: whole procedures).
+dataset:
+  cases: 9
+  sequences_per_case: 1
+  seed: 2024
+  style: patient
+  rgb: true
+  depth: true
+  camera: ../camera.yaml
+  image_size: 256
+  intrinsics_jitter: 0.1       # the pose net sees varied intrinsics, as the paper trains it
+  backend: raycast
+airway:
+  trachea_length_mm: [100, 120]
+  trachea_diameter_mm: [15, 20]
+  max_generation: 7
+  min_diameter_mm: 1.5
+  curvature: 0.08              # each bronchus bows by up to 8 % of its length (its ends ~14 deg off its chord)
+  taper: 0.3                   # and narrows from 1.15 to 0.85 of its radius
+mesher:
+  voxel_mm: 0.5
+  blend_mm: 1.0
+path:
+  frames: 0                    # the whole procedure; N: its first N frames
+  fps: 30
+  speed_mm_s: [3, 15]
+  wall_margin_mm: 2.0
