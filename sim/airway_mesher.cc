@@ -62,7 +62,9 @@ VoxelGrid<float> SampleDistanceField(const AirwayTree& tree, const AirwayMesherO
       widest = std::max(widest, point.radius_mm);
       extent.extend(point.position_mm);
     }
-    const auto [lo, hi] = voxel_box(extent.min(), extent.max(), widest + band);
+    // Named, not bound: a lambda below reads them (C++17 lambdas cannot capture structured bindings).
+    const std::pair<Eigen::Vector3i, Eigen::Vector3i> range = voxel_box(extent.min(), extent.max(), widest + band);
+    const Eigen::Vector3i lo = range.first, hi = range.second;
     const Eigen::Vector3i size = (hi - lo).array() + 1;
     std::vector<float> branch(size_t(size.prod()), std::numeric_limits<float>::infinity());
     const auto local = [&](int x, int y, int z) -> float& {

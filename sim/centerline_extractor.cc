@@ -89,7 +89,8 @@ class Lumen {
     (*cost)[source] = 0;
     queue.push({0, source});
     while (!queue.empty()) {
-      const auto [c, node] = queue.top();
+      const double c = queue.top().first;
+      const int node = queue.top().second;
       queue.pop();
       if (c > (*cost)[node]) continue;
       ForNeighbours(node, [&](int other, double step) {
@@ -514,6 +515,9 @@ AirwayTree ExtractCenterline(const TriangleMesh& surface, const CenterlineExtrac
   const int root = FindTracheaEnd(lumen, start, options);
   const Skeleton skeleton = GrowSkeleton(lumen, root, /*root_is_an_end=*/true, options);
   std::vector<NodeBranch> nodes = SplitAtJunctions(lumen, skeleton, root);
+  if (nodes[0].nodes.size() < 2)
+    throw Error(Cat(source, ": no airway-like tube in the surface: its lumen (", lumen.Nodes(), " voxels of ",
+                    options.voxel_mm, " mm) has no axis"));
   const int merged = MergeShortInternalBranches(lumen, &nodes, options.min_internal_branch_radii);
 
   // Every leaf's tail loses its cap (the root lies past the trachea's); then ids in breadth-first order, parents
