@@ -13,6 +13,7 @@
 #include "core/trajectory_io.h"
 #include "sim/airway_generator.h"
 #include "sim/airway_import.h"
+#include "sim/airway_navigation.h"
 #include "sim/branch_table.h"
 #include "sim/camera_path.h"
 #include "sim/ct_like_surface.h"
@@ -133,6 +134,11 @@ int main(int argc, char** argv) {
       path->add_option("--frames", path_options.frames, "Only the first N poses (default: the whole procedure)");
   auto* fps_flag = path->add_option("--fps", path_options.fps, "Frame rate");
   auto* target_flag = path->add_option("--target", path_options.target_branch, "Target branch id (default: random)");
+  std::vector<double> target_point;
+  path->add_option("--target-point", target_point, "Target: the branch nearest to X,Y,Z (mm)")
+      ->delimiter(',')
+      ->expected(3)
+      ->excludes(target_flag);
   path->callback([&] {
     ddvnb::PathOptions options = path_options;
     if (!path_config.path.empty()) {
@@ -145,6 +151,8 @@ int main(int argc, char** argv) {
     ddvnb::CheckOutputFile("--out", path_out,
                            {{"--airway's centerline.yaml", centerline_file}, {"--config", path_config.path}});
     const ddvnb::AirwayTree tree = ddvnb::LoadCenterline(centerline_file);
+    if (!target_point.empty())
+      options.target_branch = ddvnb::Locate(tree, Eigen::Vector3d(target_point[0], target_point[1], target_point[2])).branch;
     ddvnb::PathSummary summary;
     const ddvnb::Trajectory poses = ddvnb::PlanPath(tree, options, uint64_t(path_seed), &summary);
     ddvnb::WriteTumTrajectory(path_out, poses, summary.BriefReport());

@@ -118,6 +118,10 @@ awk -F, 'NR > 1 && ($7 > -500 || $7 < -700) { bad = 1 } END { exit bad }' "$work
   fail "centerline.csv points are not in the scanner's frame"
 grep -q "lobes \[RMB LMB" "$work/import.log" || fail "import: main bronchi not labelled: $(cat "$work/import.log")"
 "$sim" path --airway "$work/imported" --out "$work/imported_poses.txt" --frames 5 2>/dev/null || fail "path on an import"
+# --target-point: the branch nearest to it is the first target (here the point at the end of branch 2's axis).
+point=$(awk -F, '$1 == 2 {p = $5 "," $6 "," $7} END {print p}' "$work/imported/centerline.csv")
+"$sim" path --airway "$work/imported" --out "$work/to_point.txt" --target-point "$point" 2>/dev/null &&
+  grep -q "targets 2," "$work/to_point.txt" || fail "path --target-point $point: $(grep targets "$work/to_point.txt")"
 # A dataset of the patient's own airway: one case copied from the imported folder, one imported from the STL.
 cat >"$work/patient.yaml" <<YAML
 dataset: {sequences_per_case: 1, seed: 1, camera: $work/camera.yaml, airways: [imported, ct.stl]}
