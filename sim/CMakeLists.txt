@@ -11,6 +11,7 @@ add_library(ddvnb_sim
   airway_tree.cc
   branch_table.cc
   camera_path.cc
+  centerline_accuracy.cc
   centerline_extractor.cc
   ct_like_surface.cc
   dataset_builder.cc

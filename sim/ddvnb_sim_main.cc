@@ -16,6 +16,7 @@
 #include "sim/airway_navigation.h"
 #include "sim/branch_table.h"
 #include "sim/camera_path.h"
+#include "sim/centerline_accuracy.h"
 #include "sim/ct_like_surface.h"
 #include "sim/dataset_builder.h"
 #include "sim/depth_renderer.h"
@@ -23,6 +24,16 @@
 #include "sim/sequence_writer.h"
 
 namespace fs = std::filesystem;
+
+namespace {
+// The scanner frame of `ct-surface --ras --offset X,Y,Z` (and of centerline-eval's same flags).
+Eigen::Isometry3d ScannerFromModel(bool ras, const std::vector<double>& offset) {
+  Eigen::Isometry3d scanner_from_model = Eigen::Isometry3d::Identity();
+  if (ras) scanner_from_model.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  if (!offset.empty()) scanner_from_model.translation() = Eigen::Vector3d(offset[0], offset[1], offset[2]);
+  return scanner_from_model;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   const int threads = ddvnb::ConfigureThreads();
@@ -112,13 +123,32 @@ int main(int argc, char** argv) {
                       centerline_file = (fs::path(ct_airway) / "centerline.yaml").string();
     ddvnb::CheckOutputFile("--out", ct_out, {{"--airway's airway.ply", mesh_file}});
     const ddvnb::AirwayTree tree = ddvnb::LoadCenterline(centerline_file);
-    if (ct_ras) ct_options.scanner_from_model.linear() = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    if (!ct_offset.empty()) ct_options.scanner_from_model.translation() = Eigen::Vector3d(ct_offset[0], ct_offset[1], ct_offset[2]);
+    ct_options.scanner_from_model = ScannerFromModel(ct_ras, ct_offset);
     const ddvnb::TriangleMesh surface =
         ddvnb::CtLikeSurface(ddvnb::LoadMesh(mesh_file), tree.branches[0].start_mm, tree.branches[0].Direction(),
                              ct_options, uint64_t(ct_seed));
     ddvnb::SaveStl(surface, ct_out);
     ddvnb::LogInfo(ddvnb::Cat("wrote ", ct_out, " (", surface.faces.size(), " faces)"));
+  });
+
+  auto* centerline_eval = app.add_subcommand(
+      "centerline-eval", "An extracted centreline against a true one (of the airway a ct-surface came from)");
+  std::string truth_file, est_file;
+  bool eval_ras = false;
+  std::vector<double> eval_offset;
+  centerline_eval->add_option("--truth", truth_file, "True centerline.yaml (the model's frame)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  centerline_eval->add_option("--est", est_file, "Extracted centerline.yaml")->required()->check(CLI::ExistingFile);
+  centerline_eval->add_flag("--ras", eval_ras, "The extraction's frame is the model's turned into RAS (as ct-surface --ras)");
+  centerline_eval->add_option("--offset", eval_offset, "and moved by X,Y,Z (mm), as ct-surface --offset")
+      ->delimiter(',')
+      ->expected(3);
+  centerline_eval->callback([&] {
+    std::cout << ddvnb::CompareCenterlines(ddvnb::LoadCenterline(truth_file), ddvnb::LoadCenterline(est_file),
+                                           ScannerFromModel(eval_ras, eval_offset))
+                     .BriefReport()
+              << "\n";
   });
 
   auto* path = app.add_subcommand("path", "Plan a bronchoscope trajectory along the centreline (TUM)");

@@ -9,7 +9,7 @@ function(ddvnb_app_help_test app)
   set_tests_properties(${app}.no_subcommand PROPERTIES WILL_FAIL TRUE)
 endfunction()
 
-ddvnb_app_help_test(ddvnb-sim airway ct-surface path render dataset)
+ddvnb_app_help_test(ddvnb-sim airway ct-surface centerline-eval path render dataset)
 if(DDVNB_WITH_TORCH)
   ddvnb_app_help_test(ddvnb-train pose depth)
   ddvnb_app_help_test(ddvnb-infer depth track eval depth-eval)

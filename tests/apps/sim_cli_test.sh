@@ -117,6 +117,13 @@ for f in airway.ply centerline.yaml centerline.csv centerline.png; do [ -s "$wor
 awk -F, 'NR > 1 && ($7 > -500 || $7 < -700) { bad = 1 } END { exit bad }' "$work/imported/centerline.csv" ||
   fail "centerline.csv points are not in the scanner's frame"
 grep -q "lobes \[RMB LMB" "$work/import.log" || fail "import: main bronchi not labelled: $(cat "$work/import.log")"
+# Against the generator's own centreline, in the same scanner frame: the same branches, lobes as the generator's.
+"$sim" centerline-eval --truth "$work/airway/centerline.yaml" --est "$work/imported/centerline.yaml" --ras \
+  --offset 0,0,-500 >"$work/accuracy.txt" 2>/dev/null || fail "centerline-eval"
+grep -q "(the same); 0 lobe mismatches" "$work/accuracy.txt" || fail "centerline-eval: $(cat "$work/accuracy.txt")"
+"$sim" centerline-eval --truth "$work/airway/centerline.yaml" --est "$work/imported/centerline.yaml" \
+  >"$work/accuracy.txt" 2>/dev/null && grep -q "^centerline accuracy: 0 % of" "$work/accuracy.txt" ||
+  fail "centerline-eval in the wrong frame: $(cat "$work/accuracy.txt")"
 "$sim" path --airway "$work/imported" --out "$work/imported_poses.txt" --frames 5 2>/dev/null || fail "path on an import"
 # --target-point: the branch nearest to it is the first target (here the point at the end of branch 2's axis).
 point=$(awk -F, '$1 == 2 {p = $5 "," $6 "," $7} END {print p}' "$work/imported/centerline.csv")

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 
+#include "sim/centerline_accuracy.h"
 #include "tests/sim/test_airways.h"
 #include "tests/test_util.h"
 
@@ -62,6 +64,35 @@ TEST(AirwayTree, ACurvedBranchsPolylineRoundTripsAndEveryPointIsARowOfTheCsv) {
   while (std::getline(csv, line)) (line.rfind("0,-1,", 0) == 0 ? trachea_rows : bronchus_rows)++;
   EXPECT_EQ(trachea_rows, 101) << "the straight trachea sampled every 1 mm over 100 mm";
   EXPECT_EQ(bronchus_rows, 9);
+}
+
+TEST(CenterlineAccuracy, ABronchusMovedOffItsAxisIsCountedOff) {
+  const AirwayTree truth = testing::TwoTubes();
+  AirwayTree extracted = truth;
+  for (Branch& b : extracted.branches)
+    for (int k = 0; k <= int(b.Length()); ++k) b.polyline.push_back({b.start_mm + k * b.Direction(), b.radius_mm});
+  const CenterlineAccuracy same = CompareCenterlines(truth, extracted);
+  EXPECT_DOUBLE_EQ(same.points_near_axis, 1.0);
+  EXPECT_EQ(same.points, 101 + 41);
+  EXPECT_DOUBLE_EQ(same.worst_coverage, 1.0);
+  // The trachea's one child is one tube with it to the truth; the extraction says generation 3.
+  EXPECT_EQ(same.true_count, (std::map<int, int>{{0, 1}}));
+  EXPECT_EQ(same.extracted_count, (std::map<int, int>{{0, 1}, {3, 1}}));
+  EXPECT_EQ(same.lobe_mismatches, 0);
+  // The bronchus (radius 5: a point is near within 1.5 mm) 3 mm off in y: none of its points is near a true axis
+  // (the trachea's end, radius 8, takes 2.4 mm). In a frame 100 mm away, as the truth is moved there.
+  Eigen::Isometry3d scanner_from_model = Eigen::Isometry3d::Identity();
+  scanner_from_model.translation() = Eigen::Vector3d(0, 0, 100);
+  for (Branch& b : extracted.branches) {
+    for (CenterlinePoint& p : b.polyline) p.position_mm = scanner_from_model * p.position_mm;
+    b.start_mm = scanner_from_model * b.start_mm;
+    b.end_mm = scanner_from_model * b.end_mm;
+  }
+  for (CenterlinePoint& p : extracted.branches[1].polyline) p.position_mm.y() += 3;
+  extracted.branches[1].lobe = "RMB";
+  const CenterlineAccuracy moved = CompareCenterlines(truth, extracted, scanner_from_model);
+  EXPECT_DOUBLE_EQ(moved.points_near_axis, 101.0 / 142) << moved.BriefReport();
+  EXPECT_EQ(moved.lobe_mismatches, 1);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "sim/airway_generator.h"
 #include "sim/airway_mesher.h"
 #include "sim/camera_path.h"
+#include "sim/centerline_accuracy.h"
 #include "sim/ct_like_surface.h"
 #include "sim/mesh_io.h"
 #include "sim/mesh_repair.h"
@@ -23,57 +24,6 @@ Eigen::Isometry3d ScannerFromModel() {
                                     .toRotationMatrix();
   scanner_from_model.translation() = Eigen::Vector3d(-23.5, 184.0, -612.0);
   return scanner_from_model;
-}
-
-struct Accuracy {
-  double points_near_axis = 0;     // fraction of extracted points within max(1 mm, 0.3 r) of a true axis
-  double worst_coverage = 1;       // of the branches above the last generation, the least covered fraction
-  // Branches per generation. A generated branch with one child (the other did not fit) is one tube with it:
-  // no surface shows where one ends, so the truth counts them as one branch, of the first one's generation.
-  std::map<int, int> true_count, extracted_count;
-};
-
-// The extraction against the generator's own axes, moved into the scanner's frame.
-Accuracy Compare(const AirwayTree& truth_model, const AirwayTree& extracted, const Eigen::Isometry3d& scanner_from_model) {
-  AirwayTree truth = truth_model;
-  for (Branch& b : truth.branches) {
-    b.start_mm = scanner_from_model * b.start_mm;
-    b.end_mm = scanner_from_model * b.end_mm;
-    for (CenterlinePoint& p : b.polyline) p.position_mm = scanner_from_model * p.position_mm;
-  }
-  Accuracy accuracy;
-  int near = 0, points = 0;
-  for (const Branch& b : extracted.branches)
-    for (const CenterlinePoint& p : b.polyline) {
-      ++points;
-      double best = 1e9;
-      for (const Branch& t : truth.branches)
-        best = std::min(best, t.Project(p.position_mm).distance_mm / std::max(1.0, 0.3 * t.radius_mm));
-      near += best <= 1;
-    }
-  accuracy.points_near_axis = double(near) / std::max(points, 1);
-  const int last = truth.MaxGeneration();
-  std::vector<int> visible_generation(truth.branches.size(), 0);
-  for (const Branch& t : truth.branches) {
-    if (t.parent >= 0)
-      visible_generation[t.id] = visible_generation[t.parent] + (truth.branches[t.parent].children.size() > 1);
-    if (t.children.size() != 1) ++accuracy.true_count[visible_generation[t.id]];
-    if (t.generation == last) continue;
-    // The true axis from where it leaves its parent's lumen to where its children leave it (or to its end).
-    int covered = 0, samples = 0;
-    for (double s = 0; s <= t.AxisLength(); s += 0.5) {
-      const Eigen::Vector3d q = t.AxisPoint(s);
-      if (t.parent >= 0 && s < truth.branches[t.parent].radius_mm) continue;
-      ++samples;
-      double best = 1e9;
-      for (const Branch& b : extracted.branches)
-        for (const CenterlinePoint& p : b.polyline) best = std::min(best, (p.position_mm - q).norm());
-      covered += best <= std::max(1.0, 0.3 * t.radius_mm) + 0.5;
-    }
-    if (samples > 0) accuracy.worst_coverage = std::min(accuracy.worst_coverage, double(covered) / samples);
-  }
-  for (const Branch& b : extracted.branches) ++accuracy.extracted_count[b.generation];
-  return accuracy;
 }
 
 // A generated airway (to generation 4), its surface as a CT segmentation gives it in a scanner's frame, written
@@ -128,19 +78,16 @@ TEST_P(ImportedAirwayTest, TheCentrelineIsTheGeneratorsAxes) {
   SCOPED_TRACE(imported.summary.BriefReport());
   EXPECT_GE(imported.repair.holes_capped, 1) << "the trachea's cut: " << imported.repair.BriefReport();
   EXPECT_TRUE(imported.repair.topology.Watertight()) << imported.repair.BriefReport();
-  const Accuracy accuracy = Compare(imported.truth, imported.extracted, imported.ct.scanner_from_model);
+  const CenterlineAccuracy accuracy =
+      CompareCenterlines(imported.truth, imported.extracted, imported.ct.scanner_from_model);
+  SCOPED_TRACE(accuracy.BriefReport());
   EXPECT_GE(accuracy.points_near_axis, 0.95);
   EXPECT_GE(accuracy.worst_coverage, 0.8);
   EXPECT_EQ(accuracy.extracted_count, accuracy.true_count);
   // Each branch's lobe is the one of the true branch its distal part lies in (its proximal part may lie in its
-  // parent's lumen still), and its radius is the true one within a CT voxel.
-  const Eigen::Isometry3d model_from_scanner = imported.ct.scanner_from_model.inverse();
-  for (const Branch& b : imported.extracted.branches) {
-    const Branch& t = imported.truth.branches[imported.truth.BranchAt(
-        model_from_scanner * b.polyline[3 * b.polyline.size() / 4].position_mm)];
-    EXPECT_EQ(b.lobe, t.lobe) << "branch " << b.id;
-    EXPECT_NEAR(b.radius_mm, t.radius_mm, imported.ct.voxel_mm) << "branch " << b.id;  // medians, both
-  }
+  // parent's lumen still), and its radius (a median, as the truth's) is the true one within a CT voxel.
+  EXPECT_EQ(accuracy.lobe_mismatches, 0);
+  EXPECT_LE(accuracy.max_radius_error_mm, imported.ct.voxel_mm);
 }
 
 TEST_P(ImportedAirwayTest, PathsStayInsideTheLumen) {
