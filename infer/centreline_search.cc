@@ -27,8 +27,7 @@ std::vector<AxisStretch> StretchesNear(const AirwayTree& tree, const Eigen::Vect
   for (const Branch& b : tree.branches) {
     // The axis' points within the ball: on each straight piece an interval around the point's projection; their
     // span along the branch.
-    std::vector<CenterlinePoint> axis = b.polyline;
-    if (axis.size() < 2) axis = {{b.start_mm, b.radius_mm}, {b.end_mm, b.radius_mm}};
+    const std::vector<CenterlinePoint> axis = b.AxisPoints();
     double from = std::numeric_limits<double>::infinity(), to = -from, arc = 0;
     for (size_t i = 1; i < axis.size(); ++i) {
       const Eigen::Vector3d start = axis[i - 1].position_mm, direction = axis[i].position_mm - start;

@@ -290,11 +290,9 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     const std::vector<int> route = target ? airway->RouteTo(target->branch) : std::vector<int>();
     for (const Branch& b : airway->branches) {
       const bool on_route = std::find(route.begin(), route.end(), b.id) != route.end();
-      std::vector<Eigen::Vector3d> axis = {b.start_mm};
-      for (const CenterlinePoint& p : b.polyline) axis.push_back(p.position_mm);
-      axis.push_back(b.end_mm);
+      const std::vector<CenterlinePoint> axis = b.AxisPoints();
       for (size_t k = 1; k < axis.size(); ++k) {
-        centreline.emplace_back(axis[k - 1], axis[k]);
+        centreline.emplace_back(axis[k - 1].position_mm, axis[k].position_mm);
         colors.push_back(on_route ? cv::Scalar(220, 120, 30) : cv::Scalar(200, 200, 200));
       }
     }

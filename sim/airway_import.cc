@@ -25,21 +25,21 @@ cv::Mat3b PlotCenterline(const AirwayTree& tree, const TriangleMesh& surface) {
     cv::Mat3b color;
     cv::applyColorMap(level, color, cv::COLORMAP_TURBO);
     const cv::Vec3b c = color(0, 0);
-    std::vector<Eigen::Vector3d> points;
-    for (const CenterlinePoint& p : b.polyline) points.push_back(p.position_mm);
-    if (points.empty()) points = {b.start_mm, b.end_mm};
+    const std::vector<CenterlinePoint> points = b.AxisPoints();
     for (size_t i = 1; i < points.size(); ++i) {
-      segments.emplace_back(points[i - 1], points[i]);
+      segments.emplace_back(points[i - 1].position_mm, points[i].position_mm);
       colors.emplace_back(c[0], c[1], c[2]);
     }
   }
   return PlotTrajectories({}, {}, segments, surface.vertices, 400, colors);
 }
 
-AirwayImportSummary ImportAirway(const std::string& mesh_path, const AirwayImportOptions& options,
-                                 const std::string& out_dir) {
-  TriangleMesh mesh = LoadMesh(mesh_path);
-  AirwayImportSummary summary;
+ImportedAirway ImportAirway(const std::string& mesh_path, const AirwayImportOptions& options,
+                            const std::string& out_dir) {
+  ImportedAirway imported;
+  imported.surface = LoadMesh(mesh_path);
+  TriangleMesh& mesh = imported.surface;
+  AirwayImportSummary& summary = imported.summary;
   summary.input_vertices = static_cast<int>(mesh.vertices.size());
   summary.input_faces = static_cast<int>(mesh.faces.size());
   const double extent = mesh.Bounds().sizes().maxCoeff();
@@ -47,14 +47,14 @@ AirwayImportSummary ImportAirway(const std::string& mesh_path, const AirwayImpor
     throw Error(Cat(mesh_path, ": the surface is ", extent,
                     " units across, and an airway is 30-1000 mm: is it in millimetres (not metres, not voxels)?"));
   summary.repair = RepairMesh(&mesh, options.repair, mesh_path);
-  const AirwayTree tree = ExtractCenterline(mesh, options.centerline, mesh_path, &summary.centerline);
+  imported.tree = ExtractCenterline(mesh, options.centerline, mesh_path, &summary.centerline);
   std::filesystem::create_directories(out_dir);
   const std::filesystem::path dir(out_dir);
   SavePly(mesh, (dir / "airway.ply").string());
-  SaveCenterline(tree, (dir / "centerline.yaml").string());
-  SaveCenterlineCsv(tree, (dir / "centerline.csv").string());
-  WriteImage((dir / "centerline.png").string(), PlotCenterline(tree, mesh));
-  return summary;
+  SaveCenterline(imported.tree, (dir / "centerline.yaml").string());
+  SaveCenterlineCsv(imported.tree, (dir / "centerline.csv").string());
+  WriteImage((dir / "centerline.png").string(), PlotCenterline(imported.tree, mesh));
+  return imported;
 }
 
 }  // namespace ddvnb

@@ -23,10 +23,17 @@ struct AirwayImportSummary {
   std::string BriefReport() const;  // three lines: input, repair, centreline
 };
 
+// What an import wrote: the repaired surface and its centreline.
+struct ImportedAirway {
+  TriangleMesh surface;
+  AirwayTree tree;
+  AirwayImportSummary summary;
+};
+
 // Throws Error naming `mesh_path` for an unreadable or empty mesh, one whose size says it is not in millimetres
 // (an airway is 30-1000 mm across), one non-manifold beyond repair, or one with no airway-like tube in it.
-AirwayImportSummary ImportAirway(const std::string& mesh_path, const AirwayImportOptions& options,
-                                 const std::string& out_dir);
+ImportedAirway ImportAirway(const std::string& mesh_path, const AirwayImportOptions& options,
+                            const std::string& out_dir);
 
 // The surface's vertices and the centreline from three sides, each branch coloured by its generation.
 cv::Mat3b PlotCenterline(const AirwayTree& tree, const TriangleMesh& surface);

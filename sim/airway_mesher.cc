@@ -42,8 +42,7 @@ VoxelGrid<float> SampleDistanceField(const AirwayTree& tree, const AirwayMesherO
     const double wall_mm = (1 - options.trachea_flattening) * b.radius_mm;
     // A curved branch is the plain union of its polyline's tapered pieces (a smooth one would bulge at every
     // joint), gathered in a box of its own before it joins the tree smoothly.
-    std::vector<CenterlinePoint> axis_points = b.polyline;
-    if (axis_points.size() < 2) axis_points = {{b.start_mm, b.radius_mm}, {b.end_mm, b.radius_mm}};
+    const std::vector<CenterlinePoint> axis_points = b.AxisPoints();
     const auto voxel_box = [&](const Eigen::Vector3d& from, const Eigen::Vector3d& to, double reach) {
       Eigen::AlignedBox3d box(from.cwiseMin(to), from.cwiseMax(to));
       box.min().array() -= reach;

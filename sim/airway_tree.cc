@@ -30,6 +30,11 @@ double Branch::AxisLength() const {
   return length;
 }
 
+std::vector<CenterlinePoint> Branch::AxisPoints() const {
+  if (polyline.size() >= 2) return polyline;
+  return {{start_mm, radius_mm}, {end_mm, radius_mm}};
+}
+
 Branch::AxisProjection Branch::Project(const Eigen::Vector3d& point_mm) const {
   const auto on_segment = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double ra, double rb, double arc0) {
     const Eigen::Vector3d ab = b - a;

@@ -33,6 +33,8 @@ struct Branch {
   Eigen::Vector3d Direction() const { return (end_mm - start_mm).normalized(); }
   // Along the axis: the polyline where there is one, else the straight segment.
   double AxisLength() const;
+  // The axis as points: the polyline, or a straight branch's two ends (each with the branch's radius).
+  std::vector<CenterlinePoint> AxisPoints() const;
   // The axis' point nearest to `point_mm`: its arc length from the start, its distance and the lumen's radius
   // there (interpolated along a polyline).
   struct AxisProjection {

@@ -30,28 +30,24 @@ CenterlineAccuracy CompareCenterlines(const AirwayTree& truth_model, const Airwa
     b.end_mm = scanner_from_model * b.end_mm;
     for (CenterlinePoint& p : b.polyline) p.position_mm = scanner_from_model * p.position_mm;
   }
-  // An extracted straight branch is its two ends.
-  const auto points_of = [](const Branch& b) {
-    std::vector<CenterlinePoint> points = b.polyline;
-    if (points.empty()) points = {{b.start_mm, b.radius_mm}, {b.end_mm, b.radius_mm}};
-    return points;
-  };
   CenterlineAccuracy accuracy;
+  std::vector<Eigen::Vector3d> extracted_points;
   int near = 0;
   for (const Branch& b : extracted.branches) {
-    for (const CenterlinePoint& p : points_of(b)) {
-      ++accuracy.points;
+    const std::vector<CenterlinePoint> points = b.AxisPoints();
+    for (const CenterlinePoint& p : points) {
+      extracted_points.push_back(p.position_mm);
       double best = std::numeric_limits<double>::infinity();
       for (const Branch& t : truth.branches)
         best = std::min(best, t.Project(p.position_mm).distance_mm / std::max(1.0, 0.3 * t.radius_mm));
       near += best <= 1;
     }
     ++accuracy.extracted_count[b.generation];
-    const std::vector<CenterlinePoint> points = points_of(b);
     const Branch& t = truth.branches[truth.BranchAt(points[3 * points.size() / 4].position_mm)];
     accuracy.lobe_mismatches += b.lobe != t.lobe;
     accuracy.max_radius_error_mm = std::max(accuracy.max_radius_error_mm, std::abs(b.radius_mm - t.radius_mm));
   }
+  accuracy.points = static_cast<int>(extracted_points.size());
   accuracy.points_near_axis = double(near) / std::max(accuracy.points, 1);
   const int last = truth.MaxGeneration();
   std::vector<int> visible_generation(truth.branches.size(), 0);
@@ -66,8 +62,7 @@ CenterlineAccuracy CompareCenterlines(const AirwayTree& truth_model, const Airwa
       const Eigen::Vector3d q = t.AxisPoint(s);
       ++samples;
       double best = std::numeric_limits<double>::infinity();
-      for (const Branch& b : extracted.branches)
-        for (const CenterlinePoint& p : points_of(b)) best = std::min(best, (p.position_mm - q).norm());
+      for (const Eigen::Vector3d& p : extracted_points) best = std::min(best, (p - q).norm());
       covered += best <= std::max(1.0, 0.3 * t.radius_mm) + 0.5;
     }
     if (samples > 0 && double(covered) / samples < accuracy.worst_coverage) {

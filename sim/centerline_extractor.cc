@@ -284,12 +284,17 @@ double PathLength(const Lumen& lumen, const std::vector<int>& nodes) {
   return length;
 }
 
+// The median of the middle half of `n` values along a branch (its ends lie in a junction's bulge or a cap).
+template <typename Value>
+double MiddleMedian(size_t n, Value value) {
+  std::vector<double> middle;
+  for (size_t i = n / 4; i <= 3 * n / 4 && i < n; ++i) middle.push_back(value(i));
+  std::nth_element(middle.begin(), middle.begin() + middle.size() / 2, middle.end());
+  return middle[middle.size() / 2];
+}
+
 double MedianRadius(const Lumen& lumen, const std::vector<int>& nodes) {
-  std::vector<double> radii;
-  for (size_t i = nodes.size() / 4; i <= (3 * nodes.size()) / 4 && i < nodes.size(); ++i)
-    radii.push_back(lumen.Clearance(nodes[i]));
-  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
-  return radii[radii.size() / 2];
+  return MiddleMedian(nodes.size(), [&](size_t i) { return lumen.Clearance(nodes[i]); });
 }
 
 std::vector<NodeBranch> SplitAtJunctions(const Lumen& lumen, const Skeleton& skeleton, int root) {
@@ -539,20 +544,14 @@ AirwayTree ExtractCenterline(const TriangleMesh& surface, const CenterlineExtrac
     b.polyline = Polyline(lumen, raw.nodes, options.point_spacing_mm);
     b.start_mm = b.polyline.front().position_mm;
     b.end_mm = b.polyline.back().position_mm;
-    std::vector<double> radii;
-    for (size_t i = b.polyline.size() / 4; i <= 3 * b.polyline.size() / 4 && i < b.polyline.size(); ++i)
-      radii.push_back(b.polyline[i].radius_mm);
-    std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
-    b.radius_mm = radii[radii.size() / 2];
+    b.radius_mm = MiddleMedian(b.polyline.size(), [&](size_t i) { return b.polyline[i].radius_mm; });
     b.generation = b.parent < 0 ? 0 : tree.branches[b.parent].generation + 1;
     if (b.parent >= 0) tree.branches[b.parent].children.push_back(b.id);
     tree.branches.push_back(b);
     for (int child : raw.children) queue.push_back(child);
   }
   const Branch& trachea = tree.branches[0];
-  double trachea_length = 0;
-  for (size_t i = 1; i < trachea.polyline.size(); ++i)
-    trachea_length += (trachea.polyline[i].position_mm - trachea.polyline[i - 1].position_mm).norm();
+  const double trachea_length = trachea.AxisLength();
   if (!(trachea.radius_mm >= 2 && trachea.radius_mm <= 25 && trachea_length >= 3 * trachea.radius_mm))
     throw Error(Cat(source, ": no airway-like tube in the surface: its widest tube is ", 2 * trachea.radius_mm,
                     " mm across and ", trachea_length, " mm long (a trachea is 4-50 mm across and 3 radii long)"));

@@ -127,8 +127,9 @@ std::pair<AirwayTree, TriangleMesh> CaseAirway(const DatasetOptions& options, in
     return {tree, mesh};
   }
   LogInfo(Cat(IndexedName("case", c), ": importing ", source.string()));
-  LogInfo(ImportAirway(source.string(), options.import, case_dir).BriefReport());
-  return {LoadCenterline((dir / "centerline.yaml").string()), LoadMesh((dir / "airway.ply").string())};
+  ImportedAirway imported = ImportAirway(source.string(), options.import, case_dir);
+  LogInfo(imported.summary.BriefReport());
+  return {std::move(imported.tree), std::move(imported.surface)};
 }
 
 // BuildDataset into `root`, a fresh folder.

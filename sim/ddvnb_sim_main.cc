@@ -81,8 +81,7 @@ int main(int argc, char** argv) {
       }
       if (!trachea_point.empty())
         options.centerline.trachea_point_mm = Eigen::Vector3d(trachea_point[0], trachea_point[1], trachea_point[2]);
-      const ddvnb::AirwayImportSummary summary = ddvnb::ImportAirway(imported_mesh, options, airway_out);
-      ddvnb::LogInfo(summary.BriefReport());
+      ddvnb::LogInfo(ddvnb::ImportAirway(imported_mesh, options, airway_out).summary.BriefReport());
       ddvnb::LogInfo(ddvnb::Cat("wrote ", airway_out, "/airway.ply, centerline.yaml, centerline.csv and centerline.png"));
       return;
     }

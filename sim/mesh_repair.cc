@@ -5,8 +5,8 @@
 #include <cmath>
 #include <map>
 #include <queue>
+#include <set>
 #include <unordered_map>
-#include <unordered_set>
 
 #include "core/config.h"
 #include "core/error.h"
@@ -39,7 +39,7 @@ int WeldWithin(TriangleMesh* mesh, double tolerance) {
 
 // Drops faces with a repeated vertex or no area, and every repeat of a face (whatever its orientation).
 void DropBadFaces(TriangleMesh* mesh, MeshRepairSummary* summary) {
-  std::unordered_set<std::string> seen;
+  std::set<std::array<int, 3>> seen;
   std::vector<Eigen::Vector3i> kept;
   for (const Eigen::Vector3i& f : mesh->faces) {
     const Eigen::Vector3f &a = mesh->vertices[f[0]], &b = mesh->vertices[f[1]], &c = mesh->vertices[f[2]];
@@ -49,7 +49,7 @@ void DropBadFaces(TriangleMesh* mesh, MeshRepairSummary* summary) {
     }
     std::array<int, 3> sorted = {f[0], f[1], f[2]};
     std::sort(sorted.begin(), sorted.end());
-    if (!seen.insert(std::string(reinterpret_cast<const char*>(sorted.data()), sizeof(sorted))).second) {
+    if (!seen.insert(sorted).second) {
       ++summary->duplicate_faces;
       continue;
     }
