@@ -49,6 +49,7 @@ include_directories(${CMAKE_CURRENT_SOURCE_DIR})
 
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(stream)
 if(DDVNB_WITH_TORCH)
   add_subdirectory(nets)
   add_subdirectory(losses)

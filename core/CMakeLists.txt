@@ -9,8 +9,10 @@ add_library(ddvnb_core
   config.cc
   image_io.cc
   input_guard.cc
+  interrupt.cc
   json_number.cc
   log.cc
+  markups_json.cc
   mosaic.cc
   parallel.cc
   progress.cc

@@ -1,5 +1,7 @@
 #include "core/app.h"
 
+#include "core/interrupt.h"
+
 #include <cstdlib>
 #include <iostream>
 #include <thread>
@@ -37,6 +39,9 @@ int RunApp(CLI::App& app, int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help: prints the selected subcommand's help
     std::cerr << app.get_name() << ": " << e.what() << " (see --help)\n";
     return 2;
+  } catch (const InterruptedError& e) {
+    std::cerr << app.get_name() << ": " << e.what() << "\n";
+    return 130;
   } catch (const std::exception& e) {
     std::cerr << app.get_name() << ": " << e.what() << "\n";
     return 2;

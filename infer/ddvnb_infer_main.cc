@@ -21,6 +21,7 @@
 #include "nets/device.h"
 #include "nets/net_config.h"
 #include "nets/trained_models.h"
+#include "core/interrupt.h"
 #include "infer/track_job.h"
 #include "sim/airway_tree.h"
 
@@ -136,6 +137,19 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(3)
       ->excludes(target_flag);
+  std::string igtl, igtl_device = "BronchoscopeToCT";
+  bool igtl_frames = false, igtl_status = false;
+  auto* igtl_flag = track->add_option("--igtl", igtl,
+                                      "Stream every pose as it is computed to an OpenIGTLink server at HOST:PORT "
+                                      "(3D Slicer's OpenIGTLinkIF listens on 18944)");
+  track->add_option("--igtl-device", igtl_device, "Device name of the TRANSFORM messages (world_from_cam, mm)")
+      ->needs(igtl_flag);
+  track->add_flag("--igtl-frames", igtl_frames, "Also send each frame as an IMAGE message (device Bronchoscope)")
+      ->needs(igtl_flag);
+  track->add_flag("--igtl-status", igtl_status,
+                  "Also send a STRING message (device Navigation): the branch, its lobe, the distance from the carina "
+                  "and, with --target, to the target and the next branch")
+      ->needs(igtl_flag);
   track->callback([&] {
     ddvnb::TrackRequest request;
     request.config_path = track_config.path;
@@ -156,9 +170,20 @@ int main(int argc, char** argv) {
     request.fps = fps;
     if (*target_flag) request.target_branch = target_branch;
     if (!target_point.empty()) request.target_point_mm = Eigen::Vector3d(target_point[0], target_point[1], target_point[2]);
+    request.igtl = igtl;
+    request.igtl_device = igtl_device;
+    request.igtl_frames = igtl_frames;
+    request.igtl_status = igtl_status;
+    ddvnb::CatchInterrupts();
     const ddvnb::TrackOutcome outcome = ddvnb::RunTrackJob(request);
-    std::cout << outcome.summary.BriefReport() << "\n" << outcome.EndToEndReport() << "\nwrote " << track_out << ", " << outcome.csv_path << ", "
-              << outcome.plot_path << ", " << outcome.mosaic_path << "\n";
+    std::cout << outcome.summary.BriefReport() << "\n" << outcome.EndToEndReport() << "\n" << outcome.latency_report
+              << "\n";
+    if (!outcome.igtl_report.empty()) std::cout << outcome.igtl_report << "\n";
+    std::cout << "wrote " << track_out << ", " << outcome.csv_path << ", " << outcome.plot_path << ", "
+              << outcome.mosaic_path << ", " << outcome.markups_path << "\n";
+    if (outcome.interrupted)
+      throw ddvnb::InterruptedError(ddvnb::Cat("interrupted: ", track_out, " and the files beside it hold the ",
+                                               outcome.summary.frames.size(), " frames tracked before it"));
   });
 
   auto* eval = app.add_subcommand("eval", "ATE, SR-5, SR-10 and rotation error of a trajectory");

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <memory>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -13,7 +16,9 @@
 #include "core/atomic_file.h"
 #include "core/config.h"
 #include "core/frame_preparation.h"
+#include "core/interrupt.h"
 #include "core/log.h"
+#include "core/markups_json.h"
 #include "core/mosaic.h"
 #include "core/progress.h"
 #include "core/trajectory_metrics.h"
@@ -28,6 +33,7 @@
 #include "sim/airway_navigation.h"
 #include "sim/mesh_io.h"
 #include "sim/raycast_renderer.h"
+#include "stream/igtl_sender.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
@@ -74,7 +80,43 @@ namespace {
 std::string OutputBeside(const std::string& out, const std::string& suffix) {
   return fs::path(out).replace_extension("").string() + suffix;
 }
-const std::vector<std::string> kOutputsBeside = {"_frames.csv", "_plot.png", "_config.yaml", "_mosaic.png"};
+const std::vector<std::string> kOutputsBeside = {"_frames.csv", "_plot.png", "_config.yaml", "_mosaic.png",
+                                                 "_markups.mrk.json"};
+
+std::string OneDecimal(double value) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.1f", value);
+  return text;
+}
+
+// The STRING a navigation display shows: where the scope is and, with a target, the way there.
+std::string NavigationStatus(const AirwayTree& airway, const Eigen::Vector3d& position_mm,
+                             const std::optional<AirwayLocation>& target) {
+  const AirwayLocation at = Locate(airway, position_mm);
+  const Branch& branch = airway.branches[at.branch];
+  std::string status = Cat("branch ", at.branch, branch.lobe.empty() ? "" : " " + branch.lobe, ", generation ",
+                           branch.generation, ", ");
+  const double from_carina_mm = FromCarinaMm(airway, at);
+  status += Cat(OneDecimal(std::abs(from_carina_mm)), from_carina_mm < 0 ? " mm above" : " mm beyond", " the carina");
+  if (target) {
+    const Guidance guidance = GuideTo(airway, at, *target);
+    status += Cat(", ", OneDecimal(guidance.to_target_mm), " mm to the target",
+                  guidance.next_branch >= 0 ? Cat(", next branch ", guidance.next_branch) : std::string(", there"));
+  }
+  return status;
+}
+
+// "latency: median M ms, p95 P ms (what)" of the frames that have both ends.
+std::string LatencyReport(const std::vector<double>& latencies_ms, const std::string& what) {
+  std::vector<double> known;
+  for (const double ms : latencies_ms)
+    if (std::isfinite(ms)) known.push_back(ms);
+  if (known.empty()) return Cat("latency: n/a (", what, ")");
+  std::sort(known.begin(), known.end());
+  const auto at = [&](double q) { return known[std::min(known.size() - 1, size_t(q * (known.size() - 1) + 0.5))]; };
+  return Cat("latency: median ", OneDecimal(at(0.5)), " ms, p95 ", OneDecimal(at(0.95)), " ms (", what, ", ",
+             known.size(), " frames)");
+}
 
 // None of them may overwrite what the track reads, named or found beside its inputs.
 void CheckOutputsSpareInputs(const TrackRequest& request) {
@@ -225,21 +267,76 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     initial = found.world_from_cam;
   }
 
+  // Frame i as the depth net saw it (the first tile of the mosaic, the IMAGE a navigation display shows).
+  const Camera& depth_camera = depth->DepthCamera();
+  const std::vector<std::string> frame_files =
+      fs::is_directory(request.frames) ? ListFrames(request.frames) : std::vector<std::string>();
+  const auto frame_image = [&](int i) {
+    if (const auto* net = dynamic_cast<const NetworkDepthSource*>(depth.get())) return net->Frame(i).clone();
+    if (!frame_files.empty()) return cv::Mat3b(CenterSquareResize(ReadColorImage(frame_files[i]), depth_camera.width, cv::INTER_AREA));
+    return cv::Mat3b(depth_camera.height, depth_camera.width, cv::Vec3b(0, 0, 0));
+  };
+
+  std::unique_ptr<IgtlSender> sender;
+  if (!request.igtl.empty()) {
+    IgtlSenderOptions igtl = ParseIgtlAddress(request.igtl);
+    if (request.igtl_device.empty() || request.igtl_device.size() > 20)
+      throw Error(Cat("--igtl-device must be 1-20 characters (OpenIGTLink's device name; got '", request.igtl_device,
+                      "')"));
+    if (request.igtl_status && !airway)
+      throw Error(Cat("--igtl-status needs the centreline ", centreline_file.string()));
+    igtl.transform_device = request.igtl_device;
+    sender = std::make_unique<IgtlSender>(igtl);
+  }
+  const auto stream = [&](int i, const FrameResult& result) {
+    if (!sender) return;
+    sender->SendTransform(i, stamps[i], result.world_from_cam);
+    if (request.igtl_frames) sender->SendImage(stamps[i], frame_image(i));
+    if (request.igtl_status)
+      sender->SendString(stamps[i], NavigationStatus(*airway, result.world_from_cam.translation(), target));
+  };
+
   ProgressBar bar("track", depth->Frames(), "frame");
   TrackOutcome outcome;
-  outcome.summary = Track(*depth, ego.get(), renderer, initial, options, mask, [&](int i) { bar.Update(i + 1); },
-                          airway ? &*airway : nullptr);
+  outcome.summary = Track(
+      *depth, ego.get(), renderer, initial, options, mask,
+      [&](int i, const FrameResult& result) {
+        stream(i, result);
+        bar.Update(i + 1);
+        return !Interrupted();
+      },
+      airway ? &*airway : nullptr);
   outcome.end_to_end_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - decoding_started).count();
   bar.Finish(outcome.summary.BriefReport());
+  const int n = static_cast<int>(outcome.summary.frames.size());
+  outcome.interrupted = n < depth->Frames();
+  if (outcome.interrupted)
+    LogWarning(Cat("interrupted after frame ", n - 1, " of ", depth->Frames(), ": writing the ", n, " frames tracked"));
   if (flow) LogInfo(flow->Stats().BriefReport());
+  // Latency: from a frame's arrival to its pose out, or on the socket with --igtl (NaN where it was not sent).
+  std::vector<double> latency_ms(n);
+  std::vector<std::chrono::steady_clock::time_point> sent;
+  if (sender) {
+    outcome.igtl_report = sender->Close().BriefReport();
+    sent = sender->TransformSentTimes(n);
+  }
+  for (int i = 0; i < n; ++i) {
+    const FrameResult& f = outcome.summary.frames[i];
+    const auto out = sender ? sent[i] : f.reported;
+    latency_ms[i] = out == std::chrono::steady_clock::time_point()
+                        ? std::numeric_limits<double>::quiet_NaN()
+                        : std::chrono::duration<double, std::milli>(out - f.arrived).count();
+  }
+  outcome.latency_report =
+      LatencyReport(latency_ms, sender ? "a frame's arrival to its pose on the socket" : "a frame's arrival to its pose");
 
   Trajectory estimate;
   std::ostringstream csv;
   csv << "timestamp,mode,ncc,guess_ncc,registered,lost,searched,outside_mm,depth_ms,ego_ms,registration_ms";
   if (airway) csv << ",branch,generation,lobe,from_carina_mm";
   if (target) csv << ",to_target_mm,next_branch";
-  csv << '\n';
+  csv << ",latency_ms\n";
   for (size_t i = 0; i < outcome.summary.frames.size(); ++i) {
     const FrameResult& f = outcome.summary.frames[i];
     estimate.push_back({stamps[i], f.world_from_cam});
@@ -255,6 +352,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
         csv << ',' << guidance.to_target_mm << ',' << guidance.next_branch;
       }
     }
+    csv << ',';
+    if (std::isfinite(latency_ms[i])) csv << latency_ms[i];  // empty: not sent
     csv << '\n';
   }
   WriteTumTrajectory(request.out, estimate,
@@ -277,6 +376,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     const bool inside = std::all_of(truth.begin(), truth.end(), [&](const StampedPose& p) {
       return mesh_box.contains(p.world_from_cam.translation());
     });
+    if (outcome.interrupted && truth.size() == static_cast<size_t>(depth->Frames())) truth.resize(estimate.size());
     if (truth.size() != estimate.size() || !inside) {
       LogWarning(Cat(poses.string(), ": not taken as ground truth (", truth.size(), " poses for ", estimate.size(),
                      " frames", inside ? "" : ", not all within the airway mesh's bounds", ")"));
@@ -298,23 +398,23 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     }
   }
   WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline, mesh.vertices, 400, colors));
+  // The same for Slicer, beside the model: the estimate in orange, the truth in green.
+  const auto positions = [](const Trajectory& poses) {
+    std::vector<Eigen::Vector3d> points;
+    for (const StampedPose& p : poses) points.push_back(p.world_from_cam.translation());
+    return points;
+  };
+  std::vector<MarkupsCurve> curves = {{"estimate", positions(estimate), {1.0, 0.5, 0.0},
+                                       Cat("ddvnb-infer track, mode ", options.mode, ", ", request.frames)}};
+  if (!truth.empty()) curves.push_back({"truth", positions(truth), {0.2, 0.8, 0.2}, poses.string()});
+  outcome.markups_path = OutputBeside(request.out, "_markups.mrk.json");
+  WriteMarkupsJson(outcome.markups_path, curves);
 
   // Mosaic of six evenly spaced frames: frame | estimated depth | depth rendered at the estimated pose.
   outcome.mosaic_path = OutputBeside(request.out, "_mosaic.png");
   std::vector<cv::Mat3b> tiles;
-  const Camera& depth_camera = depth->DepthCamera();
-  const std::vector<std::string> frame_files =
-      fs::is_directory(request.frames) ? ListFrames(request.frames) : std::vector<std::string>();
-  for (const int i : EvenlySpacedFrames(depth->Frames(), 6)) {
-    cv::Mat3b frame;
-    if (const auto* net = dynamic_cast<const NetworkDepthSource*>(depth.get())) {
-      frame = net->Frame(i);
-    } else if (!frame_files.empty()) {
-      frame = CenterSquareResize(ReadColorImage(frame_files[i]), depth_camera.width, cv::INTER_AREA);
-    } else {
-      frame = cv::Mat3b(depth_camera.height, depth_camera.width, cv::Vec3b(0, 0, 0));
-    }
-    tiles.push_back(frame);
+  for (const int i : EvenlySpacedFrames(n, 6)) {
+    tiles.push_back(frame_image(i));
     tiles.push_back(ColorizeDepth(depth->Depth(i), z_max_mm));
     tiles.push_back(ColorizeDepth(renderer.RenderDepth(depth_camera, estimate[i].world_from_cam), z_max_mm));
   }

@@ -2,7 +2,8 @@
 // `ddvnb-infer track` as a library call: loads the airway, camera, frames (or true depth), nets and config, finds
 // or reads the first pose, runs the dual-loop tracker and writes the TUM trajectory and, beside it, a per-frame
 // CSV (with the centreline: where the scope is, and the way to a target), a trajectory plot, a mosaic (frame |
-// estimated depth | depth rendered at the estimate) and the effective config.
+// estimated depth | depth rendered at the estimate), the trajectories as Slicer Markups curves and the effective config;
+// with --igtl each pose goes out to a navigation system as soon as it is computed.
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,10 @@ struct TrackRequest {
   // Navigation to a target (needs the centreline): a branch's end, or the centreline place nearest to a point.
   std::optional<int> target_branch;
   std::optional<Eigen::Vector3d> target_point_mm;
+  // Streaming to a navigation system over OpenIGTLink: "" = none, else HOST:PORT of its server.
+  std::string igtl;
+  std::string igtl_device = "BronchoscopeToCT";
+  bool igtl_frames = false, igtl_status = false;
 };
 
 struct TrackOutcome {
@@ -37,6 +42,11 @@ struct TrackOutcome {
   // tracker's own rate (summary) leaves out; the nets, the mesh and the outputs are not in it.
   double end_to_end_seconds = 0;
   std::string csv_path, plot_path, mosaic_path;
+  std::string markups_path;  // the estimated (and true) trajectory as Slicer Markups curves
+  // "latency: median M ms, p95 P ms (...)": from a frame's arrival to its pose out (sent, with --igtl).
+  std::string latency_report;
+  std::string igtl_report;   // the sender's summary; "" without --igtl
+  bool interrupted = false;  // stopped by Ctrl-C (core/interrupt.h): the outputs hold the frames tracked until then
   // "end to end: N frames in S s (R Hz)", the line beside the summary's "tracker: ..." (scripts read both).
   std::string EndToEndReport() const;
 };

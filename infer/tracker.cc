@@ -282,23 +282,28 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     mark_lost(i);
     suspect = true;
   };
+  int done = n;  // frames tracked: fewer where the callback asked to stop
   const auto report = [&](int i) {
     FrameResult& frame = summary.frames[i];
     frame.lost = lost;
     if (lost) ++summary.lost_frames;
     if (frame.registered && !lost) last_good = frame.world_from_cam;
-    if (callback) callback(i);
+    frame.reported = std::chrono::steady_clock::now();
+    if (callback && !callback(i, frame)) done = i + 1;
+    return done == n;
   };
 
   cv::Mat1f ref_depth = depth.Depth(0);
   summary.frames[0].depth_ms = depth.TakeMilliseconds();
   summary.frames[0].world_from_cam = initial_world_from_cam;
-  report(0);
+  summary.frames[0].arrived = start;
+  const bool go_on = report(0);
 
   if (options.mode == "r") {
     Eigen::Isometry3d previous = initial_world_from_cam;
-    for (int i = 1; i < n; ++i) {
+    for (int i = 1; i < n && go_on; ++i) {
       FrameResult& frame = summary.frames[i];
+      frame.arrived = std::chrono::steady_clock::now();
       const cv::Mat1f current = depth.Depth(i);
       frame.depth_ms = depth.TakeMilliseconds();
       const auto t0 = std::chrono::steady_clock::now();
@@ -311,7 +316,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       frame.searched = outcome.searched;
       frame.ncc = outcome.summary.ncc;
       frame.guess_ncc = outcome.summary.initial_ncc;
-      report(i);
+      if (!report(i)) break;
     }
   } else {
     int ref = 0;
@@ -344,10 +349,14 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     cv::Mat1f ego_ref_depth = ego_reference(ref_depth);
     auto registration_started = std::chrono::steady_clock::now();
     start_registration(for_registration(ref_depth), world_from_ref, 0);
-    for (int i = 1; i < n; ++i) {
-      if (realtime && options.realtime_fps > 0)  // a live feed: frame i is not there before its time
-        std::this_thread::sleep_until(start + std::chrono::duration<double>(i / options.realtime_fps));
+    for (int i = 1; i < n && go_on; ++i) {
       FrameResult& frame = summary.frames[i];
+      frame.arrived = std::chrono::steady_clock::now();
+      if (realtime && options.realtime_fps > 0) {  // a live feed: frame i is not there before its time
+        frame.arrived = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(i / options.realtime_fps));
+        std::this_thread::sleep_until(frame.arrived);
+      }
       const auto t0 = std::chrono::steady_clock::now();
       const Eigen::Isometry3d ref_from_cur = ego_motion->RefFromCur(ref, ego_ref_depth, i, depth);
       frame.depth_ms = depth.TakeMilliseconds();  // when the ego-motion asked for frame i's depth
@@ -374,11 +383,12 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
         registration_started = std::chrono::steady_clock::now();
         start_registration(for_registration(ref_depth), world_from_ref, i);
       }
-      report(i);
+      if (!report(i)) break;
     }
     if (pending.valid()) pending.wait();
   }
-  if (lost) summary.unrecovered_frames = n - lost_since;
+  summary.frames.resize(done);
+  if (lost) summary.unrecovered_frames = done - lost_since;
   summary.searches = searches_run;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

@@ -6,6 +6,7 @@
 // world_from_ref chained with ref_from_(ref+m), the next reference and initial guess. The output is causal.
 // Schedules: "offline" (deterministic: a registration started at ref is applied at ref+m) and "realtime"
 // (registration on a worker thread, applied at the first frame >= ref+m at which it has finished).
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -89,6 +90,9 @@ struct FrameResult {
   double guess_ncc = 0;     // the same registration's at its guess, where it started
   double outside_mm = 0;    // how far the pose was moved back inside the lumen
   double depth_ms = 0, ego_ms = 0, registration_ms = 0;
+  // When the frame was there (on a paced feed, realtime_fps > 0: its time in the feed, however late the tracker
+  // turned to it; else when the tracker did) and when its pose was out: the latency a live user sees.
+  std::chrono::steady_clock::time_point arrived, reported;
 };
 
 struct TrackSummary {
@@ -103,8 +107,9 @@ struct TrackSummary {
   std::string BriefReport() const;
 };
 
-// Progress: called after each frame with its index.
-using TrackCallback = std::function<void(int frame)>;
+// Called with each frame's index and result as soon as its pose is out, in frame order (progress, streaming);
+// returns whether to go on: false ends the track after this frame (Ctrl-C), its summary holding the frames done.
+using TrackCallback = std::function<bool(int frame, const FrameResult& result)>;
 
 // `mask` (optional) at the depth maps' resolution. Registration runs at options.registration.size. `airway`
 // (optional): the model's centreline, for the lumen constraint and the centreline search.

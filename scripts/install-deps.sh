@@ -15,6 +15,9 @@ packages=(
   libembree-dev                     # fast depth ray casting
   libnlopt-cxx-dev                  # derivative-free optimisers (registration)
   zlib1g-dev                        # PNG chunk and checkpoint CRCs
+  libopenigtlink-dev                # poses to 3D Slicer (ddvnb-infer track --igtl)
+  openigtlink-examples              # the OpenIGTLink authors' receiver, which the streaming test builds
+  python3-jsonschema                # the test that validates .mrk.json files against Slicer's schema
   clang libclang-rt-14-dev          # libFuzzer targets of the loaders (tests/fuzz)
   jq                                # reading the metrics JSON in scripts
   libgtest-dev libgmock-dev         # tests

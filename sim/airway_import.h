@@ -38,4 +38,11 @@ ImportedAirway ImportAirway(const std::string& mesh_path, const AirwayImportOpti
 // The surface's vertices and the centreline from three sides, each branch coloured by its generation.
 cv::Mat3b PlotCenterline(const AirwayTree& tree, const TriangleMesh& surface);
 
+// The centreline for 3D Slicer: one Markups curve per branch ("branch 3 RUL"), coloured by generation as in
+// PlotCenterline, in the model's frame (core/markups_json.h), written atomically.
+void SaveCenterlineMarkups(const AirwayTree& tree, const std::string& path);
+
+// An airway folder, as every command reads it: DIR/airway.ply, DIR/centerline.yaml and DIR/centerline.mrk.json.
+void SaveAirwayFolder(const AirwayTree& tree, const TriangleMesh& surface, const std::string& dir);
+
 }  // namespace ddvnb

@@ -95,8 +95,7 @@ TriangleMesh WriteAirway(const AirwayTree& tree, const AirwayMesherOptions& opti
   AirwayMesherSummary summary;
   TriangleMesh mesh = MeshAirway(tree, options, &summary);
   LogInfo(summary.BriefReport());
-  SavePly(mesh, (fs::path(dir) / "airway.ply").string());
-  SaveCenterline(tree, (fs::path(dir) / "centerline.yaml").string());
+  SaveAirwayFolder(tree, mesh, dir);
   return mesh;
 }
 
@@ -122,8 +121,7 @@ std::pair<AirwayTree, TriangleMesh> CaseAirway(const DatasetOptions& options, in
     LogInfo(Cat(IndexedName("case", c), ": the airway of ", source.string()));
     const AirwayTree tree = LoadCenterline((source / "centerline.yaml").string());
     const TriangleMesh mesh = LoadMesh((source / "airway.ply").string());
-    SavePly(mesh, (dir / "airway.ply").string());
-    SaveCenterline(tree, (dir / "centerline.yaml").string());
+    SaveAirwayFolder(tree, mesh, dir.string());
     return {tree, mesh};
   }
   LogInfo(Cat(IndexedName("case", c), ": importing ", source.string()));

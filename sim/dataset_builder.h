@@ -44,7 +44,7 @@ struct DatasetOptions {
 // path, and centerline (for imported surfaces). With dataset.airways, dataset.cases may be left out.
 DatasetOptions ReadDatasetOptions(const ConfigReader& config);
 
-// Meshes `tree` and writes DIR/airway.ply and DIR/centerline.yaml.
+// Meshes `tree` and writes DIR/airway.ply, DIR/centerline.yaml and DIR/centerline.mrk.json (for 3D Slicer).
 TriangleMesh WriteAirway(const AirwayTree& tree, const AirwayMesherOptions& options, const std::string& dir);
 
 struct DatasetSummary {

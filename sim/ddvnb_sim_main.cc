@@ -67,8 +67,10 @@ int main(int argc, char** argv) {
   ddvnb::AddConfigFlags(airway, &airway_config, /*required=*/false);
   airway->callback([&] {
     const std::vector<const char*> written =
-        imported_mesh.empty() ? std::vector<const char*>{"airway.ply", "centerline.yaml", "config.yaml"}
-                              : std::vector<const char*>{"airway.ply", "centerline.yaml", "centerline.csv", "centerline.png"};
+        imported_mesh.empty()
+            ? std::vector<const char*>{"airway.ply", "centerline.yaml", "centerline.mrk.json", "config.yaml"}
+            : std::vector<const char*>{"airway.ply", "centerline.yaml", "centerline.mrk.json", "centerline.csv",
+                                       "centerline.png"};
     for (const char* file : written)
       ddvnb::CheckOutputFile(ddvnb::Cat("--out's ", file), (fs::path(airway_out) / file).string(),
                              {{"--branches", branches}, {"--config", airway_config.path}, {"--mesh", imported_mesh}});
@@ -82,7 +84,8 @@ int main(int argc, char** argv) {
       if (!trachea_point.empty())
         options.centerline.trachea_point_mm = Eigen::Vector3d(trachea_point[0], trachea_point[1], trachea_point[2]);
       ddvnb::LogInfo(ddvnb::ImportAirway(imported_mesh, options, airway_out).summary.BriefReport());
-      ddvnb::LogInfo(ddvnb::Cat("wrote ", airway_out, "/airway.ply, centerline.yaml, centerline.csv and centerline.png"));
+      ddvnb::LogInfo(ddvnb::Cat("wrote ", airway_out,
+                                "/airway.ply, centerline.yaml, centerline.mrk.json, centerline.csv and centerline.png"));
       return;
     }
     ddvnb::AirwayGeneratorOptions generator;
@@ -96,7 +99,7 @@ int main(int argc, char** argv) {
                                                     : ddvnb::LoadBranchTable(branches);
     ddvnb::WriteAirway(tree, mesher, airway_out);
     if (!airway_config.path.empty()) airway_config.Read().SaveEffective((fs::path(airway_out) / "config.yaml").string());
-    ddvnb::LogInfo(ddvnb::Cat("wrote ", airway_out, "/airway.ply and centerline.yaml (", tree.branches.size(),
+    ddvnb::LogInfo(ddvnb::Cat("wrote ", airway_out, "/airway.ply, centerline.yaml and centerline.mrk.json (", tree.branches.size(),
                               " branches, ", tree.MaxGeneration(), " generations)"));
   });
 

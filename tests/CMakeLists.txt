@@ -15,6 +15,7 @@ endfunction()
 
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(stream)
 if(DDVNB_WITH_TORCH)
   add_subdirectory(nets)
   add_subdirectory(losses)

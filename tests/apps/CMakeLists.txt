@@ -10,6 +10,29 @@ function(ddvnb_app_help_test app)
 endfunction()
 
 ddvnb_app_help_test(ddvnb-sim airway ct-surface centerline-eval path render dataset)
+# The OpenIGTLink authors' receiver (Debian's openigtlink-examples), built from where Debian puts its source, for
+# the streaming test: the tracker's messages read by code this project did not write.
+set(DDVNB_IGTL_RECEIVER_SOURCE /usr/share/doc/openigtlink-examples/examples/Receiver/ReceiveServer.cxx
+    CACHE FILEPATH "OpenIGTLink's ReceiveServer example (package openigtlink-examples)")
+if(DDVNB_WITH_TORCH)
+  if(NOT EXISTS ${DDVNB_IGTL_RECEIVER_SOURCE})
+    message(FATAL_ERROR "${DDVNB_IGTL_RECEIVER_SOURCE} is missing: apt-get install openigtlink-examples "
+                        "(scripts/install-deps.sh), or set DDVNB_IGTL_RECEIVER_SOURCE")
+  endif()
+  find_package(OpenIGTLink REQUIRED)
+  add_executable(igtl_receive_server ${DDVNB_IGTL_RECEIVER_SOURCE})
+  target_include_directories(igtl_receive_server SYSTEM PRIVATE ${OpenIGTLink_INCLUDE_DIRS})
+  target_link_directories(igtl_receive_server PRIVATE ${OpenIGTLink_LIBRARY_DIRS})
+  target_link_libraries(igtl_receive_server PRIVATE ${OpenIGTLink_LIBRARIES})
+  target_compile_options(igtl_receive_server PRIVATE -w)  # their code, as it ships
+  add_test(NAME live.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live_test.sh $<TARGET_FILE:ddvnb-sim>
+                                 $<TARGET_FILE:ddvnb-infer> $<TARGET_FILE:igtl_receive_server>
+                                 ${PROJECT_SOURCE_DIR}/configs/lite/track.yaml)
+  add_test(NAME markups.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/markups_test.sh $<TARGET_FILE:ddvnb-sim>
+                                    $<TARGET_FILE:ddvnb-infer> ${PROJECT_SOURCE_DIR}/configs/lite/track.yaml
+                                    ${PROJECT_SOURCE_DIR}/../shared/peers/slicer/markups-schema-v1.0.3.json)
+endif()
+
 if(DDVNB_WITH_TORCH)
   ddvnb_app_help_test(ddvnb-train pose depth)
   ddvnb_app_help_test(ddvnb-infer depth track eval depth-eval)
