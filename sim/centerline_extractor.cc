@@ -457,26 +457,71 @@ Eigen::Vector3d InitialDirection(const Branch& b) {
   }
   return b.Direction();
 }
+// The polyline's points of its first (or second) half by arc length.
+std::vector<CenterlinePoint> HalfOf(const Branch& b, bool first) {
+  const std::vector<CenterlinePoint> axis = b.AxisPoints();
+  const double half = 0.5 * b.AxisLength();
+  std::vector<CenterlinePoint> points;
+  double arc = 0;
+  for (size_t i = 0; i < axis.size(); ++i) {
+    if (i > 0) arc += (axis[i].position_mm - axis[i - 1].position_mm).norm();
+    if ((arc <= half) == first || (first && i == 0) || (!first && i + 1 == axis.size())) points.push_back(axis[i]);
+  }
+  return points;
+}
+
+double MedianRadius(std::vector<CenterlinePoint> points) {
+  std::nth_element(points.begin(), points.begin() + points.size() / 2, points.end(),
+                   [](const CenterlinePoint& a, const CenterlinePoint& b) { return a.radius_mm < b.radius_mm; });
+  return points[points.size() / 2].radius_mm;
+}
+
 }  // namespace
 
 void LabelLobes(AirwayTree* tree) {
   for (Branch& b : tree->branches) b.lobe = "";
   tree->branches[0].lobe = "trachea";
   const Eigen::Vector3d down = tree->branches[0].Direction();  // the trachea's chord: it is nearly straight
-  // Names `branch`'s two children: the one nearer `down` first.
+  // At each named split the child that carries on downwards is also the wider (RMB, BI, RLL, LLL). A bowed bronchus
+  // can leave its narrower child (RML) pointing down where it starts, so the two cues vote: the cosine to `down` and
+  // the log of the radius over the branch's first half (a bronchus whose one child the segmentation lost runs on
+  // into it, narrower, and its median over the whole would speak for the child).
+  const auto downward = [&](int branch) {
+    const Branch& b = tree->branches[branch];
+    return InitialDirection(b).dot(down) + std::log(b.polyline.empty() ? b.radius_mm : MedianRadius(HalfOf(b, true)));
+  };
+  // The same cues of the branch's second half: for lobar bronchi that begin with a stretch of their parent.
+  const auto downward_beyond = [&](int branch) {
+    const std::vector<CenterlinePoint> distal = HalfOf(tree->branches[branch], false);
+    const Eigen::Vector3d chord = distal.back().position_mm - distal.front().position_mm;
+    return chord.normalized().dot(down) + std::log(MedianRadius(distal));
+  };
+  // Names `branch`'s two children: the more downward one first.
   const auto name_children = [&](int branch, const char* along, const char* across) {
     const std::vector<int>& children = tree->branches[branch].children;
     if (children.size() != 2) return std::pair<int, int>(-1, -1);
     int a = children[0], b = children[1];
-    if (InitialDirection(tree->branches[b]).dot(down) > InitialDirection(tree->branches[a]).dot(down)) std::swap(a, b);
+    if (downward(b) > downward(a)) std::swap(a, b);
     tree->branches[a].lobe = along;
     tree->branches[b].lobe = across;
     return std::pair<int, int>(a, b);
   };
   const auto [right_main, left_main] = name_children(0, "RMB", "LMB");
   if (right_main >= 0) {
-    const int intermedius = name_children(right_main, "BI", "RUL").first;
-    if (intermedius >= 0) name_children(intermedius, "RLL", "RML");
+    std::vector<int> right = tree->branches[right_main].children;
+    if (right.size() == 3) {
+      // A bronchus intermedius shorter than the skeleton resolves: the three lobar bronchi leave the right main
+      // bronchus together, the least downward the upper lobe's; the other two share the intermedius' stretch, and
+      // part beyond it.
+      std::sort(right.begin(), right.end(), [&](int a, int b) { return downward(a) > downward(b); });
+      if (downward_beyond(right[1]) > downward_beyond(right[0])) std::swap(right[0], right[1]);
+      tree->branches[right[2]].lobe = "RUL";
+      tree->branches[right[0]].lobe = "RLL";
+      tree->branches[right[1]].lobe = "RML";
+    } else {
+      const int intermedius = name_children(right_main, "BI", "RUL").first;
+      if (intermedius >= 0) name_children(intermedius, "RLL", "RML");
+    }
     name_children(left_main, "LLL", "LUL");
   }
   // Ids put parents first, so one pass hands a lobe down the tree.

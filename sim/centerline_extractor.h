@@ -55,9 +55,12 @@ AirwayTree ExtractCenterline(const TriangleMesh& surface, const CenterlineExtrac
                              const std::string& source, CenterlineExtractionSummary* summary = nullptr);
 
 // Lobes by the anatomy's asymmetry, in any frame: of the trachea's two children the right main bronchus is the one
-// that leaves nearer the trachea's direction, and so are the bronchus intermedius (against the right upper lobe's), the right
-// lower lobe's (against the middle lobe's) and the left lower lobe's (against the left upper lobe's). Branches
-// below a lobar bronchus take its lobe; where a branch has other than two children, its subtree stays "".
+// that leaves nearer the trachea's direction and is the wider, and so are the bronchus intermedius (against the right
+// upper lobe's), the right lower lobe's (against the middle lobe's) and the left lower lobe's (against the left
+// upper lobe's); the two cues are summed (cosine to the trachea's direction + log of the radius over the branch's
+// first half). A right main bronchus with three children (an intermedius too short to resolve) gives the upper lobe
+// to the least downward; the other two are told apart beyond the stretch they share. Branches below a lobar bronchus
+// take its lobe; where a branch has other children than these, its subtree stays "".
 void LabelLobes(AirwayTree* tree);
 
 }  // namespace ddvnb
