@@ -1,8 +1,10 @@
 #include "core/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
+#include <Eigen/LU>
 #include <yaml-cpp/yaml.h>
 
 #include "core/atomic_file.h"
@@ -23,7 +25,51 @@ void Camera::Check(const std::string& context) const {
   CheckOption(std::isfinite(near_mm) && near_mm > 0, context, "near", "must be > 0", near_mm);
   CheckOption(std::isfinite(far_mm) && far_mm > near_mm, context, "far", "must be > near", far_mm);
   CheckOption(far_mm < 655.35, context, "far", "must be < 655.35 mm (the 16-bit depth PNG range)", far_mm);
-  for (int i = 0; i < 5; ++i) CheckOption(std::isfinite(distortion[i]), context, kDistortionKeys[i], "must be finite", distortion[i]);
+  for (int i = 0; i < 5; ++i) {
+    const char* key = lens == LensModel::kFisheye ? (i < 4 ? kFisheyeKeys[i] : "distortion[4]") : kDistortionKeys[i];
+    CheckOption(std::isfinite(distortion[i]), context, key, "must be finite", distortion[i]);
+  }
+  CheckOption(lens != LensModel::kFisheye || distortion[4] == 0, context, "distortion", "of a fisheye has 4 coefficients",
+              distortion[4]);
+}
+
+Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& ideal) const {
+  const double* d = distortion.data();
+  if (lens == LensModel::kFisheye) {
+    const double r = ideal.norm();
+    if (r < 1e-12) return ideal;
+    const double theta = std::atan(r), t2 = theta * theta;
+    const double theta_d = theta * (1 + t2 * (d[0] + t2 * (d[1] + t2 * (d[2] + t2 * d[3]))));
+    return ideal * (theta_d / r);
+  }
+  const double x = ideal.x(), y = ideal.y(), r2 = x * x + y * y;
+  const double radial = 1 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
+  return {x * radial + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x),
+          y * radial + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y};
+}
+
+Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& distorted) const {
+  // Newton's method on Distort(p) = distorted, with a numeric Jacobian: both models are smooth and near the
+  // identity where a lens is used, so a few steps from the distorted point itself converge.
+  Eigen::Vector2d p = distorted;
+  for (int iteration = 0; iteration < 20; ++iteration) {
+    const Eigen::Vector2d residual = Distort(p) - distorted;
+    if (residual.norm() < 1e-12) break;
+    const double h = 1e-7 * std::max(1.0, p.norm());
+    Eigen::Matrix2d jacobian;
+    jacobian.col(0) = (Distort(p + Eigen::Vector2d(h, 0)) - Distort(p - Eigen::Vector2d(h, 0))) / (2 * h);
+    jacobian.col(1) = (Distort(p + Eigen::Vector2d(0, h)) - Distort(p - Eigen::Vector2d(0, h))) / (2 * h);
+    if (!(std::abs(jacobian.determinant()) > 1e-12)) break;  // the model's fold: nothing maps beyond it
+    p -= jacobian.inverse() * residual;
+  }
+  return p;
+}
+
+Camera Camera::Undistorted() const {
+  Camera out = *this;
+  out.lens = LensModel::kRadialTangential;
+  out.distortion = {};
+  return out;
 }
 
 Eigen::Matrix3d Camera::K() const {
@@ -33,6 +79,7 @@ Eigen::Matrix3d Camera::K() const {
 }
 
 bool Camera::HasDistortion() const {
+  if (lens == LensModel::kFisheye) return true;  // equidistant even with no coefficients
   for (double c : distortion)
     if (c != 0.0) return true;
   return false;
@@ -84,7 +131,16 @@ Camera ReadCamera(const ConfigReader& reader, const std::string& path) {
   camera.cy = reader.Get<double>("cy");
   camera.near_mm = reader.Get<double>("near", camera.near_mm);
   camera.far_mm = reader.Get<double>("far", camera.far_mm);
-  for (int i = 0; i < 5; ++i) camera.distortion[i] = reader.Get<double>(kDistortionKeys[i], 0.0);
+  // DESIGN.md: none (no coefficients), radtan (the default where coefficients are given) or fisheye.
+  const std::string model = reader.Get<std::string>("distortion_model", "radtan");
+  CheckOption(model == "none" || model == "radtan" || model == "fisheye", path, "distortion_model",
+              "must be none, radtan or fisheye", model);
+  camera.lens = model == "fisheye" ? LensModel::kFisheye : LensModel::kRadialTangential;
+  if (camera.lens == LensModel::kFisheye) {
+    for (int i = 0; i < 4; ++i) camera.distortion[i] = reader.Get<double>(kFisheyeKeys[i], 0.0);
+  } else if (model == "radtan") {
+    for (int i = 0; i < 5; ++i) camera.distortion[i] = reader.Get<double>(kDistortionKeys[i], 0.0);
+  }
   const std::string mask = reader.Get<std::string>("mask", "");
   if (!mask.empty()) {
     const std::filesystem::path mask_path(mask);
@@ -103,8 +159,11 @@ void SaveCamera(const Camera& camera, const std::string& path) {
   out << YAML::Key << "fx" << YAML::Value << camera.fx << YAML::Key << "fy" << YAML::Value << camera.fy;
   out << YAML::Key << "cx" << YAML::Value << camera.cx << YAML::Key << "cy" << YAML::Value << camera.cy;
   out << YAML::Key << "near" << YAML::Value << camera.near_mm << YAML::Key << "far" << YAML::Value << camera.far_mm;
-  if (camera.HasDistortion()) {
-      for (int i = 0; i < 5; ++i) out << YAML::Key << kDistortionKeys[i] << YAML::Value << camera.distortion[i];
+  if (camera.lens == LensModel::kFisheye) {
+    out << YAML::Key << "distortion_model" << YAML::Value << "fisheye";
+    for (int i = 0; i < 4; ++i) out << YAML::Key << kFisheyeKeys[i] << YAML::Value << camera.distortion[i];
+  } else if (camera.HasDistortion()) {
+    for (int i = 0; i < 5; ++i) out << YAML::Key << kDistortionKeys[i] << YAML::Value << camera.distortion[i];
   }
   if (!camera.mask_path.empty()) {
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();

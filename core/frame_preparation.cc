@@ -1,6 +1,5 @@
 #include "core/frame_preparation.h"
 
-#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
@@ -9,12 +8,29 @@
 namespace ddvnb {
 
 FramePreparer::FramePreparer(const Camera& camera, int size)
-    : camera_(camera), square_(camera.CenterSquare(size)), size_(size) {
+    : camera_(camera), square_(camera.Undistorted().CenterSquare(size)), size_(size) {
+  if (camera.HasDistortion()) {
+    // For each undistorted pixel, where the lens put it in the raw frame.
+    undistort_x_.create(camera.height, camera.width, CV_32F);
+    undistort_y_.create(camera.height, camera.width, CV_32F);
+    for (int v = 0; v < camera.height; ++v)
+      for (int u = 0; u < camera.width; ++u) {
+        const Eigen::Vector2d seen =
+            camera.Distort({(u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy});
+        undistort_x_.at<float>(v, u) = static_cast<float>(camera.fx * seen.x() + camera.cx);
+        undistort_y_.at<float>(v, u) = static_cast<float>(camera.fy * seen.y() + camera.cy);
+      }
+  }
   if (camera.mask_path.empty()) return;
   mask_ = ReadMask(camera.mask_path);
   if (mask_.cols != camera.width || mask_.rows != camera.height)
     throw Error(Cat(camera.mask_path, ": mask is ", mask_.cols, "x", mask_.rows, " but the camera is ", camera.width,
                     "x", camera.height));
+  if (camera.HasDistortion()) {
+    cv::Mat1b undistorted;
+    cv::remap(mask_, undistorted, undistort_x_, undistort_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+    mask_ = undistorted;
+  }
   square_mask_ = CenterSquareResize(mask_, size, cv::INTER_NEAREST);
 }
 
@@ -24,10 +40,9 @@ cv::Mat3b FramePreparer::Prepare(const cv::Mat& frame_bgr, const std::string& na
                     camera_.height));
   if (frame_bgr.type() != CV_8UC3) throw Error(Cat(name, ": frame is not 8-bit colour"));
   cv::Mat image = frame_bgr;
-  if (camera_.HasDistortion()) {
+  if (!undistort_x_.empty()) {
     cv::Mat undistorted;
-    const cv::Matx33d k(camera_.fx, 0, camera_.cx, 0, camera_.fy, camera_.cy, 0, 0, 1);
-    cv::undistort(image, undistorted, k, std::vector<double>(camera_.distortion.begin(), camera_.distortion.end()));
+    cv::remap(image, undistorted, undistort_x_, undistort_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar());
     image = undistorted;
   }
   if (!mask_.empty()) {

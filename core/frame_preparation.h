@@ -1,6 +1,7 @@
 #pragma once
-// How every net input frame is made from a camera frame (DESIGN.md): undistorted with the camera's model, pixels
-// outside the scope mask zeroed, then centre-cropped and resized to the square input. One implementation for
+// How every net input frame is made from a camera frame (DESIGN.md): undistorted with the camera's lens model (to
+// the same K), pixels outside the scope mask (drawn on the raw frame, undistorted with it) zeroed, then
+// centre-cropped and resized to the square input. One implementation for
 // training and inference, so the nets see the same frames in both.
 #include <string>
 
@@ -16,12 +17,14 @@ class FramePreparer {
   FramePreparer(const Camera& camera, int size);
   // A BGR frame at the camera's size -> size x size; `name` (file, or video and frame) goes into errors.
   cv::Mat3b Prepare(const cv::Mat& frame_bgr, const std::string& name) const;
+  // The camera of the prepared frames: undistorted (the same K), square.
   const Camera& SquareCamera() const { return square_; }
   // size x size, 255 inside the scope image; empty when the camera has no mask.
   const cv::Mat1b& SquareMask() const { return square_mask_; }
 
  private:
   Camera camera_, square_;
+  cv::Mat undistort_x_, undistort_y_;  // computed once: remap per frame (cv::undistort would recompute them)
   cv::Mat1b mask_, square_mask_;
   int size_;
 };

@@ -67,7 +67,7 @@ std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camer
 NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& camera, ResnetGenerator g_depth,
                                        int size, double z_max_mm, torch::Device device)
     : images_(LoadPreparedFrames(frames, camera, size)),
-      square_(camera.CenterSquare(size)),
+      square_(camera.Undistorted().CenterSquare(size)),
       g_depth_(std::move(g_depth)),
       z_max_mm_(z_max_mm),
       device_(device) {

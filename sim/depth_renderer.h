@@ -27,6 +27,11 @@ class DepthRenderer {
   virtual std::string Name() const = 0;
 };
 
+// The renderers are pinhole cameras: a simulated sequence of a camera with a lens model (radial-tangential
+// coefficients, or the fisheye) would be pinhole frames labelled as distorted ones, which the tracker would then
+// "undistort". Throws Error naming `source` (the camera file) for such a camera.
+void CheckSimulatedCamera(const Camera& camera, const std::string& source);
+
 // "raycast" (Embree; fast, thread-safe) or "osmesa" (offscreen OpenGL). Throws Error for another name.
 std::unique_ptr<DepthRenderer> MakeRenderer(const std::string& backend, const TriangleMesh& mesh);
 

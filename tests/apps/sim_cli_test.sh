@@ -29,6 +29,10 @@ grep -v '^#' "$work/poses.txt" | head -3 >"$work/three.txt"
   --out "$work/seq" --rgb 2>/dev/null || fail "render again"
 [ "$(ls "$work/seq/rgb" | wc -l)" -eq 3 ] && [ "$(ls "$work/seq/depth" | wc -l)" -eq 3 ] ||
   fail "a second render left the first one's frames: $(ls "$work/seq/rgb")"
+# The renderers are pinhole: a camera with a lens model is refused, not rendered as if it had none.
+{ cat "$work/camera.yaml"; printf 'distortion_model: fisheye\nk1: -0.01\n'; } >"$work/fisheye.yaml"
+expect_error "fisheye.yaml" "pinhole" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/fisheye.yaml" --out "$work/fisheye_seq"
 mkdir -p "$work/notes" && echo keep >"$work/notes/todo.txt"
 expect_error notes ".ddvnb-output" "never deleted" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
   --camera "$work/camera.yaml" --out "$work/notes"

@@ -5,6 +5,7 @@
 #include <Eigen/LU>
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 
 #include "core/error.h"
 #include "tests/test_util.h"
@@ -109,6 +110,101 @@ TEST(Camera, BadYamlNamesFileAndField) {
   std::ofstream(path) << "width: 100000000\nheight: 48\nfx: 3\nfy: 31\ncx: 31.5\ncy: 23.5\n";
   EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "width", "8192", "100000000");
   EXPECT_ERROR_MENTIONS(LoadCamera(dir.Path("missing.yaml")), "missing.yaml");
+}
+
+// OpenCV's own projection through each model is the second implementation.
+std::vector<cv::Point2d> OpenCvDistorted(const Camera& camera, const std::vector<cv::Point2d>& ideal) {
+  std::vector<cv::Point2d> seen;
+  if (camera.lens == LensModel::kFisheye) {
+    cv::fisheye::distortPoints(ideal, seen, cv::Matx33d::eye(),
+                               cv::Vec4d(camera.distortion[0], camera.distortion[1], camera.distortion[2],
+                                         camera.distortion[3]));
+    return seen;
+  }
+  std::vector<cv::Point3d> rays;
+  for (const cv::Point2d& p : ideal) rays.emplace_back(p.x, p.y, 1.0);
+  cv::projectPoints(rays, cv::Vec3d(), cv::Vec3d(), cv::Matx33d::eye(),
+                    std::vector<double>(camera.distortion.begin(), camera.distortion.end()), seen);
+  return seen;
+}
+
+class LensTest : public ::testing::TestWithParam<LensModel> {
+ protected:
+  Camera Lens() const {
+    Camera camera = TestCamera();
+    camera.lens = GetParam();
+    camera.distortion = GetParam() == LensModel::kFisheye ? std::array<double, 5>{-0.02, 0.004, -0.001, 0.0002, 0}
+                                                          : std::array<double, 5>{-0.28, 0.09, 0.001, -0.0015, -0.01};
+    return camera;
+  }
+};
+
+TEST_P(LensTest, DistortsAsOpenCvDoes) {
+  const Camera camera = Lens();
+  std::vector<cv::Point2d> ideal;
+  for (double y = -0.9; y <= 0.9; y += 0.15)
+    for (double x = -0.9; x <= 0.9; x += 0.15) ideal.emplace_back(x, y);
+  const std::vector<cv::Point2d> reference = OpenCvDistorted(camera, ideal);
+  for (size_t i = 0; i < ideal.size(); ++i) {
+    const Eigen::Vector2d seen = camera.Distort({ideal[i].x, ideal[i].y});
+    EXPECT_NEAR(seen.x(), reference[i].x, 1e-9) << ideal[i];
+    EXPECT_NEAR(seen.y(), reference[i].y, 1e-9) << ideal[i];
+  }
+}
+
+TEST_P(LensTest, PixelToRayToPixelRoundTrips) {
+  const Camera camera = Lens();
+  for (int v = 0; v < camera.height; v += 37)
+    for (int u = 0; u < camera.width; u += 41) {
+      const Eigen::Vector2d seen((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy);
+      const Eigen::Vector2d ray = camera.Undistort(seen);
+      const Eigen::Vector2d back = camera.Distort(ray);
+      EXPECT_NEAR(camera.fx * back.x() + camera.cx, u, 1e-6) << u << "," << v;
+      EXPECT_NEAR(camera.fy * back.y() + camera.cy, v, 1e-6) << u << "," << v;
+    }
+  // Without coefficients the radial-tangential model is the pinhole, the fisheye the equidistant lens (the angle
+  // from the axis is the image radius).
+  Camera plain = camera;
+  plain.distortion = {};
+  const Eigen::Vector2d ideal(0.3, -0.7);
+  const Eigen::Vector2d expected =
+      GetParam() == LensModel::kFisheye ? Eigen::Vector2d(ideal * std::atan(ideal.norm()) / ideal.norm()) : ideal;
+  EXPECT_TRUE(plain.Distort(ideal).isApprox(expected, 1e-12));
+  EXPECT_EQ(plain.HasDistortion(), GetParam() == LensModel::kFisheye);
+}
+
+TEST_P(LensTest, YamlRoundTrips) {
+  testing::TempDir dir;
+  const Camera camera = Lens();
+  SaveCamera(camera, dir.Path("camera.yaml"));
+  const Camera copy = LoadCamera(dir.Path("camera.yaml"));
+  EXPECT_EQ(copy.lens, camera.lens);
+  EXPECT_EQ(copy.distortion, camera.distortion);
+  EXPECT_FALSE(copy.Undistorted().HasDistortion());
+  EXPECT_EQ(copy.Undistorted().K(), camera.K());
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, LensTest, ::testing::Values(LensModel::kRadialTangential, LensModel::kFisheye),
+                         [](const ::testing::TestParamInfo<LensModel>& info) {
+                           return info.param == LensModel::kFisheye ? "fisheye" : "radtan";
+                         });
+
+TEST(Camera, FisheyeYamlNamesItsKeys) {
+  testing::TempDir dir;
+  const std::string path = dir.Path("camera.yaml");
+  const std::string base = "width: 64\nheight: 48\nfx: 30\nfy: 31\ncx: 31.5\ncy: 23.5\n";
+  std::ofstream(path) << base << "distortion_model: fisheye\nk1: 0.01\nk4: -0.002\n";
+  const Camera camera = LoadCamera(path);
+  EXPECT_EQ(camera.lens, LensModel::kFisheye);
+  EXPECT_DOUBLE_EQ(camera.distortion[3], -0.002);
+  std::ofstream(path) << base << "distortion_model: fisheye\np1: 0.01\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "p1");
+  std::ofstream(path) << base << "distortion_model: kannala\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "distortion_model", "none, radtan or fisheye");
+  std::ofstream(path) << base << "distortion_model: none\n";
+  EXPECT_FALSE(LoadCamera(path).HasDistortion());
+  std::ofstream(path) << base << "distortion_model: none\nk1: 0.1\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "k1");
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "core/frame_preparation.h"
 
 #include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/image_io.h"
@@ -56,6 +57,30 @@ TEST(FramePreparer, DistortionMovesTheBorderNotThePrincipalPoint) {
   // The centre square's middle is the principal point: a pure radial model leaves it (almost) in place.
   EXPECT_LE(cv::norm(undistorted(cv::Rect(29, 29, 2, 2)), plain(cv::Rect(29, 29, 2, 2)), cv::NORM_INF), 4);
   EXPECT_GT(cv::norm(undistorted.row(2), plain.row(2), cv::NORM_INF), 20);
+}
+
+// The maps computed once undistort as OpenCV's own functions do (cv::undistort for radial-tangential,
+// cv::fisheye::undistortImage for the fisheye), away from the border where the two fill differently.
+TEST(FramePreparer, UndistortsAsOpenCvDoes) {
+  const cv::Mat3b frame = Gradient(80, 60);
+  for (const LensModel lens : {LensModel::kRadialTangential, LensModel::kFisheye}) {
+    Camera camera = TestCamera();
+    camera.lens = lens;
+    camera.distortion = lens == LensModel::kFisheye ? std::array<double, 5>{-0.05, 0.01, 0, 0, 0}
+                                                    : std::array<double, 5>{-0.3, 0.05, 0.002, -0.001, 0};
+    const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+    cv::Mat reference;
+    if (lens == LensModel::kFisheye)
+      cv::fisheye::undistortImage(frame, reference, k, cv::Vec4d(camera.distortion[0], camera.distortion[1], 0, 0), k);
+    else
+      cv::undistort(frame, reference, k, std::vector<double>(camera.distortion.begin(), camera.distortion.end()));
+    const FramePreparer preparer(camera, 60);
+    const cv::Mat3b prepared = preparer.Prepare(frame, "f");
+    const cv::Mat3b expected = CenterSquareResize(reference, 60, cv::INTER_AREA);
+    const cv::Rect inner(6, 6, 48, 48);
+    EXPECT_LE(cv::norm(prepared(inner), expected(inner), cv::NORM_INF), 2) << (lens == LensModel::kFisheye ? "fisheye" : "radtan");
+    EXPECT_FALSE(preparer.SquareCamera().HasDistortion());
+  }
 }
 
 TEST(FramePreparer, WrongSizesAreNamed) {
