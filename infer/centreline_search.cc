@@ -15,6 +15,8 @@ void CentrelineSearchOptions::Check(const std::string& context) const {
   CheckOption(refine >= 1, context, "refine", "must be >= 1", refine);
   CheckOption(hops >= 0 && hops <= 20, context, "hops", "must be in [0, 20]", hops);
   CheckOption(std::isfinite(prior_margin) && prior_margin >= 0, context, "prior_margin", "must be >= 0", prior_margin);
+  CheckOption(std::isfinite(position_margin) && position_margin >= 0, context, "position_margin", "must be >= 0",
+              position_margin);
 }
 
 std::vector<AxisStretch> TracheaStretch(const AirwayTree& tree, double first_mm, double last_mm) {
@@ -50,14 +52,17 @@ std::vector<AxisStretch> StretchesNear(const AirwayTree& tree, const Eigen::Vect
 RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<AxisStretch>& stretches,
                                      const cv::Mat1f& depth, const Camera& camera, const DepthRenderer& renderer,
                                      const RegistrationOptions& registration, const CentrelineSearchOptions& options,
-                                     const cv::Mat1b& mask, const std::optional<Eigen::Matrix3d>& world_from_cam_prior) {
+                                     const cv::Mat1b& mask, const std::optional<Eigen::Isometry3d>& world_from_cam_prior) {
   options.Check();
   const cv::Mat1f target = ClampDepth(depth, registration.z_max_mm);
   const cv::Mat1f compared_target = options.absolute ? cv::Mat1f() : ComparedMap(target, registration.compared);
-  // The share of prior_margin a rotation owes: its angle from the prior over 180 deg.
-  const auto prior_cost = [&](const Eigen::Matrix3d& world_from_cam) {
+  // What a pose owes the prior: prior_margin x its angle from it over 180 deg, position_margin x its distance over
+  // 10 mm.
+  const auto prior_cost = [&](const Eigen::Isometry3d& world_from_cam) {
     if (!world_from_cam_prior) return 0.0;
-    return options.prior_margin * Eigen::AngleAxisd(world_from_cam_prior->transpose() * world_from_cam).angle() / M_PI;
+    const double angle = Eigen::AngleAxisd(world_from_cam_prior->linear().transpose() * world_from_cam.linear()).angle();
+    const double distance_mm = (world_from_cam.translation() - world_from_cam_prior->translation()).norm();
+    return options.prior_margin * angle / M_PI + options.position_margin * distance_mm / 10.0;
   };
   std::vector<std::pair<double, Eigen::Isometry3d>> scored;
   for (const AxisStretch& stretch : stretches) {
@@ -71,8 +76,8 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
       const auto across_axis = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - v.dot(axis) * axis); };
       // The first roll is the prior's (its image y axis, made perpendicular to the branch) where it has one.
       Eigen::Vector3d y0 = across_axis(std::abs(axis.y()) < 0.9 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX());
-      if (world_from_cam_prior && across_axis(world_from_cam_prior->col(1)).norm() > 0.1)
-        y0 = across_axis(world_from_cam_prior->col(1));
+      if (world_from_cam_prior && across_axis(world_from_cam_prior->linear().col(1)).norm() > 0.1)
+        y0 = across_axis(world_from_cam_prior->linear().col(1));
       y0.normalize();
       for (int r = 0; r < options.rolls; ++r) {
         const Eigen::Vector3d y = Eigen::AngleAxisd(2 * M_PI * r / options.rolls, axis) * y0;
@@ -93,7 +98,7 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
         } else {
           score = MaskedNcc(compared_target, ComparedMap(clamped, registration.compared), mask);
         }
-        scored.emplace_back(score - prior_cost(pose.linear()), pose);
+        scored.emplace_back(score - prior_cost(pose), pose);
       }
     }
   }
@@ -118,7 +123,7 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
       evaluations += candidate.evaluations;
       seconds += candidate.seconds;
     }
-    const double score = candidate.ncc - prior_cost(candidate.world_from_cam.linear());
+    const double score = candidate.ncc - prior_cost(candidate.world_from_cam);
     if (score > best_score) {
       best = candidate;
       best_score = score;

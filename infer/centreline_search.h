@@ -4,9 +4,12 @@
 // down the branch, as a scope looks also while it is withdrawn, at `rolls` rolls) are scored by NCC minus the mean
 // absolute depth difference (NCC alone cannot tell positions along a straight tube apart); the best few are
 // registered with a wide search box and the same absolute term, and the best registration wins.
-// Depth does not see roll in a round tube, so the search can be given the rotation the tracker believed in: the
+// Depth does not see roll in a round tube, so the search can be given the pose the tracker believed in: the
 // candidates' rolls then start from its roll, and a candidate is ranked down by prior_margin x (its angle from the
-// prior / 180 deg); a bifurcation, which does see roll, still overrides it.
+// prior / 180 deg); a bifurcation, which does see roll, still overrides it. Nor does depth tell places along a
+// straight tube apart well: a candidate is also ranked down by position_margin x (its distance from the prior's
+// position / 10 mm), so that of poses that match alike the search keeps the one nearest to where the scope was
+// believed to be (a search 25 mm along the main bronchus, at NCC 0.975 against 0.91, lost the demo at m 12).
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +31,7 @@ struct CentrelineSearchOptions {
   // depth net that reads the far field short then does not pull the search deeper.
   bool absolute = true;
   double prior_margin = 0.005;  // the score a candidate turned 180 deg from the rotation prior must gain
+  double position_margin = 0.005;  // the score a candidate 10 mm from the prior's position must gain
   void Check(const std::string& context = "centreline search") const;
 };
 
@@ -45,12 +49,12 @@ std::vector<AxisStretch> TracheaStretch(const AirwayTree& tree, double first_mm 
 std::vector<AxisStretch> StretchesNear(const AirwayTree& tree, const Eigen::Vector3d& point_mm, double radius_mm);
 
 // `depth` and `camera` at the registration resolution (PrepareRegistrationDepth); `mask` optional, same size;
-// `world_from_cam_prior` optional, only its rotation is used. Throws when the stretches hold no candidate.
+// `world_from_cam_prior` optional. Throws when the stretches hold no candidate.
 RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<AxisStretch>& stretches,
                                      const cv::Mat1f& depth, const Camera& camera, const DepthRenderer& renderer,
                                      const RegistrationOptions& registration,
                                      const CentrelineSearchOptions& options = {}, const cv::Mat1b& mask = cv::Mat1b(),
-                                     const std::optional<Eigen::Matrix3d>& world_from_cam_prior = std::nullopt);
+                                     const std::optional<Eigen::Isometry3d>& world_from_cam_prior = std::nullopt);
 
 // The first pose, from the trachea (where a scope starts).
 RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,

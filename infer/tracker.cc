@@ -129,6 +129,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
     o.search.hops = search.Get<int>("hops", o.search.hops);
     o.search.absolute = search.Get<bool>("absolute", o.search.absolute);
     o.search.prior_margin = search.Get<double>("prior_margin", o.search.prior_margin);
+    o.search.position_margin = search.Get<double>("position_margin", o.search.position_margin);
   }
   if (s.Has("registration")) o.registration = ReadRegistrationOptions(s.Section("registration"));
   o.Check(s.source());
@@ -210,8 +211,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       stretches = MergedStretches(std::move(stretches));
       if (!stretches.empty()) {
         const RegistrationSummary found = SearchCentreline(*airway, stretches, estimate, camera, renderer,
-                                                           options.registration, options.search, mask,
-                                                           guess.linear());
+                                                           options.registration, options.search, mask, guess);
         ++searches_run;
         // Along a straight tube NCC is nearly flat, so a search finds poses as good as the registration's far along
         // the axis (measured: 32 mm along a trachea at NCC 0.992 against 0.989, and 34 mm at 0.963 where the

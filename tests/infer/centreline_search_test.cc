@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include "core/depth_metrics.h"
 #include "core/se3.h"
 #include "sim/airway_generator.h"
 #include "sim/airway_mesher.h"
@@ -170,7 +171,8 @@ TEST(CentrelineSearch, FindsALostScopeAroundItsLastGoodPose) {
   EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
   EXPECT_GT(found.ncc, 0.95);
   // Given a rotation prior a quarter turn off in roll, the bifurcation, which does see roll, still decides.
-  const Eigen::Matrix3d rolled = truth.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
+  Eigen::Isometry3d rolled = last_good;  // where the scope was last seen, 20 mm back
+  rolled.linear() = truth.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ());
   const RegistrationSummary against_prior =
       SearchCentreline(tree, StretchesNear(tree, last_good.translation(), 30), renderer.RenderDepth(camera, truth),
                        camera, renderer, RegistrationOptions(), {}, cv::Mat1b(), rolled);
@@ -196,11 +198,39 @@ TEST(CentrelineSearch, KeepsThePriorsRollWhereDepthCannotSeeRoll) {
   const auto roll_error_deg = [&](const RegistrationSummary& found) {
     return SplitViewAndRoll(truth.linear().transpose() * found.world_from_cam.linear()).roll_rad * 180 / M_PI;
   };
+  Eigen::Isometry3d prior = truth;
+  prior.translation().z() += 3;
   const RegistrationSummary found = SearchCentreline(tube, StretchesNear(tube, truth.translation(), 10), depth,
-                                                     camera, renderer, RegistrationOptions(), {}, cv::Mat1b(),
-                                                     truth.linear());
+                                                     camera, renderer, RegistrationOptions(), {}, cv::Mat1b(), prior);
   EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
   EXPECT_LT(roll_error_deg(found), 5.0) << found.BriefReport();
+}
+
+// Far down a long tube whose end lies beyond z_max, places along the axis differ in NCC by less than the prior's
+// cost of a few cm: the search keeps the one nearest to the prior's position (without the prior it finds z = 120).
+TEST(CentrelineSearch, OfPlacesThatLookAlikeKeepsTheOneNearestThePrior) {
+  AirwayTree tube;
+  tube.branches.resize(1);
+  tube.branches[0].end_mm = {0, 0, 400};
+  tube.branches[0].radius_mm = 8;
+  tube.Check("tube");
+  const RaycastRenderer renderer(SmallAirway::Mesh(tube));
+  const Camera camera = SmallAirway::SmallCamera();
+  RegistrationOptions registration;
+  registration.z_max_mm = 100;
+  CentrelineSearchOptions options;
+  options.absolute = false;
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.translation() = Eigen::Vector3d(0, 0, 120);
+  const cv::Mat1f depth = ClampDepth(renderer.RenderDepth(camera, truth), registration.z_max_mm);
+  const std::vector<AxisStretch> stretches = {{0, 20, 250}};
+  for (const double prior_z : {60.0, 180.0}) {
+    Eigen::Isometry3d prior = truth;
+    prior.translation().z() = prior_z;
+    const RegistrationSummary found =
+        SearchCentreline(tube, stretches, depth, camera, renderer, registration, options, cv::Mat1b(), prior);
+    EXPECT_NEAR(found.world_from_cam.translation().z(), prior_z, 10.0) << found.BriefReport();
+  }
 }
 
 }  // namespace
