@@ -285,12 +285,17 @@ double PathLength(const Lumen& lumen, const std::vector<int>& nodes) {
 }
 
 // The median of the middle half of `n` values along a branch (its ends lie in a junction's bulge or a cap).
+// The upper median of non-empty `values`.
+double Median(std::vector<double> values) {
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
 template <typename Value>
 double MiddleMedian(size_t n, Value value) {
   std::vector<double> middle;
   for (size_t i = n / 4; i <= 3 * n / 4 && i < n; ++i) middle.push_back(value(i));
-  std::nth_element(middle.begin(), middle.begin() + middle.size() / 2, middle.end());
-  return middle[middle.size() / 2];
+  return Median(std::move(middle));
 }
 
 double MedianRadius(const Lumen& lumen, const std::vector<int>& nodes) {
@@ -470,10 +475,10 @@ std::vector<CenterlinePoint> HalfOf(const Branch& b, bool first) {
   return points;
 }
 
-double MedianRadius(std::vector<CenterlinePoint> points) {
-  std::nth_element(points.begin(), points.begin() + points.size() / 2, points.end(),
-                   [](const CenterlinePoint& a, const CenterlinePoint& b) { return a.radius_mm < b.radius_mm; });
-  return points[points.size() / 2].radius_mm;
+double MedianRadius(const std::vector<CenterlinePoint>& points) {
+  std::vector<double> radii;
+  for (const CenterlinePoint& p : points) radii.push_back(p.radius_mm);
+  return Median(std::move(radii));
 }
 
 }  // namespace
@@ -488,7 +493,7 @@ void LabelLobes(AirwayTree* tree) {
   // into it, narrower, and its median over the whole would speak for the child).
   const auto downward = [&](int branch) {
     const Branch& b = tree->branches[branch];
-    return InitialDirection(b).dot(down) + std::log(b.polyline.empty() ? b.radius_mm : MedianRadius(HalfOf(b, true)));
+    return InitialDirection(b).dot(down) + std::log(MedianRadius(HalfOf(b, true)));
   };
   // The same cues of the branch's second half: for lobar bronchi that begin with a stretch of their parent.
   const auto downward_beyond = [&](int branch) {

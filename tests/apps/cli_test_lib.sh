@@ -14,6 +14,19 @@ expect_error() {
   for w in "${words[@]}"; do grep -qF -- "$w" "$work/err" || fail "stderr lacks '$w': $(cat "$work/err")"; done
 }
 
+# small_sequence SIM FRAMES: in $work, a 64 px camera (camera.yaml), a generated airway (seed 4, to generation 4:
+# airway/, with sim.yaml) and a path of FRAMES frames from its trachea (poses.txt) rendered with RGB (seq/).
+small_sequence() {
+  local sim=$1 frames=$2
+  printf 'width: 64\nheight: 64\nfx: 26.1\nfy: 26.1\ncx: 31.5\ncy: 31.5\n' >"$work/camera.yaml"
+  printf 'dataset: {cases: 1, sequences_per_case: 1, seed: 4, camera: %s}\nairway: {max_generation: 4}\nmesher: {voxel_mm: 1.0}\npath: {frames: %d}\n' \
+    "$work/camera.yaml" "$frames" >"$work/sim.yaml"
+  "$sim" airway --seed 4 --config "$work/sim.yaml" --out "$work/airway" 2>/dev/null || fail "airway"
+  "$sim" path --airway "$work/airway" --config "$work/sim.yaml" --out "$work/poses.txt" --seed 1 2>/dev/null || fail "path"
+  "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" \
+    --out "$work/seq" --rgb 2>/dev/null || fail "render"
+}
+
 finish() {
   if [ $failures -eq 0 ]; then echo "1 passed, 0 failed"; else echo "0 passed, 1 failed"; exit 1; fi
 }

@@ -11,13 +11,7 @@ receiver=$3
 config=$4
 source "$(dirname "$0")/cli_test_lib.sh"
 
-printf 'width: 64\nheight: 64\nfx: 26.1\nfy: 26.1\ncx: 31.5\ncy: 31.5\n' >"$work/camera.yaml"
-printf 'dataset: {cases: 1, sequences_per_case: 1, seed: 4, camera: %s}\nairway: {max_generation: 4}\nmesher: {voxel_mm: 1.0}\npath: {frames: 30}\n' \
-  "$work/camera.yaml" >"$work/sim.yaml"
-"$sim" airway --seed 4 --config "$work/sim.yaml" --out "$work/airway" 2>/dev/null || fail "airway"
-"$sim" path --airway "$work/airway" --config "$work/sim.yaml" --out "$work/poses.txt" --seed 1 2>/dev/null || fail "path"
-"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" \
-  --out "$work/seq" --rgb 2>/dev/null || fail "render"
+small_sequence "$sim" 30
 track=(track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
        --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth" --init-pose "$work/seq/poses.txt")
 

@@ -12,15 +12,9 @@ source "$(dirname "$0")/cli_test_lib.sh"
 python=/usr/bin/python3  # Debian's, which has python3-jsonschema (scripts/install-deps.sh)
 [ -f "$schema" ] || { fail "Slicer's markups schema is not at $schema (shared/peers/slicer)"; finish; }
 
-printf 'width: 64\nheight: 64\nfx: 26.1\nfy: 26.1\ncx: 31.5\ncy: 31.5\n' >"$work/camera.yaml"
-printf 'dataset: {cases: 1, sequences_per_case: 1, seed: 4, camera: %s}\nairway: {max_generation: 4}\nmesher: {voxel_mm: 1.0}\npath: {frames: 12}\n' \
-  "$work/camera.yaml" >"$work/sim.yaml"
-"$sim" airway --seed 4 --config "$work/sim.yaml" --out "$work/airway" 2>/dev/null || fail "airway"
+small_sequence "$sim" 12
 "$sim" ct-surface --airway "$work/airway" --out "$work/ct.stl" 2>/dev/null || fail "ct-surface"
 "$sim" airway --mesh "$work/ct.stl" --out "$work/imported" 2>/dev/null || fail "airway --mesh"
-"$sim" path --airway "$work/airway" --config "$work/sim.yaml" --out "$work/poses.txt" --seed 1 2>/dev/null || fail "path"
-"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/poses.txt" --camera "$work/camera.yaml" \
-  --out "$work/seq" --rgb 2>/dev/null || fail "render"
 "$infer" track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml" \
   --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth" --init-pose "$work/seq/poses.txt" \
   --out "$work/track.txt" >/dev/null 2>&1 || fail "track"

@@ -181,14 +181,20 @@ TEST(CentrelineSearch, FindsALostScopeAroundItsLastGoodPose) {
   EXPECT_LT(RotationAngle(against_prior.world_from_cam.linear(), truth.linear()) * 180 / M_PI, 5.0);
 }
 
+// A trachea alone: a straight tube of radius 8 mm from the origin along +z.
+AirwayTree StraightTube(double length_mm) {
+  AirwayTree tube;
+  tube.branches.resize(1);
+  tube.branches[0].end_mm = {0, 0, length_mm};
+  tube.branches[0].radius_mm = 8;
+  tube.Check("tube");
+  return tube;
+}
+
 // In a round tube with a flat end, depth is the same at every roll: the search keeps the roll it is given. (Without
 // the prior, the candidates' rolls start from a fixed direction 100 deg away from the truth's.)
 TEST(CentrelineSearch, KeepsThePriorsRollWhereDepthCannotSeeRoll) {
-  AirwayTree tube;
-  tube.branches.resize(1);
-  tube.branches[0].end_mm = {0, 0, 120};
-  tube.branches[0].radius_mm = 8;
-  tube.Check("tube");
+  const AirwayTree tube = StraightTube(120);
   const RaycastRenderer renderer(SmallAirway::Mesh(tube));
   const Camera camera = SmallAirway::SmallCamera();
   Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();  // looking down +z from 40 mm in, rolled 100 deg
@@ -209,11 +215,7 @@ TEST(CentrelineSearch, KeepsThePriorsRollWhereDepthCannotSeeRoll) {
 // Far down a long tube whose end lies beyond z_max, places along the axis differ in NCC by less than the prior's
 // cost of a few cm: the search keeps the one nearest to the prior's position (without the prior it finds z = 120).
 TEST(CentrelineSearch, OfPlacesThatLookAlikeKeepsTheOneNearestThePrior) {
-  AirwayTree tube;
-  tube.branches.resize(1);
-  tube.branches[0].end_mm = {0, 0, 400};
-  tube.branches[0].radius_mm = 8;
-  tube.Check("tube");
+  const AirwayTree tube = StraightTube(400);
   const RaycastRenderer renderer(SmallAirway::Mesh(tube));
   const Camera camera = SmallAirway::SmallCamera();
   RegistrationOptions registration;
