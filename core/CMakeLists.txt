@@ -6,6 +6,7 @@ add_library(ddvnb_core
   depth_metrics.cc
   folder_lock.cc
   frame_preparation.cc
+  frame_store.cc
   config.cc
   image_io.cc
   input_guard.cc
@@ -21,6 +22,7 @@ add_library(ddvnb_core
   trajectory_io.cc
   trajectory_metrics.cc
   trajectory_plot.cc
+  video_input.cc
 )
 target_link_libraries(ddvnb_core PUBLIC
   Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp CLI11::CLI11 ZLIB::ZLIB Threads::Threads)

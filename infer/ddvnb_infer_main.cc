@@ -114,7 +114,14 @@ int main(int argc, char** argv) {
   track->add_option("--models", models, "Folder of trained nets (not needed with --mode r --depth-source gt)");
   track->add_option("--airway", airway, "Airway mesh (STL, OBJ, PLY; CT frame, mm)")->required();
   track->add_option("--camera", camera, "Camera YAML")->required();
-  track->add_option("--frames", frames, "Frames folder or video file")->required()->check(CLI::ExistingPath);
+  track->add_option("--frames", frames,
+                    "Frames folder or video file; or live: a V4L2 camera (/dev/video0), a camera index (0), or a "
+                    "GStreamer pipeline ending in appsink")
+      ->required();
+  bool paced = false;
+  track->add_flag("--paced", paced,
+                  "Replay the frames folder or video as a live camera would deliver it (at its timestamps, the "
+                  "video's own frame rate, or --fps): the tracker drops the frames it has no time for");
   track->add_option("--init-pose", init_pose, "TUM file whose first pose is the first frame's");
   track->add_option("--out", track_out, "Output TUM trajectory")->required();
   auto* mode_flag = track->add_option("--mode", mode, "er (dual loop), e (ego-motion only), r (registration only)")
@@ -128,7 +135,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"net", "gt", "flow"}));
   track->add_option("--gt-poses", gt_poses, "True TUM trajectory, one pose per frame (with --ego-motion-source gt)");
   track->add_option("--timestamps", timestamps, "Frame timestamps file");
-  track->add_option("--fps", fps, "Frame rate when no timestamps are given");
+  auto* fps_flag = track->add_option("--fps", fps, "Frame rate when no timestamps are given (default 30)");
   int target_branch = -1;
   std::vector<double> target_point;
   auto* target_flag = track->add_option("--target", target_branch,
@@ -167,7 +174,8 @@ int main(int argc, char** argv) {
     request.ego_motion_source = ego_motion_source;
     request.gt_poses = gt_poses;
     request.timestamps = timestamps;
-    request.fps = fps;
+    if (*fps_flag) request.fps = fps;
+    request.paced = paced;
     if (*target_flag) request.target_branch = target_branch;
     if (!target_point.empty()) request.target_point_mm = Eigen::Vector3d(target_point[0], target_point[1], target_point[2]);
     request.igtl = igtl;

@@ -70,6 +70,12 @@ void CheckDepthCameraSize(const cv::Mat& image, const Camera& camera, const std:
                     camera.width, "x", camera.height));
 }
 
+// A recording's frames, each checked against the camera now rather than when the flow reaches it.
+std::shared_ptr<const FrameStore> RecordingOfSize(std::vector<cv::Mat3b> frames, const Camera& camera) {
+  for (size_t i = 0; i < frames.size(); ++i) CheckDepthCameraSize(frames[i], camera, Cat("frame ", i));
+  return std::make_shared<RecordedFrames>(std::move(frames));
+}
+
 }  // namespace
 
 LocalPlaneFit::LocalPlaneFit(cv::Size size, double sigma_px)
@@ -158,15 +164,18 @@ std::string FlowEgoMotionStats::BriefReport() const {
 
 FlowEgoMotion::FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_camera, cv::Mat1b mask,
                              const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback)
-    : camera_(depth_camera),
+    : FlowEgoMotion(RecordingOfSize(std::move(frames), depth_camera), depth_camera, std::move(mask), options,
+                    std::move(fallback)) {}
+
+FlowEgoMotion::FlowEgoMotion(std::shared_ptr<const FrameStore> frames, const Camera& depth_camera, cv::Mat1b mask,
+                             const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback)
+    : frames_(std::move(frames)),
+      camera_(depth_camera),
       plane_(cv::Size(depth_camera.width, depth_camera.height), TextureSigmaPx(depth_camera.width)),
       options_(options),
       fallback_(std::move(fallback)) {
   options_.Check();
   cv::eigen2cv(camera_.K(), camera_matrix_);
-  for (size_t i = 0; i < frames.size(); ++i) CheckDepthCameraSize(frames[i], camera_, Cat("frame ", i));
-  frames_ = std::move(frames);
-  texture_.resize(frames_.size());
   if (mask.empty()) mask = cv::Mat1b(camera_.height, camera_.width, uchar(255));
   CheckDepthCameraSize(mask, camera_, "mask");
   // Corners on the scope mask's rim or the image border are the edge, not texture.
@@ -176,8 +185,13 @@ FlowEgoMotion::FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_
 }
 
 const cv::Mat1b& FlowEgoMotion::Texture(int index) {
-  if (texture_[index].empty()) texture_[index] = TextureOf(frames_[index], plane_);
-  return texture_[index];
+  cv::Mat1b& texture = texture_[index];
+  if (texture.empty()) {
+    const cv::Mat3b frame = frames_->Frame(index);
+    CheckDepthCameraSize(frame, camera_, Cat("frame ", index));
+    texture = TextureOf(frame, plane_);
+  }
+  return texture;
 }
 
 void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
@@ -203,11 +217,13 @@ void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
 
 void FlowEgoMotion::FollowTo(int cur_index) {
   const cv::Size window(options_.window_px, options_.window_px);
+  int last = followed_index_;
   for (int k = followed_index_ + 1; k <= cur_index && !pixels_.empty(); ++k) {
+    if (k < cur_index && !frames_->Has(k)) continue;  // dropped from a live feed: followed over, from `last`
     std::vector<cv::Point2f> forward, backward;
     std::vector<uchar> forward_ok, backward_ok;
     std::vector<float> error;
-    const cv::Mat1b &before = Texture(k - 1), &after = Texture(k);
+    const cv::Mat1b &before = Texture(last), &after = Texture(k);
     cv::calcOpticalFlowPyrLK(before, after, pixels_, forward, forward_ok, error, window, 3);
     cv::calcOpticalFlowPyrLK(after, before, forward, backward, backward_ok, error, window, 3);
     size_t kept = 0;
@@ -223,8 +239,12 @@ void FlowEgoMotion::FollowTo(int cur_index) {
     }
     points_in_ref_.resize(kept);
     pixels_.resize(kept);
+    last = k;
   }
   followed_index_ = cur_index;
+  // A live feed's frames go once passed; their textures with them.
+  for (auto it = texture_.begin(); it != texture_.end() && it->first < followed_index_;)
+    it = frames_->Has(it->first) ? std::next(it) : texture_.erase(it);
 }
 
 void FlowEgoMotion::TopUp(int cur_index, const Eigen::Isometry3d& cur_from_ref) {
@@ -261,8 +281,8 @@ bool FlowEgoMotion::Plausible(const Eigen::Isometry3d& cur_from_ref, const std::
 
 Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
                                             DepthSource& depth) {
-  if (ref_index < 0 || cur_index < ref_index || cur_index >= static_cast<int>(frames_.size()))
-    throw Error(Cat("flow ego-motion: frames ", ref_index, " -> ", cur_index, " of ", frames_.size()));
+  if (ref_index < 0 || cur_index < ref_index || !frames_->Has(cur_index))
+    throw Error(Cat("flow ego-motion: frames ", ref_index, " -> ", cur_index, " of ", frames_->Count()));
   if (ref_index != ref_index_ || cur_index < followed_index_) StartReference(ref_index, ref_depth);
   FollowTo(cur_index);
   ++stats_.estimates;

@@ -12,6 +12,7 @@
 // So when too few are left after a solve, new corners of the current frame are added, lifted to 3D with the
 // reference depth carried to the current frame at the solved pose; frames that still have too few go on at the
 // loop's rate (below).
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/camera.h"
+#include "core/frame_store.h"
 #include "infer/tracker.h"
 
 namespace ddvnb {
@@ -73,10 +75,14 @@ class LocalPlaneFit {
 
 class FlowEgoMotion : public EgoMotionSource {
  public:
-  // `frames`: the frames the depth maps were made from, at the depth camera's size. A frame whose texture gives
+  // `frames`: the frames the depth maps were made from, at the depth camera's size; a frame a live feed dropped
+  // (not in the store) is followed over, from the frame before it to the one after. A frame whose texture gives
   // too few inliers goes on at its loop's rate so far (the motion at the last solve, extrapolated at constant
   // velocity); with no solve yet in the loop, `fallback` (optional; else the identity) answers: a blurred or
   // featureless stretch.
+  FlowEgoMotion(std::shared_ptr<const FrameStore> frames, const Camera& depth_camera, cv::Mat1b mask,
+                const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback = nullptr);
+  // A recording's frames, all of them.
   FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_camera, cv::Mat1b mask,
                 const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback = nullptr);
   // Asks `depth` for the current frame's depth only when the fallback answers.
@@ -91,8 +97,8 @@ class FlowEgoMotion : public EgoMotionSource {
   void TopUp(int cur_index, const Eigen::Isometry3d& cur_from_ref);
   bool Plausible(const Eigen::Isometry3d& cur_from_ref, const std::vector<cv::Point3f>& points, int frames) const;
 
-  std::vector<cv::Mat3b> frames_;
-  std::vector<cv::Mat1b> texture_;  // each frame's texture, shading taken out (what the flow follows); empty: not yet
+  std::shared_ptr<const FrameStore> frames_;
+  std::map<int, cv::Mat1b> texture_;  // frames' textures, shading taken out (what the flow follows), made once
   Camera camera_;
   LocalPlaneFit plane_;    // the shading the texture leaves out
   cv::Mat camera_matrix_;  // camera_.K() for OpenCV's PnP

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <filesystem>
 
-#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -12,6 +11,7 @@
 #include "core/image_io.h"
 #include "core/se3.h"
 #include "core/stderr_capture.h"
+#include "core/video_input.h"
 #include "nets/depth_encoding.h"
 #include "nets/depth_prediction.h"
 
@@ -26,17 +26,6 @@ cv::Mat1f GroundTruthDepthSource::Depth(int index) {
                             cv::INTER_NEAREST);
 }
 
-void CheckVideoExtension(const std::string& path) {
-  static const std::vector<std::string> kVideo = {".avi", ".mp4", ".m4v", ".mov", ".mkv", ".mpg",
-                                                  ".mpeg", ".wmv", ".webm", ".ts", ".mts", ".m2ts"};
-  const std::string extension = LowercaseExtension(path);
-  if (std::find(kVideo.begin(), kVideo.end(), extension) != kVideo.end()) return;
-  std::string videos;
-  for (const std::string& known : kVideo) videos += " " + known;
-  throw Error(Cat(path, ": not a frames folder nor a video file (", extension.empty() ? "no extension" : extension,
-                  "; videos:", videos, ")"));
-}
-
 std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size) {
   const FramePreparer preparer(camera, size);
   std::vector<cv::Mat3b> images;
@@ -44,20 +33,12 @@ std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camer
     for (const std::string& file : ListFrames(frames)) images.push_back(preparer.Prepare(ReadColorImage(file), file));
     return images;
   }
-  if (!fs::exists(frames)) throw Error(Cat(frames, ": no such frames folder or video"));
-  CheckVideoExtension(frames);
-  // FFmpeg first: it reads every container a bronchoscope records, and the other backends (GStreamer where its
-  // plugins are installed) print over several lines when they fail. What the libraries print goes into the error.
-  StderrCapture library_output;
-  const auto log_level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-  cv::VideoCapture video;
-  if (!video.open(frames, cv::CAP_FFMPEG)) video.open(frames, cv::CAP_ANY);
-  cv::utils::logging::setLogLevel(log_level);
+  cv::VideoCapture video = OpenVideoFile(frames);
+  StderrCapture library_output;  // what the decoder says when it gives up goes into the error
   const auto said = [&] {
     const std::string line = library_output.LastLine();
     return line.empty() ? std::string() : " (" + line + ")";
   };
-  if (!video.isOpened()) throw Error(Cat(frames, ": cannot open as a video", said()));
   cv::Mat frame;
   while (video.read(frame)) images.push_back(preparer.Prepare(frame, Cat(frames, " frame ", images.size())));
   if (images.empty()) throw Error(Cat(frames, ": video has no frames", said()));
@@ -66,7 +47,12 @@ std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camer
 
 NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& camera, ResnetGenerator g_depth,
                                        int size, double z_max_mm, torch::Device device)
-    : images_(LoadPreparedFrames(frames, camera, size)),
+    : NetworkDepthSource(std::make_shared<RecordedFrames>(LoadPreparedFrames(frames, camera, size)), camera,
+                         std::move(g_depth), size, z_max_mm, device) {}
+
+NetworkDepthSource::NetworkDepthSource(std::shared_ptr<const FrameStore> frames, const Camera& camera,
+                                       ResnetGenerator g_depth, int size, double z_max_mm, torch::Device device)
+    : frames_(std::move(frames)),
       square_(camera.Undistorted().CenterSquare(size)),
       g_depth_(std::move(g_depth)),
       z_max_mm_(z_max_mm),
@@ -75,8 +61,10 @@ NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& 
   g_depth_->eval();
 }
 
-cv::Mat1f NetworkDepthSource::Depth(int index) {
-  return PredictDepth(g_depth_, {images_.at(index)}, z_max_mm_, device_).front();
+cv::Mat1f NetworkDepthSource::Depth(int index) { return DepthOf(frames_->Frame(index)); }
+
+cv::Mat1f NetworkDepthSource::DepthOf(const cv::Mat3b& prepared) {
+  return PredictDepth(g_depth_, {prepared}, z_max_mm_, device_).front();
 }
 
 PoseNetEgoMotion::PoseNetEgoMotion(PoseNet net, double z_max_mm, torch::Device device)

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/camera.h"
+#include "core/frame_store.h"
 #include "core/trajectory_io.h"
 #include "infer/tracker.h"
 #include "nets/pose_net.h"
@@ -27,29 +28,31 @@ class GroundTruthDepthSource : public DepthSource {
   Camera camera_, square_;
 };
 
-// Throws Error naming the path unless its extension is one of a video container a bronchoscope or a grabber
-// records (.avi, .mp4, .mov, .mkv, ...): FFmpeg would "decode" a text file as a video of its characters.
-void CheckVideoExtension(const std::string& path);
-
 // Video frames (a folder of PNGs or a video file), decoded once (a video cannot be re-read at random, and frames
 // are small at the net's size) and prepared as every net input is (core/frame_preparation.h).
 std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size);
 
-// Video frames (a folder of PNGs or a video file) through G_depth: undistorted (when the camera has
-// coefficients), masked, centre-cropped and resized to the net's input, K adjusted.
+// Frames through G_depth: a recording (a folder of PNGs or a video file: undistorted when the camera has
+// coefficients, masked, centre-cropped and resized to the net's input, K adjusted), or any store of frames prepared
+// so (a live feed's).
 class NetworkDepthSource : public DepthSource {
  public:
   NetworkDepthSource(const std::string& frames, const Camera& camera, ResnetGenerator g_depth, int size,
                      double z_max_mm, torch::Device device);
-  int Frames() const override { return static_cast<int>(images_.size()); }
+  // `frames` prepared by a FramePreparer of `camera` at `size`.
+  NetworkDepthSource(std::shared_ptr<const FrameStore> frames, const Camera& camera, ResnetGenerator g_depth, int size,
+                     double z_max_mm, torch::Device device);
+  int Frames() const override { return frames_->Count(); }
   cv::Mat1f Depth(int index) override;
   const Camera& DepthCamera() const override { return square_; }
+  // The depth of a frame prepared as the store's are (one kept aside from a live feed).
+  cv::Mat1f DepthOf(const cv::Mat3b& prepared);
   // The preprocessed frame i (BGR, size x size), as the net saw it.
-  const cv::Mat3b& Frame(int index) const { return images_[index]; }
-  const std::vector<cv::Mat3b>& Images() const { return images_; }
+  cv::Mat3b Frame(int index) const { return frames_->Frame(index); }
+  const std::shared_ptr<const FrameStore>& Store() const { return frames_; }
 
  private:
-  std::vector<cv::Mat3b> images_;
+  std::shared_ptr<const FrameStore> frames_;
   Camera square_;
   ResnetGenerator g_depth_;
   double z_max_mm_;

@@ -23,6 +23,7 @@
 #include "core/progress.h"
 #include "core/trajectory_metrics.h"
 #include "core/trajectory_plot.h"
+#include "core/video_input.h"
 #include "core/image_io.h"
 #include "core/input_guard.h"
 #include "infer/flow_ego_motion.h"
@@ -34,22 +35,13 @@
 #include "sim/mesh_io.h"
 #include "sim/raycast_renderer.h"
 #include "stream/igtl_sender.h"
+#include "stream/live_feed.h"
 
 namespace ddvnb {
 namespace fs = std::filesystem;
 
-std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, const std::string& frames, double fps) {
-  std::string file = timestamps_file;
-  if (file.empty() && fs::is_directory(frames)) {
-    const fs::path beside = fs::path(frames).parent_path() / "timestamps.txt";
-    if (fs::exists(beside)) file = beside.string();
-  }
+std::vector<double> ReadTimestamps(const std::string& file) {
   std::vector<double> stamps;
-  if (file.empty()) {
-    if (!(fps > 0) || !std::isfinite(fps)) throw Error(Cat("--fps must be a finite number > 0 (got ", fps, ")"));
-    for (int i = 0; i < n; ++i) stamps.push_back(i / fps);
-    return stamps;
-  }
   std::istringstream in(ReadFile(file));
   int line = 0;
   for (std::string text; std::getline(in, text);) {
@@ -69,6 +61,22 @@ std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, c
       throw Error(Cat(file, ":", line, ": timestamps must increase (", t, " after ", stamps.back(), ")"));
     stamps.push_back(t);
   }
+  return stamps;
+}
+
+std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, const std::string& frames, double fps) {
+  std::string file = timestamps_file;
+  if (file.empty() && fs::is_directory(frames)) {
+    const fs::path beside = fs::path(frames).parent_path() / "timestamps.txt";
+    if (fs::exists(beside)) file = beside.string();
+  }
+  if (file.empty()) {
+    if (!(fps > 0) || !std::isfinite(fps)) throw Error(Cat("--fps must be a finite number > 0 (got ", fps, ")"));
+    std::vector<double> stamps;
+    for (int i = 0; i < n; ++i) stamps.push_back(i / fps);
+    return stamps;
+  }
+  const std::vector<double> stamps = ReadTimestamps(file);
   if (static_cast<int>(stamps.size()) != n)
     throw Error(Cat(file, ": ", stamps.size(), " timestamps for ", n, " frames"));
   return stamps;
@@ -139,6 +147,45 @@ void CheckOutputsSpareInputs(const TrackRequest& request) {
     CheckOutputFile(Cat("--out's ", suffix), OutputBeside(request.out, suffix), inputs);
 }
 
+// A live feed as the tracker's schedule: its first frame (taken to start from), then each time the newest.
+class LiveSchedule : public FrameSchedule {
+ public:
+  LiveSchedule(LiveFeed& feed, int first) : feed_(feed), first_(first) {}
+  std::optional<ScheduledFrame> Next(int last) override {
+    const std::optional<int> index = last < 0 ? std::optional<int>(first_) : feed_.Newest(last);
+    if (!index) return std::nullopt;
+    return ScheduledFrame{*index, feed_.Arrived(*index)};
+  }
+  void Passed(int up_to) override { feed_.Release(up_to); }
+
+ private:
+  LiveFeed& feed_;
+  int first_;
+};
+
+// Of a stream of unknown length, at most 2 * kept items spread evenly over it (every stride-th, the stride
+// doubling as it goes): the frames a live track's mosaic is drawn from once the feed has let them go.
+class EvenlySpacedKeeper {
+ public:
+  explicit EvenlySpacedKeeper(int kept) : kept_(kept) {}
+  void Offer(int position, const cv::Mat3b& image) {
+    if (position % stride_ != 0) return;
+    items_.emplace_back(position, image);
+    if (static_cast<int>(items_.size()) < 2 * kept_) return;
+    stride_ *= 2;
+    std::vector<std::pair<int, cv::Mat3b>> thinned;
+    for (auto& item : items_)
+      if (item.first % stride_ == 0) thinned.push_back(std::move(item));
+    items_ = std::move(thinned);
+  }
+  // The positions kept and their images, in order.
+  const std::vector<std::pair<int, cv::Mat3b>>& Items() const { return items_; }
+
+ private:
+  int kept_, stride_ = 1;
+  std::vector<std::pair<int, cv::Mat3b>> items_;
+};
+
 }  // namespace
 
 std::string TrackOutcome::EndToEndReport() const {
@@ -151,6 +198,13 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   CheckOutputsSpareInputs(request);
   // --mode and --m are overrides like --set, so that OUT_config.yaml records what ran.
   std::vector<std::string> overrides = request.overrides;
+  const bool camera_feed = IsCameraSource(request.frames);
+  if (request.paced && camera_feed)
+    throw Error(Cat("--paced replays a recording (a frames folder or a video file); ", request.frames,
+                    " is a camera, live already"));
+  const bool live = camera_feed || request.paced;
+  // On a live feed the tracker cannot wait for a registration (offline's rule): it applies it when it is done.
+  if (live) overrides.push_back("tracker.schedule=realtime");
   if (!request.mode.empty()) overrides.push_back("tracker.mode=" + request.mode);
   if (request.m) {
     if (*request.m < 1) throw Error(Cat("--m must be >= 1 (got ", *request.m, ")"));
@@ -162,6 +216,9 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   config.Get<std::string>("profile", "");
   const torch::Device device = ResolveDevice(config.Get<std::string>("device", "auto"), config.source());
   const ConfigReader tracker_config = config.Section("tracker");
+  if (live && (request.depth_source != "net" || request.ego_motion_source == "gt"))
+    throw Error(Cat(request.frames, ": a live feed is tracked with the nets (--depth-source gt and --ego-motion-source "
+                    "gt read a recording's true depth and poses)"));
   TrackerOptions options = ReadTrackerOptions(tracker_config);
   const std::string configured_ego_motion = tracker_config.Get<std::string>("ego_motion", "net");
   CheckOption(configured_ego_motion == "net" || configured_ego_motion == "flow", tracker_config.source(),
@@ -190,7 +247,25 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   if (needs_pose_net) pose_net = LoadTrainedPoseNet(request.models_dir, image_size, z_max_mm);
   const auto decoding_started = std::chrono::steady_clock::now();
   std::unique_ptr<DepthSource> depth;
-  if (request.depth_source == "gt") {
+  std::shared_ptr<LiveFeed> feed;
+  if (live) {
+    const FramePreparer preparer(camera, image_size);
+    if (camera_feed) {
+      feed = std::make_shared<LiveFeed>(request.frames, preparer);
+    } else if (fs::is_directory(request.frames)) {
+      feed = std::make_shared<LiveFeed>(
+          request.frames, preparer,
+          FrameTimestamps(static_cast<int>(ListFrames(request.frames).size()), request.timestamps, request.frames,
+                          request.fps.value_or(kDefaultFps)),
+          request.timestamps, 0.0);
+    } else {  // a video: its own frame rate unless told
+      feed = std::make_shared<LiveFeed>(
+          request.frames, preparer,
+          request.timestamps.empty() ? std::vector<double>() : ReadTimestamps(request.timestamps),
+          request.timestamps, request.fps.value_or(0.0));
+    }
+    depth = std::make_unique<NetworkDepthSource>(feed, camera, depth_net, image_size, z_max_mm, device);
+  } else if (request.depth_source == "gt") {
     if (request.gt_depth.empty()) throw Error("--depth-source gt needs --gt-depth DIR");
     depth = std::make_unique<GroundTruthDepthSource>(request.gt_depth, camera, image_size);
     const size_t frames = fs::is_directory(request.frames) ? ListFrames(request.frames).size() : depth->Frames();
@@ -207,7 +282,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     if (ego_motion_source == "flow") {  // the pose net answers where the frames give too little texture
       const auto* network = dynamic_cast<const NetworkDepthSource*>(depth.get());
       auto flow_source = std::make_unique<FlowEgoMotion>(
-          network ? network->Images() : LoadPreparedFrames(request.frames, camera, image_size), depth->DepthCamera(),
+          network ? network->Store() : std::make_shared<RecordedFrames>(LoadPreparedFrames(request.frames, camera, image_size)),
+          depth->DepthCamera(),
           FramePreparer(camera, image_size).SquareMask(), flow_options, std::move(ego));
       flow = flow_source.get();
       ego = std::move(flow_source);
@@ -219,7 +295,10 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
       throw Error(Cat(request.gt_poses, ": ", truth.size(), " poses but ", depth->Frames(), " frames"));
     ego = std::make_unique<OracleEgoMotion>(std::move(truth));
   }
-  const std::vector<double> stamps = FrameTimestamps(depth->Frames(), request.timestamps, request.frames, request.fps);
+  // A live feed's timestamps come with its frames.
+  const std::vector<double> stamps =
+      live ? std::vector<double>()
+           : FrameTimestamps(depth->Frames(), request.timestamps, request.frames, request.fps.value_or(kDefaultFps));
 
   // The centreline beside the mesh: the lumen every pose is kept in, where a lost scope is searched for, and the
   // trachea a track without --init-pose starts in.
@@ -251,6 +330,13 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   }
 
   const cv::Mat1b mask = FramePreparer(camera, image_size).SquareMask();  // the scope mask at the depth maps' size
+  // The first frame (a live feed's first to arrive) is where the track starts: its pose is given or found.
+  int first_frame = 0;
+  if (feed) {
+    const std::optional<int> first = feed->Newest(-1);
+    if (!first) throw Error(Cat(request.frames, ": no frames", Interrupted() ? " before the interrupt" : ""));
+    first_frame = *first;
+  }
   Eigen::Isometry3d initial;
   if (!request.init_pose.empty()) {
     const Trajectory init = ReadTumTrajectory(request.init_pose);
@@ -258,7 +344,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     initial = init.front().world_from_cam;
   } else {
     Camera registration_camera;
-    const cv::Mat1f first = PrepareRegistrationDepth(depth->Depth(0), depth->DepthCamera(), options.registration,
+    const cv::Mat1f first = PrepareRegistrationDepth(depth->Depth(first_frame), depth->DepthCamera(), options.registration,
                                                      &registration_camera);
     const cv::Mat1b registration_mask = RegistrationMask(mask, depth->DepthCamera(), options.registration);
     const RegistrationSummary found = InitializeAtTrachea(*airway, first, registration_camera, renderer,
@@ -288,42 +374,57 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     igtl.transform_device = request.igtl_device;
     sender = std::make_unique<IgtlSender>(igtl);
   }
-  const auto stream = [&](int i, const FrameResult& result) {
+  const auto stream = [&](int i, double stamp, const FrameResult& result) {
     if (!sender) return;
-    sender->SendTransform(i, stamps[i], result.world_from_cam);
-    if (request.igtl_frames) sender->SendImage(stamps[i], frame_image(i));
+    sender->SendTransform(i, stamp, result.world_from_cam);
+    if (request.igtl_frames) sender->SendImage(stamp, frame_image(i));
     if (request.igtl_status)
-      sender->SendString(stamps[i], NavigationStatus(*airway, result.world_from_cam.translation(), target));
+      sender->SendString(stamp, NavigationStatus(*airway, result.world_from_cam.translation(), target));
   };
 
-  ProgressBar bar("track", depth->Frames(), "frame");
+  // A live feed lets each frame go once tracked: its timestamp, and frames for the mosaic, are kept as it goes.
+  std::vector<double> tracked_stamps;
+  EvenlySpacedKeeper mosaic_frames(6);
+  std::optional<LiveSchedule> live_schedule;
+  if (feed) live_schedule.emplace(*feed, first_frame);
+  ProgressBar bar("track", live ? 0 : depth->Frames(), "frame");
   TrackOutcome outcome;
   outcome.summary = Track(
       *depth, ego.get(), renderer, initial, options, mask,
       [&](int i, const FrameResult& result) {
-        stream(i, result);
-        bar.Update(i + 1);
+        const double stamp = feed ? feed->Timestamp(i) : stamps[i];
+        tracked_stamps.push_back(stamp);
+        stream(i, stamp, result);
+        if (feed) mosaic_frames.Offer(static_cast<int>(tracked_stamps.size()) - 1, frame_image(i));
+        const int dropped = i + 1 - static_cast<int>(tracked_stamps.size()) - first_frame;
+        bar.Update(i + 1, dropped > 0 ? Cat(dropped, " dropped") : "");
         return !Interrupted();
       },
-      airway ? &*airway : nullptr);
+      airway ? &*airway : nullptr, live_schedule ? &*live_schedule : nullptr);
   outcome.end_to_end_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - decoding_started).count();
   bar.Finish(outcome.summary.BriefReport());
   const int n = static_cast<int>(outcome.summary.frames.size());
-  outcome.interrupted = n < depth->Frames();
+  const int last_frame = outcome.summary.frames.back().frame;
+  outcome.interrupted = live ? Interrupted() : n < depth->Frames();
   if (outcome.interrupted)
-    LogWarning(Cat("interrupted after frame ", n - 1, " of ", depth->Frames(), ": writing the ", n, " frames tracked"));
+    LogWarning(Cat("interrupted after frame ", last_frame, live ? "" : Cat(" of ", depth->Frames()), ": writing the ", n,
+                   " frames tracked"));
+  if (feed) {
+    outcome.feed_report = feed->Summary().BriefReport();
+    LogInfo(outcome.feed_report);
+  }
   if (flow) LogInfo(flow->Stats().BriefReport());
   // Latency: from a frame's arrival to its pose out, or on the socket with --igtl (NaN where it was not sent).
   std::vector<double> latency_ms(n);
   std::vector<std::chrono::steady_clock::time_point> sent;
   if (sender) {
     outcome.igtl_report = sender->Close().BriefReport();
-    sent = sender->TransformSentTimes(n);
+    sent = sender->TransformSentTimes(last_frame + 1);
   }
   for (int i = 0; i < n; ++i) {
     const FrameResult& f = outcome.summary.frames[i];
-    const auto out = sender ? sent[i] : f.reported;
+    const auto out = sender ? sent[f.frame] : f.reported;
     latency_ms[i] = out == std::chrono::steady_clock::time_point()
                         ? std::numeric_limits<double>::quiet_NaN()
                         : std::chrono::duration<double, std::milli>(out - f.arrived).count();
@@ -339,8 +440,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   csv << ",latency_ms\n";
   for (size_t i = 0; i < outcome.summary.frames.size(); ++i) {
     const FrameResult& f = outcome.summary.frames[i];
-    estimate.push_back({stamps[i], f.world_from_cam});
-    csv << FormatExact(stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.guess_ncc << ',' << f.registered
+    estimate.push_back({tracked_stamps[i], f.world_from_cam});
+    csv << FormatExact(tracked_stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.guess_ncc << ',' << f.registered
         << ',' << f.lost << ',' << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ',' << f.ego_ms << ','
         << f.registration_ms;
     if (airway) {
@@ -376,11 +477,17 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     const bool inside = std::all_of(truth.begin(), truth.end(), [&](const StampedPose& p) {
       return mesh_box.contains(p.world_from_cam.translation());
     });
-    if (outcome.interrupted && truth.size() == static_cast<size_t>(depth->Frames())) truth.resize(estimate.size());
-    if (truth.size() != estimate.size() || !inside) {
-      LogWarning(Cat(poses.string(), ": not taken as ground truth (", truth.size(), " poses for ", estimate.size(),
+    const size_t recorded = ListFrames(request.frames).size();
+    if (truth.size() != recorded || !inside) {
+      LogWarning(Cat(poses.string(), ": not taken as ground truth (", truth.size(), " poses for ", recorded,
                      " frames", inside ? "" : ", not all within the airway mesh's bounds", ")"));
       truth.clear();
+    } else {  // the poses of the frames tracked (all, those before an interrupt, or a live feed's taken), at the
+              // estimate's timestamps (--timestamps may replay them at another rate)
+      Trajectory tracked;
+      for (int k = 0; k < n; ++k)
+        tracked.push_back({tracked_stamps[k], truth[outcome.summary.frames[k].frame].world_from_cam});
+      truth = std::move(tracked);
     }
   }
   // The centreline in grey, the route to the target in blue.
@@ -413,10 +520,18 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   // Mosaic of six evenly spaced frames: frame | estimated depth | depth rendered at the estimated pose.
   outcome.mosaic_path = OutputBeside(request.out, "_mosaic.png");
   std::vector<cv::Mat3b> tiles;
-  for (const int i : EvenlySpacedFrames(n, 6)) {
-    tiles.push_back(frame_image(i));
-    tiles.push_back(ColorizeDepth(depth->Depth(i), z_max_mm));
-    tiles.push_back(ColorizeDepth(renderer.RenderDepth(depth_camera, estimate[i].world_from_cam), z_max_mm));
+  const auto add_tiles = [&](const cv::Mat3b& image, const cv::Mat1f& estimated_depth, int position) {
+    tiles.push_back(image);
+    tiles.push_back(ColorizeDepth(estimated_depth, z_max_mm));
+    tiles.push_back(ColorizeDepth(renderer.RenderDepth(depth_camera, estimate[position].world_from_cam), z_max_mm));
+  };
+  if (feed) {  // the frames kept as the feed went
+    const auto& kept = mosaic_frames.Items();
+    auto& network = dynamic_cast<NetworkDepthSource&>(*depth);
+    for (const int k : EvenlySpacedFrames(static_cast<int>(kept.size()), 6))
+      add_tiles(kept[k].second, network.DepthOf(kept[k].second), kept[k].first);
+  } else {
+    for (const int i : EvenlySpacedFrames(n, 6)) add_tiles(frame_image(i), depth->Depth(i), i);
   }
   WriteImage(outcome.mosaic_path, TileImages(tiles, 3, std::min(depth_camera.width, 160)));
   if (!truth.empty()) {

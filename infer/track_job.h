@@ -12,6 +12,9 @@
 
 namespace ddvnb {
 
+// The frame rate of a recording with no timestamps and none given.
+constexpr double kDefaultFps = 30;
+
 struct TrackRequest {
   std::string config_path;
   std::vector<std::string> overrides;
@@ -26,7 +29,10 @@ struct TrackRequest {
   std::string ego_motion_source;
   std::string gt_poses;                    // TUM, one pose per frame
   std::string timestamps;
-  double fps = 30;
+  std::optional<double> fps;             // none: 30, and a video replayed live (paced) at its own rate
+  // Live: `frames` is a camera (core/video_input.h), or with `paced` a recording replayed at its timestamps as a
+  // stand-in for one. The tracker takes the newest frame each time and drops those it has no time for.
+  bool paced = false;
   // Navigation to a target (needs the centreline): a branch's end, or the centreline place nearest to a point.
   std::optional<int> target_branch;
   std::optional<Eigen::Vector3d> target_point_mm;
@@ -46,12 +52,16 @@ struct TrackOutcome {
   // "latency: median M ms, p95 P ms (...)": from a frame's arrival to its pose out (sent, with --igtl).
   std::string latency_report;
   std::string igtl_report;   // the sender's summary; "" without --igtl
+  std::string feed_report;   // a live feed's summary (frames arrived, tracked, dropped); "" for a recording
   bool interrupted = false;  // stopped by Ctrl-C (core/interrupt.h): the outputs hold the frames tracked until then
   // "end to end: N frames in S s (R Hz)", the line beside the summary's "tracker: ..." (scripts read both).
   std::string EndToEndReport() const;
 };
 
 TrackOutcome RunTrackJob(const TrackRequest& request);
+
+// The timestamps in a file, one a line (s, increasing; '#' comments): Error naming the file and line otherwise.
+std::vector<double> ReadTimestamps(const std::string& file);
 
 // Timestamps of n frames: from `timestamps_file` if given, else DIR/../timestamps.txt beside a frames folder, else
 // index / fps. A count that differs from n is an Error naming the file.

@@ -78,6 +78,27 @@ std::vector<AxisStretch> MergedStretches(std::vector<AxisStretch> stretches) {
   return merged;
 }
 
+// Every frame of a recording in turn; under the realtime schedule at realtime_fps, frame i is not there before its
+// time in the feed (however late the tracker turns to it: a recording is never dropped from).
+class EveryFrame : public FrameSchedule {
+ public:
+  EveryFrame(int frames, double paced_fps) : frames_(frames), paced_fps_(paced_fps) {}
+  std::optional<ScheduledFrame> Next(int last) override {
+    const int index = last + 1;
+    if (index >= frames_) return std::nullopt;
+    if (paced_fps_ <= 0) return ScheduledFrame{index, std::chrono::steady_clock::now()};
+    const auto due = start_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(index / paced_fps_));
+    std::this_thread::sleep_until(due);
+    return ScheduledFrame{index, due};
+  }
+
+ private:
+  int frames_;
+  double paced_fps_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
 }  // namespace
 
 void TrackerOptions::Check(const std::string& context) const {
@@ -138,7 +159,8 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
 
 std::string TrackSummary::BriefReport() const {
   const int slowest = frames_to_recover.empty() ? 0 : *std::max_element(frames_to_recover.begin(), frames_to_recover.end());
-  return Cat("tracker: ", frames.size(), " frames in ", seconds, " s (", Hz(), " Hz), ", registrations,
+  return Cat("tracker: ", frames.size(), " frames in ", seconds, " s (", Hz(), " Hz)",
+             dropped_frames ? Cat(", ", dropped_frames, " dropped (no time for them)") : "", ", ", registrations,
              " registrations, ", lost_frames, " frames lost, ", recoveries, " recoveries",
              recoveries ? Cat(" (within ", slowest, " frames)") : "",
              unrecovered_frames ? Cat(", lost for the last ", unrecovered_frames, " frames") : "", ", ", searches,
@@ -154,7 +176,8 @@ cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const Re
 
 TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
-                   const cv::Mat1b& depth_mask, const TrackCallback& callback, const AirwayTree* airway) {
+                   const cv::Mat1b& depth_mask, const TrackCallback& callback, const AirwayTree* airway,
+                   FrameSchedule* schedule) {
   options.Check();
   OnDemandDepth depth(depth_source);
   const Camera camera = depth.DepthCamera().CenterSquare(options.registration.size);
@@ -163,11 +186,13 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
   };
   const cv::Mat1b mask = RegistrationMask(depth_mask, depth.DepthCamera(), options.registration);
   if (options.mode != "r" && !ego_motion) throw Error(Cat("tracker: mode ", options.mode, " needs an ego-motion source"));
-  const int n = depth.Frames();
-  if (n <= 0) throw Error("tracker: no frames");
   const auto start = std::chrono::steady_clock::now();
+  EveryFrame every_frame(depth.Frames(),
+                         options.schedule == "realtime" && options.mode != "r" ? options.realtime_fps : 0.0);
+  if (!schedule) schedule = &every_frame;
+  const std::optional<ScheduledFrame> first = schedule->Next(-1);
+  if (!first) throw Error("tracker: no frames");
   TrackSummary summary;
-  summary.frames.resize(n);
   bool lost = false;
 
   // An optimum on the face of the search box may lie beyond it: the search is re-centred there once; an optimum
@@ -282,28 +307,40 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     mark_lost(i);
     suspect = true;
   };
-  int done = n;  // frames tracked: fewer where the callback asked to stop
-  const auto report = [&](int i) {
-    FrameResult& frame = summary.frames[i];
+  // The next frame's result, or none: the schedule has no more, or the callback asked to stop.
+  bool go_on = true;
+  const auto next_frame = [&]() -> FrameResult* {
+    if (!go_on) return nullptr;
+    const int last = summary.frames.empty() ? -1 : summary.frames.back().frame;
+    const std::optional<ScheduledFrame> next = summary.frames.empty() ? first : schedule->Next(last);
+    if (!next) return nullptr;
+    if (next->index <= last) throw Error(Cat("tracker: frame ", next->index, " scheduled after frame ", last));
+    summary.dropped_frames += next->index - last - 1;
+    FrameResult& frame = summary.frames.emplace_back();
+    frame.frame = next->index;
+    frame.arrived = next->arrived;
+    return &frame;
+  };
+  const auto report = [&](FrameResult& frame) {
     frame.lost = lost;
     if (lost) ++summary.lost_frames;
     if (frame.registered && !lost) last_good = frame.world_from_cam;
     frame.reported = std::chrono::steady_clock::now();
-    if (callback && !callback(i, frame)) done = i + 1;
-    return done == n;
+    if (callback && !callback(frame.frame, frame)) go_on = false;
   };
 
-  cv::Mat1f ref_depth = depth.Depth(0);
-  summary.frames[0].depth_ms = depth.TakeMilliseconds();
-  summary.frames[0].world_from_cam = initial_world_from_cam;
-  summary.frames[0].arrived = start;
-  const bool go_on = report(0);
+  FrameResult* frame_ptr = next_frame();
+  const int first_index = frame_ptr->frame;
+  cv::Mat1f ref_depth = depth.Depth(first_index);
+  frame_ptr->depth_ms = depth.TakeMilliseconds();
+  frame_ptr->world_from_cam = initial_world_from_cam;
+  report(*frame_ptr);
 
   if (options.mode == "r") {
     Eigen::Isometry3d previous = initial_world_from_cam;
-    for (int i = 1; i < n && go_on; ++i) {
-      FrameResult& frame = summary.frames[i];
-      frame.arrived = std::chrono::steady_clock::now();
+    while ((frame_ptr = next_frame())) {
+      FrameResult& frame = *frame_ptr;
+      const int i = frame.frame;
       const cv::Mat1f current = depth.Depth(i);
       frame.depth_ms = depth.TakeMilliseconds();
       const auto t0 = std::chrono::steady_clock::now();
@@ -316,10 +353,11 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       frame.searched = outcome.searched;
       frame.ncc = outcome.summary.ncc;
       frame.guess_ncc = outcome.summary.initial_ncc;
-      if (!report(i)) break;
+      report(frame);
+      schedule->Passed(i);
     }
   } else {
-    int ref = 0;
+    int ref = first_index;
     Eigen::Isometry3d world_from_ref = initial_world_from_cam;
     const bool registering = options.mode == "er";
     const bool realtime = options.schedule == "realtime";
@@ -348,15 +386,10 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     };
     cv::Mat1f ego_ref_depth = ego_reference(ref_depth);
     auto registration_started = std::chrono::steady_clock::now();
-    start_registration(for_registration(ref_depth), world_from_ref, 0);
-    for (int i = 1; i < n && go_on; ++i) {
-      FrameResult& frame = summary.frames[i];
-      frame.arrived = std::chrono::steady_clock::now();
-      if (realtime && options.realtime_fps > 0) {  // a live feed: frame i is not there before its time
-        frame.arrived = start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                    std::chrono::duration<double>(i / options.realtime_fps));
-        std::this_thread::sleep_until(frame.arrived);
-      }
+    start_registration(for_registration(ref_depth), world_from_ref, first_index);
+    while ((frame_ptr = next_frame())) {
+      FrameResult& frame = *frame_ptr;
+      const int i = frame.frame;
       const auto t0 = std::chrono::steady_clock::now();
       const Eigen::Isometry3d ref_from_cur = ego_motion->RefFromCur(ref, ego_ref_depth, i, depth);
       frame.depth_ms = depth.TakeMilliseconds();  // when the ego-motion asked for frame i's depth
@@ -383,12 +416,12 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
         registration_started = std::chrono::steady_clock::now();
         start_registration(for_registration(ref_depth), world_from_ref, i);
       }
-      if (!report(i)) break;
+      report(frame);
+      schedule->Passed(ref - 1);  // the reference's frame is the flow's next start
     }
     if (pending.valid()) pending.wait();
   }
-  summary.frames.resize(done);
-  if (lost) summary.unrecovered_frames = done - lost_since;
+  if (lost) summary.unrecovered_frames = summary.frames.back().frame + 1 - lost_since;
   summary.searches = searches_run;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

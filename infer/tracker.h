@@ -9,6 +9,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,7 @@ struct TrackerOptions {
 TrackerOptions ReadTrackerOptions(const ConfigReader& section);
 
 struct FrameResult {
+  int frame = 0;            // the frame's index in the video (a live feed's tracked frames may skip some)
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
   bool registered = false;  // a registration result was applied at this frame
   bool lost = false;
@@ -90,13 +92,15 @@ struct FrameResult {
   double guess_ncc = 0;     // the same registration's at its guess, where it started
   double outside_mm = 0;    // how far the pose was moved back inside the lumen
   double depth_ms = 0, ego_ms = 0, registration_ms = 0;
-  // When the frame was there (on a paced feed, realtime_fps > 0: its time in the feed, however late the tracker
-  // turned to it; else when the tracker did) and when its pose was out: the latency a live user sees.
+  // When the frame was there (its FrameSchedule's: a live feed's arrival; on a paced recording, realtime_fps > 0, its
+  // time in the feed, however late the tracker turned to it; else when the tracker did) and when its pose was out:
+  // the latency a live user sees.
   std::chrono::steady_clock::time_point arrived, reported;
 };
 
 struct TrackSummary {
-  std::vector<FrameResult> frames;
+  std::vector<FrameResult> frames;  // the frames tracked, in order (FrameResult::frame)
+  int dropped_frames = 0;           // a live feed's frames the tracker had no time for (skipped between two tracked)
   int registrations = 0, lost_frames = 0, recoveries = 0;
   int searches = 0;                 // centreline searches run (whether or not their pose was taken)
   int kept_inside = 0;              // frames whose pose was moved back inside the lumen
@@ -107,16 +111,33 @@ struct TrackSummary {
   std::string BriefReport() const;
 };
 
+// The frames the tracker turns to and when each was there.
+struct ScheduledFrame {
+  int index = 0;
+  std::chrono::steady_clock::time_point arrived;
+};
+class FrameSchedule {
+ public:
+  virtual ~FrameSchedule() = default;
+  // The frame to track after frame `last` (-1: the first), waiting until it is there; nullopt: no more. On a live
+  // feed, the newest that has arrived: the frames between are dropped, so the tracker never falls further behind.
+  virtual std::optional<ScheduledFrame> Next(int last) = 0;
+  // Frames up to `frame` will not be asked for again (a live feed can let them go).
+  virtual void Passed(int /*frame*/) {}
+};
+
 // Called with each frame's index and result as soon as its pose is out, in frame order (progress, streaming);
 // returns whether to go on: false ends the track after this frame (Ctrl-C), its summary holding the frames done.
 using TrackCallback = std::function<bool(int frame, const FrameResult& result)>;
 
 // `mask` (optional) at the depth maps' resolution. Registration runs at options.registration.size. `airway`
-// (optional): the model's centreline, for the lumen constraint and the centreline search.
+// (optional): the model's centreline, for the lumen constraint and the centreline search. `schedule` (optional):
+// which frames, and when; without one, every frame of `depth` in turn, under the realtime schedule at realtime_fps.
+// `initial_world_from_cam` is the pose of the schedule's first frame.
 TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
                    const cv::Mat1b& mask = cv::Mat1b(), const TrackCallback& callback = nullptr,
-                   const AirwayTree* airway = nullptr);
+                   const AirwayTree* airway = nullptr, FrameSchedule* schedule = nullptr);
 
 // The mask resized (nearest) to the registration resolution, cropped like PrepareRegistrationDepth; empty stays
 // empty.

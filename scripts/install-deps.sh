@@ -18,6 +18,8 @@ packages=(
   libopenigtlink-dev                # poses to 3D Slicer (ddvnb-infer track --igtl)
   openigtlink-examples              # the OpenIGTLink authors' receiver, which the streaming test builds
   python3-jsonschema                # the test that validates .mrk.json files against Slicer's schema
+  gstreamer1.0-plugins-base         # live cameras as GStreamer pipelines (ddvnb-infer track --frames '... ! appsink')
+  python3-opencv                    # the live-feed test writes its video with it
   clang libclang-rt-14-dev          # libFuzzer targets of the loaders (tests/fuzz)
   jq                                # reading the metrics JSON in scripts
   libgtest-dev libgmock-dev         # tests

@@ -28,6 +28,9 @@ if(DDVNB_WITH_TORCH)
   add_test(NAME live.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live_test.sh $<TARGET_FILE:ddvnb-sim>
                                  $<TARGET_FILE:ddvnb-infer> $<TARGET_FILE:igtl_receive_server>
                                  ${PROJECT_SOURCE_DIR}/configs/lite/track.yaml)
+  add_test(NAME live_feed.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live_feed_test.sh $<TARGET_FILE:ddvnb-sim>
+                                      $<TARGET_FILE:ddvnb-infer> ${PROJECT_SOURCE_DIR}/configs/lite/track-flow.yaml
+                                      ${PROJECT_SOURCE_DIR}/weights/lite)
   add_test(NAME markups.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/markups_test.sh $<TARGET_FILE:ddvnb-sim>
                                     $<TARGET_FILE:ddvnb-infer> ${PROJECT_SOURCE_DIR}/configs/lite/track.yaml
                                     ${PROJECT_SOURCE_DIR}/../shared/peers/slicer/markups-schema-v1.0.3.json)

@@ -84,6 +84,53 @@ TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   EXPECT_TRUE(depth.asked.empty());
 }
 
+// A live feed's store: the frames but those it dropped (Frame() on one of those is an Error).
+class FeedWithDrops : public FrameStore {
+ public:
+  FeedWithDrops(std::vector<cv::Mat3b> frames, std::vector<int> dropped)
+      : frames_(std::move(frames)), dropped_(std::move(dropped)) {}
+  bool Has(int index) const override {
+    return frames_.Has(index) && std::find(dropped_.begin(), dropped_.end(), index) == dropped_.end();
+  }
+  cv::Mat3b Frame(int index) const override {
+    if (!Has(index)) throw Error(Cat("frame ", index, " was dropped"));
+    return frames_.Frame(index);
+  }
+  int Count() const override { return frames_.Count(); }
+
+ private:
+  RecordedFrames frames_;
+  std::vector<int> dropped_;
+};
+
+// Frames a live feed dropped are followed over, from the frame before to the one after, about as well as every frame.
+TEST(FlowEgoMotionTest, FollowsOverTheFramesALiveFeedDropped) {
+  const TexturedCase c(31);
+  const std::vector<int> dropped = {2, 3, 5, 6, 7, 12, 14, 15, 16, 22, 23, 24, 25, 27};
+  const auto loop_errors = [&](const std::vector<int>& missing, double* motion_mm) {
+    FlowEgoMotion flow(std::make_shared<FeedWithDrops>(c.frames, missing), c.camera, cv::Mat1b(),
+                       FlowEgoMotionOptions());
+    testing::MemoryDepthSource depth = c.Source();
+    double error_mm = 0;
+    *motion_mm = 0;
+    for (int ref : {0, 10, 20}) {
+      Eigen::Isometry3d estimate;
+      for (int cur = ref + 1; cur <= ref + 10; ++cur)
+        if (std::find(missing.begin(), missing.end(), cur) == missing.end())
+          estimate = flow.RefFromCur(ref, c.depth[ref], cur, depth);
+      const Eigen::Isometry3d truth = c.TrueRefFromCur(ref, ref + 10);
+      error_mm += (estimate.translation() - truth.translation()).norm();
+      *motion_mm += truth.translation().norm();
+    }
+    return error_mm;
+  };
+  double motion_mm = 0;
+  const double every_frame = loop_errors({}, &motion_mm);
+  const double with_drops = loop_errors(dropped, &motion_mm);
+  EXPECT_LT(with_drops, 0.3 * motion_mm);
+  EXPECT_LT(with_drops, 1.5 * every_frame + 0.05 * motion_mm);
+}
+
 // Withdrawal is as common as insertion: the same frames in reverse order are a scope pulled back while it still
 // looks ahead, and flow must follow them as well as it follows the scope pushed in.
 TEST(FlowEgoMotionTest, FollowsAWithdrawalAsWellAsAnInsertion) {

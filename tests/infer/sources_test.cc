@@ -106,7 +106,6 @@ TEST(NetworkDepthSource, AFileThatIsNoVideoFormatIsRefusedByItsName) {
   EXPECT_ERROR_MENTIONS(
       NetworkDepthSource(dir.Path("notes.mp4"), SquareCamera(), NarrowDepthNet(), kSide, 150, torch::kCPU),
       "notes.mp4", "cannot open as a video");
-  EXPECT_NO_THROW(CheckVideoExtension("clip.MP4"));
 }
 
 }  // namespace

@@ -195,6 +195,78 @@ TEST_F(TrackerTest, AFramesDepthIsComputedOnceAndOnlyWhereItIsNeeded) {
     ASSERT_TRUE(asking_summary.frames[i].world_from_cam.isApprox(not_asking.frames[i].world_from_cam, 0)) << i;
 }
 
+// A live feed in miniature: the frames listed (the others dropped), and what the tracker said it has passed.
+class ListedFrames : public FrameSchedule {
+ public:
+  explicit ListedFrames(std::vector<int> frames) : frames_(std::move(frames)) {}
+  std::optional<ScheduledFrame> Next(int last) override {
+    const auto next = std::upper_bound(frames_.begin(), frames_.end(), last);
+    if (next == frames_.end()) return std::nullopt;
+    return ScheduledFrame{*next, std::chrono::steady_clock::now()};
+  }
+  void Passed(int frame) override { passed = std::max(passed, frame); }
+  int passed = -1;
+
+ private:
+  std::vector<int> frames_;
+};
+
+// The depth of a frame the tracker has passed is not there any more (a live feed let it go).
+class ReleasingDepthSource : public DepthSource {
+ public:
+  ReleasingDepthSource(DepthSource& source, const ListedFrames& schedule) : source_(source), schedule_(schedule) {}
+  int Frames() const override { return source_.Frames(); }
+  cv::Mat1f Depth(int index) override {
+    if (index <= schedule_.passed) throw Error(Cat("frame ", index, " asked for after the tracker passed it"));
+    return source_.Depth(index);
+  }
+  const Camera& DepthCamera() const override { return source_.DepthCamera(); }
+
+ private:
+  DepthSource& source_;
+  const ListedFrames& schedule_;
+};
+
+TEST_F(TrackerTest, OnALiveFeedOnlyTheFramesTakenAreTrackedAndTheDroppedAreCounted) {
+  std::vector<int> taken;
+  for (int i = 0; i < 90; ++i)
+    if (i % 7 != 3 && i % 7 != 4 && i != 10) taken.push_back(i);  // 10 would be a loop's end: it comes later
+  OracleEgoMotion oracle(scene_->truth);
+  for (const std::string mode : {"er", "r"}) {
+    ListedFrames schedule(taken);
+    testing::MemoryDepthSource memory = scene_->Source();
+    ReleasingDepthSource depth(memory, schedule);
+    TrackerOptions options;
+    options.mode = mode;
+    options.m = 10;
+    std::vector<int> called;
+    const TrackSummary summary =
+        Track(depth, &oracle, *scene_->renderer, scene_->truth[0].world_from_cam, options, cv::Mat1b(),
+              [&](int frame, const FrameResult&) {
+                called.push_back(frame);
+                return true;
+              },
+              nullptr, &schedule);
+    ASSERT_EQ(summary.frames.size(), taken.size()) << mode;
+    EXPECT_EQ(called, taken) << mode;
+    EXPECT_EQ(summary.dropped_frames, 90 - static_cast<int>(taken.size())) << mode;
+    EXPECT_NE(summary.BriefReport().find(Cat(summary.dropped_frames, " dropped")), std::string::npos);
+    Trajectory truth, estimate;
+    for (size_t k = 0; k < taken.size(); ++k) {
+      EXPECT_EQ(summary.frames[k].frame, taken[k]);
+      truth.push_back(scene_->truth[taken[k]]);
+      estimate.push_back({scene_->truth[taken[k]].timestamp_s, summary.frames[k].world_from_cam});
+    }
+    EXPECT_LT(EvaluateTrajectory(truth, estimate).ate_mean_mm, 1.0) << mode;
+    if (mode == "er") {  // a registration is applied m frames (in the feed's time) after its reference, or later
+      int ref = 0;
+      for (const FrameResult& f : summary.frames)
+        if (f.registered) EXPECT_GE(f.frame - std::exchange(ref, f.frame), options.m) << f.frame;
+      EXPECT_GE(summary.registrations, 7);
+    }
+  }
+}
+
 TEST_F(TrackerTest, OfflineIsDeterministicOverlappedOrNotRealtimeGivesOnePosePerFrame) {
   Vector6d bias;
   bias << 0.1, 0.05, 0.0, 0.0, 0.0, 0.1 * M_PI / 180;
