@@ -12,6 +12,7 @@ add_library(ddvnb_core
   input_guard.cc
   interrupt.cc
   json_number.cc
+  lens_rays.cc
   log.cc
   markups_json.cc
   mosaic.cc

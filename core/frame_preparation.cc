@@ -53,4 +53,17 @@ cv::Mat3b FramePreparer::Prepare(const cv::Mat& frame_bgr, const std::string& na
   return CenterSquareResize(image, size_, cv::INTER_AREA);
 }
 
+cv::Mat1f FramePreparer::PrepareDepth(const cv::Mat1f& depth_mm, const std::string& name) const {
+  if (depth_mm.cols != camera_.width || depth_mm.rows != camera_.height)
+    throw Error(Cat(name, ": depth is ", depth_mm.cols, "x", depth_mm.rows, " but the camera is ", camera_.width,
+                    "x", camera_.height));
+  cv::Mat1f depth = depth_mm;
+  if (!undistort_x_.empty()) {
+    cv::Mat1f undistorted;
+    cv::remap(depth_mm, undistorted, undistort_x_, undistort_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+    depth = undistorted;
+  }
+  return CenterSquareResize(depth, size_, cv::INTER_NEAREST);
+}
+
 }  // namespace ddvnb

@@ -17,6 +17,10 @@ class FramePreparer {
   FramePreparer(const Camera& camera, int size);
   // A BGR frame at the camera's size -> size x size; `name` (file, or video and frame) goes into errors.
   cv::Mat3b Prepare(const cv::Mat& frame_bgr, const std::string& name) const;
+  // A true depth map of a raw frame (mm, camera z, at the camera's size) on the prepared frame's pixels:
+  // undistorted and centre-cropped and resized, nearest (a depth is not blended across an edge, and z on a ray is
+  // the same in either image); the mask is left to the caller. `name` goes into errors.
+  cv::Mat1f PrepareDepth(const cv::Mat1f& depth_mm, const std::string& name) const;
   // The camera of the prepared frames: undistorted (the same K), square.
   const Camera& SquareCamera() const { return square_; }
   // size x size, 255 inside the scope image; empty when the camera has no mask.

@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
 #include "core/app.h"
 #include "core/atomic_file.h"
 #include "core/depth_metrics.h"
+#include "core/frame_preparation.h"
 #include "core/image_io.h"
 #include "core/input_guard.h"
 #include "core/mosaic.h"
@@ -254,10 +256,12 @@ int main(int argc, char** argv) {
     const std::filesystem::path beside = std::filesystem::path(gt_dir).parent_path() / "camera.yaml";
     if (depth_eval_camera.empty() && std::filesystem::exists(beside)) depth_eval_camera = beside.string();
     cv::Mat1b scope_mask;
+    std::optional<ddvnb::Camera> gt_camera;
     if (!depth_eval_camera.empty()) {
-      const ddvnb::Camera camera = ddvnb::LoadCamera(depth_eval_camera);
-      if (!camera.mask_path.empty()) scope_mask = ddvnb::ReadMask(camera.mask_path);
+      gt_camera = ddvnb::LoadCamera(depth_eval_camera);
+      if (!gt_camera->mask_path.empty()) scope_mask = ddvnb::ReadMask(gt_camera->mask_path);
     }
+    std::optional<ddvnb::FramePreparer> to_net_input;  // the truth on the estimate's pixels, made once
     const std::vector<std::string> gt_files = ddvnb::ListFrames(gt_dir), est_files = ddvnb::ListFrames(est_dir);
     if (gt_files.size() != est_files.size())
       throw ddvnb::Error(ddvnb::Cat(est_dir, ": ", est_files.size(), " depth maps but ", gt_dir, " has ", gt_files.size()));
@@ -274,8 +278,14 @@ int main(int argc, char** argv) {
         if (est_depth.rows != est_depth.cols)
           throw ddvnb::Error(ddvnb::Cat(est_files[i], ": estimate is ", est_depth.cols, "x", est_depth.rows,
                                         ", neither the truth's size nor a square net input"));
-        gt_depth = ddvnb::CenterSquareResize(gt_depth, est_depth.cols, cv::INTER_NEAREST);
-        if (!mask.empty()) mask = ddvnb::CenterSquareResize(mask, est_depth.cols, cv::INTER_NEAREST);
+        if (gt_camera) {  // undistorted too, as the frames the estimate came from were (and the mask with them)
+          if (!to_net_input || to_net_input->SquareCamera().width != est_depth.cols)
+            to_net_input.emplace(*gt_camera, est_depth.cols);
+          gt_depth = to_net_input->PrepareDepth(gt_depth, gt_files[i]);
+          mask = to_net_input->SquareMask();
+        } else {
+          gt_depth = ddvnb::CenterSquareResize(gt_depth, est_depth.cols, cv::INTER_NEAREST);
+        }
       }
       frames.push_back(ddvnb::EvaluateDepthFrame(gt_depth, est_depth, z_max_mm, mask, range_edges_mm));
       if (std::find(shown.begin(), shown.end(), int(i)) != shown.end())

@@ -19,11 +19,11 @@ namespace ddvnb {
 namespace fs = std::filesystem;
 
 GroundTruthDepthSource::GroundTruthDepthSource(const std::string& depth_dir, const Camera& camera, int size)
-    : files_(ListFrames(depth_dir)), camera_(camera), square_(camera.CenterSquare(size)) {}
+    : files_(ListFrames(depth_dir)), preparer_(camera, size) {}
 
 cv::Mat1f GroundTruthDepthSource::Depth(int index) {
-  return CenterSquareResize(ReadDepthPngOfSize(files_.at(index), camera_.width, camera_.height), square_.width,
-                            cv::INTER_NEAREST);
+  const std::string& file = files_.at(index);
+  return preparer_.PrepareDepth(ReadDepthPng(file), file);
 }
 
 std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size) {

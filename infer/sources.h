@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/camera.h"
+#include "core/frame_preparation.h"
 #include "core/frame_store.h"
 #include "core/trajectory_io.h"
 #include "infer/tracker.h"
@@ -15,17 +16,18 @@
 namespace ddvnb {
 
 
-// The true depth maps of a sequence folder (depth/*.png), centre-cropped and resized to size x size.
+// The true depth maps of a sequence folder (depth/*.png) on the frames' pixels as the nets see them: undistorted,
+// centre-cropped and resized to size x size (FramePreparer::PrepareDepth).
 class GroundTruthDepthSource : public DepthSource {
  public:
   GroundTruthDepthSource(const std::string& depth_dir, const Camera& camera, int size);
   int Frames() const override { return static_cast<int>(files_.size()); }
   cv::Mat1f Depth(int index) override;
-  const Camera& DepthCamera() const override { return square_; }
+  const Camera& DepthCamera() const override { return preparer_.SquareCamera(); }
 
  private:
   std::vector<std::string> files_;
-  Camera camera_, square_;
+  FramePreparer preparer_;
 };
 
 // Video frames (a folder of PNGs or a video file), decoded once (a video cannot be re-read at random, and frames

@@ -76,7 +76,6 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   const fs::path camera_path(dataset.Get<std::string>("camera"));
   const std::string camera_file = (camera_path.is_absolute() ? camera_path : config_dir / camera_path).string();
   o.camera = LoadCamera(camera_file);
-  CheckSimulatedCamera(o.camera, camera_file);
   if (dataset.Has("image_size")) {
     const int size = dataset.Get<int>("image_size");
     CheckOption(size >= 8 && size <= 4096, config.source(), "dataset.image_size", "must be in [8, 4096]", size);

@@ -211,7 +211,6 @@ int main(int argc, char** argv) {
     ddvnb::CheckOutputFolder("--out", render_out,
                              {{"--mesh", mesh}, {"--poses", poses}, {"--camera", camera}, {"--centerline", rings_file}});
     const ddvnb::Camera cam = ddvnb::LoadCamera(camera);
-    ddvnb::CheckSimulatedCamera(cam, camera);
     const ddvnb::Trajectory trajectory = ddvnb::ReadTumTrajectory(poses);
     if (trajectory.empty()) throw ddvnb::Error(ddvnb::Cat(poses, ": no poses"));
     const ddvnb::TriangleMesh airway_mesh = ddvnb::LoadMesh(mesh);

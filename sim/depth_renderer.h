@@ -1,6 +1,7 @@
 #pragma once
 // The interface both rendering backends implement: what the camera sees of the airway surface at a pose.
-// Depth is camera-space z in mm (not ray length), 0 where no surface lies within [near, far]. Renderers never
+// Depth is camera-space z in mm (not ray length), 0 where no surface lies within [near, far]; a camera with a lens
+// is rendered through it (each pixel on the ray its lens gives it: core/lens_rays.h). Renderers never
 // depend on face orientation. Const methods are safe to call from several threads at once.
 #include <memory>
 #include <string>
@@ -26,11 +27,6 @@ class DepthRenderer {
   virtual SurfaceView RenderSurface(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const = 0;
   virtual std::string Name() const = 0;
 };
-
-// The renderers are pinhole cameras: a simulated sequence of a camera with a lens model (radial-tangential
-// coefficients, or the fisheye) would be pinhole frames labelled as distorted ones, which the tracker would then
-// "undistort". Throws Error naming `source` (the camera file) for such a camera.
-void CheckSimulatedCamera(const Camera& camera, const std::string& source);
 
 // "raycast" (Embree; fast, thread-safe) or "osmesa" (offscreen OpenGL). Throws Error for another name.
 std::unique_ptr<DepthRenderer> MakeRenderer(const std::string& backend, const TriangleMesh& mesh);

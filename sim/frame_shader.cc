@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/lens_rays.h"
 
 namespace ddvnb {
 namespace {
@@ -136,11 +137,14 @@ cv::Mat3b ShadeFrame(const SurfaceView& surface, const Camera& camera, const Eig
   constexpr double kReferenceMm = 10.0;
   std::vector<float> luminance;
   luminance.reserve(size_t(h) * w);
+  const std::shared_ptr<const cv::Mat3f> lens_rays = camera.HasDistortion() ? LensRays(camera) : nullptr;
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const float z = surface.depth_mm(v, u);
       if (z <= 0) continue;
-      const Eigen::Vector3d ray = camera.Ray({double(u), double(v)});
+      // The ray the pixel sees: through the lens, or the pinhole's.
+      const Eigen::Vector3d ray = lens_rays ? Eigen::Vector3d((*lens_rays)(v, u)[0], (*lens_rays)(v, u)[1], 1.0)
+                                            : camera.Ray({double(u), double(v)});
       const double distance = z * ray.norm();
       const cv::Vec3f& n = surface.normal_cam(v, u);
       const double cos_theta = std::max(0.0, -(n[0] * ray.x() + n[1] * ray.y() + n[2] * ray.z()) / ray.norm());

@@ -5,9 +5,12 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "core/error.h"
+#include "core/lens_rays.h"
 
 namespace ddvnb {
 namespace {
@@ -142,9 +145,51 @@ OsmesaRenderer::~OsmesaRenderer() {
   if (context_->gl) OSMesaDestroyContext(context_->gl);
 }
 
+namespace {
+
+// How far off its axis a pinhole render of a lens reaches: the image grows with the tangent (3.7 focal lengths
+// each side at 75 deg).
+constexpr double kMaxOffAxisDeg = 75;
+
+}  // namespace
+
 SurfaceView OsmesaRenderer::RenderSurface(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const {
   camera.Check("render camera");
   if (!world_from_cam.matrix().allFinite()) throw Error("render: pose is not finite");
+  if (!camera.HasDistortion()) return RenderPinhole(camera, world_from_cam);
+  const std::shared_ptr<const cv::Mat3f> rays = LensRays(camera);
+  double reach_x = 0, reach_y = 0;  // the widest ray, in normalised image units
+  for (const cv::Vec3f& ray : *rays) {
+    if (!(ray[2] > 0)) continue;
+    reach_x = std::max(reach_x, double(std::abs(ray[0])));
+    reach_y = std::max(reach_y, double(std::abs(ray[1])));
+  }
+  const double reach_deg = std::atan(std::max(reach_x, reach_y)) * 180 / M_PI;
+  if (reach_deg > kMaxOffAxisDeg)
+    throw Error(Cat("osmesa renderer: the lens's pixels see up to ", reach_deg, " deg off its axis and a pinhole "
+                    "render reaches ", kMaxOffAxisDeg, ": use the raycast backend (the default)"));
+  Camera wide = camera.Undistorted();
+  wide.width = 2 * static_cast<int>(std::ceil(reach_x * camera.fx)) + 3;
+  wide.height = 2 * static_cast<int>(std::ceil(reach_y * camera.fy)) + 3;
+  wide.cx = (wide.width - 1) / 2.0;
+  wide.cy = (wide.height - 1) / 2.0;
+  const SurfaceView pinhole = RenderPinhole(wide, world_from_cam);
+  SurfaceView view;
+  view.depth_mm = cv::Mat1f::zeros(camera.height, camera.width);
+  view.normal_cam = cv::Mat3f::zeros(camera.height, camera.width);
+  for (int v = 0; v < camera.height; ++v)
+    for (int u = 0; u < camera.width; ++u) {
+      const cv::Vec3f& ray = (*rays)(v, u);
+      if (!(ray[2] > 0)) continue;
+      const int x = static_cast<int>(std::lround(wide.fx * ray[0] + wide.cx));
+      const int y = static_cast<int>(std::lround(wide.fy * ray[1] + wide.cy));
+      view.depth_mm(v, u) = pinhole.depth_mm(y, x);  // z is the same on the ray, whichever image it is seen in
+      view.normal_cam(v, u) = pinhole.normal_cam(y, x);
+    }
+  return view;
+}
+
+SurfaceView OsmesaRenderer::RenderPinhole(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const {
   std::lock_guard<std::mutex> lock(mutex_);
   Context& c = *context_;
   c.MakeCurrent();

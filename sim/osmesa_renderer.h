@@ -1,7 +1,9 @@
 #pragma once
 // The OpenGL backend: OSMesa (llvmpipe) offscreen rendering into a float framebuffer whose fragment shader writes
 // the exact camera-space z and the camera-frame normal (not a raw z-buffer). The projection is built from K with
-// pixel centres at integer coordinates. Calls are serialised on one context (GL contexts are per thread).
+// pixel centres at integer coordinates. Calls are serialised on one context (GL contexts are per thread). A camera
+// with a lens is rendered as a pinhole of the same focal length wide enough for all its rays, each pixel then taking
+// what lies on its ray (core/lens_rays.h; nearest: depth and normals are not blended across an edge).
 #include <memory>
 #include <mutex>
 
@@ -22,6 +24,8 @@ class OsmesaRenderer : public DepthRenderer {
   static Eigen::Matrix4f Projection(const Camera& camera);
 
  private:
+  SurfaceView RenderPinhole(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const;
+
   struct Context;
   std::unique_ptr<Context> context_;
   mutable std::mutex mutex_;

@@ -6,6 +6,7 @@
 #include <embree3/rtcore.h>
 
 #include "core/error.h"
+#include "core/lens_rays.h"
 
 namespace ddvnb {
 
@@ -47,6 +48,13 @@ void RaycastRenderer::Render(const Camera& camera, const Eigen::Isometry3d& worl
   const Eigen::Matrix3f rotation = world_from_cam.linear().cast<float>();
   const Eigen::Vector3f origin = world_from_cam.translation().cast<float>();
   const float inv_fx = float(1 / camera.fx), inv_fy = float(1 / camera.fy);
+  // Through a lens, each pixel's own ray; a pinhole's, from K.
+  const std::shared_ptr<const cv::Mat3f> lens_rays = camera.HasDistortion() ? LensRays(camera) : nullptr;
+  const auto ray_in_cam = [&](int u, int v) {
+    if (!lens_rays) return Eigen::Vector3f((u - float(camera.cx)) * inv_fx, (v - float(camera.cy)) * inv_fy, 1.0f);
+    const cv::Vec3f& ray = (*lens_rays)(v, u);
+    return Eigen::Vector3f(ray[0], ray[1], ray[2]);
+  };
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -57,10 +65,12 @@ void RaycastRenderer::Render(const Camera& camera, const Eigen::Isometry3d& worl
       alignas(64) int valid[16];
       for (int i = 0; i < 16; ++i) {
         const int u = u0 + (i & 3), v = v0 + (i >> 2);
-        valid[i] = (u < camera.width && v < camera.height) ? -1 : 0;
-        // The direction has camera z = 1, so the hit distance t is the camera-space depth.
-        const Eigen::Vector3f direction =
-            rotation * Eigen::Vector3f((u - float(camera.cx)) * inv_fx, (v - float(camera.cy)) * inv_fy, 1.0f);
+        const bool inside = u < camera.width && v < camera.height;
+        // The direction has camera z = 1, so the hit distance t is the camera-space depth (z = 0: the lens has no
+        // ray there).
+        const Eigen::Vector3f ray = inside ? ray_in_cam(u, v) : Eigen::Vector3f(0, 0, 1);
+        valid[i] = inside && ray.z() > 0 ? -1 : 0;
+        const Eigen::Vector3f direction = rotation * (ray.z() > 0 ? ray : Eigen::Vector3f(0, 0, 1));
         packet.ray.org_x[i] = origin.x();
         packet.ray.org_y[i] = origin.y();
         packet.ray.org_z[i] = origin.z();
@@ -85,8 +95,7 @@ void RaycastRenderer::Render(const Camera& camera, const Eigen::Isometry3d& worl
           Eigen::Vector3f normal = rotation.transpose() *
                                    Eigen::Vector3f(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]);
           normal.normalize();
-          const Eigen::Vector3f ray((u - float(camera.cx)) * inv_fx, (v - float(camera.cy)) * inv_fy, 1.0f);
-          if (normal.dot(ray) > 0) normal = -normal;  // face the camera whatever the winding
+          if (normal.dot(ray_in_cam(u, v)) > 0) normal = -normal;  // face the camera whatever the winding
           (*normals)(v, u) = cv::Vec3f(normal.x(), normal.y(), normal.z());
         }
       }

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
+#include "core/frame_preparation.h"
 #include "core/image_io.h"
 #include "core/log.h"
 #include "core/progress.h"
@@ -18,21 +19,21 @@ namespace fs = std::filesystem;
 std::vector<DepthSequence> LoadDepthSequences(const std::string& root, int size) {
   const std::vector<std::string> folders = FindSequenceFolders(root, {"poses.txt", "depth/"});
   std::vector<DepthSequence> sequences;
-  std::vector<Camera> full_cameras;             // at the files' resolution
+  std::vector<FramePreparer> preparers;         // camera.yaml's: a file's depth map as the nets' input
   std::vector<std::vector<std::string>> files;  // per sequence
   // Check every sequence's layout first, so a bad one fails before minutes of decoding.
   for (const std::string& folder : folders) {
     DepthSequence s;
     s.path = folder;
     const Camera camera = LoadCamera((fs::path(folder) / "camera.yaml").string());
-    s.camera = camera.CenterSquare(size);
+    preparers.emplace_back(camera, size);
+    s.camera = preparers.back().SquareCamera();
     s.poses = ReadTumTrajectory((fs::path(folder) / "poses.txt").string());
     files.push_back(ListFrames((fs::path(folder) / "depth").string()));
     if (files.back().size() != s.poses.size())
       throw Error(Cat(folder, ": ", files.back().size(), " depth maps but poses.txt has ", s.poses.size(), " poses"));
     ReadDepthPngOfSize(files.back().front(), camera.width, camera.height);
     sequences.push_back(std::move(s));
-    full_cameras.push_back(camera);
   }
   int64_t total = 0;
   for (const DepthSequence& s : sequences) total += static_cast<int64_t>(s.poses.size());
@@ -40,8 +41,7 @@ std::vector<DepthSequence> LoadDepthSequences(const std::string& root, int size)
   int64_t done = 0;
   for (size_t k = 0; k < sequences.size(); ++k)
     for (const std::string& file : files[k]) {
-      const cv::Mat1f depth = ReadDepthPngOfSize(file, full_cameras[k].width, full_cameras[k].height);
-      sequences[k].depth.push_back(CenterSquareResize(depth, size, cv::INTER_NEAREST));
+      sequences[k].depth.push_back(preparers[k].PrepareDepth(ReadDepthPng(file), file));
       bar.Update(++done);
     }
   bar.Finish();

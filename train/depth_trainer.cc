@@ -210,9 +210,9 @@ ValidationSet LoadValidation(const std::string& root, int size, int count, int t
       throw Error(Cat(s.path, ": ", s.frames.size(), " frames but ", depth_files.size(), " depth maps (validation)"));
     for (size_t i = 0; i < s.frames.size(); ++i, ++index) {
       if (index % step != 0 || static_cast<int>(set.frames.size()) >= count) continue;
-      const cv::Mat1f depth = ReadDepthPngOfSize(depth_files[i], s.source_size.width, s.source_size.height);
+      const cv::Mat1f depth = ReadDepthPng(depth_files[i]);
       set.frames.push_back(s.frames[i]);
-      set.depth.push_back(CenterSquareResize(depth, size, cv::INTER_NEAREST));
+      set.depth.push_back(s.preparer->PrepareDepth(depth, depth_files[i]));
       set.masks.push_back(s.mask);
     }
   }

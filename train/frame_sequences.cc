@@ -30,7 +30,7 @@ std::vector<FrameSequence> LoadFrameSequences(const std::string& root, int size,
     FrameSequence s;
     s.path = folder;
     s.camera = preparers.back().SquareCamera();
-    s.source_size = cv::Size(camera.width, camera.height);
+    s.preparer = std::make_shared<FramePreparer>(preparers.back());
     s.mask = preparers.back().SquareMask();
     s.frames.resize(files.back().size());
     total += static_cast<int64_t>(files.back().size());

@@ -29,10 +29,18 @@ grep -v '^#' "$work/poses.txt" | head -3 >"$work/three.txt"
   --out "$work/seq" --rgb 2>/dev/null || fail "render again"
 [ "$(ls "$work/seq/rgb" | wc -l)" -eq 3 ] && [ "$(ls "$work/seq/depth" | wc -l)" -eq 3 ] ||
   fail "a second render left the first one's frames: $(ls "$work/seq/rgb")"
-# The renderers are pinhole: a camera with a lens model is refused, not rendered as if it had none.
-{ cat "$work/camera.yaml"; printf 'distortion_model: fisheye\nk1: -0.01\n'; } >"$work/fisheye.yaml"
-expect_error "fisheye.yaml" "pinhole" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
-  --camera "$work/fisheye.yaml" --out "$work/fisheye_seq"
+# A camera with a lens is rendered through it, with both backends, and the sequence's camera.yaml keeps the lens.
+printf 'width: 64\nheight: 64\nfx: 40\nfy: 40\ncx: 31.5\ncy: 31.5\ndistortion_model: fisheye\nk1: -0.01\n' >"$work/fisheye.yaml"
+for backend in raycast osmesa; do
+  "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/fisheye.yaml" --rgb \
+    --backend $backend --out "$work/fisheye_$backend" 2>/dev/null || fail "render through a fisheye ($backend)"
+  grep -q "distortion_model: fisheye" "$work/fisheye_$backend/camera.yaml" || fail "the $backend render lost the lens"
+  [ "$(ls "$work/fisheye_$backend/rgb" | wc -l)" -eq 3 ] || fail "the $backend fisheye render is not 3 frames"
+done
+# A lens that sees near 90 deg off its axis is beyond what a pinhole render reaches: osmesa says so.
+printf 'width: 64\nheight: 64\nfx: 20\nfy: 20\ncx: 31.5\ncy: 31.5\ndistortion_model: fisheye\n' >"$work/wide.yaml"
+expect_error "osmesa" "deg off its axis" "raycast" -- "$sim" render --mesh "$work/airway/airway.ply" \
+  --poses "$work/three.txt" --camera "$work/wide.yaml" --backend osmesa --out "$work/wide_seq"
 mkdir -p "$work/notes" && echo keep >"$work/notes/todo.txt"
 expect_error notes ".ddvnb-output" "never deleted" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
   --camera "$work/camera.yaml" --out "$work/notes"

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/frame_preparation.h"
 #include "sim/airway_generator.h"
 #include "sim/airway_mesher.h"
 #include "sim/depth_renderer.h"
@@ -46,6 +47,72 @@ TEST_P(RendererTest, CylinderClosedForm) {
       ++checked;
     }
   EXPECT_GT(checked, camera.width * camera.height / 2);
+}
+
+// An equidistant fisheye (no coefficients): a pixel r pixels from the centre sees the ray theta = r / f off the axis,
+// so in the tube its depth is R / tan(theta), a closed form that does not go through Camera::Undistort.
+Camera EquidistantFisheye(int size = 64) {
+  Camera camera = SmallCamera(size);
+  camera.fx = camera.fy = 0.6 * size;  // corners 52 deg off the axis
+  camera.lens = LensModel::kFisheye;
+  return camera;
+}
+
+TEST_P(RendererTest, ThroughAFisheyeTheCylinderIsItsClosedForm) {
+  const double radius = 8, length = 200;
+  const TriangleMesh tube = testing::Tube(radius, -5, length, 256, 4);
+  const auto renderer = MakeRenderer(GetParam(), tube);
+  const Camera camera = EquidistantFisheye();
+  const SurfaceView view = renderer->RenderSurface(camera, Eigen::Isometry3d::Identity());
+  const double tessellation = 1 - std::cos(M_PI / 256);
+  int checked = 0;
+  for (int v = 0; v < camera.height; ++v)
+    for (int u = 0; u < camera.width; ++u) {
+      const double theta = std::hypot(u - camera.cx, v - camera.cy) / camera.fx;
+      const double expected = radius / std::tan(theta);
+      // osmesa takes each pixel from the nearest pixel of a wider pinhole render (of the same focal length): a ray
+      // up to sqrt(2) / 2 of its pixels away, which moves R / tan(theta) by that over f tan(theta).
+      const double slack = GetParam() == "osmesa" ? 0.75 / (camera.fx * std::tan(theta)) : 1e-5;
+      if (expected * (1 + slack) > 0.9 * length) continue;  // looks (or its neighbour looks) out of the open end
+      EXPECT_NEAR(view.depth_mm(v, u), expected, expected * (tessellation + slack)) << "pixel " << u << "," << v;
+      // The wall's normal points back at the axis (a neighbour's ray, for osmesa, turns it by its angle about it).
+      const cv::Vec3f n = view.normal_cam(v, u);
+      const double phi = std::atan2(v - camera.cy, u - camera.cx);
+      const double turn = 0.02 + (GetParam() == "osmesa" ? 0.75 / (camera.fx * std::tan(theta)) : 0.0);
+      EXPECT_NEAR(n[0], -std::cos(phi), turn) << u << "," << v;
+      EXPECT_NEAR(n[1], -std::sin(phi), turn) << u << "," << v;
+      ++checked;
+    }
+  EXPECT_GT(checked, camera.width * camera.height / 2);
+}
+
+// What the tracker reads of a fisheye sequence's true depth (undistorted by FramePreparer) is the pinhole render
+// of the same pose, but where nearest-neighbour resampling takes a neighbour across an edge.
+TEST_P(RendererTest, AFisheyeRenderUndistortedIsThePinholeRender) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 3;
+  const AirwayTree tree = GenerateAirwayTree(generator, 6);
+  AirwayMesherOptions mesher;
+  mesher.voxel_mm = 1.0;
+  const auto renderer = MakeRenderer(GetParam(), MeshAirway(tree, mesher));
+  const Branch& trachea = tree.branches[0];
+  Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
+  world_from_cam.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), trachea.Direction()).toRotationMatrix();
+  world_from_cam.translation() = trachea.start_mm + 0.6 * trachea.Length() * trachea.Direction();
+  Camera fisheye = EquidistantFisheye(64);
+  fisheye.distortion = {-0.02, 0.003, 0, 0, 0};
+  const cv::Mat1f prepared =
+      FramePreparer(fisheye, 64).PrepareDepth(renderer->RenderDepth(fisheye, world_from_cam), "fisheye");
+  const cv::Mat1f pinhole = renderer->RenderDepth(fisheye.Undistorted(), world_from_cam);
+  int compared = 0, close = 0;
+  for (int v = 0; v < 64; ++v)
+    for (int u = 0; u < 64; ++u) {
+      if (!(prepared(v, u) > 0) || !(pinhole(v, u) > 0)) continue;
+      ++compared;
+      if (std::abs(prepared(v, u) - pinhole(v, u)) < 0.05 * pinhole(v, u)) ++close;
+    }
+  EXPECT_GT(compared, 64 * 64 * 9 / 10);
+  EXPECT_GT(close, compared * 95 / 100) << close << " of " << compared;
 }
 
 TEST_P(RendererTest, TiltedPlanePinsPixelCentres) {
