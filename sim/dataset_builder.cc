@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <random>
 
 #include <yaml-cpp/yaml.h>
@@ -48,6 +49,8 @@ void DatasetOptions::Check(const std::string& context) const {
               "must be in [0, 0.5)", intrinsics_jitter);
   CheckOption(backend == "raycast" || backend == "osmesa", context, "dataset.backend", "must be raycast or osmesa",
               backend);
+  CheckOption(shard_count >= 1 && shard_index >= 0 && shard_index < shard_count, context, "--shard",
+              "must be I/N with 0 <= I < N", Cat(shard_index, "/", shard_count));
   camera.Check(context + " (camera)");
   airway.Check(context + " (airway)");
   mesher.Check(context + " (mesher)");
@@ -131,6 +134,13 @@ std::pair<AirwayTree, TriangleMesh> CaseAirway(const DatasetOptions& options, in
   return {std::move(imported.tree), std::move(imported.surface)};
 }
 
+std::string DatasetYaml(const YAML::Node& meta) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(12);
+  out << meta;
+  return std::string(out.c_str()) + "\n";
+}
+
 // BuildDataset into `root`, a fresh folder.
 DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& root, const std::string& effective_yaml,
                             int threads) {
@@ -138,6 +148,7 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
   DatasetSummary summary;
   YAML::Node cases_node(YAML::NodeType::Sequence);
   for (int c = 0; c < options.cases; ++c) {
+    if (c % options.shard_count != options.shard_index) continue;  // another shard's
     const uint64_t case_seed = CaseSeed(options.seed, c);
     const std::string case_name = IndexedName("case", c);
     const fs::path case_dir = fs::path(root) / case_name;
@@ -204,11 +215,13 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
   meta["z_max"] = options.camera.far_mm;
   meta["fps"] = options.path.fps;
   meta["cases"] = cases_node;
-  YAML::Emitter out;
-  out.SetDoublePrecision(12);
-  out << meta;
+  if (options.shard_count > 1) {  // last: the merge takes it out and leaves the rest as the whole dataset has it
+    meta["shard"]["index"] = options.shard_index;
+    meta["shard"]["count"] = options.shard_count;
+    meta["shard"]["cases"] = options.cases;
+  }
   WriteFileAtomically((fs::path(root) / "config.yaml").string(), effective_yaml);
-  WriteFileAtomically((fs::path(root) / "dataset.yaml").string(), std::string(out.c_str()) + "\n");
+  WriteFileAtomically((fs::path(root) / "dataset.yaml").string(), DatasetYaml(meta));
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
@@ -222,6 +235,125 @@ DatasetSummary BuildDataset(const DatasetOptions& options, const std::string& ro
   WriteFolderAtomically(root, "ddvnb-sim dataset", [&](const std::string& folder) {
     summary = WriteDataset(options, folder, effective_yaml, threads);
   });
+  return summary;
+}
+
+std::pair<int, int> ParseShard(const std::string& text, const std::string& flag) {
+  int index = -1, count = 0;
+  char end = 0;
+  if (std::sscanf(text.c_str(), "%d/%d%c", &index, &count, &end) != 2 || count < 1 || index < 0 || index >= count)
+    throw Error(Cat(flag, " must be I/N with 0 <= I < N (got '", text, "')"));
+  return {index, count};
+}
+
+namespace {
+
+struct Shard {
+  std::string dir;
+  YAML::Node meta;
+  std::string config;
+  int index = 0, count = 0, cases = 0;
+};
+
+Shard ReadShard(const std::string& dir) {
+  Shard shard;
+  shard.dir = dir;
+  const std::string yaml = (fs::path(dir) / "dataset.yaml").string();
+  try {
+    shard.meta = YAML::Load(ReadFile(yaml));
+  } catch (const YAML::Exception& e) {
+    throw Error(Cat(yaml, ": ", e.what()));
+  }
+  shard.config = ReadFile((fs::path(dir) / "config.yaml").string());
+  const YAML::Node info = shard.meta["shard"];
+  if (!info || !info["index"] || !info["count"] || !info["cases"])
+    throw Error(Cat(yaml, ": not a shard (no shard: index, count, cases; write it with ddvnb-sim dataset --shard I/N)"));
+  try {
+    shard.index = info["index"].as<int>();
+    shard.count = info["count"].as<int>();
+    shard.cases = info["cases"].as<int>();
+  } catch (const YAML::Exception&) {
+    throw Error(Cat(yaml, ": shard: index, count and cases must be integers"));
+  }
+  if (!shard.meta["cases"].IsSequence() && !shard.meta["cases"].IsNull())
+    throw Error(Cat(yaml, ": cases must be a list"));
+  return shard;
+}
+
+// The dataset's description without its cases and shard: what every shard of one dataset has alike.
+std::string Common(YAML::Node meta) {
+  YAML::Node copy = YAML::Clone(meta);
+  copy.remove("cases");
+  copy.remove("shard");
+  return DatasetYaml(copy);
+}
+
+}  // namespace
+
+DatasetSummary MergeDatasetShards(const std::vector<std::string>& shard_dirs, const std::string& root) {
+  const auto start = std::chrono::steady_clock::now();
+  if (shard_dirs.empty()) throw Error("--merge: no shard folders");
+  std::vector<Shard> shards;
+  for (const std::string& dir : shard_dirs) shards.push_back(ReadShard(dir));
+  const Shard& first = shards.front();
+  std::vector<const Shard*> by_index(first.count, nullptr);
+  std::map<std::string, std::pair<const Shard*, YAML::Node>> cases;  // by name
+  for (const Shard& shard : shards) {
+    const std::string what = (fs::path(shard.dir) / "dataset.yaml").string();
+    if (shard.config != first.config)
+      throw Error(Cat(shard.dir, "/config.yaml differs from ", first.dir, "/config.yaml: a shard of another config"));
+    if (shard.meta["generator_version"].as<std::string>("") != first.meta["generator_version"].as<std::string>(""))
+      throw Error(Cat(what, ": generator_version '", shard.meta["generator_version"].as<std::string>(""), "' but ",
+                      first.dir, " has '", first.meta["generator_version"].as<std::string>(""), "'"));
+    if (shard.count != first.count || shard.cases != first.cases)
+      throw Error(Cat(what, ": shard ", shard.index, " of ", shard.count, " (", shard.cases, " cases) but ", first.dir,
+                      " is of ", first.count, " (", first.cases, " cases)"));
+    if (shard.index < 0 || shard.index >= shard.count) throw Error(Cat(what, ": shard index ", shard.index, " of ", shard.count));
+    if (by_index[shard.index])
+      throw Error(Cat(what, ": shard ", shard.index, " of ", shard.count, " again (", by_index[shard.index]->dir, ")"));
+    by_index[shard.index] = &shard;
+    if (Common(shard.meta) != Common(first.meta))
+      throw Error(Cat(what, ": describes another dataset than ", first.dir, "/dataset.yaml"));
+    for (const YAML::Node& c : shard.meta["cases"]) {
+      const std::string name = c["name"].as<std::string>("");
+      if (name.empty() || !fs::is_directory(fs::path(shard.dir) / name))
+        throw Error(Cat(what, ": case '", name, "' has no folder in ", shard.dir));
+      if (!cases.emplace(name, std::make_pair(&shard, c)).second)
+        throw Error(Cat(what, ": case ", name, " is in another shard too (", cases[name].first->dir, ")"));
+    }
+  }
+  for (int i = 0; i < first.count; ++i)
+    if (!by_index[i]) throw Error(Cat("--merge: shard ", i, "/", first.count, " is missing (", shards.size(), " given)"));
+  std::vector<std::string> names;  // in the order of the whole dataset
+  for (int c = 0; c < first.cases; ++c) {
+    names.push_back(IndexedName("case", c));
+    if (!cases.count(names.back()))
+      throw Error(Cat("--merge: ", names.back(), " is in no shard (a shard written with another config?)"));
+  }
+  if (static_cast<int>(cases.size()) != first.cases)
+    throw Error(Cat("--merge: ", cases.size(), " cases in the shards but the dataset has ", first.cases));
+
+  DatasetSummary summary;
+  YAML::Node merged = YAML::Clone(first.meta);
+  merged.remove("shard");
+  YAML::Node merged_cases(YAML::NodeType::Sequence);
+  for (const std::string& name : names) {
+    const auto& from = cases.at(name);
+    merged_cases.push_back(from.second);
+    ++summary.cases;
+    for (const YAML::Node& sequence : from.second["sequences"]) {
+      ++summary.sequences;
+      summary.frames += sequence["frames"].as<int>(0);
+    }
+  }
+  merged["cases"] = merged_cases;
+  WriteFolderAtomically(root, "ddvnb-sim dataset", [&](const std::string& folder) {
+    for (const std::string& name : names)
+      fs::copy(fs::path(cases.at(name).first->dir) / name, fs::path(folder) / name, fs::copy_options::recursive);
+    WriteFileAtomically((fs::path(folder) / "config.yaml").string(), first.config);
+    WriteFileAtomically((fs::path(folder) / "dataset.yaml").string(), DatasetYaml(merged));
+  });
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }
 

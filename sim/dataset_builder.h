@@ -29,6 +29,9 @@ struct DatasetOptions {
   Camera camera;                   // nominal camera at the dataset's resolution
   double intrinsics_jitter = 0.0;  // focal lengths of each sequence scaled by 1 +- this (varied intrinsics)
   std::string backend = "raycast";
+  // Of a dataset written in shards (several jobs of a cluster array): only the cases c with c % shard_count ==
+  // shard_index are written, as the whole dataset writes them (MergeDatasetShards puts the shards together).
+  int shard_index = 0, shard_count = 1;
   // The cases' airways, instead of generated ones: folders `ddvnb-sim airway` wrote (airway.ply and
   // centerline.yaml) or CT surfaces (STL, OBJ, PLY) to import, one case each; empty: generated from the seed.
   std::vector<std::string> airways;
@@ -58,6 +61,15 @@ struct DatasetSummary {
 // any other non-empty folder refused).
 DatasetSummary BuildDataset(const DatasetOptions& options, const std::string& root, const std::string& effective_yaml,
                             int threads);
+
+// "I/N" (--shard): shard I of N, 0 <= I < N. Error naming `flag` otherwise.
+std::pair<int, int> ParseShard(const std::string& text, const std::string& flag);
+
+// Writes into `root` (as BuildDataset) the dataset whose shards the `shards` folders hold: each written with
+// --shard I/N of one config (config.yaml byte for byte) and generator version, every I of N once, their cases
+// together every case of the dataset once. The same bytes as the dataset written whole. Error naming the shard
+// folder and what is wrong otherwise (nothing is written then).
+DatasetSummary MergeDatasetShards(const std::vector<std::string>& shards, const std::string& root);
 
 // Per-case and per-sequence seeds derived from the dataset seed.
 uint64_t CaseSeed(uint64_t dataset_seed, int case_index);

@@ -231,9 +231,16 @@ int main(int argc, char** argv) {
   });
 
   auto* dataset = app.add_subcommand("dataset", "Write cases x sequences of rendered data");
-  std::string dataset_out;
+  std::string dataset_out, shard;
+  std::vector<std::string> merge;
   ddvnb::ConfigFlags dataset_config;
-  ddvnb::AddConfigFlags(dataset, &dataset_config);
+  ddvnb::AddConfigFlags(dataset, &dataset_config, false);
+  dataset->add_option("--shard", shard,
+                      "I/N: write only the cases c with c % N == I (N jobs write disjoint shards of one dataset)");
+  auto* merge_flag = dataset->add_option("--merge", merge,
+                                         "Shard folders (--shard I/N of one config) to merge into --out")
+                         ->excludes("--config")
+                         ->excludes("--shard");
   bool print_config = false;
   auto* out_flag = dataset->add_option("--out", dataset_out, "Dataset root folder (required unless --print-config)");
   // Scripts compare it with a dataset's config.yaml to tell whether the dataset is of these arguments.
@@ -241,8 +248,18 @@ int main(int argc, char** argv) {
                     "Print the config.yaml this dataset would record (the --config file with every --set), and exit")
       ->excludes(out_flag);
   dataset->callback([&] {
+    if (*merge_flag) {
+      if (dataset_out.empty()) throw ddvnb::Error("dataset --merge: --out is required");
+      std::vector<ddvnb::CommandInput> inputs;
+      for (const std::string& dir : merge) inputs.push_back({"--merge", dir});
+      ddvnb::CheckOutputFolder("--out", dataset_out, inputs);
+      ddvnb::LogInfo(ddvnb::MergeDatasetShards(merge, dataset_out).BriefReport());
+      return;
+    }
+    if (dataset_config.path.empty()) throw ddvnb::Error("dataset: --config is required (or --merge)");
     const ddvnb::ConfigReader config = dataset_config.Read();
-    const ddvnb::DatasetOptions options = ddvnb::ReadDatasetOptions(config);
+    ddvnb::DatasetOptions options = ddvnb::ReadDatasetOptions(config);
+    if (!shard.empty()) std::tie(options.shard_index, options.shard_count) = ddvnb::ParseShard(shard, "--shard");
     if (print_config) {
       std::cout << config.EffectiveYaml();
       return;

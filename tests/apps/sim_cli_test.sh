@@ -87,6 +87,16 @@ expect_error bomb.yaml aliases -- timeout 20 "$sim" dataset --config "$work/bomb
 expect_error "--set path.frames=" "no value" -- "$sim" dataset --config "$work/sim.yaml" --set path.frames= --print-config
 # A dataset records the version --version prints (what the scripts compare before they reuse one).
 "$sim" dataset --config "$work/sim.yaml" --out "$work/data" 2>/dev/null || fail "dataset"
+# Shards of it (the config's 1 case: shard 1/2 writes none), merged, are the same files.
+for i in 0 1; do
+  "$sim" dataset --config "$work/sim.yaml" --shard "$i/2" --out "$work/shard$i" 2>/dev/null || fail "dataset --shard $i/2"
+done
+"$sim" dataset --merge "$work/shard1" "$work/shard0" --out "$work/merged" 2>/dev/null || fail "dataset --merge"
+diff -r "$work/data" "$work/merged" >/dev/null || fail "the merged shards differ from the dataset written whole"
+expect_error "--shard" "I/N" -- "$sim" dataset --config "$work/sim.yaml" --shard 2/2 --out "$work/x"
+expect_error "shard 1/2 is missing" -- "$sim" dataset --merge "$work/shard0" --out "$work/x"
+expect_error "not a shard" -- "$sim" dataset --merge "$work/data" "$work/shard1" --out "$work/x"
+expect_error "--config is required" -- "$sim" dataset --out "$work/x"
 version=$("$sim" --version) || fail "--version"
 [ -n "$version" ] && grep -qxF "generator_version: $version" "$work/data/dataset.yaml" ||
   fail "--version '$version' is not the dataset's generator_version"

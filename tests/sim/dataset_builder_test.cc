@@ -88,6 +88,58 @@ TEST(DatasetBuilder, SameConfigGivesTheSameBytes) {
 }
 
 // Held-out sequences: a dataset from first_sequence on holds the later sequences of a longer dataset, byte for byte.
+// N jobs of a cluster array write shards; merged, they are the dataset written whole, byte for byte.
+TEST(DatasetBuilder, ThreeShardsMergedAreTheWholeDataset) {
+  testing::TempDir dir;
+  const ConfigReader config =
+      ConfigReader::FromFile(kTiny, {"dataset.cases=4", "path.frames=3", "airway.max_generation=2"});
+  BuildDataset(ReadDatasetOptions(config), dir.Path("whole"), config.EffectiveYaml(), 2);
+  std::vector<std::string> shards;
+  for (int i = 0; i < 3; ++i) {
+    DatasetOptions options = ReadDatasetOptions(config);
+    std::tie(options.shard_index, options.shard_count) = ParseShard(Cat(i, "/3"), "--shard");
+    shards.push_back(dir.Path(Cat("shard", i)));
+    const DatasetSummary written = BuildDataset(options, shards.back(), config.EffectiveYaml(), 2);
+    EXPECT_EQ(written.cases, i == 0 ? 2 : 1);  // cases 0 and 3; 1; 2
+  }
+  EXPECT_TRUE(fs::exists(dir.Path("shard0/case_003"))) << "case 3 is shard 0's";
+  EXPECT_FALSE(fs::exists(dir.Path("shard0/case_001")));
+  const DatasetSummary merged = MergeDatasetShards({shards[2], shards[0], shards[1]}, dir.Path("merged"));
+  EXPECT_EQ(merged.cases, 4);
+  EXPECT_EQ(merged.frames, 4 * 3);
+  const auto whole = ReadTree(dir.Path("whole")), together = ReadTree(dir.Path("merged"));
+  EXPECT_EQ(whole.size(), together.size());
+  for (const auto& [file, bytes] : whole) {
+    ASSERT_TRUE(together.count(file)) << file;
+    EXPECT_TRUE(together.at(file) == bytes) << file << " differs";
+  }
+}
+
+TEST(DatasetBuilder, ShardsThatDoNotMakeOneDatasetAreRefused) {
+  testing::TempDir dir;
+  const ConfigReader config = ConfigReader::FromFile(kTiny, {"dataset.cases=2", "path.frames=2", "airway.max_generation=2"});
+  const auto shard = [&](const ConfigReader& from, int index, int count, const std::string& name) {
+    DatasetOptions options = ReadDatasetOptions(from);
+    options.shard_index = index;
+    options.shard_count = count;
+    BuildDataset(options, dir.Path(name), from.EffectiveYaml(), 2);
+    return dir.Path(name);
+  };
+  const std::string first = shard(config, 0, 2, "a"), second = shard(config, 1, 2, "b");
+  EXPECT_ERROR_MENTIONS(MergeDatasetShards({first}, dir.Path("out")), "shard 1/2 is missing");
+  EXPECT_ERROR_MENTIONS(MergeDatasetShards({first, first}, dir.Path("out")), "shard 0 of 2 again");
+  const ConfigReader other = ConfigReader::FromFile(kTiny, {"dataset.cases=2", "path.frames=2", "dataset.seed=8",
+                                                            "airway.max_generation=2"});
+  EXPECT_ERROR_MENTIONS(MergeDatasetShards({first, shard(other, 1, 2, "c")}, dir.Path("out")), "config.yaml",
+                        "another config");
+  BuildDataset(ReadDatasetOptions(config), dir.Path("whole"), config.EffectiveYaml(), 2);
+  EXPECT_ERROR_MENTIONS(MergeDatasetShards({first, dir.Path("whole")}, dir.Path("out")), "whole", "not a shard");
+  EXPECT_FALSE(fs::exists(dir.Path("out")));
+  EXPECT_NO_THROW(MergeDatasetShards({second, first}, dir.Path("out")));
+  for (const char* bad : {"3/3", "1", "-1/2", "a/b", "1/2/3", "0/0"})
+    EXPECT_ERROR_MENTIONS(ParseShard(bad, "--shard"), "--shard", "I/N", bad);
+}
+
 TEST(DatasetBuilder, FirstSequenceWritesTheLongerDatasetsLaterSequences) {
   testing::TempDir dir;
   const ConfigReader both = ConfigReader::FromFile(kTiny, {"dataset.sequences_per_case=2"});
