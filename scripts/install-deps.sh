@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libtorch-dev                      # LibTorch 1.13 (CPU)
+  libgloo-dev                       # the headers of the Gloo that LibTorch's c10d runs on (data-parallel training)
   libopencv-dev                     # image IO, video, resize, undistort
   libeigen3-dev                     # SE(3), geometry
   libosmesa6-dev                    # offscreen GL renderer

@@ -1,6 +1,7 @@
 add_library(ddvnb_train
   depth_sequences.cc
   depth_trainer.cc
+  distributed.cc
   frame_pairs.cc
   frame_sequences.cc
   pose_trainer.cc

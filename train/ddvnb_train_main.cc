@@ -6,6 +6,7 @@
 
 #include "core/app.h"
 #include "core/input_guard.h"
+#include "core/error.h"
 #include "train/depth_trainer.h"
 #include "train/pose_trainer.h"
 
@@ -25,11 +26,19 @@ int main(int argc, char** argv) {
                    "of the true depth/: the depth the tracker will feed the net");
   pose->add_option("--out", pose_request.out_dir, "Output folder (checkpoints, logs)")->required();
   pose->add_flag("--resume", pose_request.resume, "Continue from the last checkpoint in --out");
+  std::string dist_backend;
+  double dist_timeout_s = 300;
+  pose->add_option("--dist-backend", dist_backend,
+                   "Data-parallel over the ranks that RANK, WORLD_SIZE, LOCAL_RANK, MASTER_ADDR, MASTER_PORT describe "
+                   "(torchrun's variables; scripts/train-dist.sh): gloo or nccl (default: nccl on CUDA, else gloo)")
+      ->check(CLI::IsMember({"gloo", "nccl"}));
+  pose->add_option("--dist-timeout", dist_timeout_s, "Seconds a rank waits for the others before it stops");
   pose->callback([&] {
     ddvnb::CheckOutputFile("--out", pose_request.out_dir,
                            {{"--data", pose_request.data_root}, {"--depth-net", pose_request.depth_net_dir},
                             {"--config", pose_config.path}});
     pose_request.threads = at::get_num_threads();
+    pose_request.distributed = ddvnb::DistributedFromEnvironment(dist_backend, dist_timeout_s);
     std::cout << ddvnb::TrainPoseNet(pose_config.Read(), pose_request).BriefReport() << "\n";
   });
 
@@ -52,6 +61,9 @@ int main(int argc, char** argv) {
                             {"--pose-net", request.pose_net_dir}, {"--validation", request.validation_root},
                             {"--config", depth_config.path}});
     request.threads = at::get_num_threads();
+    if (ddvnb::DistributedFromEnvironment("gloo", 300).world_size > 1)
+      throw ddvnb::Error("ddvnb-train depth runs as one process (WORLD_SIZE > 1 is set): only ddvnb-train pose is "
+                         "data-parallel so far");
     std::cout << ddvnb::TrainDepthNet(depth_config.Read(), request).BriefReport() << "\n";
   });
 

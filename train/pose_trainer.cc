@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -160,9 +161,12 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
   const std::string& out_dir = request.out_dir;
   const bool resume = request.resume;
   const std::string checkpoint_path = (fs::path(out_dir) / "checkpoint.pt").string();
+  DataParallel parallel(request.distributed);
+  if (parallel.WorldSize() > 1) LogInfo(Cat(parallel.Describe(), ": ddvnb-train pose"));
   CheckRunFolder(checkpoint_path, resume);
-  // Held to the end; taken first, so that a clash fails before any loading.
-  const FolderLock out_lock(out_dir, "ddvnb-train pose");
+  // Held to the end by the rank that writes; taken first, so that a clash fails before any loading.
+  std::optional<FolderLock> out_lock;
+  if (parallel.IsRoot()) out_lock.emplace(out_dir, "ddvnb-train pose");
   if (resume) CheckResumedConfig((fs::path(out_dir) / "pose.yaml").string(), config);
   const bool estimated = !request.depth_net_dir.empty();
   const std::vector<DepthSequence> sequences =
@@ -186,7 +190,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
   for (const DepthSequence& s : sequences) frames += static_cast<int64_t>(s.depth.size());
   std::vector<TrainingDataSource> sources = {{"data", request.data_root, frames}};
   if (estimated) sources.push_back({"depth_net", request.depth_net_dir, frames});
-  RecordTrainingData(out_dir, sources, resume);
+  if (parallel.IsRoot()) RecordTrainingData(out_dir, sources, resume);
 
   torch::manual_seed(options.seed);
   PoseNet net(options.net);
@@ -214,10 +218,12 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
     first_epoch = int(state[0].item<int64_t>());
     step = state[1].item<int64_t>();
     summary.epochs = ReadLog((fs::path(out_dir) / "train_log.csv").string(), first_epoch);
-    WriteImage((fs::path(out_dir) / "train_log.png").string(), PlotLog(summary.epochs));
+    if (parallel.IsRoot()) WriteImage((fs::path(out_dir) / "train_log.png").string(), PlotLog(summary.epochs));
     LogInfo(Cat("resuming pose training at epoch ", first_epoch + 1, ", step ", step));
   }
-  config.SaveEffective((fs::path(out_dir) / "pose.yaml").string());
+  // Every rank starts from rank 0's weights (a fresh run's seeds agree; this makes sure).
+  parallel.BroadcastFromRoot(net->parameters());
+  if (parallel.IsRoot()) config.SaveEffective((fs::path(out_dir) / "pose.yaml").string());
 
   for (int epoch = first_epoch; epoch < options.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
@@ -238,19 +244,29 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
     static_cast<torch::optim::AdamOptions&>(adam.param_groups()[0].options())
         .lr(options.lr * std::pow(options.lr_decay, epoch));
     net->train();
-    ProgressBar bar(Cat("pose epoch ", epoch + 1, "/", options.epochs), static_cast<int64_t>(pairs.size()), "pair");
+    ProgressBar bar(Cat(parallel.WorldSize() > 1 ? Cat("rank ", parallel.Rank(), ": ") : "", "pose epoch ", epoch + 1,
+                        "/", options.epochs),
+                    static_cast<int64_t>(pairs.size()), "pair");
     double loss_sum = 0;
     int batches = 0;
-    for (size_t begin = 0; begin < pairs.size(); begin += options.batch_size) {
-      const size_t end = std::min(pairs.size(), begin + options.batch_size);
-      torch::Tensor a, b, target;
-      MakeBatch(sequences, pairs, begin, end, options.z_max_mm, !estimated, device, &a, &b, &target);
+    // A global batch of batch_size pairs a rank; each rank takes its share of it (all of it, alone).
+    const size_t global_batch = size_t(options.batch_size) * parallel.WorldSize();
+    for (size_t begin = 0; begin < pairs.size(); begin += global_batch) {
+      const size_t end = std::min(pairs.size(), begin + global_batch);
+      const auto [mine_begin, mine_end] = parallel.Share(begin, end);
       adam.zero_grad();
-      const torch::Tensor loss = PoseLoss(net->forward(a, b), target, options.rotation_weight);
-      loss.backward();
+      double loss = 0;
+      if (mine_end > mine_begin) {
+        torch::Tensor a, b, target;
+        MakeBatch(sequences, pairs, mine_begin, mine_end, options.z_max_mm, !estimated, device, &a, &b, &target);
+        const torch::Tensor batch_loss = PoseLoss(net->forward(a, b), target, options.rotation_weight);
+        batch_loss.backward();
+        loss = batch_loss.item<double>();
+      }
+      loss = parallel.AverageGradients(net->parameters(), mine_end - mine_begin, loss);
       adam.step();
       ++step;
-      loss_sum += loss.item<double>();
+      loss_sum += loss;
       ++batches;
       bar.Update(static_cast<int64_t>(end), Cat("loss ", loss_sum / batches));
     }
@@ -258,7 +274,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
     report.epoch = epoch + 1;
     report.step = step;
     report.loss = loss_sum / std::max(1, batches);
-    if (!validation.empty()) {
+    if (!validation.empty()) {  // on every rank: the others would wait for rank 0's anyway
       torch::NoGradGuard no_grad;
       net->eval();
       double translation = 0, rotation = 0;
@@ -283,6 +299,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     bar.Finish(Cat("loss ", report.loss, ", ", ValidationReport(report)));
     summary.epochs.push_back(report);
+    if (!parallel.IsRoot()) continue;
 
     // Checkpoint: the net (as the tracker loads it), then optimiser and counters; the log last.
     SaveNet(*net, options.net.Describe(), (fs::path(out_dir) / "pose_net.pt").string());

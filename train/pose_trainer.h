@@ -10,6 +10,7 @@
 
 #include "core/config.h"
 #include "nets/pose_net.h"
+#include "train/distributed.h"
 
 namespace ddvnb {
 
@@ -50,6 +51,8 @@ struct PoseTrainRequest {
   std::string out_dir;
   bool resume = false;
   int threads = 1;            // for decoding frames
+  // Data-parallel across processes (train/distributed.h): train.batch_size is each rank's; rank 0 writes.
+  DistributedOptions distributed;
 };
 
 // Writes OUT/pose_net.pt (the net, as the tracker loads it), OUT/pose.yaml (the effective config),

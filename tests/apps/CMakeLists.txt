@@ -53,6 +53,8 @@ endif()
 if(DDVNB_WITH_TORCH)
   add_test(NAME ddvnb-train.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh $<TARGET_FILE:ddvnb-train>
                                         ${PROJECT_SOURCE_DIR})
+  add_test(NAME train_dist.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/train_dist_test.sh $<TARGET_FILE:ddvnb-sim>
+                                       $<TARGET_FILE:ddvnb-train> ${PROJECT_SOURCE_DIR})
   add_test(NAME choose-epoch.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/choose_epoch_test.sh
                                          $<TARGET_FILE:ddvnb-sim> $<TARGET_FILE:ddvnb-train> $<TARGET_FILE:ddvnb-infer>
                                          ${PROJECT_SOURCE_DIR})
