@@ -6,9 +6,22 @@
 
 #include "core/app.h"
 #include "core/input_guard.h"
-#include "core/error.h"
 #include "train/depth_trainer.h"
 #include "train/pose_trainer.h"
+
+namespace {
+
+// Both trainers are data-parallel over the ranks the launch's environment describes.
+void AddDistributedFlags(CLI::App* command, std::string* backend, double* timeout_s) {
+  command->add_option("--dist-backend", *backend,
+                      "Data-parallel over the ranks that RANK, WORLD_SIZE, LOCAL_RANK, MASTER_ADDR, MASTER_PORT "
+                      "describe (torchrun's variables; scripts/train-dist.sh): gloo or nccl (default: nccl on CUDA, "
+                      "else gloo)")
+      ->check(CLI::IsMember({"gloo", "nccl"}));
+  command->add_option("--dist-timeout", *timeout_s, "Seconds a rank waits for the others before it stops");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // Debian's LibTorch starts with one thread; set the budget before any tensor work.
@@ -28,11 +41,7 @@ int main(int argc, char** argv) {
   pose->add_flag("--resume", pose_request.resume, "Continue from the last checkpoint in --out");
   std::string dist_backend;
   double dist_timeout_s = 300;
-  pose->add_option("--dist-backend", dist_backend,
-                   "Data-parallel over the ranks that RANK, WORLD_SIZE, LOCAL_RANK, MASTER_ADDR, MASTER_PORT describe "
-                   "(torchrun's variables; scripts/train-dist.sh): gloo or nccl (default: nccl on CUDA, else gloo)")
-      ->check(CLI::IsMember({"gloo", "nccl"}));
-  pose->add_option("--dist-timeout", dist_timeout_s, "Seconds a rank waits for the others before it stops");
+  AddDistributedFlags(pose, &dist_backend, &dist_timeout_s);
   pose->callback([&] {
     ddvnb::CheckOutputFile("--out", pose_request.out_dir,
                            {{"--data", pose_request.data_root}, {"--depth-net", pose_request.depth_net_dir},
@@ -55,15 +64,14 @@ int main(int argc, char** argv) {
                     "Held-out real-style sequences with true depth/, scored every epoch");
   depth->add_option("--out", request.out_dir, "Output folder (checkpoints, logs, mosaics)")->required();
   depth->add_flag("--resume", request.resume, "Continue from the last checkpoint in --out");
+  AddDistributedFlags(depth, &dist_backend, &dist_timeout_s);
   depth->callback([&] {
     ddvnb::CheckOutputFile("--out", request.out_dir,
                            {{"--real", request.real_root}, {"--virtual", request.virtual_root},
                             {"--pose-net", request.pose_net_dir}, {"--validation", request.validation_root},
                             {"--config", depth_config.path}});
     request.threads = at::get_num_threads();
-    if (ddvnb::DistributedFromEnvironment("gloo", 300).world_size > 1)
-      throw ddvnb::Error("ddvnb-train depth runs as one process (WORLD_SIZE > 1 is set): only ddvnb-train pose is "
-                         "data-parallel so far");
+    request.distributed = ddvnb::DistributedFromEnvironment(dist_backend, dist_timeout_s);
     std::cout << ddvnb::TrainDepthNet(depth_config.Read(), request).BriefReport() << "\n";
   });
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -219,6 +220,20 @@ ValidationSet LoadValidation(const std::string& root, int size, int count, int t
   return set;
 }
 
+// A step's losses, as the ranks averaged them: the generator's (total, adversarial, cycle, identity, rec_xhat,
+// rec_x, gc) and the discriminators' (depth, image).
+void AddStepLosses(DepthEpochReport* report, const std::vector<double>& g, const std::vector<double>& d) {
+  report->generator += g[0];
+  report->adversarial += g[1];
+  report->cycle += g[2];
+  report->identity += g[3];
+  report->rec_xhat += g[4];
+  report->rec_x += g[5];
+  report->gc += g[6];
+  report->d_depth += d[0];
+  report->d_image += d[1];
+}
+
 }  // namespace
 
 DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequest& request) {
@@ -227,9 +242,13 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
   const torch::Device device = ResolveDevice(options.device, config.source());
   const fs::path out(request.out_dir);
   const std::string checkpoint_path = (out / "checkpoint.pt").string();
+  DataParallel parallel(request.distributed);
+  if (parallel.WorldSize() > 1) LogInfo(Cat(parallel.Describe(), ": ddvnb-train depth"));
+  const bool writes = parallel.IsRoot();
   CheckRunFolder(checkpoint_path, request.resume);
-  // Held to the end; taken first, so that a clash fails before any loading.
-  const FolderLock out_lock(request.out_dir, "ddvnb-train depth");
+  // Held to the end by the rank that writes; taken first, so that a clash fails before any loading.
+  std::optional<FolderLock> out_lock;
+  if (writes) out_lock.emplace(request.out_dir, "ddvnb-train depth");
   if (request.resume) CheckResumedConfig((out / "depth.yaml").string(), config);
 
   // Everything that can fail on bad input fails here, before any training.
@@ -263,7 +282,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
                                           {"virtual", request.virtual_root, virtual_offsets.back()}};
   if (!request.validation_root.empty())
     data.push_back({"validation", request.validation_root, static_cast<int64_t>(validation.frames.size())});
-  RecordTrainingData(request.out_dir, data, request.resume);
+  if (writes) RecordTrainingData(request.out_dir, data, request.resume);
 
   torch::manual_seed(options.seed);
   ResnetGenerator g_depth(options.g_depth), g_image(options.g_image);
@@ -328,11 +347,15 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     torch::Tensor best;
     if (archive.try_read("best_rmse_mm", best)) best_rmse_mm = best.item<double>();
     summary.epochs = ReadLog((out / "train_log.csv").string(), first_epoch);
-    WriteImage((out / "train_log.png").string(), PlotLog(summary.epochs));
+    if (writes) WriteImage((out / "train_log.png").string(), PlotLog(summary.epochs));
     LogInfo(Cat("resuming depth training at epoch ", first_epoch + 1, ", step ", step));
   }
-  fs::create_directories(out / "mosaics");
-  config.SaveEffective((out / "depth.yaml").string());
+  // Every rank starts from rank 0's nets (a fresh run's seeds agree; this makes sure).
+  for (const CheckpointedNet& n : nets) parallel.BroadcastFromRoot(*n.net);
+  if (writes) {
+    fs::create_directories(out / "mosaics");
+    config.SaveEffective((out / "depth.yaml").string());
+  }
 
   const double z_max = options.z_max_mm;
   for (int epoch = first_epoch; epoch < options.epochs; ++epoch) {
@@ -356,13 +379,30 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       static_cast<torch::optim::AdamOptions&>(adam->param_groups()[0].options()).lr(lr);
     for (const CheckpointedNet& n : nets) n.net->train();
     const bool warm_up = !warmed_up && (w.tau1 > 0 || w.NeedsPoseNet());
-    ProgressBar bar(Cat("depth epoch ", epoch + 1, "/", options.epochs, warm_up ? " (warm-up)" : ""), pair_count,
-                    "pair");
+    ProgressBar bar(Cat(parallel.WorldSize() > 1 ? Cat("rank ", parallel.Rank(), ": ") : "", "depth epoch ", epoch + 1,
+                        "/", options.epochs, warm_up ? " (warm-up)" : ""),
+                    pair_count, "pair");
     DepthEpochReport report;
     int batches = 0;
-    for (int64_t begin = 0; begin < pair_count; begin += options.batch_size) {
-      const int64_t end = std::min<int64_t>(pair_count, begin + options.batch_size);
+    // A global batch of batch_size pairs a rank; each rank takes its share of it (all of it, alone).
+    const int64_t global_batch = int64_t(options.batch_size) * parallel.WorldSize();
+    for (int64_t global_begin = 0; global_begin < pair_count; global_begin += global_batch) {
+      const int64_t global_end = std::min<int64_t>(pair_count, global_begin + global_batch);
+      const auto [begin, end] = parallel.Share(global_begin, global_end);
       const int b = int(end - begin);
+      if (b == 0) {  // a rank with no share still takes part in the step's two all-reduces
+        g_adam.zero_grad();
+        const std::vector<double> g = parallel.AverageGradients(g_parameters, 0, std::vector<double>(7, 0.0));
+        g_adam.step();
+        if (averaging) UpdateWeightAverage(*g_depth_shipped, *g_depth, options.ema_decay);
+        d_adam.zero_grad();
+        const std::vector<double> d = parallel.AverageGradients(d_parameters, 0, {0.0, 0.0});
+        d_adam.step();
+        AddStepLosses(&report, g, d);
+        ++step;
+        ++batches;
+        continue;
+      }
       std::vector<cv::Mat3b> frames(2 * b);
       std::vector<torch::Tensor> intrinsics, masks;
       for (int i = 0; i < b; ++i) {
@@ -382,6 +422,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       const torch::Tensor mask = torch::stack(masks).to(device);
 
       // Generators.
+      double rec_xhat_value = 0, rec_x_value = 0, gc_value = 0;
       const torch::Tensor z_hat = g_depth->forward(x), x_cycle = g_image->forward(z_hat);
       const torch::Tensor x_hat = g_image->forward(z), z_cycle = g_depth->forward(x_hat);
       const torch::Tensor adversarial =
@@ -395,7 +436,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
             x_hat.slice(0, 0, b), x_hat.slice(0, b), virtual_mm.slice(0, 0, b), virtual_mm.slice(0, b),
             virtual_batch.prev_from_cur.to(device), virtual_batch.K.to(device));
         generator = generator + w.tau1 * rec_xhat;
-        report.rec_xhat += rec_xhat.item<double>();
+        rec_xhat_value = rec_xhat.item<double>();
       }
       if (consistency) {
         const torch::Tensor z_prev = z_hat.slice(0, 0, b), z_cur = z_hat.slice(0, b);
@@ -412,11 +453,15 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
             RealPairConsistencyLosses(x.slice(0, 0, b), x.slice(0, b), DenormalizeDepth(z_prev, z_max),
                                       DenormalizeDepth(z_cur, z_max), prev_from_cur, K, mask);
         generator = generator + w.tau2 * real_losses.rec_x + w.eta * real_losses.gc;
-        report.rec_x += real_losses.rec_x.item<double>();
-        report.gc += real_losses.gc.item<double>();
+        rec_x_value = real_losses.rec_x.item<double>();
+        gc_value = real_losses.gc.item<double>();
       }
       g_adam.zero_grad();
       generator.backward();
+      const std::vector<double> g = parallel.AverageGradients(
+          g_parameters, b,
+          {generator.item<double>(), adversarial.item<double>(), cycle.item<double>(), identity.item<double>(),
+           rec_xhat_value, rec_x_value, gc_value});
       g_adam.step();
       if (averaging) UpdateWeightAverage(*g_depth_shipped, *g_depth, options.ema_decay);
 
@@ -427,17 +472,14 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
           LsganDiscriminatorLoss(d_image->forward(x), d_image->forward(image_pool.Query(x_hat.detach())));
       d_adam.zero_grad();
       (d_depth_loss + d_image_loss).backward();
+      const std::vector<double> d =
+          parallel.AverageGradients(d_parameters, b, {d_depth_loss.item<double>(), d_image_loss.item<double>()});
       d_adam.step();
 
       ++step;
       ++batches;
-      report.generator += generator.item<double>();
-      report.adversarial += adversarial.item<double>();
-      report.cycle += cycle.item<double>();
-      report.identity += identity.item<double>();
-      report.d_depth += d_depth_loss.item<double>();
-      report.d_image += d_image_loss.item<double>();
-      bar.Update(end, Cat("G ", report.generator / batches, " D ", (report.d_depth + report.d_image) / batches));
+      AddStepLosses(&report, g, d);
+      bar.Update(global_end, Cat("G ", report.generator / batches, " D ", (report.d_depth + report.d_image) / batches));
     }
     for (double* v : {&report.generator, &report.adversarial, &report.cycle, &report.identity, &report.rec_xhat,
                       &report.rec_x, &report.gc, &report.d_depth, &report.d_image})
@@ -481,13 +523,14 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
       }
       char name[32];
       std::snprintf(name, sizeof(name), "epoch_%03d.png", epoch + 1);
-      WriteImage((out / "mosaics" / name).string(), TileImages(tiles, have_truth ? 4 : 2, 128));
+      if (writes) WriteImage((out / "mosaics" / name).string(), TileImages(tiles, have_truth ? 4 : 2, 128));
     }
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     bar.Finish(report.validated ? Cat("G ", report.generator, ", validation RMSE ", report.validation.rmse_mean_mm,
                                       " mm, scale drift ", report.validation.scale_drift_mean)
                                 : Cat("G ", report.generator));
     summary.epochs.push_back(report);
+    if (!writes) continue;
 
     // The nets for their users (g_depth as the tracker loads it); then the checkpoint, which holds them again with
     // the optimisers, pools and counters: one file, the whole state a resume starts from. The log last.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "train/distributed.h"
 #include "core/depth_metrics.h"
 #include "nets/patch_discriminator.h"
 #include "nets/resnet_generator.h"
@@ -78,6 +79,8 @@ struct DepthTrainRequest {
   std::string out_dir;
   bool resume = false;
   int threads = 1;              // for decoding
+  // Data-parallel across processes (train/distributed.h): train.batch_size is each rank's; rank 0 writes.
+  DistributedOptions distributed;
 };
 
 // Writes OUT/g_depth.pt (as the tracker loads it, with OUT/depth.yaml; with train.ema_decay the weight average,

@@ -133,10 +133,17 @@ void DataParallel::BroadcastFromRoot(const std::vector<torch::Tensor>& tensors) 
   }
 }
 
-double DataParallel::AverageGradients(const std::vector<torch::Tensor>& parameters, int64_t samples, double loss) {
-  if (!group_) return loss;
+void DataParallel::BroadcastFromRoot(const torch::nn::Module& module) {
+  std::vector<torch::Tensor> tensors = module.parameters();
+  for (const torch::Tensor& buffer : module.buffers()) tensors.push_back(buffer);
+  BroadcastFromRoot(tensors);
+}
+
+std::vector<double> DataParallel::AverageGradients(const std::vector<torch::Tensor>& parameters, int64_t samples,
+                                                   const std::vector<double>& losses) {
+  if (!group_) return losses;
   torch::NoGradGuard no_grad;
-  // Buckets of consecutive parameters; the last bucket also carries (samples, loss x samples).
+  // Buckets of consecutive parameters; the last bucket also carries (samples, losses x samples).
   std::vector<std::vector<size_t>> buckets(1);
   int64_t filled = 0;
   for (size_t k = 0; k < parameters.size(); ++k) {
@@ -145,7 +152,9 @@ double DataParallel::AverageGradients(const std::vector<torch::Tensor>& paramete
     buckets.back().push_back(k);
     filled += n;
   }
-  double total_samples = 0, loss_sum = 0;
+  double total_samples = 0;
+  std::vector<double> loss_sums(losses.size());
+  const int64_t extra = 1 + static_cast<int64_t>(losses.size());
   try {
     for (size_t b = 0; b < buckets.size(); ++b) {
       std::vector<torch::Tensor> pieces;
@@ -154,14 +163,18 @@ double DataParallel::AverageGradients(const std::vector<torch::Tensor>& paramete
         const torch::Tensor grad = p.grad().defined() ? p.grad() : torch::zeros_like(p);
         pieces.push_back(grad.detach().to(torch::kCPU, torch::kFloat32).reshape({-1}) * float(samples));
       }
-      if (b + 1 == buckets.size())
-        pieces.push_back(torch::tensor({float(samples), float(loss * samples)}, torch::kFloat32));
+      if (b + 1 == buckets.size()) {
+        std::vector<float> counts = {float(samples)};
+        for (const double loss : losses) counts.push_back(float(loss * samples));
+        pieces.push_back(torch::tensor(counts, torch::kFloat32));
+      }
       std::vector<at::Tensor> flat = {torch::cat(pieces)};
       group_->group->allreduce(flat)->wait();
       const torch::Tensor& sum = flat[0];
       if (b + 1 == buckets.size()) {
-        total_samples = sum[-2].item<double>();
-        loss_sum = sum[-1].item<double>();
+        const int64_t at = sum.size(0) - extra;
+        total_samples = sum[at].item<double>();
+        for (size_t k = 0; k < losses.size(); ++k) loss_sums[k] = sum[at + 1 + int64_t(k)].item<double>();
       }
       // The summed gradients back in place; divided by all ranks' samples below, once the last bucket has told them.
       int64_t offset = 0;
@@ -180,7 +193,8 @@ double DataParallel::AverageGradients(const std::vector<torch::Tensor>& paramete
   }
   if (!(total_samples > 0)) throw Error(Cat("distributed: ", Describe(), ": a step with no samples on any rank"));
   for (const torch::Tensor& p : parameters) p.mutable_grad().div_(total_samples);
-  return loss_sum / total_samples;
+  for (double& sum : loss_sums) sum /= total_samples;
+  return loss_sums;
 }
 
 }  // namespace ddvnb

@@ -49,8 +49,14 @@ class DataParallel {
   void BroadcastFromRoot(const std::vector<torch::Tensor>& tensors);
   // Every parameter's gradient becomes sum over ranks (gradient x samples) / all ranks' samples: the gradient of the
   // mean loss over the global batch (a rank with no samples contributes none; an undefined gradient is zero). One
-  // all-reduce per bucket of ~4 MB. Returns `loss` (this rank's mean) averaged over the batch the same way.
-  double AverageGradients(const std::vector<torch::Tensor>& parameters, int64_t samples, double loss);
+  // all-reduce per bucket of ~4 MB. Returns `losses` (this rank's means) averaged over the batch the same way.
+  std::vector<double> AverageGradients(const std::vector<torch::Tensor>& parameters, int64_t samples,
+                                       const std::vector<double>& losses);
+  double AverageGradients(const std::vector<torch::Tensor>& parameters, int64_t samples, double loss) {
+    return AverageGradients(parameters, samples, std::vector<double>{loss}).front();
+  }
+  // Every rank's parameters and buffers are rank 0's (the initial weights, or a checkpoint's).
+  void BroadcastFromRoot(const torch::nn::Module& module);
 
  private:
   struct Group;

@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "nets/checkpoint.h"
+#include "train/depth_trainer.h"
 #include "train/pose_trainer.h"
 #include "tests/train/tiny_data.h"
 
@@ -108,45 +109,113 @@ TEST(DataParallel, SharesCoverTheBatchInRankOrderAndTheRootsWeightsReachEveryRan
   EXPECT_EQ(alone.Describe(), "one process");
 }
 
-// Two ranks of batch 2 take the steps one process of batch 4 takes, on the same pairs in the same order: two
-// ddvnb-train processes launched as torchrun launches them, against one.
+// Runs `alone` (a ddvnb-train line) as one process, then `ranked` as two ranks launched as torchrun launches them;
+// the logs go to DIR/NAME.log, NAME0.log and NAME1.log.
+void AloneAndAsTwoRanks(const testing::TempDir& dir, const std::string& alone, const std::string& ranked,
+                        const std::string& name) {
+  ASSERT_EQ(std::system((alone + " >" + dir.Path(name + ".log") + " 2>&1").c_str()), 0)
+      << ReadFile(dir.Path(name + ".log"));
+  const std::string ranks = Cat("export WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=", FreePort(),
+                                " DDVNB_THREADS=1; RANK=1 ", ranked, " >", dir.Path(name + "1.log"), " 2>&1 & RANK=0 ",
+                                ranked, " >", dir.Path(name + "0.log"), " 2>&1; zero=$?; wait $!; one=$?; ",
+                                "exit $((zero + one))");
+  ASSERT_EQ(std::system(("bash -c '" + ranks + "'").c_str()), 0)
+      << ReadFile(dir.Path(name + "0.log")) << ReadFile(dir.Path(name + "1.log"));
+  EXPECT_NE(ReadFile(dir.Path(name + "1.log")).find("rank 1 of 2"), std::string::npos) << "each rank's log says which";
+}
+
+// Two nets' parameters are the same but for rounding: within `tolerance` of their largest weight everywhere, or,
+// with `adam_bound` > 0, within it (Adam moves a weight by about lr a step whatever its gradient, so where a gradient
+// is rounding noise two runs may step apart by up to 2 lr a step) and within a tenth of it on average.
+void ExpectSameWithinRounding(torch::nn::Module& a, torch::nn::Module& b, double tolerance, double adam_bound = 0) {
+  const auto pa = a.parameters(), pb = b.parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  double largest = 0, scale = 0, sum = 0;
+  int64_t count = 0;
+  for (size_t i = 0; i < pa.size(); ++i) {
+    const torch::Tensor difference = (pa[i] - pb[i]).abs();
+    largest = std::max(largest, difference.max().item<double>());
+    sum += difference.sum().item<double>();
+    count += difference.numel();
+    scale = std::max(scale, pa[i].abs().max().item<double>());
+  }
+  if (adam_bound > 0) {
+    EXPECT_LT(largest, adam_bound) << "largest difference " << largest;
+    EXPECT_LT(sum / count, 0.1 * adam_bound) << "mean difference " << sum / count;
+  } else {
+    EXPECT_LT(largest, tolerance * scale) << "largest difference " << largest << " of weights up to " << scale;
+  }
+}
+
+// The log but its seconds: steps, losses and validation to the digits it prints.
+std::string LogWithoutSeconds(const std::string& csv) {
+  std::string rows;
+  std::istringstream in(csv);
+  for (std::string line; std::getline(in, line);) rows += line.substr(0, line.rfind(',')) + "\n";
+  return rows;
+}
+
+// Two ranks of batch 2 take the steps one process of batch 4 takes, on the same pairs in the same order.
 TEST(DataParallel, TwoRanksTrainThePoseNetAsOneProcessOfTwiceTheBatch) {
   testing::TempDir dir;
   const std::string data = testing::TinyDataset(dir, 12, 2);
-  const auto train = [&](int batch, const std::string& out) {
+  const auto train = [&](int batch, const std::string& out, int epochs = 2) {
     return Cat(DDVNB_TRAIN_APP, " pose --config ", testing::kConfigs, "lite/pose.yaml --set device=cpu --set image_size=64",
-               " --set train.pairs_per_epoch=8 --set train.epochs=2 --set train.batch_size=", batch, " --data ", data,
-               " --out ", out);
+               " --set train.pairs_per_epoch=8 --set train.epochs=", epochs, " --set train.batch_size=", batch,
+               " --data ", data, " --out ", out);
   };
-  ASSERT_EQ(std::system((train(4, dir.Path("alone")) + " >" + dir.Path("alone.log") + " 2>&1").c_str()), 0);
-  const std::string ranks = Cat("export WORLD_SIZE=2 MASTER_ADDR=127.0.0.1 MASTER_PORT=", FreePort(),
-                                " DDVNB_THREADS=1; RANK=1 ", train(2, dir.Path("ranks")), " >", dir.Path("rank1.log"),
-                                " 2>&1 & RANK=0 ", train(2, dir.Path("ranks")), " >", dir.Path("rank0.log"),
-                                " 2>&1; zero=$?; wait $!; one=$?; exit $((zero + one))");
-  ASSERT_EQ(std::system(("bash -c '" + ranks + "'").c_str()), 0) << ReadFile(dir.Path("rank0.log"))
-                                                                  << ReadFile(dir.Path("rank1.log"));
-  EXPECT_NE(ReadFile(dir.Path("rank1.log")).find("rank 1 of 2"), std::string::npos) << "each rank's log says which";
+  AloneAndAsTwoRanks(dir, train(4, dir.Path("alone")), train(2, dir.Path("ranks")), "pose");
   const PoseTrainOptions options = ReadPoseTrainOptions(testing::ProfileConfig("lite/pose.yaml", {"image_size=64"}));
   PoseNet a(options.net), b(options.net);
   LoadNet(*a, options.net.Describe(), dir.Path("alone/pose_net.pt"));
   LoadNet(*b, options.net.Describe(), dir.Path("ranks/pose_net.pt"));
-  const auto pa = a->parameters(), pb = b->parameters();
-  ASSERT_EQ(pa.size(), pb.size());
-  double largest = 0, scale = 0;
-  for (size_t i = 0; i < pa.size(); ++i) {
-    largest = std::max(largest, (pa[i] - pb[i]).abs().max().item<double>());
-    scale = std::max(scale, pa[i].abs().max().item<double>());
-  }
-  EXPECT_LT(largest, 1e-4 * scale) << "largest difference " << largest << " of weights up to " << scale;
-  // The same log (but the seconds): steps, losses and validation to the digits it prints.
-  const auto without_seconds = [](const std::string& csv) {
-    std::string rows;
-    std::istringstream in(csv);
-    for (std::string line; std::getline(in, line);) rows += line.substr(0, line.rfind(',')) + "\n";
-    return rows;
+  ExpectSameWithinRounding(*a, *b, 1e-4);
+  EXPECT_EQ(LogWithoutSeconds(ReadFile(dir.Path("ranks/train_log.csv"))),
+            LogWithoutSeconds(ReadFile(dir.Path("alone/train_log.csv"))));
+  // Resumed, every rank restores the checkpoint: one epoch, then a resume to the second, is the straight run.
+  AloneAndAsTwoRanks(dir, "true", train(2, dir.Path("resumed"), 1), "first");
+  AloneAndAsTwoRanks(dir, "true", train(2, dir.Path("resumed")) + " --resume", "second");
+  PoseNet c(options.net);
+  LoadNet(*c, options.net.Describe(), dir.Path("resumed/pose_net.pt"));
+  EXPECT_TRUE(testing::SameParameters(*b, *c));
+}
+
+// The same for the depth net's CycleGAN: generators and discriminators step on the gradients of the whole batch
+// (the image pools, per rank, return what they are given until they hold 50 images).
+TEST(DataParallel, TwoRanksTrainTheDepthNetAsOneProcessOfTwiceTheBatch) {
+  testing::TempDir dir;
+  const std::string data = testing::TinyDataset(dir, 8, 2, /*rgb=*/true);
+  const auto train = [&](int batch, const std::string& out) {
+    return Cat(DDVNB_TRAIN_APP, " depth --config ", testing::kConfigs, "lite/cyclegan.yaml --set device=cpu",
+               " --set image_size=64 --set train.pairs_per_epoch=4 --set train.epochs=2 --set train.validation_frames=2",
+               " --set train.decay_epochs=0 --set train.batch_size=", batch, " --real ", data, " --virtual ", data,
+               " --validation ", data, " --out ", out);
   };
-  EXPECT_EQ(without_seconds(ReadFile(dir.Path("ranks/train_log.csv"))),
-            without_seconds(ReadFile(dir.Path("alone/train_log.csv"))));
+  AloneAndAsTwoRanks(dir, train(2, dir.Path("alone")), train(1, dir.Path("ranks")), "depth");
+  const ConfigReader config = testing::ProfileConfig("lite/cyclegan.yaml", {"image_size=64"});
+  const DepthTrainOptions options = ReadDepthTrainOptions(config);
+  // The first epoch's two steps give the same losses to the digits logged (measured: the second epoch's to 4-5).
+  const std::string alone_log = LogWithoutSeconds(ReadFile(dir.Path("alone/train_log.csv")));
+  const std::string ranks_log = LogWithoutSeconds(ReadFile(dir.Path("ranks/train_log.csv")));
+  const auto rows = [](const std::string& log, int n) {
+    size_t end = 0;
+    for (int k = 0; k <= n; ++k) end = log.find('\n', end) + 1;
+    return log.substr(0, end);
+  };
+  EXPECT_EQ(rows(ranks_log, 1), rows(alone_log, 1));
+  const double adam_bound = 2 * options.lr * 4;  // 4 steps
+  for (const char* file : {"g_depth.pt", "g_image.pt"}) {
+    const ResnetGeneratorOptions& net = std::string(file) == "g_depth.pt" ? options.g_depth : options.g_image;
+    ResnetGenerator a(net), b(net);
+    LoadNet(*a, net.Describe(), dir.Path(Cat("alone/", file)));
+    LoadNet(*b, net.Describe(), dir.Path(Cat("ranks/", file)));
+    SCOPED_TRACE(file);
+    ExpectSameWithinRounding(*a, *b, 0, adam_bound);
+  }
+  PatchDiscriminator a(options.d_depth), b(options.d_depth);
+  LoadNet(*a, options.d_depth.Describe(), dir.Path("alone/d_depth.pt"));
+  LoadNet(*b, options.d_depth.Describe(), dir.Path("ranks/d_depth.pt"));
+  ExpectSameWithinRounding(*a, *b, 0, adam_bound);
 }
 
 TEST(DataParallel, BadEnvironmentsAndBackendsAreErrorsNamingThem) {
