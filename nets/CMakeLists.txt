@@ -2,6 +2,7 @@ add_library(ddvnb_nets
   checkpoint.cc
   correlation.cc
   depth_prediction.cc
+  device.cc
   net_config.cc
   patch_discriminator.cc
   pose_net.cc

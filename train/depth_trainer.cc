@@ -239,7 +239,8 @@ void AddStepLosses(DepthEpochReport* report, const std::vector<double>& g, const
 DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequest& request) {
   const DepthTrainOptions options = ReadDepthTrainOptions(config);
   const DepthLossWeights& w = options.losses;
-  const torch::Device device = ResolveDevice(options.device, config.source());
+  const torch::Device device = DeviceOfRank(ResolveDevice(options.device, config.source()), options.device,
+                                            request.distributed.local_rank);
   const fs::path out(request.out_dir);
   const std::string checkpoint_path = (out / "checkpoint.pt").string();
   DataParallel parallel(request.distributed);
@@ -356,6 +357,7 @@ DepthTrainSummary TrainDepthNet(const ConfigReader& config, const DepthTrainRequ
     fs::create_directories(out / "mosaics");
     config.SaveEffective((out / "depth.yaml").string());
   }
+  LogInfo(Cat("depth training on ", device.str(), " (device ", options.device, "), ", parallel.Describe()));
 
   const double z_max = options.z_max_mm;
   for (int epoch = first_epoch; epoch < options.epochs; ++epoch) {

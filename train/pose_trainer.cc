@@ -157,7 +157,8 @@ cv::Mat3b PlotLog(const std::vector<PoseEpochReport>& epochs) {
 
 PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest& request) {
   const PoseTrainOptions options = ReadPoseTrainOptions(config);
-  const torch::Device device = ResolveDevice(options.device, config.source());
+  const torch::Device device = DeviceOfRank(ResolveDevice(options.device, config.source()), options.device,
+                                            request.distributed.local_rank);
   const std::string& out_dir = request.out_dir;
   const bool resume = request.resume;
   const std::string checkpoint_path = (fs::path(out_dir) / "checkpoint.pt").string();
@@ -224,6 +225,7 @@ PoseTrainSummary TrainPoseNet(const ConfigReader& config, const PoseTrainRequest
   // Every rank starts from rank 0's weights (a fresh run's seeds agree; this makes sure).
   parallel.BroadcastFromRoot(net->parameters());
   if (parallel.IsRoot()) config.SaveEffective((fs::path(out_dir) / "pose.yaml").string());
+  LogInfo(Cat("pose training on ", device.str(), " (device ", options.device, "), ", parallel.Describe()));
 
   for (int epoch = first_epoch; epoch < options.epochs; ++epoch) {
     const auto start = std::chrono::steady_clock::now();
