@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"net", "gt", "flow"}));
   track->add_option("--gt-poses", gt_poses, "True TUM trajectory, one pose per frame (with --ego-motion-source gt)");
   track->add_option("--timestamps", timestamps, "Frame timestamps file");
-  auto* fps_flag = track->add_option("--fps", fps, "Frame rate when no timestamps are given (default 30)");
+  auto* fps_flag = track->add_option("--fps", fps, "Frame rate when no timestamps are given (default: a video's own, else 30)");
   int target_branch = -1;
   std::vector<double> target_point;
   auto* target_flag = track->add_option("--target", target_branch,

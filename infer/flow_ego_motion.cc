@@ -63,6 +63,9 @@ cv::Mat1b TextureOf(const cv::Mat3b& frame, const LocalPlaneFit& plane) {
   return texture;
 }
 
+// Lucas-Kanade's pyramid levels above the image.
+constexpr int kPyramidLevels = 3;
+
 // Every image the flow is given is at the depth camera's size: the corners' pixels and the depth index one grid.
 void CheckDepthCameraSize(const cv::Mat& image, const Camera& camera, const std::string& what) {
   if (image.cols != camera.width || image.rows != camera.height)
@@ -185,13 +188,23 @@ FlowEgoMotion::FlowEgoMotion(std::shared_ptr<const FrameStore> frames, const Cam
 }
 
 const cv::Mat1b& FlowEgoMotion::Texture(int index) {
-  cv::Mat1b& texture = texture_[index];
+  cv::Mat1b& texture = texture_[index].texture;
   if (texture.empty()) {
     const cv::Mat3b frame = frames_->Frame(index);
     CheckDepthCameraSize(frame, camera_, Cat("frame ", index));
     texture = TextureOf(frame, plane_);
   }
   return texture;
+}
+
+const std::vector<cv::Mat>& FlowEgoMotion::Pyramid(int index) {
+  const cv::Mat1b& texture = Texture(index);
+  std::vector<cv::Mat>& pyramid = texture_[index].pyramid;
+  // As calcOpticalFlowPyrLK builds it from an image (no derivatives: it computes those per level itself).
+  if (pyramid.empty())
+    cv::buildOpticalFlowPyramid(texture, pyramid, cv::Size(options_.window_px, options_.window_px), kPyramidLevels,
+                                false);
+  return pyramid;
 }
 
 void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
@@ -223,9 +236,9 @@ void FlowEgoMotion::FollowTo(int cur_index) {
     std::vector<cv::Point2f> forward, backward;
     std::vector<uchar> forward_ok, backward_ok;
     std::vector<float> error;
-    const cv::Mat1b &before = Texture(last), &after = Texture(k);
-    cv::calcOpticalFlowPyrLK(before, after, pixels_, forward, forward_ok, error, window, 3);
-    cv::calcOpticalFlowPyrLK(after, before, forward, backward, backward_ok, error, window, 3);
+    const std::vector<cv::Mat> &before = Pyramid(last), &after = Pyramid(k);
+    cv::calcOpticalFlowPyrLK(before, after, pixels_, forward, forward_ok, error, window, kPyramidLevels);
+    cv::calcOpticalFlowPyrLK(after, before, forward, backward, backward_ok, error, window, kPyramidLevels);
     size_t kept = 0;
     for (size_t j = 0; j < pixels_.size(); ++j) {
       const cv::Point2f& p = forward[j];

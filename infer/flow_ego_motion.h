@@ -90,15 +90,21 @@ class FlowEgoMotion : public EgoMotionSource {
   const FlowEgoMotionStats& Stats() const { return stats_; }
 
  private:
-  // A frame's texture, made when the flow first needs it, so that its cost falls within the frame's ego-motion time.
+  // A frame's texture, made when the flow first needs it, so that its cost falls within the frame's ego-motion time,
+  // and its image pyramid, built once: each frame is followed into and back out of (four pyramids a frame else).
   const cv::Mat1b& Texture(int index);
+  const std::vector<cv::Mat>& Pyramid(int index);
   void StartReference(int ref_index, const cv::Mat1f& ref_depth);
   void FollowTo(int cur_index);
   void TopUp(int cur_index, const Eigen::Isometry3d& cur_from_ref);
   bool Plausible(const Eigen::Isometry3d& cur_from_ref, const std::vector<cv::Point3f>& points, int frames) const;
 
   std::shared_ptr<const FrameStore> frames_;
-  std::map<int, cv::Mat1b> texture_;  // frames' textures, shading taken out (what the flow follows), made once
+  struct FrameTexture {
+    cv::Mat1b texture;            // shading taken out: what the flow follows
+    std::vector<cv::Mat> pyramid;  // its Lucas-Kanade pyramid; empty until asked for
+  };
+  std::map<int, FrameTexture> texture_;  // by frame, made once
   Camera camera_;
   LocalPlaneFit plane_;    // the shading the texture leaves out
   cv::Mat camera_matrix_;  // camera_.K() for OpenCV's PnP

@@ -295,10 +295,16 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
       throw Error(Cat(request.gt_poses, ": ", truth.size(), " poses but ", depth->Frames(), " frames"));
     ego = std::make_unique<OracleEgoMotion>(std::move(truth));
   }
-  // A live feed's timestamps come with its frames.
+  // A live feed's timestamps come with its frames; a video's are at its own frame rate unless --fps says otherwise
+  // (as when it is replayed), a folder's from timestamps.txt or --fps.
+  double recording_fps = request.fps.value_or(kDefaultFps);
+  if (!live && !request.fps && request.timestamps.empty() && !fs::is_directory(request.frames)) {
+    const double own = OpenVideoFile(request.frames).get(cv::CAP_PROP_FPS);
+    if (own > 0 && std::isfinite(own)) recording_fps = own;
+  }
   const std::vector<double> stamps =
       live ? std::vector<double>()
-           : FrameTimestamps(depth->Frames(), request.timestamps, request.frames, request.fps.value_or(kDefaultFps));
+           : FrameTimestamps(depth->Frames(), request.timestamps, request.frames, recording_fps);
 
   // The centreline beside the mesh: the lumen every pose is kept in, where a lost scope is searched for, and the
   // trachea a track without --init-pose starts in.

@@ -12,7 +12,7 @@
 
 namespace ddvnb {
 
-// The frame rate of a recording with no timestamps and none given.
+// The frame rate of a frames folder with no timestamps and none given (a video has its own).
 constexpr double kDefaultFps = 30;
 
 struct TrackRequest {
@@ -29,7 +29,7 @@ struct TrackRequest {
   std::string ego_motion_source;
   std::string gt_poses;                    // TUM, one pose per frame
   std::string timestamps;
-  std::optional<double> fps;             // none: 30, and a video replayed live (paced) at its own rate
+  std::optional<double> fps;             // none: a video's own frame rate (a folder's: 30)
   // Live: `frames` is a camera (core/video_input.h), or with `paced` a recording replayed at its timestamps as a
   // stand-in for one. The tracker takes the newest frame each time and drops those it has no time for.
   bool paced = false;

@@ -56,6 +56,21 @@ live_checks() {
 live_checks paced 60 30
 awk '/^end to end:/ { exit !($7 >= 59 / 30) }' "$work/paced.out" || fail "paced: faster than the video: $(grep '^end' "$work/paced.out")"
 
+# Not paced, a video's timestamps are at its own frame rate too (a copy written at 25 fps), every frame tracked.
+"$python" - "$work/seq/rgb" "$work/seq25.avi" <<'PY' || fail "cannot write the 25 fps video"
+import cv2, glob, sys
+files = sorted(glob.glob(sys.argv[1] + '/*.png'))
+h, w = cv2.imread(files[0]).shape[:2]
+video = cv2.VideoWriter(sys.argv[2], cv2.VideoWriter_fourcc(*'MJPG'), 25, (w, h))
+for f in files:
+    video.write(cv2.imread(f))
+video.release()
+PY
+"$infer" "${track[@]}" --frames "$work/seq25.avi" --out "$work/recorded.txt" >/dev/null 2>"$work/recorded.log" ||
+  fail "track a video: $(tail -3 "$work/recorded.log")"
+[ "$(grep -vc '^#' "$work/recorded.txt")" -eq 60 ] || fail "a recorded video's track is not 60 frames"
+awk '!/^#/ { d = $1 - n / 25; if (d > 1e-6 || d < -1e-6) bad = 1; n++ } END { exit bad }' "$work/recorded.txt" || fail "a video's timestamps are not at its 25 fps: $(grep -v '^#' "$work/recorded.txt" | head -3 | cut -d' ' -f1)"
+
 # 60 frames in 0.2 s: the tracker cannot keep up, and drops rather than queues.
 "$infer" "${track[@]}" --frames "$work/seq.avi" --paced --fps 300 --out "$work/fast.txt" >"$work/fast.out" \
   2>"$work/fast.log" || fail "track --paced --fps 300: $(tail -3 "$work/fast.log")"
