@@ -198,6 +198,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   CheckOutputsSpareInputs(request);
   // --mode and --m are overrides like --set, so that OUT_config.yaml records what ran.
   std::vector<std::string> overrides = request.overrides;
+  if (request.fps && !(*request.fps > 0 && std::isfinite(*request.fps)))
+    throw Error(Cat("--fps must be a finite number > 0 (got ", *request.fps, ")"));
   const bool camera_feed = IsCameraSource(request.frames);
   if (request.paced && camera_feed)
     throw Error(Cat("--paced replays a recording (a frames folder or a video file); ", request.frames,

@@ -107,6 +107,7 @@ expect_error "--paced" "camera" -- "$infer" "${track[@]}" --frames 0 --paced --o
 expect_error "GStreamer" "appsink" -- "$infer" "${track[@]}" --frames "videotestsrc ! fakesink" --out "$work/x.txt"
 expect_error "live feed" "--depth-source gt" -- "$infer" "${track[@]}" --frames "$work/seq.avi" --paced \
   --depth-source gt --gt-depth "$work/seq/depth" --out "$work/x.txt"
+expect_error "--fps" "> 0" -- "$infer" "${track[@]}" --frames "$work/seq.avi" --paced --fps 0 --out "$work/x.txt"
 head -10 "$work/seq/timestamps.txt" >"$work/short.txt"
 expect_error "short.txt" "10 timestamps for more than 10 frames" -- "$infer" "${track[@]}" --frames "$work/seq.avi" \
   --paced --timestamps "$work/short.txt" --out "$work/x.txt"
