@@ -37,14 +37,18 @@ TEST(LensRays, AnEquidistantLensSeesThetaEqualsROverF) {
       const double du = u - camera.cx, dv = v - camera.cy, theta = std::hypot(du, dv) / camera.fx;
       const cv::Vec3f ray = rays(v, u);
       if (theta >= 0.5 * M_PI - 0.01) {  // a pinhole ray of z = 1 cannot point there
-        if (theta > 0.5 * M_PI) EXPECT_EQ(ray[2], 0.0f) << u << "," << v;
+        if (theta > 0.5 * M_PI) {
+          EXPECT_EQ(ray[2], 0.0f) << u << "," << v;
+        }
         without += ray[2] == 0;
         continue;
       }
       ASSERT_EQ(ray[2], 1.0f) << u << "," << v;
       ++with_ray;
       EXPECT_NEAR(std::hypot(ray[0], ray[1]), std::tan(theta), 1e-4 * (1 + std::tan(theta))) << u << "," << v;
-      if (theta > 0) EXPECT_NEAR(std::atan2(ray[1], ray[0]), std::atan2(dv, du), 1e-5) << u << "," << v;
+      if (theta > 0) {
+        EXPECT_NEAR(std::atan2(ray[1], ray[0]), std::atan2(dv, du), 1e-5) << u << "," << v;
+      }
     }
   EXPECT_GT(with_ray, 1000);
   EXPECT_GT(without, 0);

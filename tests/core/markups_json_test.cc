@@ -37,10 +37,19 @@ TEST(MarkupsJsonTest, CurvesReadBackAsWritten) {
 }
 
 TEST(MarkupsJsonTest, RefusesWhatSlicerCouldNotLoad) {
-  EXPECT_ERROR_MENTIONS(MarkupsJson({{"c", {{0, 0, 0}}}}, "XYZ"), "LPS or RAS");
-  EXPECT_ERROR_MENTIONS(MarkupsJson({{"empty", {}}}), "'empty'", "no points");
-  EXPECT_ERROR_MENTIONS(MarkupsJson({{"nan", {{0, 0, 0}, {0, std::nan(""), 0}}}}), "'nan'", "point 1", "not finite");
-  EXPECT_ERROR_MENTIONS(MarkupsJson({{"red", {{0, 0, 0}}, {2.0, 0, 0}}}), "'red'", "colour");
+  const auto curve = [](const std::string& name, std::vector<Eigen::Vector3d> points) {
+    MarkupsCurve c;
+    c.name = name;
+    c.points_mm = std::move(points);
+    return c;
+  };
+  EXPECT_ERROR_MENTIONS(MarkupsJson({curve("c", {{0, 0, 0}})}, "XYZ"), "LPS or RAS");
+  EXPECT_ERROR_MENTIONS(MarkupsJson({curve("empty", {})}), "'empty'", "no points");
+  EXPECT_ERROR_MENTIONS(MarkupsJson({curve("nan", {{0, 0, 0}, {0, std::nan(""), 0}})}), "'nan'", "point 1",
+                        "not finite");
+  MarkupsCurve red = curve("red", {{0, 0, 0}});
+  red.color = {2.0, 0, 0};
+  EXPECT_ERROR_MENTIONS(MarkupsJson({red}), "'red'", "colour");
 }
 
 }  // namespace

@@ -260,8 +260,11 @@ TEST_F(TrackerTest, OnALiveFeedOnlyTheFramesTakenAreTrackedAndTheDroppedAreCount
     EXPECT_LT(EvaluateTrajectory(truth, estimate).ate_mean_mm, 1.0) << mode;
     if (mode == "er") {  // a registration is applied m frames (in the feed's time) after its reference, or later
       int ref = 0;
-      for (const FrameResult& f : summary.frames)
-        if (f.registered) EXPECT_GE(f.frame - std::exchange(ref, f.frame), options.m) << f.frame;
+      for (const FrameResult& f : summary.frames) {
+        if (!f.registered) continue;
+        EXPECT_GE(f.frame - ref, options.m) << f.frame;
+        ref = f.frame;
+      }
       EXPECT_GE(summary.registrations, 7);
     }
   }

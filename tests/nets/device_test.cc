@@ -25,8 +25,9 @@ TEST(Device, ARankTakesTheGpuOfItsLocalRankUnlessOneIsNamed) {
   EXPECT_EQ(DeviceOfRank(torch::kCPU, "auto", 3), torch::Device(torch::kCPU));
   if (!torch::cuda::is_available()) GTEST_SKIP() << "no CUDA GPU here: the CUDA branch is checked where one is";
   EXPECT_EQ(DeviceOfRank(torch::Device(torch::kCUDA, 0), "cuda:0", 0), torch::Device(torch::kCUDA, 0));
-  if (torch::cuda::device_count() > 1)
+  if (torch::cuda::device_count() > 1) {
     EXPECT_EQ(DeviceOfRank(torch::Device(torch::kCUDA, 0), "auto", 1), torch::Device(torch::kCUDA, 1));
+  }
 }
 
 }  // namespace

@@ -50,8 +50,9 @@ TEST(LiveFeed, AReplayTakenAsItComesHoldsEachFrameUntilItsTime) {
     taken.push_back(*k);
     EXPECT_EQ(feed.Frame(*k)(5, 5), cv::Vec3b(*k, *k, *k)) << *k;
     EXPECT_EQ(feed.Timestamp(*k), stamps[*k]);
-    if (*k > 0)  // a lower bound by construction: the replay never delivers a frame early
+    if (*k > 0) {  // a lower bound by construction: the replay never delivers a frame early
       EXPECT_GE(std::chrono::duration<double>(feed.Arrived(*k) - feed.Arrived(0)).count(), stamps[*k] - 1e-6) << *k;
+    }
   }
   const LiveFeedSummary summary = feed.Summary();
   EXPECT_EQ(summary.arrived, 12);
@@ -151,7 +152,9 @@ TEST(LiveFeed, AGStreamerPipelineIsACamera) {
   for (std::optional<int> k = feed.Newest(-1); k; k = feed.Newest(*k)) {
     EXPECT_EQ(feed.Frame(*k).cols, kSide);
     EXPECT_GT(feed.Timestamp(*k), last_stamp) << *k;
-    if (*k == 0) EXPECT_EQ(feed.Timestamp(*k), 0.0);  // a camera's time runs from its first frame
+    if (*k == 0) {
+      EXPECT_EQ(feed.Timestamp(*k), 0.0);  // a camera's time runs from its first frame
+    }
     last_stamp = feed.Timestamp(*k);
     last = *k;
   }

@@ -33,9 +33,12 @@ ConfigReader DepthConfig(const std::string& profile, const std::vector<std::stri
 
 // A pose net of the same (64x64) profile, briefly trained.
 std::string TinyPoseNet(const TempDir& dir, const std::string& data) {
+  PoseTrainRequest request;
+  request.data_root = data;
+  request.out_dir = dir.Path("pose");
   TrainPoseNet(ProfileConfig("lite/pose.yaml", {"image_size=64", "train.epochs=1", "train.pairs_per_epoch=4",
                                                 "train.batch_size=4"}),
-               PoseTrainRequest{data, /*depth_net_dir=*/"", dir.Path("pose")});
+               request);
   return dir.Path("pose");
 }
 
