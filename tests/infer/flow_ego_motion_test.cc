@@ -114,7 +114,7 @@ TEST(FlowEgoMotionTest, FollowsOverTheFramesALiveFeedDropped) {
     double error_mm = 0;
     *motion_mm = 0;
     for (int ref : {0, 10, 20}) {
-      Eigen::Isometry3d estimate;
+      Eigen::Isometry3d estimate = Eigen::Isometry3d::Identity();
       for (int cur = ref + 1; cur <= ref + 10; ++cur)
         if (std::find(missing.begin(), missing.end(), cur) == missing.end())
           estimate = flow.RefFromCur(ref, c.depth[ref], cur, depth);
