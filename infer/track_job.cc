@@ -40,6 +40,14 @@
 namespace ddvnb {
 namespace fs = std::filesystem;
 
+namespace {
+
+void CheckFrameRate(double fps) {
+  if (!(fps > 0) || !std::isfinite(fps)) throw Error(Cat("--fps must be a finite number > 0 (got ", fps, ")"));
+}
+
+}  // namespace
+
 std::vector<double> ReadTimestamps(const std::string& file) {
   std::vector<double> stamps;
   std::istringstream in(ReadFile(file));
@@ -71,7 +79,7 @@ std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, c
     if (fs::exists(beside)) file = beside.string();
   }
   if (file.empty()) {
-    if (!(fps > 0) || !std::isfinite(fps)) throw Error(Cat("--fps must be a finite number > 0 (got ", fps, ")"));
+    CheckFrameRate(fps);
     std::vector<double> stamps;
     for (int i = 0; i < n; ++i) stamps.push_back(i / fps);
     return stamps;
@@ -198,8 +206,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   CheckOutputsSpareInputs(request);
   // --mode and --m are overrides like --set, so that OUT_config.yaml records what ran.
   std::vector<std::string> overrides = request.overrides;
-  if (request.fps && !(*request.fps > 0 && std::isfinite(*request.fps)))
-    throw Error(Cat("--fps must be a finite number > 0 (got ", *request.fps, ")"));
+  if (request.fps) CheckFrameRate(*request.fps);
   const bool camera_feed = IsCameraSource(request.frames);
   if (request.paced && camera_feed)
     throw Error(Cat("--paced replays a recording (a frames folder or a video file); ", request.frames,
@@ -485,7 +492,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     const bool inside = std::all_of(truth.begin(), truth.end(), [&](const StampedPose& p) {
       return mesh_box.contains(p.world_from_cam.translation());
     });
-    const size_t recorded = ListFrames(request.frames).size();
+    const size_t recorded = frame_files.size();
     if (truth.size() != recorded || !inside) {
       LogWarning(Cat(poses.string(), ": not taken as ground truth (", truth.size(), " poses for ", recorded,
                      " frames", inside ? "" : ", not all within the airway mesh's bounds", ")"));

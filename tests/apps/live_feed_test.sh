@@ -13,15 +13,19 @@ source "$(dirname "$0")/cli_test_lib.sh"
 python=/usr/bin/python3  # Debian's, with python3-opencv (scripts/install-deps.sh): it writes the test's video
 
 small_sequence "$sim" 60
-"$python" - "$work/seq/rgb" "$work/seq.avi" <<'PY' || { fail "cannot write the test video (python3-opencv)"; finish; }
+# write_video FPS FILE: the sequence's frames as an MJPG video of that frame rate.
+write_video() {
+  "$python" - "$work/seq/rgb" "$2" "$1" <<'PY'
 import cv2, glob, sys
 files = sorted(glob.glob(sys.argv[1] + '/*.png'))
 h, w = cv2.imread(files[0]).shape[:2]
-video = cv2.VideoWriter(sys.argv[2], cv2.VideoWriter_fourcc(*'MJPG'), 30, (w, h))
+video = cv2.VideoWriter(sys.argv[2], cv2.VideoWriter_fourcc(*'MJPG'), float(sys.argv[3]), (w, h))
 for f in files:
     video.write(cv2.imread(f))
 video.release()
 PY
+}
+write_video 30 "$work/seq.avi" || { fail "cannot write the test video (python3-opencv)"; finish; }
 track=(track --config "$config" --models "$models" --airway "$work/airway/airway.ply"
        --camera "$work/camera.yaml" --init-pose "$work/seq/poses.txt")
 
@@ -57,15 +61,7 @@ live_checks paced 60 30
 awk '/^end to end:/ { exit !($7 >= 59 / 30) }' "$work/paced.out" || fail "paced: faster than the video: $(grep '^end' "$work/paced.out")"
 
 # Not paced, a video's timestamps are at its own frame rate too (a copy written at 25 fps), every frame tracked.
-"$python" - "$work/seq/rgb" "$work/seq25.avi" <<'PY' || fail "cannot write the 25 fps video"
-import cv2, glob, sys
-files = sorted(glob.glob(sys.argv[1] + '/*.png'))
-h, w = cv2.imread(files[0]).shape[:2]
-video = cv2.VideoWriter(sys.argv[2], cv2.VideoWriter_fourcc(*'MJPG'), 25, (w, h))
-for f in files:
-    video.write(cv2.imread(f))
-video.release()
-PY
+write_video 25 "$work/seq25.avi" || fail "cannot write the 25 fps video"
 "$infer" "${track[@]}" --frames "$work/seq25.avi" --out "$work/recorded.txt" >/dev/null 2>"$work/recorded.log" ||
   fail "track a video: $(tail -3 "$work/recorded.log")"
 [ "$(grep -vc '^#' "$work/recorded.txt")" -eq 60 ] || fail "a recorded video's track is not 60 frames"
