@@ -1,11 +1,13 @@
 // Simulator benchmarks: depth rendering of both backends at registration (64x64) and network (256x256) sizes on a
 // full-size generated airway, one thread, camera inside the lumen along a planned path; and the shading of one
 // realistic frame. Scene 0 is simplified to 0.005 mm (>= 100k triangles), scene 1 is the raw marching-tetrahedra
-// surface at 0.5 mm (~1.4 M triangles). And the import of a CT-like airway surface (repair and centreline).
+// surface at 0.5 mm (~1.4 M triangles). And the import of a CT-like airway surface (repair and centreline), and a
+// breathing airway's frame (the body's vertices, the BVH refitted, depth and normals rendered).
 #include <benchmark/benchmark.h>
 
 #include "sim/airway_generator.h"
 #include "sim/airway_mesher.h"
+#include "sim/body_motion.h"
 #include "sim/camera_path.h"
 #include "sim/centerline_extractor.h"
 #include "sim/ct_like_surface.h"
@@ -64,6 +66,35 @@ BENCHMARK_TEMPLATE(BM_RenderDepth, RaycastRenderer)
     ->ArgsProduct({{64, 128, 256}, {0, 1}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_TEMPLATE(BM_RenderDepth, OsmesaRenderer)->ArgsProduct({{64, 256}, {0, 1}})->Unit(benchmark::kMillisecond);
+
+// A frame of a breathing airway at 256x256 as `ddvnb-sim render --rgb --breathing` renders it: the body's vertices
+// at the frame's time, the BVH refitted (arg 1) or not (arg 0: the deformable scene's traversal alone), depth and
+// normals. Scene 0, the static deformation and breathing of the mismatch protocol.
+void BM_RenderBreathingFrame(benchmark::State& state) {
+  const Scene& scene = GetScene();
+  BodyMotionOptions options;
+  options.static_rms_mm = 2;
+  options.breathing_mm = 5;
+  const BodyMotion body(scene.mesh, scene.tree, options);
+  RaycastRenderer renderer(scene.mesh, /*deformable=*/true);
+  const Camera camera = BenchCamera(256);
+  std::vector<Eigen::Vector3f> vertices;
+  body.BodyVertices(0, &vertices);
+  renderer.MoveVertices(vertices);
+  size_t i = 0;
+  for (auto _ : state) {
+    const StampedPose& pose = scene.poses[i];
+    if (state.range(0)) {
+      body.BodyVertices(pose.timestamp_s, &vertices);
+      renderer.MoveVertices(vertices);
+    }
+    benchmark::DoNotOptimize(renderer.RenderSurface(camera, body.BodyPose(pose.world_from_cam, pose.timestamp_s)));
+    i = (i + 37) % scene.poses.size();
+  }
+  state.counters["triangles"] = double(scene.mesh.faces.size());
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RenderBreathingFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_ShadeFrame(benchmark::State& state) {
   const Scene& scene = GetScene();

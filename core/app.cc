@@ -17,6 +17,19 @@ void AddConfigFlags(CLI::App* command, ConfigFlags* flags, bool required) {
       ->each([](const std::string& assignment) { ParseOverride(assignment); });
 }
 
+CLI::Validator FiniteRange(double low, double high) {
+  const std::string range = Cat("[", low, ", ", high, "]");
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !(value >= low && value <= high))
+          return Cat("must be a number in ", range, " (got ", text, ")");
+        return "";
+      },
+      range);
+}
+
 int ConfigureThreads() {
   int threads = static_cast<int>(std::thread::hardware_concurrency());
   if (const char* value = std::getenv("DDVNB_THREADS")) {

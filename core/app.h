@@ -19,6 +19,9 @@ struct ConfigFlags {
 // Adds --config FILE (required or not) and repeated --set dotted.key=value.
 void AddConfigFlags(CLI::App* command, ConfigFlags* flags, bool required = true);
 
+// A flag's check: a finite number in [low, high] (CLI::Range lets NaN through). The message names the range.
+CLI::Validator FiniteRange(double low, double high);
+
 // The threads a command should use: DDVNB_THREADS if set, else the hardware's. Sets LP_NUM_THREADS (llvmpipe)
 // to the same unless the user set it. Torch apps pass the result to at::set_num_threads first thing in main.
 int ConfigureThreads();

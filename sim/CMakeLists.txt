@@ -9,6 +9,7 @@ add_library(ddvnb_sim
   airway_mesher.cc
   airway_navigation.cc
   airway_tree.cc
+  body_motion.cc
   branch_table.cc
   camera_path.cc
   centerline_accuracy.cc
@@ -24,6 +25,7 @@ add_library(ddvnb_sim
   mesh_voxelizer.cc
   osmesa_renderer.cc
   raycast_renderer.cc
+  sequence_scene.cc
   sequence_writer.cc
   triangle_mesh.cc
   voxel_grid.cc

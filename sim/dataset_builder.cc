@@ -16,6 +16,7 @@
 #include "sim/depth_renderer.h"
 #include "sim/frame_shader.h"
 #include "sim/mesh_io.h"
+#include "sim/sequence_scene.h"
 #include "sim/sequence_writer.h"
 
 namespace ddvnb {
@@ -55,6 +56,9 @@ void DatasetOptions::Check(const std::string& context) const {
   airway.Check(context + " (airway)");
   mesher.Check(context + " (mesher)");
   path.Check(context + " (path)");
+  mismatch.Check(context + " (mismatch)");
+  CheckOption(!mismatch.Breathing() || backend == "raycast", context, "dataset.backend",
+              "must be raycast with mismatch.breathing_mm (breathing refits the BVH each frame)", backend);
 }
 
 DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
@@ -90,6 +94,7 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   if (config.Has("mesher")) o.mesher = ReadAirwayMesherOptions(config.Section("mesher"));
   if (config.Has("path")) o.path = ReadPathOptions(config.Section("path"));
   if (config.Has("centerline")) o.import.centerline = ReadCenterlineExtractionOptions(config.Section("centerline"));
+  o.mismatch = ReadBodyMotionOptions(config, "mismatch");
   config.CheckNoUnknownKeys();
   o.Check(config.source());
   return o;
@@ -153,7 +158,19 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
     const std::string case_name = IndexedName("case", c);
     const fs::path case_dir = fs::path(root) / case_name;
     const auto [tree, mesh] = CaseAirway(options, c, case_seed, case_dir.string());
-    const std::unique_ptr<DepthRenderer> renderer = MakeRenderer(options.backend, mesh);
+    // The frames' airway: the case's model itself, or its body (one deformation per case: one CT, one patient).
+    std::unique_ptr<DepthRenderer> model_renderer;
+    std::unique_ptr<BodyMotion> body;
+    std::unique_ptr<SequenceScene> scene;
+    if (options.mismatch.Active()) {
+      BodyMotionOptions mismatch = options.mismatch;
+      mismatch.seed = case_seed ^ 0x9E3779B97F4A7C15ull;  // not the material's stream
+      body = std::make_unique<BodyMotion>(mesh, tree, mismatch);
+      scene = std::make_unique<SequenceScene>(*body, options.backend);
+    } else {
+      model_renderer = MakeRenderer(options.backend, mesh);
+      scene = std::make_unique<SequenceScene>(*model_renderer);
+    }
     const Material material = DrawMaterial(options.style, case_seed);
     const std::vector<RingedSegment> rings = RingedSegments(tree);
     YAML::Node case_node;
@@ -181,7 +198,7 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
       sequence_options.noise_seed = sequence_seed;
       sequence_options.threads = threads;
       const SequenceSummary written =
-          WriteSequence(*renderer, camera, poses, (case_dir / sequence_name).string(), sequence_options);
+          WriteSequence(*scene, camera, poses, (case_dir / sequence_name).string(), sequence_options);
       LogInfo(Cat(case_name, "/", sequence_name, ": ", path_summary.BriefReport(), "; ", written.BriefReport()));
       YAML::Node sequence_node;
       sequence_node["name"] = sequence_name;
@@ -214,6 +231,14 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
   meta["depth_scale"] = kDepthScale;
   meta["z_max"] = options.camera.far_mm;
   meta["fps"] = options.path.fps;
+  if (options.mismatch.Active()) {
+    meta["mismatch"]["static_rms_mm"] = options.mismatch.static_rms_mm;
+    meta["mismatch"]["static_wavelength_mm"] = options.mismatch.static_wavelength_mm;
+    meta["mismatch"]["breathing_mm"] = options.mismatch.breathing_mm;
+    meta["mismatch"]["breathing_trachea_mm"] = options.mismatch.breathing_trachea_mm;
+    meta["mismatch"]["breathing_period_s"] = options.mismatch.breathing_period_s;
+    meta["mismatch"]["breathing_lateral"] = options.mismatch.breathing_lateral;
+  }
   meta["cases"] = cases_node;
   if (options.shard_count > 1) {  // last: the merge takes it out and leaves the rest as the whole dataset has it
     meta["shard"]["index"] = options.shard_index;

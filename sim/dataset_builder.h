@@ -9,6 +9,7 @@
 #include "sim/airway_generator.h"
 #include "sim/airway_import.h"
 #include "sim/airway_mesher.h"
+#include "sim/body_motion.h"
 #include "sim/camera_path.h"
 
 namespace ddvnb {
@@ -39,12 +40,15 @@ struct DatasetOptions {
   AirwayGeneratorOptions airway;
   AirwayMesherOptions mesher;
   PathOptions path;
+  // CT-to-body mismatch: each case's frames rendered from its airway deformed (static deformation drawn per case)
+  // and breathing; its airway.ply stays the model. Off by default.
+  BodyMotionOptions mismatch;
 
   void Check(const std::string& context = "dataset") const;
 };
 
 // The sim config: sections dataset (camera and airways are paths relative to the config file), airway, mesher,
-// path, and centerline (for imported surfaces). With dataset.airways, dataset.cases may be left out.
+// path, centerline (for imported surfaces) and mismatch (BodyMotionOptions' fields). With dataset.airways, dataset.cases may be left out.
 DatasetOptions ReadDatasetOptions(const ConfigReader& config);
 
 // Meshes `tree` and writes DIR/airway.ply, DIR/centerline.yaml and DIR/centerline.mrk.json (for 3D Slicer).

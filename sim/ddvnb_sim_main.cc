@@ -14,6 +14,7 @@
 #include "sim/airway_generator.h"
 #include "sim/airway_import.h"
 #include "sim/airway_navigation.h"
+#include "sim/body_motion.h"
 #include "sim/branch_table.h"
 #include "sim/camera_path.h"
 #include "sim/centerline_accuracy.h"
@@ -21,6 +22,7 @@
 #include "sim/dataset_builder.h"
 #include "sim/depth_renderer.h"
 #include "sim/mesh_io.h"
+#include "sim/sequence_scene.h"
 #include "sim/sequence_writer.h"
 
 namespace fs = std::filesystem;
@@ -201,10 +203,26 @@ int main(int argc, char** argv) {
   render->add_option("--out", render_out, "Output sequence folder")->required();
   render->add_flag("--rgb", rgb, "Also render realistic frames");
   render->add_option("--style", style, "Frame style")->check(CLI::IsMember({"phantom", "patient"}));
-  render->add_option("--seed", render_seed, "Appearance (material) seed");
+  render->add_option("--seed", render_seed, "Appearance (material) and static deformation seed");
   render->add_option("--backend", backend, "Renderer")->check(CLI::IsMember({"raycast", "osmesa"}));
   render->add_option("--centerline", centerline,
-                     "centerline.yaml for cartilage rings (default: beside the mesh, if there)");
+                     "centerline.yaml for cartilage rings and the body's axes (default: beside the mesh, if there)");
+  ddvnb::BodyMotionOptions body_motion;
+  render->add_option("--static-rms", body_motion.static_rms_mm,
+                     "CT-to-body mismatch: RMS (mm) of a static smooth deformation of the airway (drawn from --seed)")
+      ->check(ddvnb::FiniteRange(0, 50));
+  render->add_option("--static-wavelength", body_motion.static_wavelength_mm, "Its wavelength (mm)")
+      ->check(ddvnb::FiniteRange(5, 1e4));
+  render->add_option("--breathing", body_motion.breathing_mm,
+                     "Breathing: peak displacement (mm) at the tree's lowest point, mostly cranio-caudal")
+      ->check(ddvnb::FiniteRange(0, 50));
+  render->add_option("--breathing-trachea", body_motion.breathing_trachea_mm, "... and in the trachea (mm)")
+      ->check(ddvnb::FiniteRange(0, 50));
+  render->add_option("--breathing-period", body_motion.breathing_period_s, "Breathing period (s)")
+      ->check(ddvnb::FiniteRange(0.1, 1e3));
+  render->add_option("--breathing-lateral", body_motion.breathing_lateral,
+                     "Lateral expansion at the widest point, as a fraction of the cranio-caudal amplitude")
+      ->check(ddvnb::FiniteRange(0, 1));
   render->callback([&] {
     const std::string rings_file =
         !centerline.empty() ? centerline : (fs::path(mesh).parent_path() / "centerline.yaml").string();
@@ -213,10 +231,28 @@ int main(int argc, char** argv) {
     const ddvnb::Camera cam = ddvnb::LoadCamera(camera);
     const ddvnb::Trajectory trajectory = ddvnb::ReadTumTrajectory(poses);
     if (trajectory.empty()) throw ddvnb::Error(ddvnb::Cat(poses, ": no poses"));
+    body_motion.seed = uint64_t(render_seed);
+    body_motion.Check("ddvnb-sim render");
+    if (body_motion.Active() && !fs::exists(rings_file))
+      throw ddvnb::Error(ddvnb::Cat(rings_file, ": missing (--static-rms and --breathing need the airway's centreline; "
+                                                "--centerline names it)"));
     const ddvnb::TriangleMesh airway_mesh = ddvnb::LoadMesh(mesh);
-    const std::unique_ptr<ddvnb::DepthRenderer> renderer = ddvnb::MakeRenderer(backend, airway_mesh);
     std::vector<ddvnb::RingedSegment> rings;
-    if (fs::exists(rings_file)) rings = ddvnb::RingedSegments(ddvnb::LoadCenterline(rings_file));
+    ddvnb::AirwayTree tree;
+    if (fs::exists(rings_file)) {
+      tree = ddvnb::LoadCenterline(rings_file);
+      rings = ddvnb::RingedSegments(tree);
+    }
+    std::unique_ptr<ddvnb::DepthRenderer> model_renderer;
+    std::unique_ptr<ddvnb::BodyMotion> body;
+    std::unique_ptr<ddvnb::SequenceScene> scene;
+    if (body_motion.Active()) {
+      body = std::make_unique<ddvnb::BodyMotion>(airway_mesh, tree, body_motion);
+      scene = std::make_unique<ddvnb::SequenceScene>(*body, backend);
+    } else {
+      model_renderer = ddvnb::MakeRenderer(backend, airway_mesh);
+      scene = std::make_unique<ddvnb::SequenceScene>(*model_renderer);
+    }
     const ddvnb::Material material = ddvnb::DrawMaterial(style, uint64_t(render_seed));
     ddvnb::SequenceOptions options;
     options.rgb = rgb;
@@ -226,7 +262,7 @@ int main(int argc, char** argv) {
     options.threads = threads;
     options.name = fs::path(render_out).filename().string();
     ddvnb::WriteFolderAtomically(render_out, "ddvnb-sim render", [&](const std::string& folder) {
-      ddvnb::LogInfo(ddvnb::WriteSequence(*renderer, cam, trajectory, folder, options).BriefReport());
+      ddvnb::LogInfo(ddvnb::WriteSequence(*scene, cam, trajectory, folder, options).BriefReport());
     });
   });
 

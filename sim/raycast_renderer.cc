@@ -10,15 +10,18 @@
 
 namespace ddvnb {
 
-RaycastRenderer::RaycastRenderer(const TriangleMesh& mesh) {
+RaycastRenderer::RaycastRenderer(const TriangleMesh& mesh, bool deformable) : vertex_count_(mesh.vertices.size()) {
   mesh.Check("raycast renderer");
   // One internal thread: callers parallelise over frames or registrations, not inside one render.
   device_ = rtcNewDevice("threads=1");
   if (!device_) throw Error("raycast renderer: cannot create an Embree device");
   scene_ = rtcNewScene(device_);
-  rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
-  rtcSetSceneFlags(scene_, RTC_SCENE_FLAG_ROBUST);  // watertight: rays through shared edges never slip by
+  // Embree refits a geometry's own BVH only in a two-level scene (scene quality LOW).
+  rtcSetSceneBuildQuality(scene_, deformable ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_HIGH);
+  // Robust: watertight, rays through shared edges never slip by.
+  rtcSetSceneFlags(scene_, deformable ? RTC_SCENE_FLAG_ROBUST | RTC_SCENE_FLAG_DYNAMIC : RTC_SCENE_FLAG_ROBUST);
   RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+  if (deformable) rtcSetGeometryBuildQuality(geometry, RTC_BUILD_QUALITY_REFIT);
   auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                                3 * sizeof(float), mesh.vertices.size()));
   auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
@@ -28,14 +31,32 @@ RaycastRenderer::RaycastRenderer(const TriangleMesh& mesh) {
     for (int k = 0; k < 3; ++k) indices[3 * i + k] = static_cast<unsigned>(mesh.faces[i][k]);
   rtcCommitGeometry(geometry);
   rtcAttachGeometry(scene_, geometry);
-  rtcReleaseGeometry(geometry);
+  if (deformable)
+    geometry_ = geometry;  // released with the scene
+  else
+    rtcReleaseGeometry(geometry);
   rtcCommitScene(scene_);
   if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw Error("raycast renderer: Embree failed to build the scene");
 }
 
 RaycastRenderer::~RaycastRenderer() {
+  if (geometry_) rtcReleaseGeometry(geometry_);
   if (scene_) rtcReleaseScene(scene_);
   if (device_) rtcReleaseDevice(device_);
+}
+
+void RaycastRenderer::MoveVertices(const std::vector<Eigen::Vector3f>& vertices) {
+  if (!geometry_) throw Error("raycast renderer: MoveVertices on a renderer not built deformable");
+  if (vertices.size() != vertex_count_)
+    throw Error(Cat("raycast renderer: ", vertices.size(), " vertices for a mesh of ", vertex_count_));
+  for (size_t i = 0; i < vertices.size(); ++i)
+    if (!vertices[i].allFinite()) throw Error(Cat("raycast renderer: vertex ", i, " is not finite"));
+  auto* buffer = static_cast<float*>(rtcGetGeometryBufferData(geometry_, RTC_BUFFER_TYPE_VERTEX, 0));
+  for (size_t i = 0; i < vertices.size(); ++i) std::memcpy(buffer + 3 * i, vertices[i].data(), 12);
+  rtcUpdateGeometryBuffer(geometry_, RTC_BUFFER_TYPE_VERTEX, 0);
+  rtcCommitGeometry(geometry_);
+  rtcCommitScene(scene_);
+  if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw Error("raycast renderer: Embree failed to refit the scene");
 }
 
 template <bool kWithNormals>

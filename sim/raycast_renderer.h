@@ -5,12 +5,14 @@
 
 struct RTCDeviceTy;
 struct RTCSceneTy;
+struct RTCGeometryTy;
 
 namespace ddvnb {
 
 class RaycastRenderer : public DepthRenderer {
  public:
-  explicit RaycastRenderer(const TriangleMesh& mesh);
+  // A deformable renderer's scene is built for refitting (a two-level BVH, lower quality than the static one's).
+  explicit RaycastRenderer(const TriangleMesh& mesh, bool deformable = false);
   ~RaycastRenderer() override;
   RaycastRenderer(const RaycastRenderer&) = delete;
   RaycastRenderer& operator=(const RaycastRenderer&) = delete;
@@ -19,12 +21,19 @@ class RaycastRenderer : public DepthRenderer {
   SurfaceView RenderSurface(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const override;
   std::string Name() const override { return "raycast"; }
 
+  // Of a deformable renderer: moves the mesh's vertices (as many as it has; the faces stay) and refits the BVH
+  // rather than rebuilding it, for an airway that deforms from frame to frame. Not while another thread renders
+  // through this instance.
+  void MoveVertices(const std::vector<Eigen::Vector3f>& vertices);
+
  private:
   template <bool kWithNormals>
   void Render(const Camera& camera, const Eigen::Isometry3d& world_from_cam, cv::Mat1f* depth,
               cv::Mat3f* normals) const;
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* scene_ = nullptr;
+  RTCGeometryTy* geometry_ = nullptr;  // held by a deformable renderer only
+  size_t vertex_count_ = 0;
 };
 
 }  // namespace ddvnb

@@ -24,7 +24,7 @@ std::string SequenceSummary::BriefReport() const {
              " frames/s), ", empty_frames, " empty frames, ", too_deep_pixels, " pixels beyond 655.35 mm");
 }
 
-SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camera, const Trajectory& poses,
+SequenceSummary WriteSequence(const SequenceScene& scene, const Camera& camera, const Trajectory& poses,
                               const std::string& out_dir, const SequenceOptions& options) {
   namespace fs = std::filesystem;
   const std::string name = options.name.empty() ? fs::path(out_dir).filename().string() : options.name;
@@ -43,17 +43,15 @@ SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camer
   ProgressBar bar(name, static_cast<int64_t>(poses.size()), "frame");
   std::mutex bar_mutex;
   ParallelFor(static_cast<int>(poses.size()), options.threads, [&](int i) {
-    const Eigen::Isometry3d& world_from_cam = poses[i].world_from_cam;
     const std::string name = FrameName(i);
-    SurfaceView surface;
+    const SurfaceView surface = scene.Render(camera, poses[i], options.rgb);
     cv::Mat3b frame;
     if (options.rgb) {
-      surface = renderer.RenderSurface(camera, world_from_cam);
-      frame = ShadeFrame(surface, camera, world_from_cam, *options.material, *options.rings,
+      // The texture and the rings are the tissue's, in the model's frame: the model pose places them where the
+      // tissue around the scope carries them (exactly at the scope, to first order in the strain beyond).
+      frame = ShadeFrame(surface, camera, poses[i].world_from_cam, *options.material, *options.rings,
                          options.noise_seed * 1000003 + uint64_t(i));
       WriteImage((fs::path(out_dir) / "rgb" / name).string(), frame);
-    } else {
-      surface.depth_mm = renderer.RenderDepth(camera, world_from_cam);
     }
     const auto slot = std::find(shown.begin(), shown.end(), i);
     if (slot != shown.end()) {
@@ -81,6 +79,11 @@ SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camer
   for (const StampedPose& pose : poses) timestamps += FormatExact(pose.timestamp_s) + "\n";
   WriteFileAtomically((fs::path(out_dir) / "timestamps.txt").string(), timestamps);
   SaveCamera(camera, (fs::path(out_dir) / "camera.yaml").string());
+  if (scene.body()) {
+    Trajectory body_poses = poses;
+    for (StampedPose& pose : body_poses) pose.world_from_cam = scene.ScenePose(pose);
+    WriteTumTrajectory((fs::path(out_dir) / "poses_body.txt").string(), body_poses);
+  }
   WriteTumTrajectory((fs::path(out_dir) / "poses.txt").string(), poses);
 
   SequenceSummary summary;

@@ -1,14 +1,15 @@
 #pragma once
 // Writes one rendered sequence in the layout of DESIGN.md: rgb/000000.png (optional), depth/000000.png,
 // poses.txt (TUM), timestamps.txt, camera.yaml. Every file is written atomically; poses.txt comes last, so a
-// sequence without it is incomplete.
+// sequence without it is incomplete. Rendered from the body's airway (CT-to-body mismatch), poses.txt stays the
+// truth in the model's frame (where on the CT the scope is) and poses_body.txt is the scope in the body.
 #include <cstdint>
 #include <string>
 
 #include "core/camera.h"
 #include "core/trajectory_io.h"
-#include "sim/depth_renderer.h"
 #include "sim/frame_shader.h"
+#include "sim/sequence_scene.h"
 
 namespace ddvnb {
 
@@ -31,7 +32,7 @@ struct SequenceSummary {
   std::string BriefReport() const;
 };
 
-SequenceSummary WriteSequence(const DepthRenderer& renderer, const Camera& camera, const Trajectory& poses,
+SequenceSummary WriteSequence(const SequenceScene& scene, const Camera& camera, const Trajectory& poses,
                               const std::string& out_dir, const SequenceOptions& options);
 
 }  // namespace ddvnb

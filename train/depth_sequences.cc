@@ -16,6 +16,15 @@
 namespace ddvnb {
 namespace fs = std::filesystem;
 
+namespace {
+// The poses that relate one frame's geometry to another's: a sequence rendered from a body that deforms away from
+// the model (CT-to-body mismatch) has them in poses_body.txt; poses.txt is then where on the model the scope is.
+std::string GeometryPosesFile(const std::string& folder) {
+  const fs::path body = fs::path(folder) / "poses_body.txt";
+  return fs::exists(body) ? body.string() : (fs::path(folder) / "poses.txt").string();
+}
+}  // namespace
+
 std::vector<DepthSequence> LoadDepthSequences(const std::string& root, int size) {
   const std::vector<std::string> folders = FindSequenceFolders(root, {"poses.txt", "depth/"});
   std::vector<DepthSequence> sequences;
@@ -28,10 +37,12 @@ std::vector<DepthSequence> LoadDepthSequences(const std::string& root, int size)
     const Camera camera = LoadCamera((fs::path(folder) / "camera.yaml").string());
     preparers.emplace_back(camera, size);
     s.camera = preparers.back().SquareCamera();
-    s.poses = ReadTumTrajectory((fs::path(folder) / "poses.txt").string());
+    const std::string poses = GeometryPosesFile(folder);
+    s.poses = ReadTumTrajectory(poses);
     files.push_back(ListFrames((fs::path(folder) / "depth").string()));
     if (files.back().size() != s.poses.size())
-      throw Error(Cat(folder, ": ", files.back().size(), " depth maps but poses.txt has ", s.poses.size(), " poses"));
+      throw Error(Cat(folder, ": ", files.back().size(), " depth maps but ", fs::path(poses).filename().string(),
+                      " has ", s.poses.size(), " poses"));
     ReadDepthPngOfSize(files.back().front(), camera.width, camera.height);
     sequences.push_back(std::move(s));
   }
@@ -57,7 +68,7 @@ std::vector<DepthSequence> LoadEstimatedDepthSequences(const std::string& root, 
     DepthSequence s;
     s.path = video.path;
     s.camera = video.camera;
-    const std::string poses = (fs::path(video.path) / "poses.txt").string();
+    const std::string poses = GeometryPosesFile(video.path);
     if (!fs::exists(poses)) throw Error(Cat(poses, ": missing (training on estimated depth needs the true poses)"));
     s.poses = ReadTumTrajectory(poses);
     if (s.poses.size() != video.frames.size())

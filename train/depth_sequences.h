@@ -16,7 +16,7 @@ namespace ddvnb {
 struct DepthSequence {
   std::string path;
   Camera camera;                 // at the profile's size
-  Trajectory poses;              // world_from_cam per frame
+  Trajectory poses;              // world_from_cam per frame (poses_body.txt where there is one)
   std::vector<cv::Mat1f> depth;  // mm, size x size
 };
 

@@ -37,6 +37,21 @@ for backend in raycast osmesa; do
   grep -q "distortion_model: fisheye" "$work/fisheye_$backend/camera.yaml" || fail "the $backend render lost the lens"
   [ "$(ls "$work/fisheye_$backend/rgb" | wc -l)" -eq 3 ] || fail "the $backend fisheye render is not 3 frames"
 done
+# CT-to-body mismatch: the frames are the body's, poses.txt stays the truth on the model, poses_body.txt beside it.
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/camera.yaml" --rgb \
+  --static-rms 2 --breathing 6 --seed 4 --out "$work/body" 2>/dev/null || fail "render with a mismatch"
+cmp -s "$work/body/poses.txt" "$work/fisheye_raycast/poses.txt" || fail "a mismatch changed the truth (poses.txt)"
+[ "$(grep -vc '^#' "$work/body/poses_body.txt")" -eq 3 ] || fail "poses_body.txt has not 3 poses"
+cmp -s "$work/body/poses_body.txt" "$work/body/poses.txt" && fail "poses_body.txt is the model's poses"
+[ -f "$work/fisheye_raycast/poses_body.txt" ] && fail "a rigid render wrote poses_body.txt"
+expect_error "--breathing" "[0, 50]" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --breathing -1 --out "$work/x"
+expect_error "--breathing-period" "nan" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --breathing 3 --breathing-period nan --out "$work/x"
+expect_error "breathing" "raycast" "osmesa" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --breathing 5 --backend osmesa --out "$work/x"
+expect_error "nowhere.yaml" "centreline" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --static-rms 2 --centerline "$work/nowhere.yaml" --out "$work/x"
 # A lens that sees near 90 deg off its axis is beyond what a pinhole render reaches: osmesa says so.
 printf 'width: 64\nheight: 64\nfx: 20\nfy: 20\ncx: 31.5\ncy: 31.5\ndistortion_model: fisheye\n' >"$work/wide.yaml"
 expect_error "osmesa" "deg off its axis" "raycast" -- "$sim" render --mesh "$work/airway/airway.ply" \

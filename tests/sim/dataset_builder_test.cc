@@ -53,6 +53,40 @@ TEST(DatasetBuilder, TinyConfigWritesTheLayout) {
   EXPECT_EQ(meta.Get<int>("seed"), 7);
 }
 
+TEST(DatasetBuilder, WithAMismatchTheFramesAreTheBodysAndTheTruthStaysTheModels) {
+  testing::TempDir dir;
+  const ConfigReader rigid = ConfigReader::FromFile(kTiny, {"path.frames=6"});
+  const ConfigReader body =
+      ConfigReader::FromFile(kTiny, {"path.frames=6", "mismatch.static_rms_mm=2", "mismatch.breathing_mm=6"});
+  BuildDataset(ReadDatasetOptions(rigid), dir.Path("rigid"), rigid.EffectiveYaml(), 2);
+  BuildDataset(ReadDatasetOptions(body), dir.Path("body"), body.EffectiveYaml(), 2);
+  const std::string a = dir.Path("rigid/case_000/seq_000"), b = dir.Path("body/case_000/seq_000");
+  // The same airway model and the same truth (where on the model the scope is).
+  EXPECT_EQ(ReadFile(dir.Path("rigid/case_000/airway.ply")), ReadFile(dir.Path("body/case_000/airway.ply")));
+  EXPECT_EQ(ReadFile(a + "/poses.txt"), ReadFile(b + "/poses.txt"));
+  EXPECT_FALSE(fs::exists(a + "/poses_body.txt"));
+  const Trajectory model = ReadTumTrajectory(b + "/poses.txt"), in_body = ReadTumTrajectory(b + "/poses_body.txt");
+  ASSERT_EQ(in_body.size(), model.size());
+  for (size_t i = 0; i < model.size(); ++i) {
+    EXPECT_EQ(in_body[i].timestamp_s, model[i].timestamp_s);
+    const double moved = (in_body[i].world_from_cam.translation() - model[i].world_from_cam.translation()).norm();
+    EXPECT_GT(moved, 0.01) << "frame " << i;
+    EXPECT_LT(moved, 15) << "frame " << i;
+  }
+  // The frames are rendered from the body: other depth, still inside the lumen.
+  const cv::Mat1f rigid_depth = ReadDepthPng(a + "/depth/000003.png"), body_depth = ReadDepthPng(b + "/depth/000003.png");
+  EXPECT_GT(cv::countNonZero(body_depth), int(body_depth.total() / 2));
+  EXPECT_GT(cv::norm(rigid_depth, body_depth, cv::NORM_L1) / double(rigid_depth.total()), 0.05);
+  const ConfigReader meta = ConfigReader::FromFile(dir.Path("body/dataset.yaml"));
+  EXPECT_EQ(meta.Get<double>("mismatch.breathing_mm"), 6);
+  EXPECT_FALSE(ConfigReader::FromFile(dir.Path("rigid/dataset.yaml")).Has("mismatch"));
+  EXPECT_ERROR_MENTIONS(ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"mismatch.breathing_mm=-2"})), "mismatch",
+                        "breathing_mm");
+  EXPECT_ERROR_MENTIONS(
+      ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"mismatch.breathing_mm=2", "dataset.backend=osmesa"})),
+      "dataset.backend", "breathing", "raycast");
+}
+
 TEST(DatasetBuilder, ASecondDatasetInTheSameFolderLeavesNothingOfTheFirst) {
   testing::TempDir dir;
   const ConfigReader two = ConfigReader::FromFile(kTiny, {"dataset.sequences_per_case=2", "path.frames=3"});

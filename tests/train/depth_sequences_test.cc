@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/image_io.h"
+#include "core/trajectory_io.h"
 #include "nets/depth_encoding.h"
 #include "nets/tensor_image.h"
 #include "nets/trained_models.h"
@@ -63,6 +64,25 @@ TEST(LoadEstimatedDepthSequences, NeedsTheTruePosesOfEveryFrame) {
   fs::remove(poses);
   EXPECT_ERROR_MENTIONS(LoadEstimatedDepthSequences(data, kSize, ShippedDepthNet(), kZMaxMm, torch::kCPU, 1),
                         "poses.txt", "missing");
+}
+
+// A sequence rendered from a deforming body: its frames' geometry is the body's, so the poses that relate one frame
+// to another are poses_body.txt's (poses.txt is where on the model the scope is).
+TEST(LoadDepthSequences, TakesTheBodysPosesWhereTheSequenceHasThem) {
+  testing::TempDir dir;
+  const std::string data = TinyDataset(dir, 4, 1, /*rgb=*/false);
+  const std::string folder = data + "/case_000/seq_000";
+  Trajectory body = ReadTumTrajectory(folder + "/poses.txt");
+  for (StampedPose& pose : body) pose.world_from_cam.translation() += Eigen::Vector3d(0.5, 0, 1);
+  WriteTumTrajectory(folder + "/poses_body.txt", body);
+  const std::vector<DepthSequence> loaded = LoadDepthSequences(data, kSize);
+  ASSERT_EQ(loaded.size(), 1u);
+  ASSERT_EQ(loaded[0].poses.size(), body.size());
+  for (size_t i = 0; i < body.size(); ++i)
+    EXPECT_TRUE(loaded[0].poses[i].world_from_cam.isApprox(body[i].world_from_cam, 1e-12)) << "frame " << i;
+  body.pop_back();
+  WriteTumTrajectory(folder + "/poses_body.txt", body);
+  EXPECT_ERROR_MENTIONS(LoadDepthSequences(data, kSize), "poses_body.txt", "3 poses");
 }
 
 }  // namespace
