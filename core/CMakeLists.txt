@@ -2,6 +2,7 @@ add_library(ddvnb_core
   app.cc
   atomic_file.cc
   camera.cc
+  csv_plot.cc
   curve_plot.cc
   depth_metrics.cc
   folder_lock.cc

@@ -11,6 +11,7 @@
 
 #include "core/app.h"
 #include "core/atomic_file.h"
+#include "core/csv_plot.h"
 #include "core/depth_metrics.h"
 #include "core/frame_preparation.h"
 #include "core/image_io.h"
@@ -221,6 +222,21 @@ int main(int argc, char** argv) {
       by_generation = "\"by_generation\": " + ddvnb::GroupJson(groups);
     }
     if (!eval_out.empty()) ddvnb::WriteFileAtomically(eval_out, metrics.Json(by_generation));
+  });
+
+  auto* plot = app.add_subcommand("plot", "Columns of a CSV table as curves (PNG): a panel per --y, a series per "
+                                         "--group value");
+  std::string plot_csv, plot_out;
+  ddvnb::CsvPlotOptions plot_options;
+  plot->add_option("--csv", plot_csv, "CSV with a header row")->required();
+  plot->add_option("--x", plot_options.x, "The x column")->required();
+  plot->add_option("--y", plot_options.y, "A y column (repeat for more panels)")->required();
+  plot->add_option("--group", plot_options.group, "A column whose values make the series");
+  plot->add_option("--x-label", plot_options.x_label, "The x axis' label (default: the x column)");
+  plot->add_option("--out", plot_out, "PNG to write")->required();
+  plot->callback([&] {
+    ddvnb::CheckOutputFile("--out", plot_out, {{"--csv", plot_csv}});
+    ddvnb::WriteImage(plot_out, ddvnb::PlotCsv(plot_csv, plot_options));
   });
 
   auto* depth_eval = app.add_subcommand("depth-eval", "MAE, RMSE, NCC, SSIM and scale drift of depth maps, and the "

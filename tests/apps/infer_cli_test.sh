@@ -18,6 +18,13 @@ grep -q '"sr5_percent": 66.666' "$work/eval.json" || fail "eval json: $(cat "$wo
 # RPE over one frame: 3 mm, then |(7, 0, 12) - (10, 0, 0)| = 12.369 mm -> mean 7.685.
 grep -q '"rpe_translation_mean_mm": 7.684' "$work/eval.json" || fail "eval rpe: $(cat "$work/eval.json")"
 expect_error "rpe_frames" -- "$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --rpe-frames 0
+# plot: a CSV's columns as a PNG; a column the header lacks, a cell that is not a number: one line each.
+printf 'series,mm,ate\na,0,1\na,2,3\nb,1,2\n' >"$work/table.csv"
+"$infer" plot --csv "$work/table.csv" --x mm --y ate --group series --out "$work/table.png" 2>/dev/null || fail "plot"
+[ -s "$work/table.png" ] || fail "plot wrote no png"
+expect_error "table.csv" "'rmse'" -- "$infer" plot --csv "$work/table.csv" --x mm --y rmse --out "$work/t2.png"
+printf 'mm,ate\n1,oops\n' >"$work/bad.csv"
+expect_error "bad.csv" "line 2" "oops" -- "$infer" plot --csv "$work/bad.csv" --x mm --y ate --out "$work/t3.png"
 # A gap as long as the trajectory leaves no pair: the RPE is n/a (null), not 0.
 "$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --rpe-frames 3 --out "$work/rpe3.json" >"$work/table" 2>/dev/null ||
   fail "eval --rpe-frames 3"
