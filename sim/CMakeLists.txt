@@ -18,6 +18,7 @@ add_library(ddvnb_sim
   dataset_builder.cc
   depth_renderer.cc
   distance_transform.cc
+  frame_artefacts.cc
   frame_shader.cc
   mesh_io.cc
   mesh_repair.cc

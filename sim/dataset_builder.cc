@@ -57,6 +57,8 @@ void DatasetOptions::Check(const std::string& context) const {
   mesher.Check(context + " (mesher)");
   path.Check(context + " (path)");
   mismatch.Check(context + " (mismatch)");
+  artefacts.Check(context + " (artefacts)");
+  CheckOption(!artefacts.Active() || rgb, context, "dataset.rgb", "must be true with artefacts", rgb);
   CheckOption(!mismatch.Breathing() || backend == "raycast", context, "dataset.backend",
               "must be raycast with mismatch.breathing_mm (breathing refits the BVH each frame)", backend);
 }
@@ -95,6 +97,7 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   if (config.Has("path")) o.path = ReadPathOptions(config.Section("path"));
   if (config.Has("centerline")) o.import.centerline = ReadCenterlineExtractionOptions(config.Section("centerline"));
   o.mismatch = ReadBodyMotionOptions(config, "mismatch");
+  o.artefacts = ReadArtefactOptions(config, "artefacts");
   config.CheckNoUnknownKeys();
   o.Check(config.source());
   return o;
@@ -196,6 +199,7 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
       sequence_options.material = &material;
       sequence_options.rings = &rings;
       sequence_options.noise_seed = sequence_seed;
+      sequence_options.artefacts = options.artefacts;
       sequence_options.threads = threads;
       const SequenceSummary written =
           WriteSequence(*scene, camera, poses, (case_dir / sequence_name).string(), sequence_options);
@@ -231,6 +235,13 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
   meta["depth_scale"] = kDepthScale;
   meta["z_max"] = options.camera.far_mm;
   meta["fps"] = options.path.fps;
+  if (options.artefacts.Active()) {
+    meta["artefacts"]["motion_blur_exposure"] = options.artefacts.motion_blur_exposure;
+    meta["artefacts"]["specular_saturation"] = options.artefacts.specular_saturation;
+    meta["artefacts"]["occlusion_rate"] = options.artefacts.occlusion_rate;
+    meta["artefacts"]["exposure_jump_rate"] = options.artefacts.exposure_jump_rate;
+    meta["artefacts"]["dark_frame_rate"] = options.artefacts.dark_frame_rate;
+  }
   if (options.mismatch.Active()) {
     meta["mismatch"]["static_rms_mm"] = options.mismatch.static_rms_mm;
     meta["mismatch"]["static_wavelength_mm"] = options.mismatch.static_wavelength_mm;

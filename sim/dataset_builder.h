@@ -11,6 +11,7 @@
 #include "sim/airway_mesher.h"
 #include "sim/body_motion.h"
 #include "sim/camera_path.h"
+#include "sim/frame_artefacts.h"
 
 namespace ddvnb {
 
@@ -43,12 +44,14 @@ struct DatasetOptions {
   // CT-to-body mismatch: each case's frames rendered from its airway deformed (static deformation drawn per case)
   // and breathing; its airway.ply stays the model. Off by default.
   BodyMotionOptions mismatch;
+  ArtefactOptions artefacts;  // of the realistic frames (rgb); off by default
 
   void Check(const std::string& context = "dataset") const;
 };
 
 // The sim config: sections dataset (camera and airways are paths relative to the config file), airway, mesher,
-// path, centerline (for imported surfaces) and mismatch (BodyMotionOptions' fields). With dataset.airways, dataset.cases may be left out.
+// path, centerline (for imported surfaces), mismatch (BodyMotionOptions' fields) and artefacts
+// (ArtefactOptions'). With dataset.airways, dataset.cases may be left out.
 DatasetOptions ReadDatasetOptions(const ConfigReader& config);
 
 // Meshes `tree` and writes DIR/airway.ply, DIR/centerline.yaml and DIR/centerline.mrk.json (for 3D Slicer).

@@ -15,6 +15,7 @@
 #include "sim/airway_import.h"
 #include "sim/airway_navigation.h"
 #include "sim/body_motion.h"
+#include "sim/frame_artefacts.h"
 #include "sim/branch_table.h"
 #include "sim/camera_path.h"
 #include "sim/centerline_accuracy.h"
@@ -223,6 +224,22 @@ int main(int argc, char** argv) {
   render->add_option("--breathing-lateral", body_motion.breathing_lateral,
                      "Lateral expansion at the widest point, as a fraction of the cranio-caudal amplitude")
       ->check(ddvnb::FiniteRange(0, 1));
+  bool typical_artefacts = false;
+  ddvnb::ArtefactOptions artefact_rates;
+  render->add_flag("--artefacts", typical_artefacts,
+                   "Real frames' artefacts at typical rates (motion blur, blown highlights, bubbles and mucus, "
+                   "exposure jumps, near-black frames; the flags below set each)");
+  const std::pair<const char*, double ddvnb::ArtefactOptions::*> artefact_flags[] = {
+      {"--motion-blur", &ddvnb::ArtefactOptions::motion_blur_exposure},
+      {"--specular-saturation", &ddvnb::ArtefactOptions::specular_saturation},
+      {"--occlusion-rate", &ddvnb::ArtefactOptions::occlusion_rate},
+      {"--exposure-jump-rate", &ddvnb::ArtefactOptions::exposure_jump_rate},
+      {"--dark-frame-rate", &ddvnb::ArtefactOptions::dark_frame_rate}};
+  std::vector<CLI::Option*> artefact_options;
+  for (const auto& [flag, member] : artefact_flags)
+    artefact_options.push_back(
+        render->add_option(flag, artefact_rates.*member, "An artefact's rate (with --rgb; see sim/frame_artefacts.h)")
+            ->check(ddvnb::FiniteRange(0, 1)));
   render->callback([&] {
     const std::string rings_file =
         !centerline.empty() ? centerline : (fs::path(mesh).parent_path() / "centerline.yaml").string();
@@ -259,6 +276,14 @@ int main(int argc, char** argv) {
     options.material = &material;
     options.rings = &rings;
     options.noise_seed = uint64_t(render_seed);
+    // --artefacts gives the typical rates; a rate's own flag sets it, on or off.
+    if (typical_artefacts) options.artefacts = ddvnb::ArtefactOptions::Typical();
+    for (size_t k = 0; k < artefact_options.size(); ++k)
+      if (artefact_options[k]->count() > 0) {
+        const auto member = artefact_flags[k].second;
+        options.artefacts.*member = artefact_rates.*member;
+      }
+    if (options.artefacts.Active() && !rgb) throw ddvnb::Error("render: --artefacts and the artefact rates need --rgb");
     options.threads = threads;
     options.name = fs::path(render_out).filename().string();
     ddvnb::WriteFolderAtomically(render_out, "ddvnb-sim render", [&](const std::string& folder) {

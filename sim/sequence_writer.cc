@@ -40,6 +40,10 @@ SequenceSummary WriteSequence(const SequenceScene& scene, const Camera& camera, 
   // Six evenly spaced frames (and their depth) make the sequence's preview.png.
   const std::vector<int> shown = EvenlySpacedFrames(static_cast<int>(poses.size()), 6);
   std::vector<cv::Mat3b> preview_rgb(shown.size()), preview_depth(shown.size());
+  const bool artefacts = options.rgb && options.artefacts.Active();
+  const std::vector<FrameArtefacts> plan =
+      artefacts ? PlanArtefacts(options.artefacts, int(poses.size()), options.noise_seed * 1000003 + 0xA27EFAC7)
+                : std::vector<FrameArtefacts>();
   ProgressBar bar(name, static_cast<int64_t>(poses.size()), "frame");
   std::mutex bar_mutex;
   ParallelFor(static_cast<int>(poses.size()), options.threads, [&](int i) {
@@ -49,8 +53,15 @@ SequenceSummary WriteSequence(const SequenceScene& scene, const Camera& camera, 
     if (options.rgb) {
       // The texture and the rings are the tissue's, in the model's frame: the model pose places them where the
       // tissue around the scope carries them (exactly at the scope, to first order in the strain beyond).
-      frame = ShadeFrame(surface, camera, poses[i].world_from_cam, *options.material, *options.rings,
-                         options.noise_seed * 1000003 + uint64_t(i));
+      const uint64_t frame_seed = options.noise_seed * 1000003 + uint64_t(i);
+      frame = ShadeFrame(surface, camera, poses[i].world_from_cam, *options.material, *options.rings, frame_seed);
+      if (artefacts) {
+        const Eigen::Isometry3d cam_from_previous =
+            i > 0 ? Eigen::Isometry3d(scene.ScenePose(poses[i]).inverse() * scene.ScenePose(poses[i - 1]))
+                  : Eigen::Isometry3d::Identity();
+        frame = ApplyArtefacts(frame, surface.depth_mm, camera, cam_from_previous, options.artefacts, plan[i],
+                               frame_seed ^ 0xDA4CF4A3E5ull);
+      }
       WriteImage((fs::path(out_dir) / "rgb" / name).string(), frame);
     }
     const auto slot = std::find(shown.begin(), shown.end(), i);
@@ -79,6 +90,12 @@ SequenceSummary WriteSequence(const SequenceScene& scene, const Camera& camera, 
   for (const StampedPose& pose : poses) timestamps += FormatExact(pose.timestamp_s) + "\n";
   WriteFileAtomically((fs::path(out_dir) / "timestamps.txt").string(), timestamps);
   SaveCamera(camera, (fs::path(out_dir) / "camera.yaml").string());
+  if (artefacts) {
+    std::string table = "frame,occluders,gain,dark\n";
+    for (size_t i = 0; i < plan.size(); ++i)
+      table += Cat(i, ",", plan[i].occluders.size(), ",", FormatExact(plan[i].gain), ",", plan[i].dark ? 1 : 0, "\n");
+    WriteFileAtomically((fs::path(out_dir) / "artefacts.csv").string(), table);
+  }
   if (scene.body()) {
     Trajectory body_poses = poses;
     for (StampedPose& pose : body_poses) pose.world_from_cam = scene.ScenePose(pose);

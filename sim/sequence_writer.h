@@ -2,12 +2,14 @@
 // Writes one rendered sequence in the layout of DESIGN.md: rgb/000000.png (optional), depth/000000.png,
 // poses.txt (TUM), timestamps.txt, camera.yaml. Every file is written atomically; poses.txt comes last, so a
 // sequence without it is incomplete. Rendered from the body's airway (CT-to-body mismatch), poses.txt stays the
-// truth in the model's frame (where on the CT the scope is) and poses_body.txt is the scope in the body.
+// truth in the model's frame (where on the CT the scope is) and poses_body.txt is the scope in the body. With
+// artefacts, artefacts.csv says per frame what the frame has (occluders, gain, dark).
 #include <cstdint>
 #include <string>
 
 #include "core/camera.h"
 #include "core/trajectory_io.h"
+#include "sim/frame_artefacts.h"
 #include "sim/frame_shader.h"
 #include "sim/sequence_scene.h"
 
@@ -19,6 +21,7 @@ struct SequenceOptions {
   const Material* material = nullptr;            // required with rgb
   const std::vector<RingedSegment>* rings = nullptr;
   uint64_t noise_seed = 0;                       // sensor noise of frame i uses (noise_seed, i)
+  ArtefactOptions artefacts;                     // with rgb; planned from noise_seed
   int threads = 1;
   bool show_progress = true;
   std::string name;  // the sequence's name in the progress bar and messages (default: out_dir's folder name)

@@ -52,6 +52,18 @@ expect_error "breathing" "raycast" "osmesa" -- "$sim" render --mesh "$work/airwa
   --camera "$work/camera.yaml" --breathing 5 --backend osmesa --out "$work/x"
 expect_error "nowhere.yaml" "centreline" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
   --camera "$work/camera.yaml" --static-rms 2 --centerline "$work/nowhere.yaml" --out "$work/x"
+# Artefacts: the frames differ from the clean render's, the depth does not; artefacts.csv has a row per frame.
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/camera.yaml" --rgb \
+  --artefacts --occlusion-rate 1 --out "$work/artefacts" 2>/dev/null || fail "render with artefacts"
+[ "$(tail -n +2 "$work/artefacts/artefacts.csv" | wc -l)" -eq 3 ] || fail "artefacts.csv has not 3 rows"
+awk -F, 'NR > 1 && $2 == 0 { bad = 1 } END { exit bad }' "$work/artefacts/artefacts.csv" ||
+  fail "an occlusion rate of 1 left a frame clear: $(cat "$work/artefacts/artefacts.csv")"
+cmp -s "$work/artefacts/rgb/000002.png" "$work/seq/rgb/000002.png" && fail "artefacts left the frame as it was"
+cmp -s "$work/artefacts/depth/000002.png" "$work/seq/depth/000002.png" || fail "artefacts changed the depth"
+expect_error "--rgb" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --artefacts --out "$work/x"
+expect_error "--occlusion-rate" "[0, 1]" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --rgb --occlusion-rate 2 --out "$work/x"
 # A lens that sees near 90 deg off its axis is beyond what a pinhole render reaches: osmesa says so.
 printf 'width: 64\nheight: 64\nfx: 20\nfy: 20\ncx: 31.5\ncy: 31.5\ndistortion_model: fisheye\n' >"$work/wide.yaml"
 expect_error "osmesa" "deg off its axis" "raycast" -- "$sim" render --mesh "$work/airway/airway.ply" \
