@@ -87,6 +87,20 @@ TEST(DatasetBuilder, WithAMismatchTheFramesAreTheBodysAndTheTruthStaysTheModels)
       "dataset.backend", "breathing", "raycast");
 }
 
+TEST(DatasetBuilder, EveryShippedSimConfigReads) {
+  int read = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(DDVNB_SOURCE_DIR) + "/configs/sim")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const DatasetOptions options = ReadDatasetOptions(ConfigReader::FromFile(entry.path().string()));
+    // The mismatch protocol is the only one whose frames are not the model's.
+    const bool mismatch = entry.path().filename() == "mismatch.yaml";
+    EXPECT_EQ(options.mismatch.Active(), mismatch) << entry.path();
+    EXPECT_EQ(options.artefacts.Active(), mismatch) << entry.path();
+    ++read;
+  }
+  EXPECT_GE(read, 5);
+}
+
 TEST(DatasetBuilder, ASecondDatasetInTheSameFolderLeavesNothingOfTheFirst) {
   testing::TempDir dir;
   const ConfigReader two = ConfigReader::FromFile(kTiny, {"dataset.sequences_per_case=2", "path.frames=3"});
