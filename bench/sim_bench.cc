@@ -76,7 +76,9 @@ void BM_RenderBreathingFrame(benchmark::State& state) {
   options.static_rms_mm = 2;
   options.breathing_mm = 5;
   const BodyMotion body(scene.mesh, scene.tree, options);
-  RaycastRenderer renderer(scene.mesh, /*deformable=*/true);
+  RendererOptions deformable;
+  deformable.deformable = true;
+  RaycastRenderer renderer(scene.mesh, deformable);
   const Camera camera = BenchCamera(256);
   std::vector<Eigen::Vector3f> vertices;
   body.BodyVertices(0, &vertices);

@@ -92,6 +92,7 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   }
   o.intrinsics_jitter = dataset.Get<double>("intrinsics_jitter", o.intrinsics_jitter);
   o.backend = dataset.Get<std::string>("backend", o.backend);
+  o.smooth_normals = dataset.Get<bool>("smooth_normals", o.smooth_normals);
   if (config.Has("airway")) o.airway = ReadAirwayGeneratorOptions(config.Section("airway"));
   if (config.Has("mesher")) o.mesher = ReadAirwayMesherOptions(config.Section("mesher"));
   if (config.Has("path")) o.path = ReadPathOptions(config.Section("path"));
@@ -165,13 +166,15 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
     std::unique_ptr<DepthRenderer> model_renderer;
     std::unique_ptr<BodyMotion> body;
     std::unique_ptr<SequenceScene> scene;
+    RendererOptions renderer_options;
+    renderer_options.smooth_normals = options.smooth_normals;
     if (options.mismatch.Active()) {
       BodyMotionOptions mismatch = options.mismatch;
       mismatch.seed = case_seed ^ 0x9E3779B97F4A7C15ull;  // not the material's stream
       body = std::make_unique<BodyMotion>(mesh, tree, mismatch);
-      scene = std::make_unique<SequenceScene>(*body, options.backend);
+      scene = std::make_unique<SequenceScene>(*body, options.backend, renderer_options);
     } else {
-      model_renderer = MakeRenderer(options.backend, mesh);
+      model_renderer = MakeRenderer(options.backend, mesh, renderer_options);
       scene = std::make_unique<SequenceScene>(*model_renderer);
     }
     const Material material = DrawMaterial(options.style, case_seed);
@@ -232,6 +235,7 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
   intrinsics.SetStyle(YAML::EmitterStyle::Flow);
   meta["K"] = intrinsics;
   meta["intrinsics_jitter"] = options.intrinsics_jitter;
+  if (options.smooth_normals) meta["smooth_normals"] = true;
   meta["depth_scale"] = kDepthScale;
   meta["z_max"] = options.camera.far_mm;
   meta["fps"] = options.path.fps;

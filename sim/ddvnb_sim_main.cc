@@ -208,6 +208,9 @@ int main(int argc, char** argv) {
   render->add_option("--backend", backend, "Renderer")->check(CLI::IsMember({"raycast", "osmesa"}));
   render->add_option("--centerline", centerline,
                      "centerline.yaml for cartilage rings and the body's axes (default: beside the mesh, if there)");
+  ddvnb::RendererOptions renderer_options;
+  render->add_flag("--smooth-normals", renderer_options.smooth_normals,
+                   "Shade with the vertex normals interpolated (a CT mesh's facets do not show)");
   ddvnb::BodyMotionOptions body_motion;
   render->add_option("--static-rms", body_motion.static_rms_mm,
                      "CT-to-body mismatch: RMS (mm) of a static smooth deformation of the airway (drawn from --seed)")
@@ -265,9 +268,9 @@ int main(int argc, char** argv) {
     std::unique_ptr<ddvnb::SequenceScene> scene;
     if (body_motion.Active()) {
       body = std::make_unique<ddvnb::BodyMotion>(airway_mesh, tree, body_motion);
-      scene = std::make_unique<ddvnb::SequenceScene>(*body, backend);
+      scene = std::make_unique<ddvnb::SequenceScene>(*body, backend, renderer_options);
     } else {
-      model_renderer = ddvnb::MakeRenderer(backend, airway_mesh);
+      model_renderer = ddvnb::MakeRenderer(backend, airway_mesh, renderer_options);
       scene = std::make_unique<ddvnb::SequenceScene>(*model_renderer);
     }
     const ddvnb::Material material = ddvnb::DrawMaterial(style, uint64_t(render_seed));

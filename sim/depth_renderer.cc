@@ -6,9 +6,10 @@
 
 namespace ddvnb {
 
-std::unique_ptr<DepthRenderer> MakeRenderer(const std::string& backend, const TriangleMesh& mesh) {
-  if (backend == "raycast") return std::make_unique<RaycastRenderer>(mesh);
-  if (backend == "osmesa") return std::make_unique<OsmesaRenderer>(mesh);
+std::unique_ptr<DepthRenderer> MakeRenderer(const std::string& backend, const TriangleMesh& mesh,
+                                            const RendererOptions& options) {
+  if (backend == "raycast") return std::make_unique<RaycastRenderer>(mesh, options);
+  if (backend == "osmesa") return std::make_unique<OsmesaRenderer>(mesh, options);
   throw Error(Cat("renderer: unknown backend '", backend, "' (raycast or osmesa)"));
 }
 

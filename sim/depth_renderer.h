@@ -20,6 +20,14 @@ struct SurfaceView {
   cv::Mat3f normal_cam;  // unit normals in the camera frame, facing the camera; 0 where depth is 0
 };
 
+struct RendererOptions {
+  // Normals of the vertex normals interpolated at each hit (smooth shading of a faceted surface: a CT mesh's
+  // marching-cubes facets do not show), the face's own where they cancel; false: each face's own (flat).
+  bool smooth_normals = false;
+  // raycast: a BVH built to be refitted (RaycastRenderer::MoveVertices), for an airway that deforms per frame.
+  bool deformable = false;
+};
+
 class DepthRenderer {
  public:
   virtual ~DepthRenderer() = default;
@@ -29,6 +37,8 @@ class DepthRenderer {
 };
 
 // "raycast" (Embree; fast, thread-safe) or "osmesa" (offscreen OpenGL). Throws Error for another name.
-std::unique_ptr<DepthRenderer> MakeRenderer(const std::string& backend, const TriangleMesh& mesh);
+// Error for `deformable` with osmesa.
+std::unique_ptr<DepthRenderer> MakeRenderer(const std::string& backend, const TriangleMesh& mesh,
+                                            const RendererOptions& options = {});
 
 }  // namespace ddvnb

@@ -19,21 +19,31 @@ constexpr const char* kVertexShader = R"(#version 120
 uniform mat4 cam_from_world;
 uniform mat4 clip_from_cam;
 attribute vec3 position_world;
+attribute vec3 normal_world;
 varying vec3 position_cam;
+varying vec3 smooth_normal_cam;
 void main() {
   vec4 p = cam_from_world * vec4(position_world, 1.0);
   position_cam = p.xyz;
+  smooth_normal_cam = mat3(cam_from_world) * normal_world;
   gl_Position = clip_from_cam * p;
 }
 )";
 
-// Writes (z, normal) per fragment; the flat normal comes from screen-space derivatives and is turned towards
-// the camera, so face winding never matters.
+// Writes (z, normal) per fragment: the face's own normal from screen-space derivatives, turned towards the camera
+// (face winding never matters); with smooth normals the vertex normals interpolated, on the side of the face the
+// camera sees, where they do not cancel.
 constexpr const char* kFragmentShader = R"(#version 120
 varying vec3 position_cam;
+varying vec3 smooth_normal_cam;
+uniform bool smooth_normals;
 void main() {
   vec3 n = normalize(cross(dFdx(position_cam), dFdy(position_cam)));
   if (dot(n, position_cam) > 0.0) n = -n;
+  if (smooth_normals && dot(smooth_normal_cam, smooth_normal_cam) > 1e-6) {
+    vec3 s = normalize(smooth_normal_cam);
+    n = dot(s, n) < 0.0 ? -s : s;
+  }
   gl_FragColor = vec4(position_cam.z, n);
 }
 )";
@@ -57,8 +67,10 @@ GLuint Compile(GLenum type, const char* source) {
 struct OsmesaRenderer::Context {
   OSMesaContext gl = nullptr;
   std::vector<unsigned char> window;  // the 1x1 default framebuffer; rendering goes to the FBO
-  GLuint program = 0, vertex_buffer = 0, index_buffer = 0;
-  GLint position_attribute = -1, cam_from_world_uniform = -1, clip_from_cam_uniform = -1;
+  GLuint program = 0, vertex_buffer = 0, normal_buffer = 0, index_buffer = 0;
+  GLint position_attribute = -1, normal_attribute = -1, cam_from_world_uniform = -1, clip_from_cam_uniform = -1,
+        smooth_normals_uniform = -1;
+  bool smooth_normals = false;
   GLsizei index_count = 0;
   GLuint framebuffer = 0, color_texture = 0, depth_buffer = 0;
   int fbo_width = 0, fbo_height = 0;
@@ -104,8 +116,12 @@ Eigen::Matrix4f OsmesaRenderer::Projection(const Camera& camera) {
   return m.cast<float>();
 }
 
-OsmesaRenderer::OsmesaRenderer(const TriangleMesh& mesh) : context_(std::make_unique<Context>()) {
+OsmesaRenderer::OsmesaRenderer(const TriangleMesh& mesh, const RendererOptions& options)
+    : context_(std::make_unique<Context>()) {
   mesh.Check("osmesa renderer");
+  if (options.deformable)
+    throw Error("osmesa renderer: a deforming airway renders with the raycast backend only (it refits the BVH)");
+  context_->smooth_normals = options.smooth_normals;
   const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE,
                             OSMESA_CONTEXT_MAJOR_VERSION, 2, OSMESA_CONTEXT_MINOR_VERSION, 1, 0};
   context_->gl = OSMesaCreateContextAttribs(attributes, nullptr);
@@ -123,13 +139,19 @@ OsmesaRenderer::OsmesaRenderer(const TriangleMesh& mesh) : context_(std::make_un
   if (!linked) throw Error("osmesa renderer: shader program does not link");
   context_->program = program;
   context_->position_attribute = glGetAttribLocation(program, "position_world");
+  context_->normal_attribute = glGetAttribLocation(program, "normal_world");
   context_->cam_from_world_uniform = glGetUniformLocation(program, "cam_from_world");
   context_->clip_from_cam_uniform = glGetUniformLocation(program, "clip_from_cam");
+  context_->smooth_normals_uniform = glGetUniformLocation(program, "smooth_normals");
 
   glGenBuffers(1, &context_->vertex_buffer);
   glBindBuffer(GL_ARRAY_BUFFER, context_->vertex_buffer);
   glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(mesh.vertices.size() * sizeof(Eigen::Vector3f)), mesh.vertices.data(),
                GL_STATIC_DRAW);
+  const std::vector<Eigen::Vector3f> normals = mesh.VertexNormals();
+  glGenBuffers(1, &context_->normal_buffer);
+  glBindBuffer(GL_ARRAY_BUFFER, context_->normal_buffer);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(normals.size() * sizeof(Eigen::Vector3f)), normals.data(), GL_STATIC_DRAW);
   std::vector<GLuint> indices;
   indices.reserve(mesh.faces.size() * 3);
   for (const Eigen::Vector3i& f : mesh.faces)
@@ -207,10 +229,14 @@ SurfaceView OsmesaRenderer::RenderPinhole(const Camera& camera, const Eigen::Iso
   const Eigen::Matrix4f clip_from_cam = Projection(camera);
   glUniformMatrix4fv(c.cam_from_world_uniform, 1, GL_FALSE, cam_from_world.data());  // column-major, as Eigen
   glUniformMatrix4fv(c.clip_from_cam_uniform, 1, GL_FALSE, clip_from_cam.data());
+  glUniform1i(c.smooth_normals_uniform, c.smooth_normals ? 1 : 0);
   glBindBuffer(GL_ARRAY_BUFFER, c.vertex_buffer);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, c.index_buffer);
   glEnableVertexAttribArray(GLuint(c.position_attribute));
   glVertexAttribPointer(GLuint(c.position_attribute), 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, c.normal_buffer);
+  glEnableVertexAttribArray(GLuint(c.normal_attribute));
+  glVertexAttribPointer(GLuint(c.normal_attribute), 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, c.index_buffer);
   glDrawElements(GL_TRIANGLES, c.index_count, GL_UNSIGNED_INT, nullptr);
   cv::Mat4f pixels(camera.height, camera.width);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);

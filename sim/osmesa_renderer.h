@@ -13,7 +13,8 @@ namespace ddvnb {
 
 class OsmesaRenderer : public DepthRenderer {
  public:
-  explicit OsmesaRenderer(const TriangleMesh& mesh);
+  // Error for options.deformable (the vertex buffer is uploaded once).
+  explicit OsmesaRenderer(const TriangleMesh& mesh, const RendererOptions& options = {});
   ~OsmesaRenderer() override;
 
   cv::Mat1f RenderDepth(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const override;

@@ -10,7 +10,15 @@
 
 namespace ddvnb {
 
-RaycastRenderer::RaycastRenderer(const TriangleMesh& mesh, bool deformable) : vertex_count_(mesh.vertices.size()) {
+RaycastRenderer::RaycastRenderer(const TriangleMesh& mesh, const RendererOptions& options)
+    : smooth_normals_(options.smooth_normals) {
+  const bool deformable = options.deformable;
+  if (smooth_normals_) {
+    shape_ = mesh;
+    vertex_normals_ = mesh.VertexNormals();
+  } else {
+    shape_.vertices.resize(mesh.vertices.size());  // its count checks MoveVertices
+  }
   mesh.Check("raycast renderer");
   // One internal thread: callers parallelise over frames or registrations, not inside one render.
   device_ = rtcNewDevice("threads=1");
@@ -47,8 +55,8 @@ RaycastRenderer::~RaycastRenderer() {
 
 void RaycastRenderer::MoveVertices(const std::vector<Eigen::Vector3f>& vertices) {
   if (!geometry_) throw Error("raycast renderer: MoveVertices on a renderer not built deformable");
-  if (vertices.size() != vertex_count_)
-    throw Error(Cat("raycast renderer: ", vertices.size(), " vertices for a mesh of ", vertex_count_));
+  if (vertices.size() != shape_.vertices.size())
+    throw Error(Cat("raycast renderer: ", vertices.size(), " vertices for a mesh of ", shape_.vertices.size()));
   for (size_t i = 0; i < vertices.size(); ++i)
     if (!vertices[i].allFinite()) throw Error(Cat("raycast renderer: vertex ", i, " is not finite"));
   auto* buffer = static_cast<float*>(rtcGetGeometryBufferData(geometry_, RTC_BUFFER_TYPE_VERTEX, 0));
@@ -57,6 +65,10 @@ void RaycastRenderer::MoveVertices(const std::vector<Eigen::Vector3f>& vertices)
   rtcCommitGeometry(geometry_);
   rtcCommitScene(scene_);
   if (rtcGetDeviceError(device_) != RTC_ERROR_NONE) throw Error("raycast renderer: Embree failed to refit the scene");
+  if (smooth_normals_) {
+    shape_.vertices = vertices;
+    vertex_normals_ = shape_.VertexNormals();
+  }
 }
 
 template <bool kWithNormals>
@@ -117,6 +129,17 @@ void RaycastRenderer::Render(const Camera& camera, const Eigen::Isometry3d& worl
                                    Eigen::Vector3f(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]);
           normal.normalize();
           if (normal.dot(ray_in_cam(u, v)) > 0) normal = -normal;  // face the camera whatever the winding
+          if (smooth_normals_) {
+            // The vertex normals at the hit's barycentric coordinates, on the face's side the camera sees; the
+            // face's own where they cancel.
+            const Eigen::Vector3i& face = shape_.faces[packet.hit.primID[i]];
+            const float b1 = packet.hit.u[i], b2 = packet.hit.v[i];
+            const Eigen::Vector3f smooth = rotation.transpose() * ((1 - b1 - b2) * vertex_normals_[face[0]] +
+                                                                   b1 * vertex_normals_[face[1]] +
+                                                                   b2 * vertex_normals_[face[2]]);
+            if (smooth.squaredNorm() > 1e-6f)
+              normal = smooth.dot(normal) < 0 ? -smooth.normalized() : smooth.normalized();
+          }
           (*normals)(v, u) = cv::Vec3f(normal.x(), normal.y(), normal.z());
         }
       }

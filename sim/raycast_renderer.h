@@ -12,7 +12,7 @@ namespace ddvnb {
 class RaycastRenderer : public DepthRenderer {
  public:
   // A deformable renderer's scene is built for refitting (a two-level BVH, lower quality than the static one's).
-  explicit RaycastRenderer(const TriangleMesh& mesh, bool deformable = false);
+  explicit RaycastRenderer(const TriangleMesh& mesh, const RendererOptions& options = {});
   ~RaycastRenderer() override;
   RaycastRenderer(const RaycastRenderer&) = delete;
   RaycastRenderer& operator=(const RaycastRenderer&) = delete;
@@ -33,7 +33,9 @@ class RaycastRenderer : public DepthRenderer {
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* scene_ = nullptr;
   RTCGeometryTy* geometry_ = nullptr;  // held by a deformable renderer only
-  size_t vertex_count_ = 0;
+  bool smooth_normals_ = false;
+  TriangleMesh shape_;                           // the faces and the vertices now (smooth normals)
+  std::vector<Eigen::Vector3f> vertex_normals_;  // smooth normals only
 };
 
 }  // namespace ddvnb

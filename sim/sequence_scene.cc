@@ -7,9 +7,11 @@ namespace ddvnb {
 
 SequenceScene::SequenceScene(const DepthRenderer& renderer) : rigid_(&renderer) {}
 
-SequenceScene::SequenceScene(const BodyMotion& body, const std::string& backend) : body_(&body) {
+SequenceScene::SequenceScene(const BodyMotion& body, const std::string& backend, const RendererOptions& options)
+    : body_(&body), breathing_options_(options) {
+  breathing_options_.deformable = true;
   if (!body.options().Breathing()) {
-    static_body_ = MakeRenderer(backend, body.BodyMesh(0));
+    static_body_ = MakeRenderer(backend, body.BodyMesh(0), options);
     return;
   }
   if (backend != "raycast")
@@ -44,7 +46,7 @@ SurfaceView SequenceScene::Render(const Camera& camera, const StampedPose& pose,
       idle_.pop_back();
     }
   }
-  if (!renderer) renderer = std::make_unique<RaycastRenderer>(body_->model(), /*deformable=*/true);
+  if (!renderer) renderer = std::make_unique<RaycastRenderer>(body_->model(), breathing_options_);
   thread_local std::vector<Eigen::Vector3f> vertices;
   body_->BodyVertices(pose.timestamp_s, &vertices);
   renderer->MoveVertices(vertices);

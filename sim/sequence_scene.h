@@ -19,8 +19,9 @@ class SequenceScene {
  public:
   // The rigid airway: `renderer`'s mesh at every frame.
   explicit SequenceScene(const DepthRenderer& renderer);
-  // The body's airway; `backend` as MakeRenderer's. Error for breathing with another backend than raycast.
-  SequenceScene(const BodyMotion& body, const std::string& backend);
+  // The body's airway; `backend` and `options` as MakeRenderer's. Error for breathing with another backend than
+  // raycast.
+  SequenceScene(const BodyMotion& body, const std::string& backend, const RendererOptions& options = {});
   ~SequenceScene();
 
   const BodyMotion* body() const { return body_; }
@@ -32,6 +33,7 @@ class SequenceScene {
  private:
   const DepthRenderer* rigid_ = nullptr;
   const BodyMotion* body_ = nullptr;
+  RendererOptions breathing_options_;           // of the refitted renderers
   std::unique_ptr<DepthRenderer> static_body_;  // the body when it does not breathe
   // Breathing: renderers not in use, each refitted to the frame it renders next.
   mutable std::mutex idle_mutex_;

@@ -18,6 +18,20 @@ Eigen::AlignedBox3f TriangleMesh::Bounds() const {
   return box;
 }
 
+std::vector<Eigen::Vector3f> TriangleMesh::VertexNormals() const {
+  std::vector<Eigen::Vector3f> normals(vertices.size(), Eigen::Vector3f::Zero());
+  for (const Eigen::Vector3i& f : faces) {
+    // The cross product's length is twice the area: the weights come with it.
+    const Eigen::Vector3f n = (vertices[f[1]] - vertices[f[0]]).cross(vertices[f[2]] - vertices[f[0]]);
+    for (int k = 0; k < 3; ++k) normals[f[k]] += n;
+  }
+  for (Eigen::Vector3f& n : normals) {
+    const float length = n.norm();
+    n = length > 1e-12f ? Eigen::Vector3f(n / length) : Eigen::Vector3f::Zero();
+  }
+  return normals;
+}
+
 void TriangleMesh::Check(const std::string& source) const {
   if (faces.empty()) throw Error(Cat(source, ": mesh has no faces"));
   for (size_t i = 0; i < vertices.size(); ++i)

@@ -14,6 +14,9 @@ struct TriangleMesh {
   std::vector<Eigen::Vector3i> faces;     // indices into vertices
 
   Eigen::AlignedBox3f Bounds() const;
+  // Per vertex, the area-weighted mean of its faces' normals (as the faces wind), unit length; zero where they
+  // cancel (a vertex of no face, or of faces wound against each other). What smooth shading interpolates.
+  std::vector<Eigen::Vector3f> VertexNormals() const;
   // Throws Error("<source>: ...") for no faces, non-finite vertices or out-of-range indices.
   void Check(const std::string& source) const;
 };

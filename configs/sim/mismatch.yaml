@@ -13,6 +13,7 @@ dataset:
   image_size: 256
   intrinsics_jitter: 0.1       # the pose net sees varied intrinsics, as the paper trains it
   backend: raycast
+  smooth_normals: true         # the vertex normals interpolated: no facets
 airway:
   trachea_length_mm: [100, 120]
   trachea_diameter_mm: [15, 20]

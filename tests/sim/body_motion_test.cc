@@ -14,6 +14,12 @@
 namespace ddvnb {
 namespace {
 
+RendererOptions Deformable() {
+  RendererOptions options;
+  options.deformable = true;
+  return options;
+}
+
 Camera SmallCamera() {
   Camera camera;
   camera.width = camera.height = 48;
@@ -167,7 +173,7 @@ TEST(BodyMotion, ARefittedRendererRendersAsAFreshBuildOfTheBodysMesh) {
   options.breathing_mm = 8;
   options.seed = 9;
   const BodyMotion body(airway.mesh, airway.tree, options);
-  RaycastRenderer deforming(airway.mesh, /*deformable=*/true);
+  RaycastRenderer deforming(airway.mesh, Deformable());
   std::vector<Eigen::Vector3f> vertices;
   const Camera camera = SmallCamera();
   for (double t : {1.0, 2.0, 0.3, 1.0}) {
@@ -214,7 +220,7 @@ TEST(BodyMotion, ATubeUnderAUniformTranslationRendersAsTheTranslatedTube) {
   body.BodyVertices(2.0, &vertices);  // fully inhaled: 3 mm along x
   for (size_t i = 0; i < vertices.size(); ++i)
     ASSERT_LT((vertices[i] - setup.tube.vertices[i] - Eigen::Vector3f(3, 0, 0)).norm(), 1e-5);
-  RaycastRenderer deforming(setup.tube, true);
+  RaycastRenderer deforming(setup.tube, Deformable());
   deforming.MoveVertices(vertices);
   const RaycastRenderer model(setup.tube);
   const Camera camera = SmallCamera();
@@ -250,9 +256,10 @@ TEST(BodyMotion, BadOptionsAndBadUsesAreErrors) {
   EXPECT_ERROR_MENTIONS(BodyMotion(setup.tube, AirwayTree(), setup.options), "centreline");
   const BodyMotion body(setup.tube, setup.tree, setup.options);
   EXPECT_ERROR_MENTIONS(SequenceScene(body, "osmesa"), "breathing", "raycast", "osmesa");
+  EXPECT_ERROR_MENTIONS(MakeRenderer("osmesa", setup.tube, Deformable()), "osmesa", "raycast");
   RaycastRenderer fixed(setup.tube);
   EXPECT_ERROR_MENTIONS(fixed.MoveVertices(setup.tube.vertices), "deformable");
-  RaycastRenderer deforming(setup.tube, true);
+  RaycastRenderer deforming(setup.tube, Deformable());
   EXPECT_ERROR_MENTIONS(deforming.MoveVertices({Eigen::Vector3f::Zero()}), "1 vertices", "mesh of");
   std::vector<Eigen::Vector3f> vertices = setup.tube.vertices;
   vertices[5].x() = std::nanf("");

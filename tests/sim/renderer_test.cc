@@ -163,6 +163,47 @@ TEST_P(RendererTest, NormalsFaceTheCameraAndAreUnit) {
     }
 }
 
+// Mean and worst angle (deg) between the rendered normals and a tube's radial normal (towards the axis z).
+std::pair<double, double> RadialNormalError(const DepthRenderer& renderer, const Camera& camera,
+                                            const Eigen::Isometry3d& pose) {
+  const SurfaceView view = renderer.RenderSurface(camera, pose);
+  double sum_deg = 0, worst_deg = 0;
+  int n = 0;
+  for (int v = 0; v < camera.height; ++v)
+    for (int u = 0; u < camera.width; ++u) {
+      const float z = view.depth_mm(v, u);
+      if (z <= 0 || z > 150) continue;
+      const Eigen::Vector3d point = camera.BackProject({double(u), double(v)}, z);
+      const Eigen::Vector3d radial = -Eigen::Vector3d(point.x(), point.y(), 0).normalized();
+      const cv::Vec3f& normal = view.normal_cam(v, u);
+      const double deg =
+          std::acos(std::clamp(radial.dot(Eigen::Vector3d(normal[0], normal[1], normal[2])), -1.0, 1.0)) * 180 / M_PI;
+      sum_deg += deg;
+      worst_deg = std::max(worst_deg, deg);
+      ++n;
+    }
+  EXPECT_GT(n, camera.width * camera.height / 2);
+  return {sum_deg / std::max(n, 1), worst_deg};
+}
+
+TEST_P(RendererTest, NormalsAreSmoothOnAFacetedTube) {
+  // A 12-gon tube seen from its axis: the flat faces are up to 15 deg off the cylinder's radial normal; the vertex
+  // normals interpolated across them are within the interpolation's error of it.
+  const TriangleMesh tube = testing::Tube(8, -5, 200, 12, 16);
+  RendererOptions options;
+  options.smooth_normals = true;
+  const Camera camera = SmallCamera();
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0, 0, 20);
+  const auto [smooth_mean_deg, smooth_worst_deg] = RadialNormalError(*MakeRenderer(GetParam(), tube, options), camera, pose);
+  EXPECT_LT(smooth_mean_deg, 1.0);
+  EXPECT_LT(smooth_worst_deg, 3.0);
+  // Flat (the default): each face's own, up to 15 deg off.
+  const auto [flat_mean_deg, flat_worst_deg] = RadialNormalError(*MakeRenderer(GetParam(), tube), camera, pose);
+  EXPECT_NEAR(flat_mean_deg, 7.5, 1.0);
+  EXPECT_NEAR(flat_worst_deg, 15, 0.5);
+}
+
 TEST_P(RendererTest, NanPoseIsAnError) {
   const auto renderer = MakeRenderer(GetParam(), testing::Tetrahedron());
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
