@@ -2,7 +2,8 @@
 // full-size generated airway, one thread, camera inside the lumen along a planned path; and the shading of one
 // realistic frame. Scene 0 is simplified to 0.005 mm (>= 100k triangles), scene 1 is the raw marching-tetrahedra
 // surface at 0.5 mm (~1.4 M triangles). And the import of a CT-like airway surface (repair and centreline), and a
-// breathing airway's frame (the body's vertices, the BVH refitted, depth and normals rendered).
+// breathing airway's frame (the body's vertices, the BVH refitted, depth and normals rendered) and a frame's
+// artefacts.
 #include <benchmark/benchmark.h>
 
 #include "sim/airway_generator.h"
@@ -11,6 +12,7 @@
 #include "sim/camera_path.h"
 #include "sim/centerline_extractor.h"
 #include "sim/ct_like_surface.h"
+#include "sim/frame_artefacts.h"
 #include "sim/frame_shader.h"
 #include "sim/mesh_repair.h"
 #include "sim/osmesa_renderer.h"
@@ -97,6 +99,26 @@ void BM_RenderBreathingFrame(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RenderBreathingFrame)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The artefacts of the mismatch protocol (ArtefactOptions::Typical(), an occluder and an exposure jump on every
+// frame) on a shaded 256x256 frame of the scene, the camera moving as along the path.
+void BM_ApplyArtefacts(benchmark::State& state) {
+  const Scene& scene = GetScene();
+  static const RaycastRenderer renderer(scene.mesh);
+  const Camera camera = BenchCamera(256);
+  const StampedPose& pose = scene.poses[100];
+  const SurfaceView surface = renderer.RenderSurface(camera, pose.world_from_cam);
+  const Material material = DrawMaterial("patient", 1);
+  const cv::Mat3b frame = ShadeFrame(surface, camera, pose.world_from_cam, material, RingedSegments(scene.tree), 0);
+  const Eigen::Isometry3d cam_from_previous = pose.world_from_cam.inverse() * scene.poses[99].world_from_cam;
+  FrameArtefacts events;
+  events.occluders.push_back(Occluder());
+  events.gain = 1.4;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(ApplyArtefacts(frame, surface.depth_mm, camera, cam_from_previous,
+                                            ArtefactOptions::Typical(), events, 0));
+}
+BENCHMARK(BM_ApplyArtefacts)->Unit(benchmark::kMillisecond);
 
 void BM_ShadeFrame(benchmark::State& state) {
   const Scene& scene = GetScene();
