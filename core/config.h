@@ -73,6 +73,16 @@ class ConfigReader {
   std::string prefix_;  // "" or "train." for a section
 };
 
+// An options struct's numeric fields as a config names them: read, checked and recorded from one list.
+template <typename Options>
+using ConfigFields = std::vector<std::pair<const char*, double Options::*>>;
+
+// Each field's key in `section` where present; the struct's value stays where not.
+template <typename Options>
+void GetFields(const ConfigReader& section, const ConfigFields<Options>& fields, Options* options) {
+  for (const auto& [key, member] : fields) options->*member = section.Get<double>(key, options->*member);
+}
+
 namespace config_detail {
 template <typename T> struct TypeName { static constexpr const char* value = "a value of the expected type"; };
 template <> struct TypeName<int> { static constexpr const char* value = "an integer"; };

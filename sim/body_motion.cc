@@ -6,7 +6,6 @@
 
 #include <Eigen/SVD>
 
-#include "core/config.h"
 #include "core/error.h"
 
 namespace ddvnb {
@@ -31,16 +30,21 @@ void BodyMotionOptions::Check(const std::string& context) const {
               "breathing_lateral", "must be in [0, 1]", breathing_lateral);
 }
 
+const ConfigFields<BodyMotionOptions>& BodyMotionOptions::Fields() {
+  static const ConfigFields<BodyMotionOptions> fields = {
+      {"static_rms_mm", &BodyMotionOptions::static_rms_mm},
+      {"static_wavelength_mm", &BodyMotionOptions::static_wavelength_mm},
+      {"breathing_mm", &BodyMotionOptions::breathing_mm},
+      {"breathing_trachea_mm", &BodyMotionOptions::breathing_trachea_mm},
+      {"breathing_period_s", &BodyMotionOptions::breathing_period_s},
+      {"breathing_lateral", &BodyMotionOptions::breathing_lateral}};
+  return fields;
+}
+
 BodyMotionOptions ReadBodyMotionOptions(const ConfigReader& config, const std::string& section) {
   BodyMotionOptions o;
   if (!config.Has(section)) return o;
-  const ConfigReader s = config.Section(section);
-  o.static_rms_mm = s.Get<double>("static_rms_mm", o.static_rms_mm);
-  o.static_wavelength_mm = s.Get<double>("static_wavelength_mm", o.static_wavelength_mm);
-  o.breathing_mm = s.Get<double>("breathing_mm", o.breathing_mm);
-  o.breathing_trachea_mm = s.Get<double>("breathing_trachea_mm", o.breathing_trachea_mm);
-  o.breathing_period_s = s.Get<double>("breathing_period_s", o.breathing_period_s);
-  o.breathing_lateral = s.Get<double>("breathing_lateral", o.breathing_lateral);
+  GetFields(config.Section(section), BodyMotionOptions::Fields(), &o);
   o.Check(Cat(config.source(), " (", section, ")"));
   return o;
 }

@@ -14,12 +14,11 @@
 
 #include <Eigen/Geometry>
 
+#include "core/config.h"
 #include "sim/airway_tree.h"
 #include "sim/triangle_mesh.h"
 
 namespace ddvnb {
-
-class ConfigReader;
 
 struct BodyMotionOptions {
   double static_rms_mm = 0;          // RMS of the static deformation over the airway's vertices (0: none)
@@ -32,6 +31,8 @@ struct BodyMotionOptions {
   double breathing_lateral = 0.3;
   uint64_t seed = 0;  // draws the static deformation
 
+  // The numeric fields as the `mismatch:` section names them (seed is not one: a dataset draws it per case).
+  static const ConfigFields<BodyMotionOptions>& Fields();
   bool Static() const { return static_rms_mm > 0; }
   bool Breathing() const { return breathing_mm > 0; }
   bool Active() const { return Static() || Breathing(); }
@@ -39,8 +40,7 @@ struct BodyMotionOptions {
   void Check(const std::string& context) const;
 };
 
-// The `mismatch:` section of a sim config (every key optional: static_rms_mm, static_wavelength_mm, breathing_mm,
-// breathing_trachea_mm, breathing_period_s, breathing_lateral); `seed` is not read (the dataset draws it per case).
+// The `section` of a sim config (`mismatch:`; every key of Fields() optional).
 BodyMotionOptions ReadBodyMotionOptions(const ConfigReader& config, const std::string& section);
 
 class BodyMotion {

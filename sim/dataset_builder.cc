@@ -150,6 +150,11 @@ std::string DatasetYaml(const YAML::Node& meta) {
   return std::string(out.c_str()) + "\n";
 }
 
+template <typename Options>
+void RecordFields(const ConfigFields<Options>& fields, const Options& options, YAML::Node node) {
+  for (const auto& [key, member] : fields) node[key] = options.*member;
+}
+
 // BuildDataset into `root`, a fresh folder.
 DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& root, const std::string& effective_yaml,
                             int threads) {
@@ -239,21 +244,8 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
   meta["depth_scale"] = kDepthScale;
   meta["z_max"] = options.camera.far_mm;
   meta["fps"] = options.path.fps;
-  if (options.artefacts.Active()) {
-    meta["artefacts"]["motion_blur_exposure"] = options.artefacts.motion_blur_exposure;
-    meta["artefacts"]["specular_saturation"] = options.artefacts.specular_saturation;
-    meta["artefacts"]["occlusion_rate"] = options.artefacts.occlusion_rate;
-    meta["artefacts"]["exposure_jump_rate"] = options.artefacts.exposure_jump_rate;
-    meta["artefacts"]["dark_frame_rate"] = options.artefacts.dark_frame_rate;
-  }
-  if (options.mismatch.Active()) {
-    meta["mismatch"]["static_rms_mm"] = options.mismatch.static_rms_mm;
-    meta["mismatch"]["static_wavelength_mm"] = options.mismatch.static_wavelength_mm;
-    meta["mismatch"]["breathing_mm"] = options.mismatch.breathing_mm;
-    meta["mismatch"]["breathing_trachea_mm"] = options.mismatch.breathing_trachea_mm;
-    meta["mismatch"]["breathing_period_s"] = options.mismatch.breathing_period_s;
-    meta["mismatch"]["breathing_lateral"] = options.mismatch.breathing_lateral;
-  }
+  if (options.artefacts.Active()) RecordFields(ArtefactOptions::Fields(), options.artefacts, meta["artefacts"]);
+  if (options.mismatch.Active()) RecordFields(BodyMotionOptions::Fields(), options.mismatch, meta["mismatch"]);
   meta["cases"] = cases_node;
   if (options.shard_count > 1) {  // last: the merge takes it out and leaves the rest as the whole dataset has it
     meta["shard"]["index"] = options.shard_index;

@@ -1,4 +1,5 @@
 // ddvnb-sim: airway models, bronchoscope paths, virtual bronchoscopy rendering and datasets.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -232,17 +233,14 @@ int main(int argc, char** argv) {
   render->add_flag("--artefacts", typical_artefacts,
                    "Real frames' artefacts at typical rates (motion blur, blown highlights, bubbles and mucus, "
                    "exposure jumps, near-black frames; the flags below set each)");
-  const std::pair<const char*, double ddvnb::ArtefactOptions::*> artefact_flags[] = {
-      {"--motion-blur", &ddvnb::ArtefactOptions::motion_blur_exposure},
-      {"--specular-saturation", &ddvnb::ArtefactOptions::specular_saturation},
-      {"--occlusion-rate", &ddvnb::ArtefactOptions::occlusion_rate},
-      {"--exposure-jump-rate", &ddvnb::ArtefactOptions::exposure_jump_rate},
-      {"--dark-frame-rate", &ddvnb::ArtefactOptions::dark_frame_rate}};
-  std::vector<CLI::Option*> artefact_options;
-  for (const auto& [flag, member] : artefact_flags)
+  std::vector<CLI::Option*> artefact_options;  // one per ArtefactOptions field, in its order
+  for (const auto& [field, member] : ddvnb::ArtefactOptions::Fields()) {
+    std::string flag = std::string("--") + field;
+    std::replace(flag.begin(), flag.end(), '_', '-');
     artefact_options.push_back(
         render->add_option(flag, artefact_rates.*member, "An artefact's rate (with --rgb; see sim/frame_artefacts.h)")
             ->check(ddvnb::FiniteRange(0, 1)));
+  }
   render->callback([&] {
     const std::string rings_file =
         !centerline.empty() ? centerline : (fs::path(mesh).parent_path() / "centerline.yaml").string();
@@ -283,7 +281,7 @@ int main(int argc, char** argv) {
     if (typical_artefacts) options.artefacts = ddvnb::ArtefactOptions::Typical();
     for (size_t k = 0; k < artefact_options.size(); ++k)
       if (artefact_options[k]->count() > 0) {
-        const auto member = artefact_flags[k].second;
+        const auto member = ddvnb::ArtefactOptions::Fields()[k].second;
         options.artefacts.*member = artefact_rates.*member;
       }
     if (options.artefacts.Active() && !rgb) throw ddvnb::Error("render: --artefacts and the artefact rates need --rgb");

@@ -6,7 +6,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "core/config.h"
 #include "core/error.h"
 #include "core/lens_rays.h"
 
@@ -27,25 +26,27 @@ bool ArtefactOptions::Active() const {
          dark_frame_rate > 0;
 }
 
+const ConfigFields<ArtefactOptions>& ArtefactOptions::Fields() {
+  static const ConfigFields<ArtefactOptions> fields = {
+      {"motion_blur_exposure", &ArtefactOptions::motion_blur_exposure},
+      {"specular_saturation", &ArtefactOptions::specular_saturation},
+      {"occlusion_rate", &ArtefactOptions::occlusion_rate},
+      {"exposure_jump_rate", &ArtefactOptions::exposure_jump_rate},
+      {"dark_frame_rate", &ArtefactOptions::dark_frame_rate}};
+  return fields;
+}
+
 void ArtefactOptions::Check(const std::string& context) const {
-  const std::pair<const char*, double> fields[] = {{"motion_blur_exposure", motion_blur_exposure},
-                                                   {"specular_saturation", specular_saturation},
-                                                   {"occlusion_rate", occlusion_rate},
-                                                   {"exposure_jump_rate", exposure_jump_rate},
-                                                   {"dark_frame_rate", dark_frame_rate}};
-  for (const auto& [field, value] : fields)
+  for (const auto& [field, member] : Fields()) {
+    const double value = this->*member;
     CheckOption(std::isfinite(value) && value >= 0 && value <= 1, context, field, "must be in [0, 1]", value);
+  }
 }
 
 ArtefactOptions ReadArtefactOptions(const ConfigReader& config, const std::string& section) {
   ArtefactOptions o;
   if (!config.Has(section)) return o;
-  const ConfigReader s = config.Section(section);
-  o.motion_blur_exposure = s.Get<double>("motion_blur_exposure", o.motion_blur_exposure);
-  o.specular_saturation = s.Get<double>("specular_saturation", o.specular_saturation);
-  o.occlusion_rate = s.Get<double>("occlusion_rate", o.occlusion_rate);
-  o.exposure_jump_rate = s.Get<double>("exposure_jump_rate", o.exposure_jump_rate);
-  o.dark_frame_rate = s.Get<double>("dark_frame_rate", o.dark_frame_rate);
+  GetFields(config.Section(section), ArtefactOptions::Fields(), &o);
   o.Check(Cat(config.source(), " (", section, ")"));
   return o;
 }

@@ -11,10 +11,9 @@
 #include <opencv2/core.hpp>
 
 #include "core/camera.h"
+#include "core/config.h"
 
 namespace ddvnb {
-
-class ConfigReader;
 
 struct ArtefactOptions {
   // The shutter's open fraction of the frame interval: each pixel integrates the scene over that much of the
@@ -25,6 +24,8 @@ struct ArtefactOptions {
   double exposure_jump_rate = 0;   // ... whose auto-gain jumps (x1.25 to x1.8 or its inverse, a few frames)
   double dark_frame_rate = 0;      // ... near-black (one or two frames at a time)
 
+  // The fields as the `artefacts:` section names them (render's flags: the same, with dashes).
+  static const ConfigFields<ArtefactOptions>& Fields();
   // The rates of the "artefacts on" protocol (render --artefacts).
   static ArtefactOptions Typical();
   bool Active() const;
