@@ -254,6 +254,14 @@ int main(int argc, char** argv) {
     if (body_motion.Active() && !fs::exists(rings_file))
       throw ddvnb::Error(ddvnb::Cat(rings_file, ": missing (--static-rms and --breathing need the airway's centreline; "
                                                 "--centerline names it)"));
+    // --artefacts gives the typical rates; a rate's own flag sets it, on or off.
+    ddvnb::ArtefactOptions artefacts = typical_artefacts ? ddvnb::ArtefactOptions::Typical() : ddvnb::ArtefactOptions();
+    for (size_t k = 0; k < artefact_options.size(); ++k)
+      if (artefact_options[k]->count() > 0) {
+        const auto member = ddvnb::ArtefactOptions::Fields()[k].second;
+        artefacts.*member = artefact_rates.*member;
+      }
+    if (artefacts.Active() && !rgb) throw ddvnb::Error("render: --artefacts and the artefact rates need --rgb");
     const ddvnb::TriangleMesh airway_mesh = ddvnb::LoadMesh(mesh);
     std::vector<ddvnb::RingedSegment> rings;
     ddvnb::AirwayTree tree;
@@ -277,14 +285,7 @@ int main(int argc, char** argv) {
     options.material = &material;
     options.rings = &rings;
     options.noise_seed = uint64_t(render_seed);
-    // --artefacts gives the typical rates; a rate's own flag sets it, on or off.
-    if (typical_artefacts) options.artefacts = ddvnb::ArtefactOptions::Typical();
-    for (size_t k = 0; k < artefact_options.size(); ++k)
-      if (artefact_options[k]->count() > 0) {
-        const auto member = ddvnb::ArtefactOptions::Fields()[k].second;
-        options.artefacts.*member = artefact_rates.*member;
-      }
-    if (options.artefacts.Active() && !rgb) throw ddvnb::Error("render: --artefacts and the artefact rates need --rgb");
+    options.artefacts = artefacts;
     options.threads = threads;
     options.name = fs::path(render_out).filename().string();
     ddvnb::WriteFolderAtomically(render_out, "ddvnb-sim render", [&](const std::string& folder) {
