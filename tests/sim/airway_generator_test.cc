@@ -87,6 +87,41 @@ TEST(AirwayGenerator, CentrelineYamlRoundTrip) {
   }
 }
 
+// Branches grown into space other branches fill are tried again or cut: no two branches that do not meet by design
+// (a parent and its child, two siblings) overlap, measured on points every 0.5 mm along their axes (a second route
+// to the generator's segment distance, and one that sees the curved axes).
+TEST(AirwayGenerator, NoTwoBranchesThatDoNotMeetOverlap) {
+  const auto samples = [](const Branch& b) {
+    std::vector<Eigen::Vector3d> points;
+    const int n = std::max(2, int(b.AxisLength() / 0.5));
+    for (int i = 0; i <= n; ++i) points.push_back(b.AxisPoint(b.AxisLength() * i / n));
+    return points;
+  };
+  for (const double curvature : {0.0, 0.08}) {
+    for (const uint64_t seed : {3, 4, 7100}) {
+      AirwayGeneratorOptions options;
+      options.curvature = curvature;
+      options.taper = curvature > 0 ? 0.3 : 0;
+      const AirwayTree tree = GenerateAirwayTree(options, seed);
+      std::vector<std::vector<Eigen::Vector3d>> axes;
+      for (const Branch& b : tree.branches) axes.push_back(samples(b));
+      double worst_gap = 1e9;
+      for (size_t i = 0; i < tree.branches.size(); ++i)
+        for (size_t j = i + 1; j < tree.branches.size(); ++j) {
+          const Branch &a = tree.branches[i], &b = tree.branches[j];
+          if (a.parent == int(j) || b.parent == int(i) || a.parent == b.parent) continue;
+          double nearest = 1e9;
+          for (const Eigen::Vector3d& p : axes[i])
+            for (const Eigen::Vector3d& q : axes[j]) nearest = std::min(nearest, (p - q).norm());
+          worst_gap = std::min(worst_gap, nearest - a.radius_mm - b.radius_mm);
+          EXPECT_GT(nearest, a.radius_mm + b.radius_mm)
+              << "seed " << seed << " curvature " << curvature << ": branches " << i << " and " << j << " overlap";
+        }
+      EXPECT_LT(worst_gap, 5) << "seed " << seed << ": the tree is not space-filling";
+    }
+  }
+}
+
 TEST(AirwayGenerator, BadOptions) {
   AirwayGeneratorOptions options;
   options.max_generation = 0;
