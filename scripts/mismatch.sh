@@ -8,7 +8,8 @@
 # OUT/mismatch.md (the table) and OUT/mismatch.png (ATE and SR-5 against each mismatch alone). A rerun into the same
 # OUT keeps what is there (renders and tracks) and runs the rest.
 #
-#   scripts/mismatch.sh [OUT]   (default out/mismatch; AIRWAY_SEED=9001 PATH_SEED=7 as the demo; BUILD=build)
+#   scripts/mismatch.sh [OUT]   (default out/mismatch; AIRWAY_SEED=9001 PATH_SEED=7 as the demo; BUILD=build;
+#                                ONLY="static-0 both-2-5": those settings alone)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out/mismatch}
@@ -34,6 +35,7 @@ csv="$out/mismatch.csv.tmp"
 echo "series,mismatch_mm,depth,ate_mm,sr5_percent,sr10_percent,rotation_deg" >"$csv"
 for setting in "${settings[@]}"; do
   read -r name series rms breathing <<<"$setting"
+  [ -z "${ONLY:-}" ] || [[ " $ONLY " == *" $name "* ]] || continue
   seq="$out/$name/sequence"
   [ -f "$seq/poses.txt" ] ||
     "$sim" render --mesh "$out/airway/airway.ply" --poses "$out/poses.txt" --camera configs/camera.yaml \
