@@ -168,20 +168,12 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
     const fs::path case_dir = fs::path(root) / case_name;
     const auto [tree, mesh] = CaseAirway(options, c, case_seed, case_dir.string());
     // The frames' airway: the case's model itself, or its body (one deformation per case: one CT, one patient).
-    std::unique_ptr<DepthRenderer> model_renderer;
-    std::unique_ptr<BodyMotion> body;
-    std::unique_ptr<SequenceScene> scene;
     RendererOptions renderer_options;
     renderer_options.smooth_normals = options.smooth_normals;
-    if (options.mismatch.Active()) {
-      BodyMotionOptions mismatch = options.mismatch;
-      mismatch.seed = case_seed ^ 0x9E3779B97F4A7C15ull;  // not the material's stream
-      body = std::make_unique<BodyMotion>(mesh, tree, mismatch);
-      scene = std::make_unique<SequenceScene>(*body, options.backend, renderer_options);
-    } else {
-      model_renderer = MakeRenderer(options.backend, mesh, renderer_options);
-      scene = std::make_unique<SequenceScene>(*model_renderer);
-    }
+    BodyMotionOptions mismatch = options.mismatch;
+    mismatch.seed = case_seed ^ 0x9E3779B97F4A7C15ull;  // not the material's stream
+    const std::unique_ptr<SequenceScene> scene =
+        SequenceScene::Make(mesh, tree, mismatch, options.backend, renderer_options);
     const Material material = DrawMaterial(options.style, case_seed);
     const std::vector<RingedSegment> rings = RingedSegments(tree);
     YAML::Node case_node;

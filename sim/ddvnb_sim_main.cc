@@ -269,16 +269,8 @@ int main(int argc, char** argv) {
       tree = ddvnb::LoadCenterline(rings_file);
       rings = ddvnb::RingedSegments(tree);
     }
-    std::unique_ptr<ddvnb::DepthRenderer> model_renderer;
-    std::unique_ptr<ddvnb::BodyMotion> body;
-    std::unique_ptr<ddvnb::SequenceScene> scene;
-    if (body_motion.Active()) {
-      body = std::make_unique<ddvnb::BodyMotion>(airway_mesh, tree, body_motion);
-      scene = std::make_unique<ddvnb::SequenceScene>(*body, backend, renderer_options);
-    } else {
-      model_renderer = ddvnb::MakeRenderer(backend, airway_mesh, renderer_options);
-      scene = std::make_unique<ddvnb::SequenceScene>(*model_renderer);
-    }
+    const std::unique_ptr<ddvnb::SequenceScene> scene =
+        ddvnb::SequenceScene::Make(airway_mesh, tree, body_motion, backend, renderer_options);
     const ddvnb::Material material = ddvnb::DrawMaterial(style, uint64_t(render_seed));
     ddvnb::SequenceOptions options;
     options.rgb = rgb;

@@ -22,8 +22,7 @@ ArtefactOptions ArtefactOptions::Typical() {
 }
 
 bool ArtefactOptions::Active() const {
-  return motion_blur_exposure > 0 || specular_saturation > 0 || occlusion_rate > 0 || exposure_jump_rate > 0 ||
-         dark_frame_rate > 0;
+  return std::any_of(Fields().begin(), Fields().end(), [this](const auto& field) { return this->*field.second > 0; });
 }
 
 const ConfigFields<ArtefactOptions>& ArtefactOptions::Fields() {

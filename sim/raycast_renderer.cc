@@ -11,15 +11,13 @@
 namespace ddvnb {
 
 RaycastRenderer::RaycastRenderer(const TriangleMesh& mesh, const RendererOptions& options)
-    : smooth_normals_(options.smooth_normals) {
+    : vertex_count_(mesh.vertices.size()), smooth_normals_(options.smooth_normals) {
+  mesh.Check("raycast renderer");  // before anything indexes its vertices
   const bool deformable = options.deformable;
   if (smooth_normals_) {
     shape_ = mesh;
     vertex_normals_ = mesh.VertexNormals();
-  } else {
-    shape_.vertices.resize(mesh.vertices.size());  // its count checks MoveVertices
   }
-  mesh.Check("raycast renderer");
   // One internal thread: callers parallelise over frames or registrations, not inside one render.
   device_ = rtcNewDevice("threads=1");
   if (!device_) throw Error("raycast renderer: cannot create an Embree device");
@@ -55,8 +53,8 @@ RaycastRenderer::~RaycastRenderer() {
 
 void RaycastRenderer::MoveVertices(const std::vector<Eigen::Vector3f>& vertices) {
   if (!geometry_) throw Error("raycast renderer: MoveVertices on a renderer not built deformable");
-  if (vertices.size() != shape_.vertices.size())
-    throw Error(Cat("raycast renderer: ", vertices.size(), " vertices for a mesh of ", shape_.vertices.size()));
+  if (vertices.size() != vertex_count_)
+    throw Error(Cat("raycast renderer: ", vertices.size(), " vertices for a mesh of ", vertex_count_));
   for (size_t i = 0; i < vertices.size(); ++i)
     if (!vertices[i].allFinite()) throw Error(Cat("raycast renderer: vertex ", i, " is not finite"));
   auto* buffer = static_cast<float*>(rtcGetGeometryBufferData(geometry_, RTC_BUFFER_TYPE_VERTEX, 0));

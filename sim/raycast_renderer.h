@@ -33,6 +33,7 @@ class RaycastRenderer : public DepthRenderer {
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* scene_ = nullptr;
   RTCGeometryTy* geometry_ = nullptr;  // held by a deformable renderer only
+  size_t vertex_count_ = 0;
   bool smooth_normals_ = false;
   TriangleMesh shape_;                           // the faces and the vertices now (smooth normals)
   std::vector<Eigen::Vector3f> vertex_normals_;  // smooth normals only

@@ -20,6 +20,22 @@ SequenceScene::SequenceScene(const BodyMotion& body, const std::string& backend,
 
 SequenceScene::~SequenceScene() = default;
 
+std::unique_ptr<SequenceScene> SequenceScene::Make(const TriangleMesh& mesh, const AirwayTree& tree,
+                                                   const BodyMotionOptions& motion, const std::string& backend,
+                                                   const RendererOptions& options) {
+  std::unique_ptr<SequenceScene> scene;
+  if (motion.Active()) {
+    auto body = std::make_unique<BodyMotion>(mesh, tree, motion);
+    scene = std::make_unique<SequenceScene>(*body, backend, options);
+    scene->owned_body_ = std::move(body);
+  } else {
+    auto renderer = MakeRenderer(backend, mesh, options);
+    scene = std::make_unique<SequenceScene>(*renderer);
+    scene->owned_renderer_ = std::move(renderer);
+  }
+  return scene;
+}
+
 Eigen::Isometry3d SequenceScene::ScenePose(const StampedPose& pose) const {
   return body_ ? body_->BodyPose(pose.world_from_cam, pose.timestamp_s) : pose.world_from_cam;
 }

@@ -23,6 +23,11 @@ class SequenceScene {
   // raycast.
   SequenceScene(const BodyMotion& body, const std::string& backend, const RendererOptions& options = {});
   ~SequenceScene();
+  // The frames' airway for `mesh`: the model itself (a renderer of `backend`), or its body when `motion` is
+  // Active(); the scene owns what it renders with.
+  static std::unique_ptr<SequenceScene> Make(const TriangleMesh& mesh, const AirwayTree& tree,
+                                             const BodyMotionOptions& motion, const std::string& backend,
+                                             const RendererOptions& options);
 
   const BodyMotion* body() const { return body_; }
   // Where the scope is in the scene at the pose's time: the pose itself, or carried by the body.
@@ -31,6 +36,8 @@ class SequenceScene {
   SurfaceView Render(const Camera& camera, const StampedPose& pose, bool with_normals) const;
 
  private:
+  std::unique_ptr<DepthRenderer> owned_renderer_;  // Make's
+  std::unique_ptr<BodyMotion> owned_body_;
   const DepthRenderer* rigid_ = nullptr;
   const BodyMotion* body_ = nullptr;
   RendererOptions breathing_options_;           // of the refitted renderers

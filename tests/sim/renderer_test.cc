@@ -269,6 +269,14 @@ TEST(Renderers, RaycastIsThreadSafe) {
   for (int i = 0; i < 8; ++i) EXPECT_EQ(cv::norm(serial[i], parallel[i], cv::NORM_INF), 0.0);
 }
 
+TEST_P(RendererTest, ABadMeshIsAnErrorBeforeItsNormalsAreMade) {
+  TriangleMesh mesh = testing::Tetrahedron();
+  mesh.faces[2][1] = 99;
+  RendererOptions options;
+  options.smooth_normals = true;
+  EXPECT_ERROR_MENTIONS(MakeRenderer(GetParam(), mesh, options), "face 2", "vertex 99");
+}
+
 TEST(Renderers, UnknownBackend) {
   EXPECT_ERROR_MENTIONS(MakeRenderer("vulkan", testing::Tetrahedron()), "vulkan");
 }
