@@ -31,6 +31,11 @@ void Camera::Check(const std::string& context) const {
   }
   CheckOption(lens != LensModel::kFisheye || distortion[4] == 0, context, "distortion", "of a fisheye has 4 coefficients",
               distortion[4]);
+  for (const auto& [key, value] : {std::pair{"undistorted_fx", undistorted_fx}, std::pair{"undistorted_fy", undistorted_fy}}) {
+    CheckOption(std::isfinite(value) && value >= 0, context, key, "must be > 0 (0: the lens's own)", value);
+    CheckOption(value == 0 || HasDistortion(), context, key, "needs a lens (distortion_model fisheye, or radtan with coefficients)",
+                value);
+  }
 }
 
 Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& ideal) const {
@@ -69,6 +74,9 @@ Camera Camera::Undistorted() const {
   Camera out = *this;
   out.lens = LensModel::kRadialTangential;
   out.distortion = {};
+  if (undistorted_fx > 0) out.fx = undistorted_fx;
+  if (undistorted_fy > 0) out.fy = undistorted_fy;
+  out.undistorted_fx = out.undistorted_fy = 0;
   return out;
 }
 
@@ -100,6 +108,8 @@ Camera Camera::Resized(int new_width, int new_height) const {
   out.height = new_height;
   out.fx = sx * fx;
   out.fy = sy * fy;
+  out.undistorted_fx = sx * undistorted_fx;
+  out.undistorted_fy = sy * undistorted_fy;
   out.cx = sx * (cx + 0.5) - 0.5;
   out.cy = sy * (cy + 0.5) - 0.5;
   return out;
@@ -141,6 +151,8 @@ Camera ReadCamera(const ConfigReader& reader, const std::string& path) {
   } else if (model == "radtan") {
     for (int i = 0; i < 5; ++i) camera.distortion[i] = reader.Get<double>(kDistortionKeys[i], 0.0);
   }
+  camera.undistorted_fx = reader.Get<double>("undistorted_fx", 0.0);
+  camera.undistorted_fy = reader.Get<double>("undistorted_fy", 0.0);
   const std::string mask = reader.Get<std::string>("mask", "");
   if (!mask.empty()) {
     const std::filesystem::path mask_path(mask);
@@ -165,6 +177,8 @@ void SaveCamera(const Camera& camera, const std::string& path) {
   } else if (camera.HasDistortion()) {
     for (int i = 0; i < 5; ++i) out << YAML::Key << kDistortionKeys[i] << YAML::Value << camera.distortion[i];
   }
+  if (camera.undistorted_fx > 0) out << YAML::Key << "undistorted_fx" << YAML::Value << camera.undistorted_fx;
+  if (camera.undistorted_fy > 0) out << YAML::Key << "undistorted_fy" << YAML::Value << camera.undistorted_fy;
   if (!camera.mask_path.empty()) {
     const std::filesystem::path parent = std::filesystem::path(path).parent_path();
     out << YAML::Key << "mask" << YAML::Value

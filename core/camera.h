@@ -29,6 +29,10 @@ struct Camera {
   LensModel lens = LensModel::kRadialTangential;
   // radtan: k1 k2 p1 p2 k3, all zero = none; fisheye: k1 k2 k3 k4, all zero = the equidistant lens
   std::array<double, 5> distortion{};
+  // The focal lengths of the undistorted frames (camera.yaml's `undistorted_fx`, `undistorted_fy`: OpenCV's new
+  // camera matrix, the principal point kept), so that a wide lens is undistorted to the pinhole the nets were
+  // trained for rather than to its own focal length; 0 = fx, fy. Only with a lens.
+  double undistorted_fx = 0, undistorted_fy = 0;
   std::string mask_path;                     // optional PNG, non-zero = inside the scope's image area
 
   // Throws InvalidOptions naming `context` (a file name) and the field.
@@ -41,7 +45,7 @@ struct Camera {
   // ideal point of a seen one (by Newton's method; a point beyond the model's fold stays where it stops).
   Eigen::Vector2d Distort(const Eigen::Vector2d& ideal) const;
   Eigen::Vector2d Undistort(const Eigen::Vector2d& distorted) const;
-  // The camera of its undistorted frames (FramePreparer's): the same K, no distortion.
+  // The camera of its undistorted frames (FramePreparer's): no distortion, the undistorted focal lengths.
   Camera Undistorted() const;
 
   // Pixel (u, v) of a camera-frame point (z > 0), pinhole (frames are undistorted before anything reads them).

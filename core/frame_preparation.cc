@@ -10,13 +10,14 @@ namespace ddvnb {
 FramePreparer::FramePreparer(const Camera& camera, int size)
     : camera_(camera), square_(camera.Undistorted().CenterSquare(size)), size_(size) {
   if (camera.HasDistortion()) {
-    // For each undistorted pixel, where the lens put it in the raw frame.
+    // For each undistorted pixel (of the undistorted camera), where the lens put it in the raw frame.
+    const Camera undistorted = camera.Undistorted();
     undistort_x_.create(camera.height, camera.width, CV_32F);
     undistort_y_.create(camera.height, camera.width, CV_32F);
     for (int v = 0; v < camera.height; ++v)
       for (int u = 0; u < camera.width; ++u) {
         const Eigen::Vector2d seen =
-            camera.Distort({(u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy});
+            camera.Distort({(u - undistorted.cx) / undistorted.fx, (v - undistorted.cy) / undistorted.fy});
         undistort_x_.at<float>(v, u) = static_cast<float>(camera.fx * seen.x() + camera.cx);
         undistort_y_.at<float>(v, u) = static_cast<float>(camera.fy * seen.y() + camera.cy);
       }
@@ -59,9 +60,22 @@ cv::Mat1f FramePreparer::PrepareDepth(const cv::Mat1f& depth_mm, const std::stri
                     "x", camera_.height));
   cv::Mat1f depth = depth_mm;
   if (!undistort_x_.empty()) {
-    cv::Mat1f undistorted;
-    cv::remap(depth_mm, undistorted, undistort_x_, undistort_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
-    depth = undistorted;
+    // Bilinear on a surface, nearest across an edge (a blend there is a point in mid-air): a pixel is
+    // interpolated where the raw 3x3 around where it falls has depth everywhere, within kEdgeRatio of its nearest.
+    // Nearest alone puts a neighbour's depth on this pixel's ray, which a wide lens's stretched periphery makes
+    // a staircase (a warp of the virtual pairs was 3x the interpolation's error).
+    cv::Mat1f linear, nearest, low, high;
+    cv::remap(depth_mm, linear, undistort_x_, undistort_y_, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+    cv::remap(depth_mm, nearest, undistort_x_, undistort_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+    cv::erode(depth_mm, low, cv::Mat());
+    cv::dilate(depth_mm, high, cv::Mat());
+    cv::remap(low, low, undistort_x_, undistort_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+    cv::remap(high, high, undistort_x_, undistort_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+    constexpr float kEdgeRatio = 0.5f;
+    for (int v = 0; v < nearest.rows; ++v)
+      for (int u = 0; u < nearest.cols; ++u)
+        if (low(v, u) > 0 && high(v, u) - low(v, u) <= kEdgeRatio * low(v, u)) nearest(v, u) = linear(v, u);
+    depth = nearest;
   }
   return CenterSquareResize(depth, size_, cv::INTER_NEAREST);
 }

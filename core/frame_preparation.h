@@ -1,6 +1,6 @@
 #pragma once
 // How every net input frame is made from a camera frame (DESIGN.md): undistorted with the camera's lens model (to
-// the same K), pixels outside the scope mask (drawn on the raw frame, undistorted with it) zeroed, then
+// its undistorted camera: the same K unless camera.yaml sets the undistorted focal lengths), pixels outside the scope mask (drawn on the raw frame, undistorted with it) zeroed, then
 // centre-cropped and resized to the square input. One implementation for
 // training and inference, so the nets see the same frames in both.
 #include <string>
@@ -18,10 +18,10 @@ class FramePreparer {
   // A BGR frame at the camera's size -> size x size; `name` (file, or video and frame) goes into errors.
   cv::Mat3b Prepare(const cv::Mat& frame_bgr, const std::string& name) const;
   // A true depth map of a raw frame (mm, camera z, at the camera's size) on the prepared frame's pixels:
-  // undistorted and centre-cropped and resized, nearest (a depth is not blended across an edge, and z on a ray is
-  // the same in either image); the mask is left to the caller. `name` goes into errors.
+  // undistorted (bilinear on a surface, nearest across an edge: a depth is not blended across one) and
+  // centre-cropped and resized, nearest; the mask is left to the caller. `name` goes into errors.
   cv::Mat1f PrepareDepth(const cv::Mat1f& depth_mm, const std::string& name) const;
-  // The camera of the prepared frames: undistorted (the same K), square.
+  // The camera of the prepared frames: the undistorted camera's, square.
   const Camera& SquareCamera() const { return square_; }
   // size x size, 255 inside the scope image; empty when the camera has no mask.
   const cv::Mat1b& SquareMask() const { return square_mask_; }

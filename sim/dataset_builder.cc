@@ -193,6 +193,8 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
           1 + std::uniform_real_distribution<double>(-options.intrinsics_jitter, options.intrinsics_jitter)(rng);
       camera.fx *= focal_scale;
       camera.fy *= focal_scale;
+      camera.undistorted_fx *= focal_scale;  // the frames' pinhole varies alike (0 stays the lens's own)
+      camera.undistorted_fy *= focal_scale;
       SequenceOptions sequence_options;
       sequence_options.depth = options.depth;
       sequence_options.rgb = options.rgb;

@@ -191,6 +191,8 @@ SurfaceView OsmesaRenderer::RenderSurface(const Camera& camera, const Eigen::Iso
     throw Error(Cat("osmesa renderer: the lens's pixels see up to ", reach_deg, " deg off its axis and a pinhole "
                     "render reaches ", kMaxOffAxisDeg, ": use the raycast backend (the default)"));
   Camera wide = camera.Undistorted();
+  wide.fx = camera.fx;  // the raw frame's resolution at the centre, whatever the frames are undistorted to
+  wide.fy = camera.fy;
   wide.width = 2 * static_cast<int>(std::ceil(reach_x * camera.fx)) + 3;
   wide.height = 2 * static_cast<int>(std::ceil(reach_y * camera.fy)) + 3;
   wide.cx = (wide.width - 1) / 2.0;

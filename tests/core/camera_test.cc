@@ -189,6 +189,34 @@ INSTANTIATE_TEST_SUITE_P(Models, LensTest, ::testing::Values(LensModel::kRadialT
                            return info.param == LensModel::kFisheye ? "fisheye" : "radtan";
                          });
 
+// A wide lens is undistorted to the focal lengths camera.yaml gives (OpenCV's new camera matrix): they go with a
+// resize, round-trip through the YAML, and need a lens.
+TEST(Camera, UndistortedFocalLengths) {
+  Camera camera = TestCamera();
+  camera.lens = LensModel::kFisheye;
+  camera.undistorted_fx = 24;
+  camera.undistorted_fy = 25;
+  const Camera undistorted = camera.Undistorted();
+  EXPECT_EQ(undistorted.fx, 24);
+  EXPECT_EQ(undistorted.fy, 25);
+  EXPECT_EQ(undistorted.cx, camera.cx);
+  EXPECT_FALSE(undistorted.HasDistortion());
+  const Camera half = camera.Resized(camera.width / 2, camera.height / 2);
+  EXPECT_DOUBLE_EQ(half.Undistorted().fx, 12);
+  EXPECT_DOUBLE_EQ(half.fx, camera.fx / 2);
+  testing::TempDir dir;
+  const std::string path = dir.Path("camera.yaml");
+  SaveCamera(camera, path);
+  const Camera copy = LoadCamera(path);
+  EXPECT_EQ(copy.undistorted_fx, 24);
+  EXPECT_EQ(copy.undistorted_fy, 25);
+  const std::string base = "width: 64\nheight: 48\nfx: 30\nfy: 31\ncx: 31.5\ncy: 23.5\n";
+  std::ofstream(path) << base << "undistorted_fx: 20\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "undistorted_fx", "needs a lens");
+  std::ofstream(path) << base << "distortion_model: fisheye\nundistorted_fy: -3\n";
+  EXPECT_ERROR_MENTIONS(LoadCamera(path), path, "undistorted_fy", "> 0");
+}
+
 TEST(Camera, FisheyeYamlNamesItsKeys) {
   testing::TempDir dir;
   const std::string path = dir.Path("camera.yaml");

@@ -60,27 +60,39 @@ TEST(FramePreparer, DistortionMovesTheBorderNotThePrincipalPoint) {
 }
 
 // The maps computed once undistort as OpenCV's own functions do (cv::undistort for radial-tangential,
-// cv::fisheye::undistortImage for the fisheye), away from the border where the two fill differently.
+// cv::fisheye::undistortImage for the fisheye), away from the border where the two fill differently: to the lens's
+// own K, and to other focal lengths (a wide lens to the nets' pinhole: OpenCV's new camera matrix).
 TEST(FramePreparer, UndistortsAsOpenCvDoes) {
   const cv::Mat3b frame = Gradient(80, 60);
-  for (const LensModel lens : {LensModel::kRadialTangential, LensModel::kFisheye}) {
-    Camera camera = TestCamera();
-    camera.lens = lens;
-    camera.distortion = lens == LensModel::kFisheye ? std::array<double, 5>{-0.05, 0.01, 0, 0, 0}
-                                                    : std::array<double, 5>{-0.3, 0.05, 0.002, -0.001, 0};
-    const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
-    cv::Mat reference;
-    if (lens == LensModel::kFisheye)
-      cv::fisheye::undistortImage(frame, reference, k, cv::Vec4d(camera.distortion[0], camera.distortion[1], 0, 0), k);
-    else
-      cv::undistort(frame, reference, k, std::vector<double>(camera.distortion.begin(), camera.distortion.end()));
-    const FramePreparer preparer(camera, 60);
-    const cv::Mat3b prepared = preparer.Prepare(frame, "f");
-    const cv::Mat3b expected = CenterSquareResize(reference, 60, cv::INTER_AREA);
-    const cv::Rect inner(6, 6, 48, 48);
-    EXPECT_LE(cv::norm(prepared(inner), expected(inner), cv::NORM_INF), 2) << (lens == LensModel::kFisheye ? "fisheye" : "radtan");
-    EXPECT_FALSE(preparer.SquareCamera().HasDistortion());
-  }
+  for (const LensModel lens : {LensModel::kRadialTangential, LensModel::kFisheye})
+    for (const double zoom : {1.0, 0.8}) {
+      Camera camera = TestCamera();
+      camera.lens = lens;
+      camera.distortion = lens == LensModel::kFisheye ? std::array<double, 5>{-0.05, 0.01, 0, 0, 0}
+                                                      : std::array<double, 5>{-0.3, 0.05, 0.002, -0.001, 0};
+      if (zoom != 1.0) {
+        camera.undistorted_fx = zoom * camera.fx;
+        camera.undistorted_fy = 0.95 * zoom * camera.fy;
+      }
+      const Camera undistorted = camera.Undistorted();
+      const cv::Matx33d k(camera.fx, 0, camera.cx, 0, camera.fy, camera.cy, 0, 0, 1);
+      const cv::Matx33d k_new(undistorted.fx, 0, camera.cx, 0, undistorted.fy, camera.cy, 0, 0, 1);
+      cv::Mat reference;
+      if (lens == LensModel::kFisheye)
+        cv::fisheye::undistortImage(frame, reference, k, cv::Vec4d(camera.distortion[0], camera.distortion[1], 0, 0),
+                                    k_new);
+      else
+        cv::undistort(frame, reference, k, std::vector<double>(camera.distortion.begin(), camera.distortion.end()),
+                      k_new);
+      const FramePreparer preparer(camera, 60);
+      const cv::Mat3b prepared = preparer.Prepare(frame, "f");
+      const cv::Mat3b expected = CenterSquareResize(reference, 60, cv::INTER_AREA);
+      const cv::Rect inner(6, 6, 48, 48);
+      EXPECT_LE(cv::norm(prepared(inner), expected(inner), cv::NORM_INF), 2)
+          << (lens == LensModel::kFisheye ? "fisheye" : "radtan") << " zoom " << zoom;
+      EXPECT_FALSE(preparer.SquareCamera().HasDistortion());
+      EXPECT_DOUBLE_EQ(preparer.SquareCamera().fx, zoom * camera.CenterSquare(60).fx);
+    }
 }
 
 TEST(FramePreparer, WrongSizesAreNamed) {
