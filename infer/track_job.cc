@@ -105,10 +105,10 @@ std::string OneDecimal(double value) {
   return text;
 }
 
-// The STRING a navigation display shows: where the scope is and, with a target, the way there.
-std::string NavigationStatus(const AirwayTree& airway, const Eigen::Vector3d& position_mm,
+// The STRING a navigation display shows: where the scope is, with a target the way there, and how far to trust it.
+std::string NavigationStatus(const AirwayTree& airway, const FrameResult& result,
                              const std::optional<AirwayLocation>& target) {
-  const AirwayLocation at = Locate(airway, position_mm);
+  const AirwayLocation at = Locate(airway, result.world_from_cam.translation());
   const Branch& branch = airway.branches[at.branch];
   std::string status = Cat("branch ", at.branch, branch.lobe.empty() ? "" : " " + branch.lobe, ", generation ",
                            branch.generation, ", ");
@@ -119,6 +119,9 @@ std::string NavigationStatus(const AirwayTree& airway, const Eigen::Vector3d& po
     status += Cat(", ", OneDecimal(guidance.to_target_mm), " mm to the target",
                   guidance.next_branch >= 0 ? Cat(", next branch ", guidance.next_branch) : std::string(", there"));
   }
+  char confidence[32];
+  std::snprintf(confidence, sizeof(confidence), "%.2f", result.confidence);
+  status += result.lost ? std::string("; LOST") : Cat("; confidence ", confidence);
   return status;
 }
 
@@ -394,7 +397,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     sender->SendTransform(i, stamp, result.world_from_cam);
     if (request.igtl_frames) sender->SendImage(stamp, frame_image(i));
     if (request.igtl_status)
-      sender->SendString(stamp, NavigationStatus(*airway, result.world_from_cam.translation(), target));
+      sender->SendString(stamp, NavigationStatus(*airway, result, target));
   };
 
   // A live feed lets each frame go once tracked: its timestamp, and frames for the mosaic, are kept as it goes.
@@ -449,7 +452,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
 
   Trajectory estimate;
   std::ostringstream csv;
-  csv << "timestamp,mode,ncc,guess_ncc,registered,lost,searched,outside_mm,depth_ms,ego_ms,registration_ms";
+  csv << "timestamp,mode,ncc,guess_ncc,registered,lost,confidence,searched,outside_mm,depth_ms,ego_ms,registration_ms";
   if (airway) csv << ",branch,generation,lobe,from_carina_mm";
   if (target) csv << ",to_target_mm,next_branch";
   csv << ",latency_ms\n";
@@ -457,7 +460,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     const FrameResult& f = outcome.summary.frames[i];
     estimate.push_back({tracked_stamps[i], f.world_from_cam});
     csv << FormatExact(tracked_stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.guess_ncc << ',' << f.registered
-        << ',' << f.lost << ',' << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ',' << f.ego_ms << ','
+        << ',' << f.lost << ',' << f.confidence << ',' << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ',' << f.ego_ms << ','
         << f.registration_ms;
     if (airway) {
       const AirwayLocation at = Locate(*airway, f.world_from_cam.translation());

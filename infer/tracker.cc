@@ -122,6 +122,7 @@ void TrackerOptions::Check(const std::string& context) const {
   CheckOption(std::isfinite(search_radius_mm) && search_radius_mm > 0, context, "search_radius_mm", "must be > 0",
               search_radius_mm);
   search.Check(context + ": search");
+  confidence.Check(Cat(context, ": confidence"));
   registration.Check(context);
 }
 
@@ -152,6 +153,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
     o.search.prior_margin = search.Get<double>("prior_margin", o.search.prior_margin);
     o.search.position_margin = search.Get<double>("position_margin", o.search.position_margin);
   }
+  if (s.Has("confidence")) o.confidence = ReadConfidenceOptions(s.Section("confidence"));
   if (s.Has("registration")) o.registration = ReadRegistrationOptions(s.Section("registration"));
   o.Check(s.source());
   return o;
@@ -256,12 +258,18 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     outcome.summary.seconds = Milliseconds(started) / 1e3;  // all of it: the retry and the search too
     return outcome;
   };
+  // What a frame's confidence rests on: the last registration's match, and when the last pose left the lumen.
+  ConfidenceEvidence evidence;
+  int last_registration_frame = first->index, last_outside_frame = -1;
   // Every output pose inside the lumen: a pose outside is moved to the nearest point that is not.
   const auto keep_inside = [&](Eigen::Isometry3d pose, FrameResult& frame) {
     if (!airway) return pose;
     const Eigen::Vector3d inside = airway->KeepInside(pose.translation(), options.lumen_margin_mm);
     frame.outside_mm = (inside - pose.translation()).norm();
-    if (frame.outside_mm > 0) ++summary.kept_inside;
+    if (frame.outside_mm > 0) {
+      ++summary.kept_inside;
+      last_outside_frame = frame.frame;
+    }
     pose.translation() = inside;
     return pose;
   };
@@ -279,6 +287,9 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
   const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess, bool ego_carries,
                           int frame) {
     ++summary.registrations;
+    evidence.ncc = outcome.summary.ncc;
+    evidence.guess_ncc = outcome.summary.initial_ncc;
+    last_registration_frame = frame;
     const bool good = outcome.summary.ncc >= options.lost_ncc && !outcome.summary.at_bound;
     if (!good) {
       mark_lost(frame);
@@ -324,6 +335,10 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
   const auto report = [&](FrameResult& frame) {
     frame.lost = lost;
     if (lost) ++summary.lost_frames;
+    evidence.lost = lost;
+    evidence.frames_since_registration = frame.frame - last_registration_frame;
+    evidence.frames_since_outside = last_outside_frame < 0 ? -1 : frame.frame - last_outside_frame;
+    frame.confidence = TrackingConfidence(evidence, options.confidence);
     if (frame.registered && !lost) last_good = frame.world_from_cam;
     frame.reported = std::chrono::steady_clock::now();
     if (callback && !callback(frame.frame, frame)) go_on = false;

@@ -18,6 +18,7 @@
 
 #include "infer/centreline_search.h"
 #include "infer/registration.h"
+#include "infer/tracking_confidence.h"
 #include "sim/airway_tree.h"
 
 namespace ddvnb {
@@ -76,6 +77,7 @@ struct TrackerOptions {
   // model rendered at the reference's estimated pose). The model has the scale the depth net gets wrong; an error
   // of the pose along a tube hardly changes what it renders.
   std::string ego_reference_depth = "estimate";
+  ConfidenceOptions confidence;      // FrameResult::confidence
   RegistrationOptions registration;
   void Check(const std::string& context = "tracker") const;
 };
@@ -91,6 +93,7 @@ struct FrameResult {
   double ncc = 0;           // of the registration applied here (0 if none)
   double guess_ncc = 0;     // the same registration's at its guess, where it started
   double outside_mm = 0;    // how far the pose was moved back inside the lumen
+  double confidence = 1;    // 0-1, how much the pose can be trusted (TrackingConfidence); 0 while lost
   double depth_ms = 0, ego_ms = 0, registration_ms = 0;
   // When the frame was there (its FrameSchedule's: a live feed's arrival; on a paced recording, realtime_fps > 0, its
   // time in the feed, however late the tracker turned to it; else when the tracker did) and when its pose was out:

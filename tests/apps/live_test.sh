@@ -56,7 +56,7 @@ check(len(poses) == 30 and len(blocks) == 30 and len(transforms) == 30,
 check(all(b > a for a, b in zip(transforms, transforms[1:])), 'transform timestamps not increasing (out of order or twice)')
 check(sum(1 for _, k in kinds if k == 'STRING') == 30 and sum(1 for _, k in kinds if k == 'IMAGE') == 30,
       'not 30 strings and 30 images')
-check(len(re.findall(r'String: branch \d+ trachea, generation 0, [0-9.]+ mm above the carina', log)) == 30, 'status strings')
+check(len(re.findall(r'String: branch \d+ trachea, generation 0, [0-9.]+ mm above the carina; (?:confidence [01]\.\d\d|LOST)', log)) == 30, 'status strings')
 check(len(re.findall(r'Dimensions\s+: \(64, 64, 1\)', log)) == 30, 'image dimensions')
 for pose, block, stamp in zip(poses, blocks, transforms):
     m = [list(map(float, row.split(','))) for row in block.strip().split('\n')]

@@ -391,6 +391,10 @@ TEST_F(TrackerTest, LossIsMarkedAndRecovered) {
   const TrackSummary summary = Track(source, &oracle, *scene_->renderer, scene_->truth[0].world_from_cam, options);
   EXPECT_TRUE(summary.frames[40].lost);
   EXPECT_FALSE(summary.frames[89].lost);
+  // Its confidence: near 1 on true depth before the loss and after the recovery, 0 while lost.
+  EXPECT_GT(summary.frames[20].confidence, 0.9);
+  EXPECT_EQ(summary.frames[40].confidence, 0);
+  EXPECT_GT(summary.frames[89].confidence, 0.9);
   EXPECT_GE(summary.recoveries, 1);
   EXPECT_GT(summary.lost_frames, 0);
   // While lost, the oracle ego-motion carries the pose: still on track.
