@@ -42,6 +42,7 @@ if(DDVNB_WITH_TORCH)
 endif()
 
 add_test(NAME goals.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/goals_test.sh)
+add_test(NAME confidence.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/confidence_test.sh)
 add_test(NAME tracking_lib.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tracking_lib_test.sh)
 add_test(NAME reproduce_env.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reproduce_env_test.sh)
 add_test(NAME ddvnb-sim.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh $<TARGET_FILE:ddvnb-sim>)
