@@ -234,7 +234,7 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
   intrinsics.SetStyle(YAML::EmitterStyle::Flow);
   meta["K"] = intrinsics;
   meta["intrinsics_jitter"] = options.intrinsics_jitter;
-  if (options.smooth_normals) meta["smooth_normals"] = true;
+  if (!options.smooth_normals) meta["smooth_normals"] = false;
   meta["depth_scale"] = kDepthScale;
   meta["z_max"] = options.camera.far_mm;
   meta["fps"] = options.path.fps;

@@ -17,7 +17,7 @@ namespace ddvnb {
 
 class ConfigReader;
 
-inline constexpr const char* kGeneratorVersion = "ddvnb-sim 0.1 (airway 1, path 2, shading 2)";
+inline constexpr const char* kGeneratorVersion = "ddvnb-sim 0.1 (airway 1, path 2, shading 3)";
 
 struct DatasetOptions {
   int cases = 1;
@@ -31,7 +31,7 @@ struct DatasetOptions {
   Camera camera;                   // nominal camera at the dataset's resolution
   double intrinsics_jitter = 0.0;  // focal lengths of each sequence scaled by 1 +- this (varied intrinsics)
   std::string backend = "raycast";
-  bool smooth_normals = false;     // shade with the vertex normals interpolated (RendererOptions)
+  bool smooth_normals = true;      // shade with the vertex normals interpolated (RendererOptions)
   // Of a dataset written in shards (several jobs of a cluster array): only the cases c with c % shard_count ==
   // shard_index are written, as the whole dataset writes them (MergeDatasetShards puts the shards together).
   int shard_index = 0, shard_count = 1;

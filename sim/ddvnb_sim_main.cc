@@ -210,8 +210,9 @@ int main(int argc, char** argv) {
   render->add_option("--centerline", centerline,
                      "centerline.yaml for cartilage rings and the body's axes (default: beside the mesh, if there)");
   ddvnb::RendererOptions renderer_options;
-  render->add_flag("--smooth-normals", renderer_options.smooth_normals,
-                   "Shade with the vertex normals interpolated (a CT mesh's facets do not show)");
+  bool flat_normals = false;
+  render->add_flag("--flat-normals", flat_normals,
+                   "Shade with each face's own normal (the mesh's facets show); default: the vertex normals interpolated");
   ddvnb::BodyMotionOptions body_motion;
   render->add_option("--static-rms", body_motion.static_rms_mm,
                      "CT-to-body mismatch: RMS (mm) of a static smooth deformation of the airway (drawn from --seed)")
@@ -269,6 +270,7 @@ int main(int argc, char** argv) {
       tree = ddvnb::LoadCenterline(rings_file);
       rings = ddvnb::RingedSegments(tree);
     }
+    renderer_options.smooth_normals = !flat_normals;
     const std::unique_ptr<ddvnb::SequenceScene> scene =
         ddvnb::SequenceScene::Make(airway_mesh, tree, body_motion, backend, renderer_options);
     const ddvnb::Material material = ddvnb::DrawMaterial(style, uint64_t(render_seed));

@@ -23,7 +23,7 @@ struct SurfaceView {
 struct RendererOptions {
   // Normals of the vertex normals interpolated at each hit (smooth shading of a faceted surface: a CT mesh's
   // marching-cubes facets do not show), the face's own where they cancel; false: each face's own (flat).
-  bool smooth_normals = false;
+  bool smooth_normals = true;
   // raycast: a BVH built to be refitted (RaycastRenderer::MoveVertices), for an airway that deforms per frame.
   bool deformable = false;
 };

@@ -10,7 +10,7 @@ pose_net:
   translation_scale_mm: 10
   rotation_scale_rad: 0.2
 train:
-  epochs: 24
+  epochs: 40
   lr: 3.0e-4
   lr_decay: 0.9          # per epoch
   pairs_per_epoch: 2000

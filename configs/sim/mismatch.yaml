@@ -1,7 +1,7 @@
 # The world is not the model: the patient style with CT-to-body mismatch (a static 2 mm RMS deformation, breathing
 # of 5 mm in the lower lobes) and real frames' artefacts at typical rates. Each case's airway.ply stays the model
 # the tracker registers against; its frames are rendered from the body, poses.txt is the truth on the model and
-# poses_body.txt the scope in the body. The camera is still the pinhole default (configs/camera.yaml).
+# poses_body.txt the scope in the body. The camera is the default fisheye (configs/camera.yaml).
 dataset:
   cases: 9
   sequences_per_case: 1
@@ -13,7 +13,6 @@ dataset:
   image_size: 256
   intrinsics_jitter: 0.1       # the pose net sees varied intrinsics, as the paper trains it
   backend: raycast
-  smooth_normals: true         # the vertex normals interpolated: no facets
 airway:
   trachea_length_mm: [100, 120]
   trachea_diameter_mm: [15, 20]

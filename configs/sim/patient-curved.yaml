@@ -26,3 +26,9 @@ path:
   fps: 30
   speed_mm_s: [3, 15]
   wall_margin_mm: 2.0
+artefacts:                     # ArtefactOptions::Typical() (render --artefacts), as configs/sim/patient.yaml
+  motion_blur_exposure: 0.5
+  specular_saturation: 0.004
+  occlusion_rate: 0.03
+  exposure_jump_rate: 0.02
+  dark_frame_rate: 0.004

@@ -1,5 +1,6 @@
 # Patient-style dataset: realistic red mucosa with vessels and rings, 9 airways ("patients"), one whole
-# bronchoscopy each (into both lungs to generation 5 and back out, ~3000 frames).
+# bronchoscopy each (into both lungs to generation 5 and back out, ~3000 frames), through the default fisheye
+# (configs/camera.yaml), with real frames' artefacts at typical rates.
 dataset:
   cases: 9
   sequences_per_case: 1
@@ -24,3 +25,9 @@ path:
   fps: 30
   speed_mm_s: [3, 15]
   wall_margin_mm: 2.0
+artefacts:                     # ArtefactOptions::Typical() (render --artefacts)
+  motion_blur_exposure: 0.5
+  specular_saturation: 0.004
+  occlusion_rate: 0.03
+  exposure_jump_rate: 0.02
+  dark_frame_rate: 0.004

@@ -52,11 +52,11 @@ expect_error "breathing" "raycast" "osmesa" -- "$sim" render --mesh "$work/airwa
   --camera "$work/camera.yaml" --breathing 5 --backend osmesa --out "$work/x"
 expect_error "nowhere.yaml" "centreline" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
   --camera "$work/camera.yaml" --static-rms 2 --centerline "$work/nowhere.yaml" --out "$work/x"
-# Smooth normals change the shading only.
+# Flat normals change the shading only.
 "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/camera.yaml" --rgb \
-  --smooth-normals --out "$work/smooth" 2>/dev/null || fail "render with smooth normals"
-cmp -s "$work/smooth/rgb/000002.png" "$work/seq/rgb/000002.png" && fail "smooth normals shaded as flat ones"
-cmp -s "$work/smooth/depth/000002.png" "$work/seq/depth/000002.png" || fail "smooth normals changed the depth"
+  --flat-normals --out "$work/flat" 2>/dev/null || fail "render with flat normals"
+cmp -s "$work/flat/rgb/000002.png" "$work/seq/rgb/000002.png" && fail "flat normals shaded as smooth ones"
+cmp -s "$work/flat/depth/000002.png" "$work/seq/depth/000002.png" || fail "flat normals changed the depth"
 # Artefacts: the frames differ from the clean render's, the depth does not; artefacts.csv has a row per frame.
 "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/camera.yaml" --rgb \
   --artefacts --occlusion-rate 1 --out "$work/artefacts" 2>/dev/null || fail "render with artefacts"

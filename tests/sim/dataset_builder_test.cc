@@ -92,10 +92,11 @@ TEST(DatasetBuilder, EveryShippedSimConfigReads) {
   for (const auto& entry : fs::directory_iterator(std::string(DDVNB_SOURCE_DIR) + "/configs/sim")) {
     if (entry.path().extension() != ".yaml") continue;
     const DatasetOptions options = ReadDatasetOptions(ConfigReader::FromFile(entry.path().string()));
-    // The mismatch protocol is the only one whose frames are not the model's.
-    const bool mismatch = entry.path().filename() == "mismatch.yaml";
-    EXPECT_EQ(options.mismatch.Active(), mismatch) << entry.path();
-    EXPECT_EQ(options.artefacts.Active(), mismatch) << entry.path();
+    // The mismatch protocol is the only one whose frames are not the model's; the patient styles' frames have
+    // real frames' artefacts.
+    const std::string name = entry.path().filename().string();
+    EXPECT_EQ(options.mismatch.Active(), name == "mismatch.yaml") << entry.path();
+    EXPECT_EQ(options.artefacts.Active(), name == "mismatch.yaml" || name.rfind("patient", 0) == 0) << entry.path();
     ++read;
   }
   EXPECT_GE(read, 5);

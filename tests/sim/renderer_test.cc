@@ -1,5 +1,6 @@
 // Both backends against closed forms (a ray in a cylinder, a tilted plane that pins the pixel-centre
 // convention), against each other on a generated airway, and from several threads.
+#include <algorithm>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -87,7 +88,10 @@ TEST_P(RendererTest, ThroughAFisheyeTheCylinderIsItsClosedForm) {
 }
 
 // What the tracker reads of a fisheye sequence's true depth (undistorted by FramePreparer) is the pinhole render
-// of the same pose, but where nearest-neighbour resampling takes a neighbour across an edge.
+// of the same pose, but where resampling takes a neighbour across an edge: undistorted to the lens's own focal
+// length and to a shorter one (a wide lens to the nets' pinhole). Interpolated on the surface, the median pixel is
+// within 1 % (measured 0.05 % raycast, 0.55 % osmesa, whose wide pinhole render is looked up nearest; nearest
+// alone, 1.4 %).
 TEST_P(RendererTest, AFisheyeRenderUndistortedIsThePinholeRender) {
   AirwayGeneratorOptions generator;
   generator.max_generation = 3;
@@ -99,20 +103,27 @@ TEST_P(RendererTest, AFisheyeRenderUndistortedIsThePinholeRender) {
   Eigen::Isometry3d world_from_cam = Eigen::Isometry3d::Identity();
   world_from_cam.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), trachea.Direction()).toRotationMatrix();
   world_from_cam.translation() = trachea.start_mm + 0.6 * trachea.Length() * trachea.Direction();
-  Camera fisheye = EquidistantFisheye(64);
-  fisheye.distortion = {-0.02, 0.003, 0, 0, 0};
-  const cv::Mat1f prepared =
-      FramePreparer(fisheye, 64).PrepareDepth(renderer->RenderDepth(fisheye, world_from_cam), "fisheye");
-  const cv::Mat1f pinhole = renderer->RenderDepth(fisheye.Undistorted(), world_from_cam);
-  int compared = 0, close = 0;
-  for (int v = 0; v < 64; ++v)
-    for (int u = 0; u < 64; ++u) {
-      if (!(prepared(v, u) > 0) || !(pinhole(v, u) > 0)) continue;
-      ++compared;
-      if (std::abs(prepared(v, u) - pinhole(v, u)) < 0.05 * pinhole(v, u)) ++close;
-    }
-  EXPECT_GT(compared, 64 * 64 * 9 / 10);
-  EXPECT_GT(close, compared * 95 / 100) << close << " of " << compared;
+  for (const double zoom : {1.0, 0.85}) {
+    Camera fisheye = EquidistantFisheye(64);
+    fisheye.distortion = {-0.02, 0.003, 0, 0, 0};
+    if (zoom != 1.0) fisheye.undistorted_fx = fisheye.undistorted_fy = zoom * fisheye.fx;
+    const cv::Mat1f prepared =
+        FramePreparer(fisheye, 64).PrepareDepth(renderer->RenderDepth(fisheye, world_from_cam), "fisheye");
+    const cv::Mat1f pinhole = renderer->RenderDepth(fisheye.Undistorted(), world_from_cam);
+    int compared = 0, close = 0;
+    std::vector<double> relative;
+    for (int v = 0; v < 64; ++v)
+      for (int u = 0; u < 64; ++u) {
+        if (!(prepared(v, u) > 0) || !(pinhole(v, u) > 0)) continue;
+        ++compared;
+        relative.push_back(std::abs(prepared(v, u) - pinhole(v, u)) / pinhole(v, u));
+        if (relative.back() < 0.05) ++close;
+      }
+    EXPECT_GT(compared, 64 * 64 * 9 / 10) << "zoom " << zoom;
+    EXPECT_GT(close, compared * 95 / 100) << close << " of " << compared << ", zoom " << zoom;
+    std::nth_element(relative.begin(), relative.begin() + relative.size() / 2, relative.end());
+    EXPECT_LT(relative[relative.size() / 2], 0.01) << "zoom " << zoom;
+  }
 }
 
 TEST_P(RendererTest, TiltedPlanePinsPixelCentres) {
@@ -190,16 +201,17 @@ TEST_P(RendererTest, NormalsAreSmoothOnAFacetedTube) {
   // A 12-gon tube seen from its axis: the flat faces are up to 15 deg off the cylinder's radial normal; the vertex
   // normals interpolated across them are within the interpolation's error of it.
   const TriangleMesh tube = testing::Tube(8, -5, 200, 12, 16);
-  RendererOptions options;
-  options.smooth_normals = true;
   const Camera camera = SmallCamera();
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(0, 0, 20);
-  const auto [smooth_mean_deg, smooth_worst_deg] = RadialNormalError(*MakeRenderer(GetParam(), tube, options), camera, pose);
+  // Smooth (the default).
+  const auto [smooth_mean_deg, smooth_worst_deg] = RadialNormalError(*MakeRenderer(GetParam(), tube), camera, pose);
   EXPECT_LT(smooth_mean_deg, 1.0);
   EXPECT_LT(smooth_worst_deg, 3.0);
-  // Flat (the default): each face's own, up to 15 deg off.
-  const auto [flat_mean_deg, flat_worst_deg] = RadialNormalError(*MakeRenderer(GetParam(), tube), camera, pose);
+  // Flat: each face's own, up to 15 deg off.
+  RendererOptions flat;
+  flat.smooth_normals = false;
+  const auto [flat_mean_deg, flat_worst_deg] = RadialNormalError(*MakeRenderer(GetParam(), tube, flat), camera, pose);
   EXPECT_NEAR(flat_mean_deg, 7.5, 1.0);
   EXPECT_NEAR(flat_worst_deg, 15, 0.5);
 }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/frame_preparation.h"
 #include "core/image_io.h"
 #include "nets/checkpoint.h"
 #include "nets/depth_encoding.h"
@@ -168,7 +169,11 @@ TEST_F(DepthTrainerTest, WeightAverageIsWhatShipsAndSurvivesAResume) {
   std::vector<DepthFrameMetrics> recomputed;
   for (int sequence : {0, 1})
     for (int frame : {0, 6}) {
-      const cv::Mat1f truth = ReadDepthPng(Cat(held_out[sequence].path, "/depth/", FrameName(frame)));
+      // The true depth as the trainer reads it: through the lens with the frames (the tiny data's camera is the
+      // default fisheye).
+      const FramePreparer preparer(LoadCamera(Cat(held_out[sequence].path, "/camera.yaml")), 64);
+      const std::string file = Cat(held_out[sequence].path, "/depth/", FrameName(frame));
+      const cv::Mat1f truth = preparer.PrepareDepth(ReadDepthPng(file), file);
       const cv::Mat1f predicted = TensorToDepth(
           DenormalizeDepth(shipped->forward(FramesToTensor({held_out[sequence].frames[frame]})), 150));
       recomputed.push_back(EvaluateDepthFrame(truth, predicted, 150));
@@ -190,8 +195,12 @@ TEST_F(DepthTrainerTest, RealFramesNeverNeedTheirDepthOrPoses) {
   const std::vector<FrameSequence> loaded = LoadFrameSequences(dir_.Path("real"), 64, 1);
   ASSERT_EQ(loaded.size(), 2u);
   EXPECT_EQ(loaded[0].frames.size(), 12u);
-  const cv::Mat3b original = ReadColorImage(data_ + "/case_000/seq_000/rgb/000003.png");
-  EXPECT_EQ(cv::norm(loaded[0].frames[3], original, cv::NORM_INF), 0);  // 64x64 already: no resampling
+  // The frame as FramePreparer makes it (undistorted: the tiny data's camera is the default fisheye; 64x64
+  // already, so not resized).
+  const std::string original = data_ + "/case_000/seq_000/rgb/000003.png";
+  const cv::Mat3b prepared = FramePreparer(LoadCamera(data_ + "/case_000/seq_000/camera.yaml"), 64)
+                                 .Prepare(ReadColorImage(original), original);
+  EXPECT_EQ(cv::norm(loaded[0].frames[3], prepared, cv::NORM_INF), 0);
 
   const ConfigReader config = DepthConfig("lite/depth.yaml", {"train.epochs=2", "losses.warmup_epochs=1"});
   DepthTrainRequest with_truth = Request("a"), without = Request("b");

@@ -1,15 +1,15 @@
 real:
-  root: out/train-lite/train
-  generator_version: ddvnb-sim 0.1 (airway 1, path 2, shading 2)
+  root: out/train-fisheye/train
+  generator_version: ddvnb-sim 0.1 (airway 1, path 2, shading 3)
   frames: 16264
-  fingerprint: 32567 files, 770485973 bytes, crc32 38937204
+  fingerprint: 32579 files, 776550253 bytes, crc32 f10308b1
 virtual:
-  root: out/train-lite/train
-  generator_version: ddvnb-sim 0.1 (airway 1, path 2, shading 2)
+  root: out/train-fisheye/train
+  generator_version: ddvnb-sim 0.1 (airway 1, path 2, shading 3)
   frames: 16264
-  fingerprint: 32567 files, 770485973 bytes, crc32 38937204
+  fingerprint: 32579 files, 776550253 bytes, crc32 f10308b1
 validation:
-  root: out/train-lite/validation
-  generator_version: ddvnb-sim 0.1 (airway 1, path 2, shading 2)
+  root: out/train-fisheye/validation
+  generator_version: ddvnb-sim 0.1 (airway 1, path 2, shading 3)
   frames: 32
-  fingerprint: 6267 files, 139575273 bytes, crc32 77712577
+  fingerprint: 6269 files, 141079958 bytes, crc32 1ce6f6fb
