@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # Trains the shipped lite weights from simulated data and copies them, with their configs and logs, to
 # weights/lite/ (what scripts/demo.sh and the tracker load). Every step resumes: run it again after an interruption.
-#   scripts/train-lite.sh [WORK_DIR]        (default out/train-lite; ~60 min on 2 CPU cores)
+#   scripts/train-lite.sh [WORK_DIR]        (default out/train-lite; ~45 min on 2 CPU cores)
 # Steps: 6 patient-style airways, one whole bronchoscopy each (into both lungs and back out, ~3000 frames) at
 # 128x128 (RGB + depth; the last airway is the pose net's held-out validation), an unseen airway for the depth
 # net's validation RMSE, 3 unseen airways to choose its epoch on (scripts/datasets.sh), the ego-motion net, the
-# depth net (every epoch kept), the epoch that tracks the 3 airways' whole procedures best (scripts/choose-epoch.sh,
-# ~15 min).
+# depth net (every epoch kept), the epoch that tracks the 3 airways' whole procedures best with F+R
+# (scripts/choose-epoch.sh, ~10 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-out/train-lite}
@@ -41,8 +41,11 @@ echo "== training the depth net (configs/lite/depth.yaml)"
   --validation "$work/validation" --set train.keep_epoch_weights=true --out "$work/depth" $(resume_flag "$work/depth")
 # GAN training wanders between epochs, and the epoch of lowest depth RMSE is not the one that tracks best
 # (docs/results.md): every kept epoch tracks the selection airways with the ego-motion net, the best is shipped.
-echo "== choosing the depth net's epoch by tracking 3 unseen airways (scripts/choose-epoch.sh)"
-epoch=$(scripts/choose-epoch.sh "$work/depth" "$work/pose" "$work/selection")
+# Chosen by the tracker it ships for (F+R), from epoch 11: the paper's loop loses these whole procedures with
+# every epoch (50-57 mm), so it ranks them by noise (its pick of one run tracked the demo at 30.7 mm with F+R).
+echo "== choosing the depth net's epoch by tracking 3 unseen airways with F+R (scripts/choose-epoch.sh)"
+epoch=$(FIRST_EPOCH=11 TRACK_CONFIG=configs/lite/track-flow.yaml \
+        scripts/choose-epoch.sh "$work/depth" "$work/pose" "$work/selection")
 
 echo "== copying to weights/lite"
 mkdir -p weights/lite
