@@ -99,9 +99,10 @@ std::string OutputBeside(const std::string& out, const std::string& suffix) {
 const std::vector<std::string> kOutputsBeside = {"_frames.csv", "_plot.png", "_config.yaml", "_mosaic.png",
                                                  "_markups.mrk.json"};
 
-std::string OneDecimal(double value) {
+// `value` with `decimals` digits after the point.
+std::string Fixed(double value, int decimals) {
   char text[32];
-  std::snprintf(text, sizeof(text), "%.1f", value);
+  std::snprintf(text, sizeof(text), "%.*f", decimals, value);
   return text;
 }
 
@@ -113,15 +114,13 @@ std::string NavigationStatus(const AirwayTree& airway, const FrameResult& result
   std::string status = Cat("branch ", at.branch, branch.lobe.empty() ? "" : " " + branch.lobe, ", generation ",
                            branch.generation, ", ");
   const double from_carina_mm = FromCarinaMm(airway, at);
-  status += Cat(OneDecimal(std::abs(from_carina_mm)), from_carina_mm < 0 ? " mm above" : " mm beyond", " the carina");
+  status += Cat(Fixed(std::abs(from_carina_mm), 1), from_carina_mm < 0 ? " mm above" : " mm beyond", " the carina");
   if (target) {
     const Guidance guidance = GuideTo(airway, at, *target);
-    status += Cat(", ", OneDecimal(guidance.to_target_mm), " mm to the target",
+    status += Cat(", ", Fixed(guidance.to_target_mm, 1), " mm to the target",
                   guidance.next_branch >= 0 ? Cat(", next branch ", guidance.next_branch) : std::string(", there"));
   }
-  char confidence[32];
-  std::snprintf(confidence, sizeof(confidence), "%.2f", result.confidence);
-  status += result.lost ? std::string("; LOST") : Cat("; confidence ", confidence);
+  status += result.lost ? std::string("; LOST") : Cat("; confidence ", Fixed(result.confidence, 2));
   return status;
 }
 
@@ -133,7 +132,7 @@ std::string LatencyReport(const std::vector<double>& latencies_ms, const std::st
   if (known.empty()) return Cat("latency: n/a (", what, ")");
   std::sort(known.begin(), known.end());
   const auto at = [&](double q) { return known[std::min(known.size() - 1, size_t(q * (known.size() - 1) + 0.5))]; };
-  return Cat("latency: median ", OneDecimal(at(0.5)), " ms, p95 ", OneDecimal(at(0.95)), " ms (", what, ", ",
+  return Cat("latency: median ", Fixed(at(0.5), 1), " ms, p95 ", Fixed(at(0.95), 1), " ms (", what, ", ",
              known.size(), " frames)");
 }
 
