@@ -41,6 +41,7 @@ PoseNetOptions ReadPoseNetOptions(const ConfigReader& section) {
   o.rotation_scale_rad = section.Get<double>("rotation_scale_rad", o.rotation_scale_rad);
   o.input_gain = section.Get<double>("input_gain", o.input_gain);
   o.batch_norm = section.Get<bool>("batch_norm", o.batch_norm);
+  o.mean_depth_input = section.Get<bool>("mean_depth_input", o.mean_depth_input);
   return Checked(o, section);
 }
 

@@ -13,7 +13,7 @@ ResnetGeneratorOptions ReadResnetGeneratorOptions(const ConfigReader& section, i
 // Section keys: ndf, n_layers.
 PatchDiscriminatorOptions ReadPatchDiscriminatorOptions(const ConfigReader& section, int in_channels);
 // Section keys: width, correlation {max_displacement, stride}, translation_scale_mm, rotation_scale_rad,
-// input_gain, batch_norm.
+// input_gain, batch_norm, mean_depth_input.
 PoseNetOptions ReadPoseNetOptions(const ConfigReader& section);
 
 }  // namespace ddvnb

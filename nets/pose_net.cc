@@ -28,7 +28,7 @@ void PoseNetOptions::Check() const {
 std::string PoseNetOptions::Describe() const {
   return Cat("PoseNet(width=", width, ",corr=", correlation.max_displacement, "/", correlation.stride,
              ",gain=", input_gain,
-             batch_norm ? ",bn" : "", ")");
+             batch_norm ? ",bn" : "", mean_depth_input ? ",mean_depth" : "", ")");
 }
 
 PoseNetImpl::PoseNetImpl(PoseNetOptions options) : options_(options) {
@@ -45,7 +45,8 @@ PoseNetImpl::PoseNetImpl(PoseNetOptions options) : options_(options) {
   AddBlock(redirect, c(256), c(32), 1, 1, bn);  // conv_redir
   redirect_ = register_module("redirect", redirect);
   nn::Sequential trunk;
-  AddBlock(trunk, c(32) + options_.correlation.OutputChannels(), c(256), 3, 1, bn);  // conv3_1
+  const int level_channels = options_.mean_depth_input ? 1 : 0;
+  AddBlock(trunk, c(32) + options_.correlation.OutputChannels() + level_channels, c(256), 3, 1, bn);  // conv3_1
   AddBlock(trunk, c(256), c(512), 3, 2, bn);   // conv4
   AddBlock(trunk, c(512), c(512), 3, 1, bn);   // conv4_1
   AddBlock(trunk, c(512), c(512), 3, 2, bn);   // conv5
@@ -86,6 +87,10 @@ torch::Tensor PoseNetImpl::forward(const torch::Tensor& depth_a, const torch::Te
   const torch::Tensor features_a = Encode((depth_a - center) * gain), features_b = Encode((depth_b - center) * gain);
   torch::Tensor corr = torch::leaky_relu(correlation_->forward(features_a, features_b), 0.1);
   torch::Tensor x = torch::cat({redirect_->forward(features_a), corr}, 1);
+  if (options_.mean_depth_input) {
+    const torch::Tensor level = ((center + 1) * gain).expand({x.size(0), 1, x.size(2), x.size(3)});
+    x = torch::cat({x, level}, 1);
+  }
   x = head_->forward(trunk_->forward(x)).mean({2, 3});  // (N,6)
   const double t = options_.translation_scale_mm, r = options_.rotation_scale_rad;
   const torch::Tensor scale = torch::tensor({t, t, t, r, r, r}, x.options());

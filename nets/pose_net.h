@@ -7,6 +7,9 @@
 // Inside the net each pair is centred on its own mean depth and multiplied by `input_gain`: airway depth sits in
 // the bottom tenth of [-1, 1], and the uncentred offset swamps the first convs (measured: a handful of pairs then
 // overfits ~3x slower and the loss stalls). Differences between the maps, which carry the motion, are kept.
+// Centring also removes the depth level that turns an image shift into millimetres of translation;
+// `mean_depth_input` gives it back as one constant channel, (centre + 1) x gain = mean depth / 15 mm at the
+// defaults, beside the correlation where the trunk turns displacements into motion.
 #include <string>
 
 #include <torch/torch.h>
@@ -22,6 +25,7 @@ struct PoseNetOptions {
   double rotation_scale_rad = 0.2;
   bool batch_norm = false;                 // FlowNetC-BN: batch norm after every conv but the regressor
   double input_gain = 5.0;                 // centred normalised depth x gain: z / 15 mm at z_max 150 mm
+  bool mean_depth_input = false;           // the pair's removed mean depth as a trunk input channel
   void Check() const;
   std::string Describe() const;
 };

@@ -56,6 +56,30 @@ TEST(NetShapes, PoseNetAtBothProfiles) {
   EXPECT_LT(pose.abs().max().item<float>(), 1.0f);
 }
 
+// Centring removes the pair's depth level: the same relief nearer or farther gives the same motion, unless
+// mean_depth_input gives the level back (one more trunk input channel).
+TEST(NetShapes, PoseNetSeesTheDepthLevelOnlyWhenGivenIt) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(3);
+  PoseNetOptions options;
+  options.width = 0.125;
+  options.correlation = {4, 1};
+  const torch::Tensor relief_a = torch::rand({1, 1, 64, 64}) * 0.05f, relief_b = relief_a.roll(2, 3);
+  // The change of the motion between the two levels, relative to the motion (small near the identity at init).
+  const auto level_effect = [&](PoseNet& net) {
+    const torch::Tensor near = net->forward(relief_a - 0.9f, relief_b - 0.9f);
+    const torch::Tensor far = net->forward(relief_a - 0.7f, relief_b - 0.7f);
+    return ((near - far).abs().max() / near.abs().max()).item<float>();
+  };
+  PoseNet centred(options);
+  EXPECT_LT(level_effect(centred), 1e-4f);
+  options.mean_depth_input = true;
+  PoseNet levelled(options);
+  EXPECT_EQ(levelled->named_parameters()["trunk.0.weight"].size(1),
+            centred->named_parameters()["trunk.0.weight"].size(1) + 1);
+  EXPECT_GT(level_effect(levelled), 1e-2f);
+}
+
 TEST(NetShapes, NormalInitialisation) {
   ResnetGenerator net(ResnetGeneratorOptions{3, 1, 32, 2});
   std::vector<torch::Tensor> weights;
