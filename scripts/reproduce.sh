@@ -3,10 +3,14 @@
 # reading of it added by hand).
 #   scripts/reproduce.sh [WORK_DIR]          (default out/reproduce)
 # Environment:
-#   PROTOCOLS  "patient phantom-style phantom" (default: all three)
+#   PROTOCOLS  "patient phantom-style phantom mismatch" (default: all four)
 #     patient       train on 6 patient-style airways (the lite training set), test on 3 unseen ones
 #     phantom-style the same airways rendered in the phantom style
 #     phantom       the paper's phantom protocol: one airway, right-lung sequences to train, left-lung ones to test
+#     mismatch      the world is not the model: patient's nets (trained and chosen on its data, which have the
+#                   fisheye lens and the artefacts) track patient's 3 unseen test airways rendered from a body that
+#                   is not the CT (configs/sim/mismatch.yaml: a static 2 mm RMS deformation, breathing of 5 mm in
+#                   the lower lobes), against the undeformed model, scored in the model's frame
 #   VARIANTS   depth-net variants to train and test (default "ours no_rec no_rec_xhat cyclegan"); they are
 #              configs/lite/depth.yaml with overrides and configs/lite/cyclegan.yaml, never code forks
 #   FRAMES     frames per test sequence (default 0: whole procedures; 300: the trachea only; the test sequences are
@@ -47,7 +51,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-out/reproduce}
 build=${BUILD_DIR:-build}
-protocols=${PROTOCOLS:-patient phantom-style phantom}
+protocols=${PROTOCOLS:-patient phantom-style phantom mismatch}
 variants=${VARIANTS:-ours no_rec no_rec_xhat cyclegan}
 frames=${FRAMES:-0}
 report_only=${REPORT_ONLY:-0}
@@ -58,7 +62,8 @@ starts=${STARTS:-9}
 bad_env() { echo "reproduce.sh: $*" >&2; exit 2; }
 one_of() { local word=$1 w; shift; for w in "$@"; do [ "$w" = "$word" ] && return 0; done; return 1; }
 for p in $protocols; do
-  one_of "$p" patient phantom-style phantom || bad_env "PROTOCOLS: no protocol '$p' (patient, phantom-style, phantom)"
+  one_of "$p" patient phantom-style phantom mismatch ||
+    bad_env "PROTOCOLS: no protocol '$p' (patient, phantom-style, phantom, mismatch)"
 done
 for v in $variants; do
   one_of "$v" ours no_rec no_rec_xhat cyclegan || bad_env "VARIANTS: no variant '$v' (ours, no_rec, no_rec_xhat, cyclegan)"
@@ -91,15 +96,18 @@ variant_config() {  # the depth config and overrides of a variant
   esac
 }
 
+# The protocol whose nets a protocol tests: its own, but for mismatch, which changes only what is tracked.
+nets_of() { if [ "$1" = mismatch ]; then echo patient; else echo "$1"; fi; }
+
 # The phantom protocol trains on the first phantom_train_sequences right-lung sequences of its airway and chooses
 # on the phantom_selection_sequences after them.
 phantom_train_sequences=6 phantom_selection_sequences=6
 
-simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation,selection}
-  local p=$1 dir="$work/$1"
+simulate() {  # PROTOCOL [DATASETS] -> $work/PROTOCOL/{train,test,validation,selection} (mismatch: test alone)
+  local p=$1 dir="$work/$1" datasets=${2:-validation selection train test}
   mkdir -p "$dir"
   local common="--set dataset.image_size=128"
-  local style=patient; [ "$p" = patient ] || style=phantom
+  local style=patient; [ "$p" = patient ] || [ "$p" = mismatch ] || style=phantom
   # Model selection for every variant alike, on sequences like the test's that neither training nor test holds:
   # unseen airways of the protocol's style (scripts/train-lite.sh's), or, for the phantom, whose test is the left
   # lung of the one training airway, that airway's right-lung sequences after the training's (unseen airways,
@@ -113,14 +121,16 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation,selection}
     phantom) args[train]="--config configs/sim/phantom.yaml --set dataset.sequences_per_case=$phantom_train_sequences $common"
              args[test]="--config configs/sim/phantom.yaml --set path.side=left --set dataset.sequences_per_case=3 --set path.frames=$frames $common"
              args[selection]="--config configs/sim/phantom.yaml --set dataset.first_sequence=$phantom_train_sequences --set dataset.sequences_per_case=$phantom_selection_sequences $common" ;;
+    mismatch) args[test]="--config configs/sim/mismatch.yaml --set dataset.cases=3 --set dataset.seed=7000 --set path.frames=$frames $common" ;;
   esac
+  [ "$p" != mismatch ] || datasets=test  # patient's nets
   # Outputs from an older simulator or of other arguments are never trained on or tested again (checked before
   # anything is added to them); a report of them says so.
   # Selection and test data of other arguments are simulated again below; the nets are of training and
   # validation data, so theirs are refused.
   stale=""
   local d
-  for d in validation selection train test; do
+  for d in $datasets; do
     if [ "$report_only" = 1 ] || [ "$d" = validation ] || [ "$d" = train ]; then
       stale=$(dataset_mismatch "$sim" "$dir/$d" ${args[$d]})
     else
@@ -133,7 +143,7 @@ simulate() {  # PROTOCOL -> $work/PROTOCOL/{train,test,validation,selection}
     echo "reproduce.sh: $stale: move $dir away to run $p again (REPORT_ONLY=1 reports it as it is)" >&2
     exit 2
   fi
-  for d in validation selection train test; do simulate_dataset "$sim" "$dir/$d" ${args[$d]}; done
+  for d in $datasets; do simulate_dataset "$sim" "$dir/$d" ${args[$d]}; done
 }
 
 # The patient "ours" is weights/lite's depth net, when it was trained on frames of this simulator version and
@@ -142,6 +152,12 @@ shipped() {  # PROTOCOL VARIANT
   [ "$1" = patient ] && [ "$2" = ours ] && [ "$seed" = 1 ] && [ -f weights/lite/g_depth.pt ] &&
     [ -f weights/lite/depth_chosen_epoch.yaml ] &&
     [ "$(sed -n 's/^  generator_version: //p' weights/lite/depth_training_data.yaml 2>/dev/null | sort -u)" = "$sim_version" ]
+}
+
+needs_training() {  # PROTOCOL: whether a variant's nets are not weights/lite's
+  local v
+  for v in $variants; do shipped "$1" "$v" || return 0; done
+  return 1
 }
 
 declare -A chosen_here  # the runs chosen (with REPORT_ONLY=1: checked) by this process
@@ -257,7 +273,8 @@ echo
 echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$protocols\", VARIANTS=\"$variants\", STARTS=$starts,"
 echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
 echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
-echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test). Nets:"
+echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test); mismatch protocol"
+echo "\`configs/sim/mismatch.yaml\` (dataset.seed 7000, 3 cases, patient's nets; scored on the model). Nets:"
 echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's); every depth net at the"
 echo "epoch that tracks the protocol's selection sequences best (\`scripts/choose-epoch.sh\`, the table of epochs in"
 echo "MODELS_DIR/epoch_tracking.md): 3 unseen airways of the style (dataset.seed 9100) for patient and"
@@ -272,8 +289,13 @@ not_run() { echo "| $1 |$(printf ' not run |%.0s' $(seq "$2"))"; }
 
 for p in $protocols; do
   echo "== protocol $p" >&2
+  nets=$(nets_of "$p")
+  if [ "$nets" != "$p" ] && needs_training "$nets"; then
+    simulate "$nets" "validation selection train"
+    train_variants "$nets"
+  fi
   simulate "$p"
-  train_variants "$p"
+  train_variants "$nets"
   mapfile -t seqs < <(sequences_of "$p" 2>/dev/null)
   mapfile -t seq_files < <(sequence_inputs "${seqs[@]}")
   {
@@ -288,7 +310,7 @@ for p in $protocols; do
   } >> "$work/results.md"
   for v in $variants; do
     reports=()
-    if find_models "$p" "$v" && [ ${#seqs[@]} -gt 0 ] &&
+    if find_models "$nets" "$v" && [ ${#seqs[@]} -gt 0 ] &&
        keep_results "$work/$p/depth/$v" "$models/depth.yaml" "$models/g_depth.pt" "${seq_files[@]}"; then
       for seq in "${seqs[@]}"; do
         id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
@@ -332,7 +354,7 @@ for p in $protocols; do
     name="${v}_$mode${ego:+_$ego}"
     inputs=("$(row_config "$ego")" "${seq_files[@]}")
     if [ "$v" != gt ]; then
-      find_models "$p" "$v" || { not_run "$label" 10 >> "$work/results.md"; continue; }
+      find_models "$nets" "$v" || { not_run "$label" 10 >> "$work/results.md"; continue; }
       inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})
     fi
     keep_results "$work/$p/runs/$name" "${inputs[@]}" || { not_run "$label" 10 >> "$work/results.md"; continue; }

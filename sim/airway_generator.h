@@ -1,6 +1,8 @@
 #pragma once
 // Procedural human-like airway trees: anatomical trachea, main and lobar bronchi (AIRWAY-FACTS.md), then
-// Kitaoka-style space-filling dichotomous branching below the lobar level. Each seed is a distinct patient.
+// dichotomous branching below the lobar level by Kitaoka's diameter and length rules. Space is not divided (no lung
+// envelope): a branch that would come within min_wall_gap_mm of a non-adjacent one is tried again or cut, so
+// lumens never cross. Each seed is a distinct patient.
 #include <cstdint>
 #include <string>
 

@@ -9,6 +9,9 @@ pose_net:
   correlation: {max_displacement: 4, stride: 1}
   translation_scale_mm: 10
   rotation_scale_rad: 0.2
+  mean_depth_input: false  # the pair's mean depth as an input: 0.47 against 0.52 mm held-out error (true depth,
+                           # seed 1), but no better on the depth net's output (3 selection airways, ego-motion
+                           # alone: 0.49 mm / 0.61 deg per frame against 0.49 / 0.60; CHANGELOG.md)
 train:
   epochs: 40
   lr: 3.0e-4
