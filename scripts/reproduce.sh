@@ -96,15 +96,17 @@ variant_config() {  # the depth config and overrides of a variant
   esac
 }
 
-# The protocol whose nets a protocol tests: its own, but for mismatch, which changes only what is tracked.
+# The protocol whose nets a protocol tests: its own, but for mismatch, which changes only what is tracked (so it
+# simulates its test alone).
 nets_of() { if [ "$1" = mismatch ]; then echo patient; else echo "$1"; fi; }
+datasets_of() { if [ "$1" = mismatch ]; then echo test; else echo validation selection train test; fi; }
 
 # The phantom protocol trains on the first phantom_train_sequences right-lung sequences of its airway and chooses
 # on the phantom_selection_sequences after them.
 phantom_train_sequences=6 phantom_selection_sequences=6
 
-simulate() {  # PROTOCOL [DATASETS] -> $work/PROTOCOL/{train,test,validation,selection} (mismatch: test alone)
-  local p=$1 dir="$work/$1" datasets=${2:-validation selection train test}
+simulate() {  # PROTOCOL [DATASETS] -> $work/PROTOCOL/{train,test,validation,selection} (default: datasets_of)
+  local p=$1 dir="$work/$1" datasets=${2:-$(datasets_of "$1")}
   mkdir -p "$dir"
   local common="--set dataset.image_size=128"
   local style=patient; [ "$p" = patient ] || [ "$p" = mismatch ] || style=phantom
@@ -123,7 +125,6 @@ simulate() {  # PROTOCOL [DATASETS] -> $work/PROTOCOL/{train,test,validation,sel
              args[selection]="--config configs/sim/phantom.yaml --set dataset.first_sequence=$phantom_train_sequences --set dataset.sequences_per_case=$phantom_selection_sequences $common" ;;
     mismatch) args[test]="--config configs/sim/mismatch.yaml --set dataset.cases=3 --set dataset.seed=7000 --set path.frames=$frames $common" ;;
   esac
-  [ "$p" != mismatch ] || datasets=test  # patient's nets
   # Outputs from an older simulator or of other arguments are never trained on or tested again (checked before
   # anything is added to them); a report of them says so.
   # Selection and test data of other arguments are simulated again below; the nets are of training and
