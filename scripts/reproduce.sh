@@ -291,10 +291,8 @@ not_run() { echo "| $1 |$(printf ' not run |%.0s' $(seq "$2"))"; }
 for p in $protocols; do
   echo "== protocol $p" >&2
   nets=$(nets_of "$p")
-  if [ "$nets" != "$p" ] && needs_training "$nets"; then
-    simulate "$nets" "validation selection train"
-    train_variants "$nets"
-  fi
+  # Another protocol's nets need that protocol's data only where they are not weights/lite's.
+  [ "$nets" = "$p" ] || ! needs_training "$nets" || simulate "$nets" "validation selection train"
   simulate "$p"
   train_variants "$nets"
   mapfile -t seqs < <(sequences_of "$p" 2>/dev/null)
