@@ -34,7 +34,8 @@
 # protocol's "ours" is weights/lite's depth net when weights/lite was trained on this simulator version
 # (every generator_version in weights/lite/depth_training_data.yaml; otherwise it is trained like the other
 # variants). Every variant keeps every epoch's weights and is tested at the epoch that tracks the protocol's
-# selection sequences best (scripts/choose-epoch.sh), as weights/lite is chosen: for patient and phantom-style, 3
+# selection sequences best with F+R from epoch 11 (scripts/choose-epoch.sh; scripts/datasets.sh says why), as
+# weights/lite is chosen: for patient and phantom-style, 3
 # unseen airways of the style (scripts/datasets.sh's selection_args, seed 9100); for phantom, whose test is
 # another part of its one training airway, 6 right-lung sequences of that airway that the training does not see.
 # The validation airway (seed 4242) gives the RMSE logged per epoch.
@@ -46,7 +47,8 @@
 # this run's is simulated again (and the epochs chosen again); training or validation data, which the trained
 # nets are of, is refused instead.
 # Cost on 2 CPU cores: ~22 min of training and ~20 min of choosing per depth-net variant and protocol (JOBS=1),
-# ~10 s per tracked test sequence and start (the 8 moved starts of the three protocols: ~60 min with JOBS=2).
+# ~1 min per tracked test sequence (a whole procedure), row and start: "ours" alone, STARTS=1, ~25 min a protocol
+# (phantom-style and phantom side by side, one thread each, with training and choosing: 75 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 work=${1:-out/reproduce}
@@ -277,7 +279,7 @@ echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test air
 echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test); mismatch protocol"
 echo "\`configs/sim/mismatch.yaml\` (dataset.seed 7000, 3 cases, patient's nets; scored on the model). Nets:"
 echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's); every depth net at the"
-echo "epoch that tracks the protocol's selection sequences best (\`scripts/choose-epoch.sh\`, the table of epochs in"
+echo "epoch that tracks the protocol's selection sequences best with F+R (\`scripts/choose-epoch.sh\`, the table of epochs in"
 echo "MODELS_DIR/epoch_tracking.md): 3 unseen airways of the style (dataset.seed 9100) for patient and"
 echo "phantom-style, the phantom airway's right-lung sequences" \
      "$((phantom_train_sequences + 1))-$((phantom_train_sequences + phantom_selection_sequences)), which its training"

@@ -40,12 +40,10 @@ echo "== training the depth net (configs/lite/depth.yaml)"
 "$train" depth --config configs/lite/depth.yaml --real "$work/train" --virtual "$work/train" --pose-net "$work/pose" \
   --validation "$work/validation" --set train.keep_epoch_weights=true --out "$work/depth" $(resume_flag "$work/depth")
 # GAN training wanders between epochs, and the epoch of lowest depth RMSE is not the one that tracks best
-# (docs/results.md): every kept epoch tracks the selection airways with the ego-motion net, the best is shipped.
-# Chosen by the tracker it ships for (F+R), from epoch 11: the paper's loop loses these whole procedures with
-# every epoch (50-57 mm), so it ranks them by noise (its pick of one run tracked the demo at 30.7 mm with F+R).
+# (docs/results.md): the kept epochs track the selection airways, the best is shipped (which epochs, with which
+# tracker: scripts/datasets.sh).
 echo "== choosing the depth net's epoch by tracking 3 unseen airways with F+R (scripts/choose-epoch.sh)"
-epoch=$(FIRST_EPOCH=11 TRACK_CONFIG=configs/lite/track-flow.yaml \
-        scripts/choose-epoch.sh "$work/depth" "$work/pose" "$work/selection")
+epoch=$(scripts/choose-epoch.sh "$work/depth" "$work/pose" "$work/selection")
 
 echo "== copying to weights/lite"
 mkdir -p weights/lite
