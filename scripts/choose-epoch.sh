@@ -12,14 +12,16 @@
 #   sequences as they are now (or before such records were kept), 1 when not (what a report of it asks).
 # Environment: FIRST_EPOCH (default: the first after the run's warm-up, losses.warmup_epochs + 1 of RUN_DIR/depth.yaml;
 # the warm-up trains every variant without its consistency losses, so its epochs are no variant's), TRACK_CONFIG
-# (default configs/lite/track.yaml), INFER (default BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build).
+# (default configs/lite/track-flow.yaml, the tracker the nets ship for; configs/lite/track.yaml the paper's loop,
+# which loses whole procedures with every epoch and so ranks them by noise), INFER (default
+# BUILD_DIR/infer/ddvnb-infer, BUILD_DIR default build).
 # Cost: ~8 s per 300-frame sequence and epoch on 2 CPU cores, ~1 min per whole procedure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 check=0; [ "${1:-}" != --check ] || { check=1; shift; }
 [ $# -ge 3 ] || { echo "usage: scripts/choose-epoch.sh [--check] RUN_DIR POSE_DIR DATASET..." >&2; exit 2; }
 run=$1 pose=$2; shift 2
-track_config=${TRACK_CONFIG:-configs/lite/track.yaml}
+track_config=${TRACK_CONFIG:-configs/lite/track-flow.yaml}
 infer=${INFER:-${BUILD_DIR:-build}/infer/ddvnb-infer}
 fail() { echo "choose-epoch.sh: $*" >&2; exit 2; }
 [ -x "$infer" ] || fail "$infer: not built (cmake --build build)"

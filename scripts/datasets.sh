@@ -39,10 +39,8 @@ simulate_dataset() {
 # Each a whole procedure (into both lungs and back out), as the nets are used. Tracking one costs ~1 min a depth-net
 # epoch, so scripts/choose-epoch.sh tries the epochs from 11 on (the last six of the lite configs' 16, in the
 # learning rate's decay; weights/lite's pick, epoch 12, tracked its 3 airways at 2.8 mm where epochs 14-16 gave
-# 17-19 mm) unless FIRST_EPOCH says otherwise, with the tracker the nets ship for, F+R: the paper's loop loses these
-# whole procedures with every epoch (50-57 mm), so it ranks them by noise.
+# 17-19 mm) unless FIRST_EPOCH says otherwise, with F+R (choose-epoch.sh's TRACK_CONFIG).
 export FIRST_EPOCH=${FIRST_EPOCH:-11}
-export TRACK_CONFIG=${TRACK_CONFIG:-configs/lite/track-flow.yaml}
 # validation_args STYLE: one airway; its RMSE is logged every epoch of a depth training.
 validation_args() {
   echo "--config configs/sim/patient.yaml --set dataset.cases=1 --set dataset.sequences_per_case=1" \
