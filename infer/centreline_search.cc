@@ -136,10 +136,21 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
 
 RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,
                                         const DepthRenderer& renderer, const RegistrationOptions& registration,
-                                        const CentrelineSearchOptions& options, const cv::Mat1b& mask) {
+                                        const CentrelineSearchOptions& options, const cv::Mat1b& mask,
+                                        std::optional<double> start_depth_mm) {
   const std::vector<AxisStretch> trachea = TracheaStretch(tree);
   if (trachea.front().to_mm < trachea.front().from_mm) throw Error("initialisation: the trachea is too short to search");
-  return SearchCentreline(tree, trachea, depth, camera, renderer, registration, options, mask);
+  if (!start_depth_mm) return SearchCentreline(tree, trachea, depth, camera, renderer, registration, options, mask);
+  if (!std::isfinite(*start_depth_mm) || *start_depth_mm < 0)
+    throw Error(Cat("initialisation: the start's depth below the trachea's entry must be >= 0 mm (got ",
+                    *start_depth_mm, ")"));
+  // A position prior only: with prior_margin 0 its rotation (the identity) ranks nothing.
+  CentrelineSearchOptions near_start = options;
+  near_start.prior_margin = 0;
+  near_start.position_margin = kStartPositionMargin;
+  Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
+  start.translation() = tree.branches[0].AxisPoint(*start_depth_mm);
+  return SearchCentreline(tree, trachea, depth, camera, renderer, registration, near_start, mask, start);
 }
 
 }  // namespace ddvnb

@@ -56,10 +56,16 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
                                      const CentrelineSearchOptions& options = {}, const cv::Mat1b& mask = cv::Mat1b(),
                                      const std::optional<Eigen::Isometry3d>& world_from_cam_prior = std::nullopt);
 
-// The first pose, from the trachea (where a scope starts).
+// The first pose, from the trachea (where a scope starts). `start_depth_mm` (optional): how far below the trachea's
+// entry the first frame is expected (a video that begins as the scope enters); candidates are then ranked down by
+// kStartPositionMargin per 10 mm from that point of the axis. Without it the whole trachea is searched alike, and on
+// the depth net's output the search lands 30-70 mm too deep: the net reads the far carina short, which looks like
+// a scope nearer to it.
+constexpr double kStartPositionMargin = 0.02;
 RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,
                                         const DepthRenderer& renderer, const RegistrationOptions& registration,
                                         const CentrelineSearchOptions& options = {},
-                                        const cv::Mat1b& mask = cv::Mat1b());
+                                        const cv::Mat1b& mask = cv::Mat1b(),
+                                        std::optional<double> start_depth_mm = std::nullopt);
 
 }  // namespace ddvnb

@@ -126,6 +126,17 @@ int main(int argc, char** argv) {
                   "Replay the frames folder or video as a live camera would deliver it (at its timestamps, the "
                   "video's own frame rate, or --fps): the tracker drops the frames it has no time for");
   track->add_option("--init-pose", init_pose, "TUM file whose first pose is the first frame's");
+  double start_depth_mm = 15;
+  track->add_option("--start-depth-mm", start_depth_mm,
+                    "Without --init-pose: how far below the trachea's entry the video begins (-1: anywhere in the "
+                    "trachea)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            const double mm = std::atof(value.c_str());
+            return mm == -1 || (mm >= 0 && mm <= 1000) ? std::string() : "must be -1 or 0-1000 mm, got " + value;
+          },
+          "-1 or 0-1000"));
   track->add_option("--out", track_out, "Output TUM trajectory")->required();
   auto* mode_flag = track->add_option("--mode", mode, "er (dual loop), e (ego-motion only), r (registration only)")
       ->check(CLI::IsMember({"er", "e", "r"}));
@@ -169,6 +180,7 @@ int main(int argc, char** argv) {
     request.camera = camera;
     request.frames = frames;
     request.init_pose = init_pose;
+    request.start_depth_mm = start_depth_mm < 0 ? std::nullopt : std::optional<double>(start_depth_mm);
     request.out = track_out;
     request.mode = *mode_flag ? mode : "";
     if (*m_flag) request.m = m;

@@ -365,7 +365,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
                                                      &registration_camera);
     const cv::Mat1b registration_mask = RegistrationMask(mask, depth->DepthCamera(), options.registration);
     const RegistrationSummary found = InitializeAtTrachea(*airway, first, registration_camera, renderer,
-                                                          options.registration, options.search, registration_mask);
+                                                          options.registration, options.search, registration_mask,
+                                                          request.start_depth_mm);
     LogInfo("initialisation at the trachea: " + found.BriefReport());
     initial = found.world_from_cam;
   }

@@ -20,6 +20,9 @@ struct TrackRequest {
   std::vector<std::string> overrides;
   std::string models_dir;                // depth.yaml, g_depth.pt, pose.yaml, pose_net.pt
   std::string airway, camera, frames, init_pose, out;
+  // Without init_pose: how far below the trachea's entry the first frame is expected (InitializeAtTrachea); none:
+  // anywhere in the trachea alike.
+  std::optional<double> start_depth_mm = 15;
   std::string mode;                      // "" = the config's
   std::optional<int> m;                  // none = the config's
   std::string depth_source = "net";      // net or gt

@@ -87,6 +87,7 @@ grep -q "^  mode: r$" "$work/track_config.yaml" || fail "track_config.yaml does 
 grep -q "^# ddvnb-infer track, mode r, m 4," "$work/m4.txt" || fail "track --m 4 header: $(head -2 "$work/m4.txt")"
 grep -q "^  m: 4$" "$work/m4_config.yaml" || fail "m4_config.yaml does not record --m 4: $(cat "$work/m4_config.yaml")"
 expect_error "--m" "must be >= 1" -- "$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --m 0 --out "$work/x.txt"
+expect_error "--start-depth-mm" "must be -1 or 0-1000 mm" -- "$infer" "${track[@]}" --start-depth-mm -0.5 --out "$work/x.txt"
 "$infer" eval --gt "$work/seq/poses.txt" --est "$work/track.txt" >"$work/table" 2>/dev/null || fail "eval of track"
 
 # The ego-motion loop on the true relative poses and true depth, no nets: the trajectory is the truth's.

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/depth_metrics.h"
+#include "core/error.h"
 #include "core/se3.h"
 #include "sim/airway_generator.h"
 #include "sim/airway_mesher.h"
@@ -83,6 +84,28 @@ TEST(Initialisation, FromTheUpperTracheaNccAloneAndHopsFindWhatTheAbsoluteTermMi
     EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
     EXPECT_GT(found.world_from_cam.linear().col(2).dot(truth.linear().col(2)), std::cos(5 * M_PI / 180));
   }
+}
+
+// The same start, where the absolute term misses by 10 mm or more: told how far below the entry the video begins,
+// the search keeps the candidates near there and finds the first pose; a start elsewhere is a one-line error.
+TEST(Initialisation, AStartDepthHoldsThePositionAlongTheTracheaThatDepthCannotFix) {
+  const SmallAirway airway;
+  for (uint64_t seed : {2, 5}) {
+    PathOptions path;
+    path.frames = 1;
+    path.start_depth_mm = 8;
+    const Eigen::Isometry3d truth = PlanPath(airway.tree, path, seed).front().world_from_cam;
+    const cv::Mat1f depth = airway.renderer.RenderDepth(airway.camera, truth);
+    RegistrationOptions registration;
+    registration.compared = "log_depth";
+    const RegistrationSummary found = InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer,
+                                                          registration, {}, cv::Mat1b(), path.start_depth_mm);
+    EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 2.0) << found.BriefReport();
+    EXPECT_GT(found.world_from_cam.linear().col(2).dot(truth.linear().col(2)), std::cos(5 * M_PI / 180));
+  }
+  EXPECT_THROW(InitializeAtTrachea(airway.tree, cv::Mat1f(airway.camera.height, airway.camera.width, 50.0f),
+                                   airway.camera, airway.renderer, RegistrationOptions(), {}, cv::Mat1b(), -2.0),
+               Error);
 }
 
 // The scope mask's hidden corners do not count: what lies there (here, a wall 3 mm off) leaves the pose as it is.
