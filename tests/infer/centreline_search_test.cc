@@ -61,9 +61,9 @@ TEST(Initialisation, FindsTheFirstPoseOfASequenceInTheTrachea) {
 }
 
 // From the upper trachea, 8 mm below its entry, with true depth: scored with the absolute term, the search picks
-// a candidate 10 mm or more deeper; with NCC alone (of log depth) and refinements that go on past their search
-// box, it finds the first pose.
-TEST(Initialisation, FromTheUpperTracheaNccAloneAndHopsFindWhatTheAbsoluteTermMisses) {
+// a candidate 10 mm or more deeper; it finds the first pose with NCC alone (of log depth) and refinements that go
+// on past their search box, or told how far below the entry the video begins. A start above the entry is an error.
+TEST(Initialisation, FromTheUpperTracheaTheAbsoluteTermMissesWhatNccWithHopsOrTheStartDepthFind) {
   const SmallAirway airway;
   for (uint64_t seed : {2, 5}) {
     PathOptions path;
@@ -74,38 +74,23 @@ TEST(Initialisation, FromTheUpperTracheaNccAloneAndHopsFindWhatTheAbsoluteTermMi
     RegistrationOptions registration;
     registration.compared = "log_depth";
     CentrelineSearchOptions search;
+    const auto expect_found = [&](const RegistrationSummary& found, double within_mm) {
+      EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), within_mm) << found.BriefReport();
+      EXPECT_GT(found.world_from_cam.linear().col(2).dot(truth.linear().col(2)), std::cos(5 * M_PI / 180));
+    };
     const RegistrationSummary absolute =
         InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer, registration, search);
     EXPECT_GT((absolute.world_from_cam.translation() - truth.translation()).norm(), 10.0) << absolute.BriefReport();
+    expect_found(InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer, registration, search,
+                                     cv::Mat1b(), path.start_depth_mm),
+                 2.0);
     search.absolute = false;
     search.hops = 5;
-    const RegistrationSummary found =
-        InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer, registration, search);
-    EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 1.0) << found.BriefReport();
-    EXPECT_GT(found.world_from_cam.linear().col(2).dot(truth.linear().col(2)), std::cos(5 * M_PI / 180));
+    expect_found(InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer, registration, search), 1.0);
+    EXPECT_THROW(InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer, registration, search,
+                                     cv::Mat1b(), -2.0),
+                 Error);
   }
-}
-
-// The same start, where the absolute term misses by 10 mm or more: told how far below the entry the video begins,
-// the search keeps the candidates near there and finds the first pose; a start elsewhere is a one-line error.
-TEST(Initialisation, AStartDepthHoldsThePositionAlongTheTracheaThatDepthCannotFix) {
-  const SmallAirway airway;
-  for (uint64_t seed : {2, 5}) {
-    PathOptions path;
-    path.frames = 1;
-    path.start_depth_mm = 8;
-    const Eigen::Isometry3d truth = PlanPath(airway.tree, path, seed).front().world_from_cam;
-    const cv::Mat1f depth = airway.renderer.RenderDepth(airway.camera, truth);
-    RegistrationOptions registration;
-    registration.compared = "log_depth";
-    const RegistrationSummary found = InitializeAtTrachea(airway.tree, depth, airway.camera, airway.renderer,
-                                                          registration, {}, cv::Mat1b(), path.start_depth_mm);
-    EXPECT_LT((found.world_from_cam.translation() - truth.translation()).norm(), 2.0) << found.BriefReport();
-    EXPECT_GT(found.world_from_cam.linear().col(2).dot(truth.linear().col(2)), std::cos(5 * M_PI / 180));
-  }
-  EXPECT_THROW(InitializeAtTrachea(airway.tree, cv::Mat1f(airway.camera.height, airway.camera.width, 50.0f),
-                                   airway.camera, airway.renderer, RegistrationOptions(), {}, cv::Mat1b(), -2.0),
-               Error);
 }
 
 // The scope mask's hidden corners do not count: what lies there (here, a wall 3 mm off) leaves the pose as it is.
