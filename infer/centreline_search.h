@@ -59,7 +59,7 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
 // The first pose, from the trachea (where a scope starts). `start_depth_mm` (optional): how far below the trachea's
 // entry the first frame is expected (a video that begins as the scope enters); candidates are then ranked down by
 // kStartPositionMargin per 10 mm from that point of the axis. Without it the whole trachea is searched alike, and on
-// the depth net's output the search lands 30-70 mm too deep: the net reads the far carina short, which looks like
+// the depth net's output the search lands 11-70 mm too deep: the net reads the far carina short, which looks like
 // a scope nearer to it.
 constexpr double kStartPositionMargin = 0.02;
 RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,
