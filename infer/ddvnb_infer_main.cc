@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
                   "Replay the frames folder or video as a live camera would deliver it (at its timestamps, the "
                   "video's own frame rate, or --fps): the tracker drops the frames it has no time for");
   track->add_option("--init-pose", init_pose, "TUM file whose first pose is the first frame's");
-  double start_depth_mm = 15;
+  double start_depth_mm = ddvnb::kDefaultStartDepthMm;
   track->add_option("--start-depth-mm", start_depth_mm,
                     "Without --init-pose: how far below the trachea's entry the video begins (-1: anywhere in the "
                     "trachea)")

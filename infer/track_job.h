@@ -14,6 +14,9 @@ namespace ddvnb {
 
 // The frame rate of a frames folder with no timestamps and none given (a video has its own).
 constexpr double kDefaultFps = 30;
+// How far below the trachea's entry a video without a first pose begins unless told (a scope entering the trachea;
+// the simulator's paths start there too).
+constexpr double kDefaultStartDepthMm = 15;
 
 struct TrackRequest {
   std::string config_path;
@@ -22,7 +25,7 @@ struct TrackRequest {
   std::string airway, camera, frames, init_pose, out;
   // Without init_pose: how far below the trachea's entry the first frame is expected (InitializeAtTrachea); none:
   // anywhere in the trachea alike.
-  std::optional<double> start_depth_mm = 15;
+  std::optional<double> start_depth_mm = kDefaultStartDepthMm;
   std::string mode;                      // "" = the config's
   std::optional<int> m;                  // none = the config's
   std::string depth_source = "net";      // net or gt
