@@ -13,6 +13,8 @@ namespace ddvnb {
 
 double MaskedNcc(const cv::Mat1f& a, const cv::Mat1f& b, const cv::Mat1b& mask, int min_pixels) {
   if (a.size() != b.size()) throw Error(Cat("ncc: sizes differ (", a.cols, "x", a.rows, " vs ", b.cols, "x", b.rows, ")"));
+  if (!mask.empty() && mask.size() != a.size())
+    throw Error(Cat("ncc: the mask is ", mask.cols, "x", mask.rows, ", the maps ", a.cols, "x", a.rows));
   double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
   int n = 0;
   for (int v = 0; v < a.rows; ++v) {

@@ -8,6 +8,7 @@ add_library(ddvnb_infer
   track_job.cc
   tracker.cc
   tracking_confidence.cc
+  wall_view.cc
 )
 target_link_libraries(ddvnb_infer PUBLIC ddvnb_core ddvnb_sim ddvnb_nets PRIVATE ddvnb_stream NLopt::nlopt)
 ddvnb_use_torch(ddvnb_infer)

@@ -12,6 +12,7 @@
 #include "core/se3.h"
 #include "core/stderr_capture.h"
 #include "core/video_input.h"
+#include "infer/wall_view.h"
 #include "nets/depth_encoding.h"
 #include "nets/depth_prediction.h"
 
@@ -54,6 +55,7 @@ NetworkDepthSource::NetworkDepthSource(std::shared_ptr<const FrameStore> frames,
                                        ResnetGenerator g_depth, int size, double z_max_mm, torch::Device device)
     : frames_(std::move(frames)),
       square_(camera.Undistorted().CenterSquare(size)),
+      mask_(FramePreparer(camera, size).SquareMask()),
       g_depth_(std::move(g_depth)),
       z_max_mm_(z_max_mm),
       device_(device) {
@@ -62,6 +64,8 @@ NetworkDepthSource::NetworkDepthSource(std::shared_ptr<const FrameStore> frames,
 }
 
 cv::Mat1f NetworkDepthSource::Depth(int index) { return DepthOf(frames_->Frame(index)); }
+
+bool NetworkDepthSource::FacesWall(int index) { return ddvnb::FacesWall(frames_->Frame(index), mask_); }
 
 cv::Mat1f NetworkDepthSource::DepthOf(const cv::Mat3b& prepared) {
   return PredictDepth(g_depth_, {prepared}, z_max_mm_, device_).front();

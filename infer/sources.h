@@ -47,6 +47,7 @@ class NetworkDepthSource : public DepthSource {
   int Frames() const override { return frames_->Count(); }
   cv::Mat1f Depth(int index) override;
   const Camera& DepthCamera() const override { return square_; }
+  bool FacesWall(int index) override;  // from the prepared frame, inside the scope mask
   // The depth of a frame prepared as the store's are (one kept aside from a live feed).
   cv::Mat1f DepthOf(const cv::Mat3b& prepared);
   // The preprocessed frame i (BGR, size x size), as the net saw it.
@@ -56,6 +57,7 @@ class NetworkDepthSource : public DepthSource {
  private:
   std::shared_ptr<const FrameStore> frames_;
   Camera square_;
+  cv::Mat1b mask_;  // the scope mask at the frames' size; empty: none
   ResnetGenerator g_depth_;
   double z_max_mm_;
   torch::Device device_;

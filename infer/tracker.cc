@@ -30,6 +30,7 @@ class OnDemandDepth : public DepthSource {
   explicit OnDemandDepth(DepthSource& source) : source_(source) {}
   int Frames() const override { return source_.Frames(); }
   const Camera& DepthCamera() const override { return source_.DepthCamera(); }
+  bool FacesWall(int index) override { return source_.FacesWall(index); }
   cv::Mat1f Depth(int index) override {
     if (index != index_) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -143,6 +144,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
   o.lost_outside_mm = s.Get<double>("lost_outside_mm", o.lost_outside_mm);
   o.lost_correction_mm = s.Get<double>("lost_correction_mm", o.lost_correction_mm);
   o.search_radius_mm = s.Get<double>("search_radius_mm", o.search_radius_mm);
+  o.skip_wall_frames = s.Get<bool>("skip_wall_frames", o.skip_wall_frames);
   if (s.Has("search")) {
     const ConfigReader search = s.Section("search");
     o.search.step_mm = search.Get<double>("step_mm", o.search.step_mm);
@@ -166,7 +168,8 @@ std::string TrackSummary::BriefReport() const {
              " registrations, ", lost_frames, " frames lost, ", recoveries, " recoveries",
              recoveries ? Cat(" (within ", slowest, " frames)") : "",
              unrecovered_frames ? Cat(", lost for the last ", unrecovered_frames, " frames") : "", ", ", searches,
-             " centreline searches, ", kept_inside, " poses kept inside the lumen");
+             " centreline searches, ", kept_inside, " poses kept inside the lumen",
+             wall_references ? Cat(", ", wall_references, " references facing the wall not registered") : "");
 }
 
 cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const RegistrationOptions& options) {
@@ -358,6 +361,13 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const int i = frame.frame;
       const cv::Mat1f current = depth.Depth(i);
       frame.depth_ms = depth.TakeMilliseconds();
+      if (options.skip_wall_frames && depth.FacesWall(i)) {
+        ++summary.wall_references;
+        frame.world_from_cam = previous;
+        report(frame);
+        schedule->Passed(i);
+        continue;
+      }
       const auto t0 = std::chrono::steady_clock::now();
       const RegistrationOutcome outcome =
           register_once(for_registration(current), previous, last_good, false, recently_lost(i));
@@ -379,8 +389,11 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     const bool overlapped = realtime || options.overlap;
     std::future<RegistrationOutcome> pending;
     RegistrationOutcome offline_outcome;
+    bool wall_loop = false;  // this loop's reference faced the wall and is not registered
     const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess, int frame) {
-      if (!registering) return;
+      wall_loop = registering && options.skip_wall_frames && depth.FacesWall(frame);
+      if (wall_loop) ++summary.wall_references;
+      if (!registering || wall_loop) return;
       const bool searching = std::exchange(suspect, false);
       const bool was_lost = recently_lost(frame);
       if (overlapped) {
@@ -393,7 +406,8 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       }
     };
     const auto registration_done = [&] {
-      return !registering || !realtime || pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+      return !registering || wall_loop || !realtime ||
+             pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
     };
     const auto ego_reference = [&](const cv::Mat1f& estimate) {
       return options.ego_reference_depth == "model" ? renderer.RenderDepth(depth.DepthCamera(), world_from_ref)
@@ -412,7 +426,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       frame.world_from_cam = keep_inside(world_from_ref * ref_from_cur, frame);
       check_outside(frame, i);
       if (i - ref >= options.m && registration_done()) {
-        if (registering) {
+        if (registering && !wall_loop) {
           const RegistrationOutcome outcome = overlapped ? pending.get() : offline_outcome;
           frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
           const Eigen::Isometry3d refined_world_from_ref =

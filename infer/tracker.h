@@ -32,6 +32,9 @@ class DepthSource {
   virtual int Frames() const = 0;
   virtual cv::Mat1f Depth(int index) = 0;
   virtual const Camera& DepthCamera() const = 0;  // the camera of those depth maps
+  // Frame i shows no lumen: the scope faces the wall (infer/wall_view.h), where an estimate's depth is not to be
+  // registered. Only a source that sees frames can tell; the truth is right everywhere.
+  virtual bool FacesWall(int /*index*/) { return false; }
 };
 
 // ref_from_cur between two frames (the ego-motion net, flow, or an oracle in tests). A source that needs the
@@ -64,6 +67,10 @@ struct TrackerOptions {
   double lost_outside_mm = 3.0;
   double lost_correction_mm = 10.0;
   double search_radius_mm = 30.0;
+  // A reference whose frame faces the wall (DepthSource::FacesWall) is not registered: its loop is ego-motion's
+  // alone, neither a loss nor a search. Off in the shipped configs: on 14 selection-like procedures it helped the
+  // patient style and hurt the phantoms' (docs/results.md).
+  bool skip_wall_frames = false;
   CentrelineSearchOptions search;
   double realtime_fps = 30;          // realtime: frames arrive at this rate (a live feed); 0 = as fast as possible
   // Share of a registration's step along the optical axis that is applied (1 = all, the paper). In a tube that
@@ -107,6 +114,7 @@ struct TrackSummary {
   int registrations = 0, lost_frames = 0, recoveries = 0;
   int searches = 0;                 // centreline searches run (whether or not their pose was taken)
   int kept_inside = 0;              // frames whose pose was moved back inside the lumen
+  int wall_references = 0;          // references not registered: their frames faced the wall
   std::vector<int> frames_to_recover;  // per recovery: frames from the loss to it
   int unrecovered_frames = 0;       // lost at the end, never recovered
   double seconds = 0;

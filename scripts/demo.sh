@@ -3,7 +3,8 @@
 # (into both lungs to generation 5 and back out), track the sequence with the shipped lite weights (weights/lite/,
 # the dual loop with flow ego-motion, configs/lite/track-flow.yaml; PAPER=1 for the paper's dual loop,
 # configs/lite/track.yaml), print ATE / SR-5 / SR-10 / Hz, overall and by airway generation, and leave the
-# trajectory plot and the depth mosaic in OUT (default out/demo).
+# trajectory plot and the depth mosaic in OUT (default out/demo). The tracker finds the first pose itself, in the
+# trachea where the video begins, as it must for a patient (TRUE_START=1: from the simulator's first pose instead).
 # Without weights/lite (a checkout that removed them) the tracker runs on the simulator's true depth with
 # registration only (--mode r --depth-source gt).
 set -euo pipefail
@@ -28,14 +29,15 @@ echo "== simulating an unseen airway (seed 9001) and a whole bronchoscopy in it"
 echo "== tracking"
 tracker_config=configs/lite/track-flow.yaml
 [ "${PAPER:-0}" = 1 ] && tracker_config=configs/lite/track.yaml
+start=()
+[ "${TRUE_START:-0}" = 1 ] && start=(--init-pose "$out/sequence/poses.txt")
 if [ -f weights/lite/g_depth.pt ] && [ -f weights/lite/pose_net.pt ]; then
   "$infer" track --config "$tracker_config" --models weights/lite --airway "$out/airway/airway.ply" \
-    --camera "$out/sequence/camera.yaml" --frames "$out/sequence/rgb" --init-pose "$out/sequence/poses.txt" \
-    --out "$out/trajectory.txt"
+    --camera "$out/sequence/camera.yaml" --frames "$out/sequence/rgb" "${start[@]}" --out "$out/trajectory.txt"
 else
   "$infer" track --config configs/lite/track.yaml --airway "$out/airway/airway.ply" \
     --camera "$out/sequence/camera.yaml" --frames "$out/sequence/rgb" --mode r --depth-source gt \
-    --gt-depth "$out/sequence/depth" --init-pose "$out/sequence/poses.txt" --out "$out/trajectory.txt"
+    --gt-depth "$out/sequence/depth" "${start[@]}" --out "$out/trajectory.txt"
 fi
 
 echo "== accuracy against the simulator's ground truth"

@@ -78,6 +78,8 @@ TEST(DepthMetrics, MaskedNccAgainstTheFormula) {
   }
   EXPECT_NEAR(MaskedNcc(a, b, cv::Mat1b(), 4), cov / std::sqrt(va * vb), 1e-9);
   EXPECT_EQ(MaskedNcc(a, cv::Mat1f(4, 4, 3.0f), cv::Mat1b(), 4), 0.0);  // constant: no correlation defined
+  // A mask of another size is refused, not read past its end.
+  EXPECT_THROW(MaskedNcc(a, b, cv::Mat1b(2, 2, uchar(255)), 4), Error);
 }
 
 TEST(DepthMetrics, ErrorByTrueDepthRange) {

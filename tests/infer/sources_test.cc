@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/frame_store.h"
 #include "core/image_io.h"
 #include "tests/test_util.h"
 
@@ -74,6 +75,24 @@ TEST(NetworkDepthSource, AVideoGivesTheFramesAndDepthOfTheSameFramesFolder) {
       EXPECT_GT(MeanAbsDifference(video_depth, from_folder.Depth(j)), same_depth) << i << " vs " << j;
     }
   }
+}
+
+TEST(NetworkDepthSource, AFrameFacesTheWallWhenItShowsNoLumenInsideTheScopeMask) {
+  // The scope's image leaves out the top 16 rows, black in every frame: outside the mask they are no lumen.
+  const testing::TempDir dir;
+  cv::Mat1b mask(kSide, kSide, uchar(255));
+  mask.rowRange(0, 16).setTo(0);
+  WriteImage(dir.Path("mask.png"), mask);
+  Camera camera = SquareCamera();
+  camera.mask_path = dir.Path("mask.png");
+  cv::Mat3b wall(kSide, kSide, cv::Vec3b(90, 110, 170));
+  wall.rowRange(0, 16).setTo(cv::Vec3b(0, 0, 0));
+  cv::Mat3b lumen = SyntheticFrame(3);
+  lumen.rowRange(0, 16).setTo(cv::Vec3b(0, 0, 0));
+  NetworkDepthSource source(std::make_shared<RecordedFrames>(std::vector<cv::Mat3b>{wall, lumen}), camera,
+                            NarrowDepthNet(), kSide, 150, torch::kCPU);
+  EXPECT_TRUE(source.FacesWall(0));
+  EXPECT_FALSE(source.FacesWall(1));
 }
 
 TEST(NetworkDepthSource, AVideoOfAnotherSizeOrNoneIsAnErrorNamingIt) {

@@ -532,6 +532,63 @@ TEST_F(LumenTrackingTest, ACorruptedStretchIsFoundAgainAlongTheCentreline) {
   EXPECT_GT(testing::PositionError(astray.frames.back().world_from_cam, scene_->truth.back().world_from_cam), 5.0);
 }
 
+// Depth from another source, saying which frames face the wall.
+class WallFacingDepthSource : public testing::MemoryDepthSource {
+ public:
+  WallFacingDepthSource(std::vector<cv::Mat1f> depth, Camera camera, int from, int to)
+      : MemoryDepthSource(std::move(depth), camera), from_(from), to_(to) {}
+  bool FacesWall(int index) override { return index >= from_ && index < to_; }
+
+ private:
+  int from_, to_;
+};
+
+TEST_F(LumenTrackingTest, AReferenceFacingTheWallIsNotRegistered) {
+  // Frames 50-79 face the wall, and their depth, as a depth net's there, reads a lumen: the lumen 60 frames (about
+  // 25 mm) deeper. Registered, they drag the estimate there; skipped, the loop is the ego-motion's alone.
+  constexpr int kFrom = 50, kTo = 80, kAhead = 60;
+  std::vector<cv::Mat1f> depth = scene_->depth;
+  for (int i = kFrom; i < kTo; ++i) depth[i] = scene_->depth[i + kAhead];
+  const auto run = [&](bool skip_wall_frames) {
+    TrackerOptions options;
+    options.m = 10;
+    options.skip_wall_frames = skip_wall_frames;
+    OracleEgoMotion ego(scene_->truth);
+    WallFacingDepthSource source(depth, scene_->camera, kFrom, kTo);
+    return Track(source, &ego, *scene_->renderer, scene_->truth[0].world_from_cam, options, cv::Mat1b(), nullptr,
+                 &scene_->tree);
+  };
+  const auto worst_error_mm = [&](const TrackSummary& summary) {
+    double worst = 0;
+    for (size_t i = 0; i < summary.frames.size(); ++i)
+      worst = std::max(worst, testing::PositionError(summary.frames[i].world_from_cam, scene_->truth[i].world_from_cam));
+    return worst;
+  };
+  const TrackSummary registered = run(false), skipped = run(true);
+  SCOPED_TRACE(skipped.BriefReport());
+  EXPECT_GT(worst_error_mm(registered), 5.0);
+  EXPECT_LT(worst_error_mm(skipped), 0.5);
+  EXPECT_EQ(skipped.wall_references, 3);  // the references at 50, 60 and 70
+  EXPECT_EQ(skipped.registrations, registered.registrations - 3);
+  EXPECT_EQ(skipped.lost_frames, 0);
+  EXPECT_EQ(skipped.searches, 0);
+  // The loops of those references end unregistered.
+  for (int i = kFrom + 10; i <= kTo; i += 10) EXPECT_FALSE(skipped.frames[i].registered) << "frame " << i;
+  EXPECT_NE(skipped.BriefReport().find("3 references facing the wall not registered"), std::string::npos);
+  // Registration alone: each of those frames keeps the pose before them.
+  TrackerOptions options;
+  options.mode = "r";
+  options.skip_wall_frames = true;
+  WallFacingDepthSource source(depth, scene_->camera, kFrom, kTo);
+  const TrackSummary alone = Track(source, nullptr, *scene_->renderer, scene_->truth[0].world_from_cam, options,
+                                   cv::Mat1b(), nullptr, &scene_->tree);
+  EXPECT_EQ(alone.wall_references, kTo - kFrom);
+  for (int i = kFrom; i < kTo; ++i) {
+    EXPECT_FALSE(alone.frames[i].registered) << "frame " << i;
+    EXPECT_TRUE(alone.frames[i].world_from_cam.isApprox(alone.frames[kFrom - 1].world_from_cam)) << "frame " << i;
+  }
+}
+
 TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
   const std::string configs = std::string(DDVNB_SOURCE_DIR) + "/configs/";
   for (const std::string path : {"lite/track.yaml", "paper/track.yaml", "lite/track-flow.yaml"}) {
@@ -548,6 +605,7 @@ TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
       EXPECT_EQ(options.axial_correction, 1.0) << path;
       EXPECT_EQ(options.roll_correction, 1.0) << path;
     }
+    EXPECT_FALSE(options.skip_wall_frames) << path;  // tried on the selection airways, not kept (docs/results.md)
   }
 }
 
