@@ -55,6 +55,7 @@ class OnDemandDepth : public DepthSource {
 struct RegistrationOutcome {
   RegistrationSummary summary;
   bool searched = false;  // the pose is a centreline search's
+  bool wall = false;      // of a reference facing the wall (wall_frames no_loss): neither retried nor searched
 };
 
 // Frames after a loss began in which the tracker's state is not trusted yet.
@@ -122,6 +123,8 @@ void TrackerOptions::Check(const std::string& context) const {
   CheckOption(lost_correction_mm > 0, context, "lost_correction_mm", "must be > 0", lost_correction_mm);
   CheckOption(std::isfinite(search_radius_mm) && search_radius_mm > 0, context, "search_radius_mm", "must be > 0",
               search_radius_mm);
+  CheckOption(wall_frames == "register" || wall_frames == "skip" || wall_frames == "no_loss", context, "wall_frames",
+              "must be register, skip or no_loss", wall_frames);
   search.Check(context + ": search");
   confidence.Check(Cat(context, ": confidence"));
   registration.Check(context);
@@ -144,7 +147,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
   o.lost_outside_mm = s.Get<double>("lost_outside_mm", o.lost_outside_mm);
   o.lost_correction_mm = s.Get<double>("lost_correction_mm", o.lost_correction_mm);
   o.search_radius_mm = s.Get<double>("search_radius_mm", o.search_radius_mm);
-  o.skip_wall_frames = s.Get<bool>("skip_wall_frames", o.skip_wall_frames);
+  o.wall_frames = s.Get<std::string>("wall_frames", o.wall_frames);
   if (s.Has("search")) {
     const ConfigReader search = s.Section("search");
     o.search.step_mm = search.Get<double>("step_mm", o.search.step_mm);
@@ -169,7 +172,7 @@ std::string TrackSummary::BriefReport() const {
              recoveries ? Cat(" (within ", slowest, " frames)") : "",
              unrecovered_frames ? Cat(", lost for the last ", unrecovered_frames, " frames") : "", ", ", searches,
              " centreline searches, ", kept_inside, " poses kept inside the lumen",
-             wall_references ? Cat(", ", wall_references, " references facing the wall not registered") : "");
+             wall_references ? Cat(", ", wall_references, " references facing the wall") : "");
 }
 
 cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const RegistrationOptions& options) {
@@ -217,10 +220,12 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
   // wrong place); any other loss is just seen, and searched for within half of search_radius_mm: a scope tracked a
   // moment ago is near its estimate.
   const auto register_once = [&](const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
-                                 const Eigen::Isometry3d& last_good, bool suspect, bool was_lost) {
+                                 const Eigen::Isometry3d& last_good, bool suspect, bool was_lost, bool wall) {
     const auto started = std::chrono::steady_clock::now();
     RegistrationOutcome outcome;
     outcome.summary = register_in_box(estimate, guess, options.registration);
+    outcome.wall = wall;
+    if (wall) return outcome;
     const auto failed = [&](const RegistrationSummary& r) { return r.ncc < options.lost_ncc || r.at_bound; };
     if (failed(outcome.summary) && options.recover) {
       RegistrationOptions wide = options.registration;
@@ -294,6 +299,9 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     evidence.guess_ncc = outcome.summary.initial_ncc;
     last_registration_frame = frame;
     const bool good = outcome.summary.ncc >= options.lost_ncc && !outcome.summary.at_bound;
+    const bool jumped =
+        (outcome.summary.world_from_cam.translation() - guess.translation()).norm() > options.lost_correction_mm;
+    if (outcome.wall && (!good || jumped)) return guess;  // a frame facing the wall: its failure is no loss
     if (!good) {
       mark_lost(frame);
       return guess;
@@ -361,8 +369,9 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const int i = frame.frame;
       const cv::Mat1f current = depth.Depth(i);
       frame.depth_ms = depth.TakeMilliseconds();
-      if (options.skip_wall_frames && depth.FacesWall(i)) {
-        ++summary.wall_references;
+      const bool wall = options.wall_frames != "register" && depth.FacesWall(i);
+      summary.wall_references += wall;
+      if (wall && options.wall_frames == "skip") {
         frame.world_from_cam = previous;
         report(frame);
         schedule->Passed(i);
@@ -370,7 +379,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       }
       const auto t0 = std::chrono::steady_clock::now();
       const RegistrationOutcome outcome =
-          register_once(for_registration(current), previous, last_good, false, recently_lost(i));
+          register_once(for_registration(current), previous, last_good, false, recently_lost(i), wall);
       frame.registration_ms = Milliseconds(t0);
       previous = keep_inside(accept(outcome, previous, false, i), frame);  // no ego-motion to carry a share
       frame.world_from_cam = previous;
@@ -389,24 +398,24 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     const bool overlapped = realtime || options.overlap;
     std::future<RegistrationOutcome> pending;
     RegistrationOutcome offline_outcome;
-    bool wall_loop = false;  // this loop's reference faced the wall and is not registered
+    bool wall_loop = false, skipped_loop = false;  // this loop's reference faced the wall; and is not registered
     const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess, int frame) {
-      wall_loop = registering && options.skip_wall_frames && depth.FacesWall(frame);
-      if (wall_loop) ++summary.wall_references;
-      if (!registering || wall_loop) return;
-      const bool searching = std::exchange(suspect, false);
+      wall_loop = registering && options.wall_frames != "register" && depth.FacesWall(frame);
+      skipped_loop = wall_loop && options.wall_frames == "skip";
+      summary.wall_references += wall_loop;
+      if (!registering || skipped_loop) return;
+      const bool searching = !wall_loop && std::exchange(suspect, false);  // a wall's registration searches nothing
       const bool was_lost = recently_lost(frame);
       if (overlapped) {
         pending = std::async(std::launch::async,
-                             [&register_once, reference, guess, good = last_good, searching, was_lost] {
-                               return register_once(reference, guess, good, searching, was_lost);
-                             });
+                             [&register_once, reference, guess, good = last_good, searching, was_lost,
+                              wall = wall_loop] { return register_once(reference, guess, good, searching, was_lost, wall); });
       } else {
-        offline_outcome = register_once(reference, guess, last_good, searching, was_lost);
+        offline_outcome = register_once(reference, guess, last_good, searching, was_lost, wall_loop);
       }
     };
     const auto registration_done = [&] {
-      return !registering || wall_loop || !realtime ||
+      return !registering || skipped_loop || !realtime ||
              pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
     };
     const auto ego_reference = [&](const cv::Mat1f& estimate) {
@@ -426,7 +435,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       frame.world_from_cam = keep_inside(world_from_ref * ref_from_cur, frame);
       check_outside(frame, i);
       if (i - ref >= options.m && registration_done()) {
-        if (registering && !wall_loop) {
+        if (registering && !skipped_loop) {
           const RegistrationOutcome outcome = overlapped ? pending.get() : offline_outcome;
           frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
           const Eigen::Isometry3d refined_world_from_ref =

@@ -67,10 +67,11 @@ struct TrackerOptions {
   double lost_outside_mm = 3.0;
   double lost_correction_mm = 10.0;
   double search_radius_mm = 30.0;
-  // A reference whose frame faces the wall (DepthSource::FacesWall) is not registered: its loop is ego-motion's
-  // alone, neither a loss nor a search. Off in the shipped configs: on 14 selection-like procedures it helped the
-  // patient style and hurt the phantoms' (docs/results.md).
-  bool skip_wall_frames = false;
+  // A reference whose frame faces the wall (DepthSource::FacesWall): "register" (as any other, the paper), "skip"
+  // (not registered: its loop is ego-motion's alone) or "no_loss" (registered, the result kept only where it holds
+  // and moves the pose less than lost_correction_mm; a failure there is no loss and searches nothing). F+R takes
+  // no_loss (docs/results.md: skip helped the patient style and hurt the phantoms', where the cue misfires).
+  std::string wall_frames = "register";
   CentrelineSearchOptions search;
   double realtime_fps = 30;          // realtime: frames arrive at this rate (a live feed); 0 = as fast as possible
   // Share of a registration's step along the optical axis that is applied (1 = all, the paper). In a tube that
@@ -114,7 +115,7 @@ struct TrackSummary {
   int registrations = 0, lost_frames = 0, recoveries = 0;
   int searches = 0;                 // centreline searches run (whether or not their pose was taken)
   int kept_inside = 0;              // frames whose pose was moved back inside the lumen
-  int wall_references = 0;          // references not registered: their frames faced the wall
+  int wall_references = 0;          // references whose frames faced the wall (wall_frames skip or no_loss)
   std::vector<int> frames_to_recover;  // per recovery: frames from the loss to it
   int unrecovered_frames = 0;       // lost at the end, never recovered
   double seconds = 0;

@@ -2,7 +2,7 @@
 // Whether a frame shows any lumen. With the light at the scope, the lumen ahead is the dark part of a frame; a
 // scope facing the wall, close, sees it lit nearly evenly, and a scope against it sees nearly nothing. The depth
 // net reads a lumen into such frames as into any other (docs/results.md: a patient test airway is lost so), and
-// the tracker can leave them unregistered (tracker.skip_wall_frames).
+// the tracker can leave them unregistered (tracker.wall_frames).
 #include <opencv2/core.hpp>
 
 namespace ddvnb {

@@ -12,6 +12,8 @@ tracker:
   schedule: offline      # offline (deterministic) or realtime (registration on a worker thread)
   m: 10                  # frames per registration loop (paper: 10 at 30 fps, 3 at 10-15 fps)
   lost_ncc: 0.6
+  wall_frames: no_loss         # a reference facing the wall (infer/wall_view.h): a failed registration there is no
+                               # loss and searches nothing; chosen on 14 selection procedures (docs/results.md)
   recover: true
   recovery_scale: 2.0
   realtime_fps: 30

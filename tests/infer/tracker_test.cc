@@ -549,10 +549,10 @@ TEST_F(LumenTrackingTest, AReferenceFacingTheWallIsNotRegistered) {
   constexpr int kFrom = 50, kTo = 80, kAhead = 60;
   std::vector<cv::Mat1f> depth = scene_->depth;
   for (int i = kFrom; i < kTo; ++i) depth[i] = scene_->depth[i + kAhead];
-  const auto run = [&](bool skip_wall_frames) {
+  const auto run = [&](const std::string& wall_frames) {
     TrackerOptions options;
     options.m = 10;
-    options.skip_wall_frames = skip_wall_frames;
+    options.wall_frames = wall_frames;
     OracleEgoMotion ego(scene_->truth);
     WallFacingDepthSource source(depth, scene_->camera, kFrom, kTo);
     return Track(source, &ego, *scene_->renderer, scene_->truth[0].world_from_cam, options, cv::Mat1b(), nullptr,
@@ -564,7 +564,7 @@ TEST_F(LumenTrackingTest, AReferenceFacingTheWallIsNotRegistered) {
       worst = std::max(worst, testing::PositionError(summary.frames[i].world_from_cam, scene_->truth[i].world_from_cam));
     return worst;
   };
-  const TrackSummary registered = run(false), skipped = run(true);
+  const TrackSummary registered = run("register"), skipped = run("skip");
   SCOPED_TRACE(skipped.BriefReport());
   EXPECT_GT(worst_error_mm(registered), 5.0);
   EXPECT_LT(worst_error_mm(skipped), 0.5);
@@ -574,11 +574,11 @@ TEST_F(LumenTrackingTest, AReferenceFacingTheWallIsNotRegistered) {
   EXPECT_EQ(skipped.searches, 0);
   // The loops of those references end unregistered.
   for (int i = kFrom + 10; i <= kTo; i += 10) EXPECT_FALSE(skipped.frames[i].registered) << "frame " << i;
-  EXPECT_NE(skipped.BriefReport().find("3 references facing the wall not registered"), std::string::npos);
+  EXPECT_NE(skipped.BriefReport().find("3 references facing the wall"), std::string::npos);
   // Registration alone: each of those frames keeps the pose before them.
   TrackerOptions options;
   options.mode = "r";
-  options.skip_wall_frames = true;
+  options.wall_frames = "skip";
   WallFacingDepthSource source(depth, scene_->camera, kFrom, kTo);
   const TrackSummary alone = Track(source, nullptr, *scene_->renderer, scene_->truth[0].world_from_cam, options,
                                    cv::Mat1b(), nullptr, &scene_->tree);
@@ -587,6 +587,39 @@ TEST_F(LumenTrackingTest, AReferenceFacingTheWallIsNotRegistered) {
     EXPECT_FALSE(alone.frames[i].registered) << "frame " << i;
     EXPECT_TRUE(alone.frames[i].world_from_cam.isApprox(alone.frames[kFrom - 1].world_from_cam)) << "frame " << i;
   }
+}
+
+TEST_F(LumenTrackingTest, AFailureFacingTheWallIsNoLossUnderNoLoss) {
+  // Frames 40-69 face the wall and their depth matches nothing (noise, as a net reads what it cannot): registered
+  // as any other, they are a loss and searched for; under no_loss they are registered and fail, and the ego-motion
+  // carries on.
+  constexpr int kFrom = 40, kTo = 70;
+  std::vector<cv::Mat1f> depth = scene_->depth;
+  cv::RNG rng(7);
+  for (int i = kFrom; i < kTo; ++i) {
+    depth[i] = cv::Mat1f(depth[i].size());
+    rng.fill(depth[i], cv::RNG::UNIFORM, 5.0, 150.0);
+  }
+  const auto run = [&](const std::string& wall_frames) {
+    TrackerOptions options;
+    options.m = 10;
+    options.wall_frames = wall_frames;
+    OracleEgoMotion ego(scene_->truth);
+    WallFacingDepthSource source(depth, scene_->camera, kFrom, kTo);
+    return Track(source, &ego, *scene_->renderer, scene_->truth[0].world_from_cam, options, cv::Mat1b(), nullptr,
+                 &scene_->tree);
+  };
+  const TrackSummary registered = run("register"), kept = run("no_loss");
+  SCOPED_TRACE(kept.BriefReport());
+  EXPECT_GT(registered.lost_frames, 0);
+  EXPECT_GT(registered.searches, 0);
+  EXPECT_EQ(kept.wall_references, 3);
+  EXPECT_EQ(kept.registrations, registered.registrations);  // registered, unlike under skip
+  EXPECT_EQ(kept.lost_frames, 0);
+  EXPECT_EQ(kept.searches, 0);
+  for (size_t i = 0; i < kept.frames.size(); ++i)
+    ASSERT_LT(testing::PositionError(kept.frames[i].world_from_cam, scene_->truth[i].world_from_cam), 0.5)
+        << "frame " << i;
 }
 
 TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
@@ -605,7 +638,7 @@ TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
       EXPECT_EQ(options.axial_correction, 1.0) << path;
       EXPECT_EQ(options.roll_correction, 1.0) << path;
     }
-    EXPECT_FALSE(options.skip_wall_frames) << path;  // tried on the selection airways, not kept (docs/results.md)
+    EXPECT_EQ(options.wall_frames, flow ? "no_loss" : "register") << path;  // the paper registers every reference
   }
 }
 
