@@ -543,6 +543,18 @@ class WallFacingDepthSource : public testing::MemoryDepthSource {
   int from_, to_;
 };
 
+// The scene's path tracked in er (m = 10, true relative poses) on `depth`, whose frames from-to face the wall.
+TrackSummary TrackFacingTheWall(const testing::TrackingCase& scene, const std::vector<cv::Mat1f>& depth, int from,
+                                int to, const std::string& wall_frames) {
+  TrackerOptions options;
+  options.m = 10;
+  options.wall_frames = wall_frames;
+  OracleEgoMotion ego(scene.truth);
+  WallFacingDepthSource source(depth, scene.camera, from, to);
+  return Track(source, &ego, *scene.renderer, scene.truth[0].world_from_cam, options, cv::Mat1b(), nullptr,
+               &scene.tree);
+}
+
 TEST_F(LumenTrackingTest, AReferenceFacingTheWallIsNotRegistered) {
   // Frames 50-79 face the wall, and their depth, as a depth net's there, reads a lumen: the lumen 60 frames (about
   // 25 mm) deeper. Registered, they drag the estimate there; skipped, the loop is the ego-motion's alone.
@@ -550,13 +562,7 @@ TEST_F(LumenTrackingTest, AReferenceFacingTheWallIsNotRegistered) {
   std::vector<cv::Mat1f> depth = scene_->depth;
   for (int i = kFrom; i < kTo; ++i) depth[i] = scene_->depth[i + kAhead];
   const auto run = [&](const std::string& wall_frames) {
-    TrackerOptions options;
-    options.m = 10;
-    options.wall_frames = wall_frames;
-    OracleEgoMotion ego(scene_->truth);
-    WallFacingDepthSource source(depth, scene_->camera, kFrom, kTo);
-    return Track(source, &ego, *scene_->renderer, scene_->truth[0].world_from_cam, options, cv::Mat1b(), nullptr,
-                 &scene_->tree);
+    return TrackFacingTheWall(*scene_, depth, kFrom, kTo, wall_frames);
   };
   const auto worst_error_mm = [&](const TrackSummary& summary) {
     double worst = 0;
@@ -601,13 +607,7 @@ TEST_F(LumenTrackingTest, AFailureFacingTheWallIsNoLossUnderNoLoss) {
     rng.fill(depth[i], cv::RNG::UNIFORM, 5.0, 150.0);
   }
   const auto run = [&](const std::string& wall_frames) {
-    TrackerOptions options;
-    options.m = 10;
-    options.wall_frames = wall_frames;
-    OracleEgoMotion ego(scene_->truth);
-    WallFacingDepthSource source(depth, scene_->camera, kFrom, kTo);
-    return Track(source, &ego, *scene_->renderer, scene_->truth[0].world_from_cam, options, cv::Mat1b(), nullptr,
-                 &scene_->tree);
+    return TrackFacingTheWall(*scene_, depth, kFrom, kTo, wall_frames);
   };
   const TrackSummary registered = run("register"), kept = run("no_loss");
   SCOPED_TRACE(kept.BriefReport());
