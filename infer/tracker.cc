@@ -409,7 +409,9 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       if (overlapped) {
         pending = std::async(std::launch::async,
                              [&register_once, reference, guess, good = last_good, searching, was_lost,
-                              wall = wall_loop] { return register_once(reference, guess, good, searching, was_lost, wall); });
+                              wall = wall_loop] {
+                               return register_once(reference, guess, good, searching, was_lost, wall);
+                             });
       } else {
         offline_outcome = register_once(reference, guess, last_good, searching, was_lost, wall_loop);
       }

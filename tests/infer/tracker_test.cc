@@ -567,7 +567,8 @@ TEST_F(LumenTrackingTest, AReferenceFacingTheWallIsNotRegistered) {
   const auto worst_error_mm = [&](const TrackSummary& summary) {
     double worst = 0;
     for (size_t i = 0; i < summary.frames.size(); ++i)
-      worst = std::max(worst, testing::PositionError(summary.frames[i].world_from_cam, scene_->truth[i].world_from_cam));
+      worst = std::max(worst,
+                       testing::PositionError(summary.frames[i].world_from_cam, scene_->truth[i].world_from_cam));
     return worst;
   };
   const TrackSummary registered = run("register"), skipped = run("skip");

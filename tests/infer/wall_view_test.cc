@@ -53,7 +53,8 @@ TEST(WallView, AShadedFrameDownTheTracheaShowsLumenAndOneFacingItsWallDoesNot) {
   const Material material = DrawMaterial("patient", 5);
   const std::vector<RingedSegment> rings = RingedSegments(scene.tree);
   const auto shade = [&](const Eigen::Isometry3d& world_from_cam) {
-    return ShadeFrame(scene.renderer->RenderSurface(camera, world_from_cam), camera, world_from_cam, material, rings, 1);
+    return ShadeFrame(scene.renderer->RenderSurface(camera, world_from_cam), camera, world_from_cam, material, rings,
+                      1);
   };
   const Eigen::Isometry3d along = scene.truth[0].world_from_cam;
   // Turned to the side and moved until the wall ahead is 3 mm away.
