@@ -214,6 +214,16 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     again.seconds += found.seconds;
     return again;
   };
+  // A registration that moves the pose this far from its guess is not trusted as it is.
+  const auto moved_too_far = [&](const RegistrationSummary& r, const Eigen::Isometry3d& guess) {
+    return (r.world_from_cam.translation() - guess.translation()).norm() > options.lost_correction_mm;
+  };
+  // Whether frame i's reference faces the wall where wall_frames treats such references apart (counted).
+  const auto wall_reference = [&](int i) {
+    const bool wall = options.wall_frames != "register" && depth.FacesWall(i);
+    summary.wall_references += wall;
+    return wall;
+  };
   std::atomic<int> searches_run{0};  // counted on the registration's worker thread too
   // `suspect`: ego-motion left the lumen since the last registration, which a good NCC here need not contradict.
   // `was_lost`: the tracker was lost within the last kRecentLossFrames frames (a recovery then may have been to the
@@ -235,8 +245,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const RegistrationSummary retry = register_in_box(estimate, guess, wide);
       if (!retry.at_bound && (retry.ncc > outcome.summary.ncc || outcome.summary.at_bound)) outcome.summary = retry;
     }
-    const bool jumped =
-        (outcome.summary.world_from_cam.translation() - guess.translation()).norm() > options.lost_correction_mm;
+    const bool jumped = moved_too_far(outcome.summary, guess);
     if (options.recover && airway && (failed(outcome.summary) || jumped || suspect)) {
       // The scope may be anywhere near where it was last seen or where ego-motion has taken the estimate since.
       const double radius_mm = was_lost ? options.search_radius_mm : 0.5 * options.search_radius_mm;
@@ -299,9 +308,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     evidence.guess_ncc = outcome.summary.initial_ncc;
     last_registration_frame = frame;
     const bool good = outcome.summary.ncc >= options.lost_ncc && !outcome.summary.at_bound;
-    const bool jumped =
-        (outcome.summary.world_from_cam.translation() - guess.translation()).norm() > options.lost_correction_mm;
-    if (outcome.wall && (!good || jumped)) return guess;  // a frame facing the wall: its failure is no loss
+    if (outcome.wall && (!good || moved_too_far(outcome.summary, guess))) return guess;  // a frame facing the wall: its failure is no loss
     if (!good) {
       mark_lost(frame);
       return guess;
@@ -369,8 +376,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const int i = frame.frame;
       const cv::Mat1f current = depth.Depth(i);
       frame.depth_ms = depth.TakeMilliseconds();
-      const bool wall = options.wall_frames != "register" && depth.FacesWall(i);
-      summary.wall_references += wall;
+      const bool wall = wall_reference(i);
       if (wall && options.wall_frames == "skip") {
         frame.world_from_cam = previous;
         report(frame);
@@ -400,9 +406,8 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     RegistrationOutcome offline_outcome;
     bool wall_loop = false, skipped_loop = false;  // this loop's reference faced the wall; and is not registered
     const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess, int frame) {
-      wall_loop = registering && options.wall_frames != "register" && depth.FacesWall(frame);
+      wall_loop = registering && wall_reference(frame);
       skipped_loop = wall_loop && options.wall_frames == "skip";
-      summary.wall_references += wall_loop;
       if (!registering || skipped_loop) return;
       const bool searching = !wall_loop && std::exchange(suspect, false);  // a wall's registration searches nothing
       const bool was_lost = recently_lost(frame);

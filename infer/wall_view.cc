@@ -25,9 +25,9 @@ double DarkShare(const cv::Mat3b& frame, const cv::Mat1b& mask) {
     for (int u = 0; u < smooth.cols; ++u)
       if (mask.empty() || mask(v, u)) values.push_back(smooth(v, u));
   if (values.empty()) return 0;
-  std::vector<float> sorted = values;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  const float half_median = 0.5f * sorted[sorted.size() / 2];
+  // Counting does not need the order: the median is found in place.
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  const float half_median = 0.5f * values[values.size() / 2];
   const auto dark = std::count_if(values.begin(), values.end(), [&](float value) { return value < half_median; });
   return double(dark) / values.size();
 }
