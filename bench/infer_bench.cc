@@ -34,7 +34,8 @@ void BM_Registration(benchmark::State& state) {
   const testing::TrackingCase& scene = Scene();
   RegistrationOptions options;
   options.compared = state.range(0) ? "log_depth" : "depth";
-  state.SetLabel(options.compared);
+  options.threads = int(state.range(1));
+  state.SetLabel(Cat(options.compared, ", ", options.threads, options.threads > 1 ? " threads" : " thread"));
   Vector6d delta;
   delta << 1.8, -1.92, 1.44, 0.052, 0.042, -0.056;  // 3 mm, 5 deg
   int frame = 0, renders = 0, runs = 0;
@@ -48,7 +49,8 @@ void BM_Registration(benchmark::State& state) {
   }
   state.counters["renders"] = double(renders) / runs;
 }
-BENCHMARK(BM_Registration)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+// The same 24 registrations for every variant: their starts and frames, and so their renders, alike.
+BENCHMARK(BM_Registration)->ArgsProduct({{0, 1}, {1, 2}})->Iterations(24)->Unit(benchmark::kMillisecond);
 
 // The optimisers compared fairly (the paper registers with Powell; NLopt's PRAXIS is Powell's principal-axis
 // method, given its box inside the objective as BOBYQA and Nelder-Mead are given theirs): 24 poses, 8 along

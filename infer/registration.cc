@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <nlopt.hpp>
 #include <opencv2/imgproc.hpp>
@@ -12,6 +13,7 @@
 #include "core/depth_metrics.h"
 #include "core/error.h"
 #include "core/image_io.h"
+#include "core/parallel.h"
 #include "core/se3.h"
 
 namespace ddvnb {
@@ -43,6 +45,7 @@ void RegistrationOptions::Check(const std::string& context) const {
   CheckOption(absolute_weight >= 0, context, "absolute_weight", "must be >= 0", absolute_weight);
   CheckOption(compared == "depth" || compared == "log_depth", context, "compared", "must be depth or log_depth",
               compared);
+  CheckOption(threads >= 1 && threads <= 64, context, "threads", "must be in [1, 64]", threads);
   CheckOption(algorithm == "bobyqa" || algorithm == "praxis" || algorithm == "neldermead", context, "algorithm",
               "must be bobyqa, praxis or neldermead", algorithm);
 }
@@ -58,6 +61,7 @@ RegistrationOptions ReadRegistrationOptions(const ConfigReader& s) {
   o.algorithm = s.Get<std::string>("algorithm", o.algorithm);
   o.absolute_weight = s.Get<double>("absolute_weight", o.absolute_weight);
   o.compared = s.Get<std::string>("compared", o.compared);
+  o.threads = s.Get<int>("threads", o.threads);
   o.Check(s.source());
   return o;
 }
@@ -75,6 +79,55 @@ cv::Mat1f PrepareRegistrationDepth(const cv::Mat1f& depth_mm, const Camera& came
   if (registration_camera) *registration_camera = camera.CenterSquare(options.size);
   // Area averaging of the clamped map: registration compares coarse shapes, and "no surface" is z_max already.
   return CenterSquareResize(ClampDepth(depth_mm, options.z_max_mm), options.size, cv::INTER_AREA);
+}
+
+RenderComparison::RenderComparison(const cv::Mat1f& target, const cv::Mat1f& compared_target,
+                                   const RegistrationOptions& options, const cv::Mat1b& mask)
+    : target_(target.isContinuous() ? target : target.clone()),
+      compared_target_(compared_target.isContinuous() ? compared_target : compared_target.clone()),
+      mask_(mask.isContinuous() ? mask : mask.clone()), z_max_(float(options.z_max_mm)),
+      log_(options.compared == "log_depth"), absolute_(options.absolute_weight > 0) {
+  if (compared_target.size() != target.size() || (!mask.empty() && mask.size() != target.size()))
+    throw Error(Cat("registration: the estimate is ", target.cols, "x", target.rows, ", its compared map ",
+                    compared_target.cols, "x", compared_target.rows, ", the mask ", mask.cols, "x", mask.rows));
+}
+
+double RenderComparison::Ncc(double* mean_difference) {
+  if (rendered_.size() != target_.size())
+    throw Error(Cat("registration: a render of ", rendered_.cols, "x", rendered_.rows, " for an estimate of ",
+                    target_.cols, "x", target_.rows));
+  if (!rendered_.isContinuous()) rendered_ = rendered_.clone();
+  // Simple loops the compiler vectorises, each over the map while it is in cache.
+  const int n = int(rendered_.total());
+  float* r = rendered_.ptr<float>();
+  const float z_max = z_max_;
+  for (int i = 0; i < n; ++i) r[i] = r[i] <= 0 ? z_max : std::min(r[i], z_max);
+  if (mean_difference) *mean_difference = 0;
+  if (absolute_ && mean_difference) {
+    const float* t = target_.ptr<float>();
+    const uchar* m = mask_.empty() ? nullptr : mask_.ptr<uchar>();
+    double difference = 0;
+    int masked = 0;
+    for (int i = 0; i < n; ++i)
+      if (!m || m[i]) {
+        difference += std::abs(t[i] - r[i]);
+        ++masked;
+      }
+    if (masked) *mean_difference = difference / masked / z_max_;
+  }
+  if (log_) {
+    for (int i = 0; i < n; ++i) r[i] = std::max(r[i], 1.0f);
+    cv::log(rendered_, rendered_);
+  }
+  NccSums sums;
+  for (int v = 0; v < rendered_.rows; ++v) {
+    const float* a = compared_target_[v];
+    const float* b = rendered_[v];
+    const uchar* m = mask_.empty() ? nullptr : mask_[v];
+    for (int u = 0; u < rendered_.cols; ++u)
+      if (a[u] > 0 && b[u] > 0 && (!m || m[u])) sums.Add(a[u], b[u]);
+  }
+  return sums.Ncc();
 }
 
 cv::Mat1f ComparedMap(const cv::Mat1f& clamped_depth_mm, const std::string& compared) {
@@ -113,17 +166,16 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
   };
   int evaluations = 0;
   double last_difference = 0;  // mean |target - rendered| / z_max of the latest evaluation
+  std::optional<ParallelTeam> team;
+  if (options.threads > 1) team.emplace(options.threads);
+  RenderComparison comparison(target, compared_target, options, mask);
   const auto ncc_of = [&](const std::vector<double>& x) {
     ++evaluations;
-    const cv::Mat1f rendered = ClampDepth(renderer.RenderDepth(camera, pose_of(x)), options.z_max_mm);
-    last_difference = (mask.empty() ? cv::mean(cv::abs(target - rendered))[0]
-                                    : cv::mean(cv::abs(target - rendered), mask)[0]) /
-                      options.z_max_mm;
-    return MaskedNcc(compared_target, ComparedMap(rendered, options.compared), mask);
+    renderer.RenderDepthInto(camera, pose_of(x), &comparison.rendered(), team ? &*team : nullptr);
+    return comparison.Ncc(&last_difference);
   };
   RegistrationSummary summary;
   std::vector<double> x(6, 0.0);
-  summary.initial_ncc = ncc_of(x);
 
   // PRAXIS draws random search directions from NLopt's generator, seeded from the clock unless set: a fixed seed
   // keeps a registration, and so an offline track, the same from run to run.
@@ -143,9 +195,11 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
   optimizer.set_maxeval(options.max_evaluations);
   // Minimise log(1 - NCC + w |difference|): NCC flattens towards 1 near the optimum, the log of the distance
   // from the ideal does not, so the optimiser keeps a usable slope down to sub-millimetre steps.
-  double best_ncc = summary.initial_ncc, best_cost = std::numeric_limits<double>::infinity();
-  std::vector<double> best_x = x;
+  double best_ncc = 0, best_cost = std::numeric_limits<double>::infinity();
+  std::vector<double> best_x = x, best_asked;  // the best point, and as the optimiser asked for it (outside the box)
   const auto objective = [&](const std::vector<double>& x) {
+    // The optimiser starts at the best point so far, the first time and at each restart: it is not rendered again.
+    if (x == best_asked) return best_cost;
     std::vector<double> inside = x;
     double outside = 0;
     for (double& xi : inside) {
@@ -155,7 +209,7 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
     }
     const double ncc = ncc_of(inside);
     const double cost = std::log(std::max(1e-12, 1 - ncc + options.absolute_weight * last_difference)) + 10 * outside;
-    if (cost < best_cost) best_cost = cost, best_ncc = ncc, best_x = inside;
+    if (cost < best_cost) best_cost = cost, best_ncc = ncc, best_x = inside, best_asked = x;
     return cost;
   };
   using Objective = decltype(objective);
@@ -163,7 +217,8 @@ RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
       [](const std::vector<double>& x, std::vector<double>&, void* data) { return (*static_cast<Objective*>(data))(x); },
       const_cast<void*>(static_cast<const void*>(&objective)));
   nlopt::result result = nlopt::FAILURE;
-  objective(x);  // the start is a candidate too
+  objective(x);  // the start: its NCC is the initial one, and it is a candidate
+  summary.initial_ncc = best_ncc;
   try {
     // Restarts from the best point with a fresh trust region: model-based optimisers shrink their step fast in
     // the long, narrow valleys where a rotation and a translation trade off; a restart re-opens the step.

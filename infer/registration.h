@@ -32,6 +32,9 @@ struct RegistrationOptions {
   // depth (its far range is compressed); the log weighs the near wall, where it is right, as much as the lumen,
   // but says less of the position along the airway: for a loop whose flow carries that (docs/results.md).
   std::string compared = "depth";
+  // Threads one registration's renders are shared out over: 2 where nothing runs beside it (the tracker's
+  // registration every frame, a benchmark); 1 where the ego-motion loop has the other core.
+  int threads = 1;
   void Check(const std::string& context = "registration") const;
 };
 
@@ -63,6 +66,28 @@ cv::Mat1f ClampDepth(const cv::Mat1f& depth_mm, double z_max_mm);
 
 // A clamped depth map as registration's NCC compares it (options.compared).
 cv::Mat1f ComparedMap(const cv::Mat1f& clamped_depth_mm, const std::string& compared);
+
+// One evaluation's comparison of a render with the estimate, as ClampDepth, ComparedMap and MaskedNcc make it
+// (the render clamped, mapped, its NCC with the estimate) and, where the cost weighs it (absolute_weight > 0),
+// the mean absolute difference, in one pass over a buffer kept from one evaluation to the next (the log, where
+// compared, in a second, cv::log's as ComparedMap's). `target` is the clamped estimate, `compared_target` its
+// ComparedMap; their pixels, and the mask's, are shared, not copied.
+class RenderComparison {
+ public:
+  RenderComparison(const cv::Mat1f& target, const cv::Mat1f& compared_target, const RegistrationOptions& options,
+                   const cv::Mat1b& mask);
+  // Where the next render goes (DepthRenderer::RenderDepthInto); Ncc overwrites it.
+  cv::Mat1f& rendered() { return rendered_; }
+  // Of rendered(); `mean_difference`: the mean |target - clamped render| / z_max over the mask (0 when not weighed).
+  double Ncc(double* mean_difference);
+
+ private:
+  cv::Mat1f target_, compared_target_;  // continuous, as the loops read them
+  cv::Mat1b mask_;
+  const float z_max_;
+  const bool log_, absolute_;
+  cv::Mat1f rendered_;
+};
 
 // NCC between `estimate` and the model rendered at `world_from_cam`, both clamped as registration does, of the
 // depth itself (registration's `compared: depth`).

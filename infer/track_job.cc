@@ -241,6 +241,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
                                                 : FlowEgoMotionOptions();
   config.CheckNoUnknownKeys();
   options.registration.z_max_mm = z_max_mm;
+  // Never more threads than the process was given (DDVNB_THREADS): runs side by side keep to their cores.
+  options.registration.threads = std::min(options.registration.threads, at::get_num_threads());
   options.Check(request.config_path);
 
   const Camera camera = LoadCamera(request.camera);

@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/camera.h"
+#include "core/parallel.h"
 #include "sim/triangle_mesh.h"
 
 namespace ddvnb {
@@ -32,6 +33,12 @@ class DepthRenderer {
  public:
   virtual ~DepthRenderer() = default;
   virtual cv::Mat1f RenderDepth(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const = 0;
+  // The same into `depth`, whose memory is reused when it has the camera's size (registration renders hundreds of
+  // maps of one size), its rows shared out over `team` where one is given and the backend can (raycast).
+  virtual void RenderDepthInto(const Camera& camera, const Eigen::Isometry3d& world_from_cam, cv::Mat1f* depth,
+                               ParallelTeam* team) const {
+    *depth = RenderDepth(camera, world_from_cam);
+  }
   virtual SurfaceView RenderSurface(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const = 0;
   virtual std::string Name() const = 0;
 };

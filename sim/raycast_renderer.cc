@@ -71,45 +71,54 @@ void RaycastRenderer::MoveVertices(const std::vector<Eigen::Vector3f>& vertices)
 
 template <bool kWithNormals>
 void RaycastRenderer::Render(const Camera& camera, const Eigen::Isometry3d& world_from_cam, cv::Mat1f* depth,
-                             cv::Mat3f* normals) const {
+                             cv::Mat3f* normals, ParallelTeam* team) const {
   camera.Check("render camera");
   if (!world_from_cam.matrix().allFinite()) throw Error("render: pose is not finite");
-  *depth = cv::Mat1f::zeros(camera.height, camera.width);
+  depth->create(camera.height, camera.width);  // memory kept when the size is the same
+  *depth = 0.0f;
   if (kWithNormals) *normals = cv::Mat3f::zeros(camera.height, camera.width);
   const Eigen::Matrix3f rotation = world_from_cam.linear().cast<float>();
   const Eigen::Vector3f origin = world_from_cam.translation().cast<float>();
   const float inv_fx = float(1 / camera.fx), inv_fy = float(1 / camera.fy);
   // Through a lens, each pixel's own ray; a pinhole's, from K.
   const std::shared_ptr<const cv::Mat3f> lens_rays = camera.HasDistortion() ? LensRays(camera) : nullptr;
-  const auto ray_in_cam = [&](int u, int v) {
-    if (!lens_rays) return Eigen::Vector3f((u - float(camera.cx)) * inv_fx, (v - float(camera.cy)) * inv_fy, 1.0f);
-    const cv::Vec3f& ray = (*lens_rays)(v, u);
+  const cv::Mat3f* lens = lens_rays.get();
+  const float cx = float(camera.cx), cy = float(camera.cy);
+  const auto ray_in_cam = [lens, cx, cy, inv_fx, inv_fy](int u, int v) {
+    if (!lens) return Eigen::Vector3f((u - cx) * inv_fx, (v - cy) * inv_fy, 1.0f);
+    const cv::Vec3f& ray = (*lens)(v, u);
     return Eigen::Vector3f(ray[0], ray[1], ray[2]);
   };
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  // 4x4 pixel tiles: neighbouring rays traverse the same nodes.
-  for (int v0 = 0; v0 < camera.height; v0 += 4) {
-    for (int u0 = 0; u0 < camera.width; u0 += 4) {
+  // 4x4 pixel tiles: neighbouring rays traverse the same nodes. A row of tiles is a team's item.
+  const auto render_tile_row = [&](int tile_row) {
+    // The packet's float stores could alias what a reference reaches: the loop's constants are this call's own.
+    const Eigen::Matrix3f world_from_cam_rotation = rotation;
+    const Eigen::Vector3f centre = origin;
+    const float near_mm = float(camera.near_mm), far_mm = float(camera.far_mm);
+    const int width = camera.width, height = camera.height;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    const int v0 = 4 * tile_row;
+    for (int u0 = 0; u0 < width; u0 += 4) {
       alignas(64) RTCRayHit16 packet;
       alignas(64) int valid[16];
       for (int i = 0; i < 16; ++i) {
         const int u = u0 + (i & 3), v = v0 + (i >> 2);
-        const bool inside = u < camera.width && v < camera.height;
+        const bool inside = u < width && v < height;
         // The direction has camera z = 1, so the hit distance t is the camera-space depth (z = 0: the lens has no
         // ray there).
         const Eigen::Vector3f ray = inside ? ray_in_cam(u, v) : Eigen::Vector3f(0, 0, 1);
         valid[i] = inside && ray.z() > 0 ? -1 : 0;
-        const Eigen::Vector3f direction = rotation * (ray.z() > 0 ? ray : Eigen::Vector3f(0, 0, 1));
-        packet.ray.org_x[i] = origin.x();
-        packet.ray.org_y[i] = origin.y();
-        packet.ray.org_z[i] = origin.z();
+        const Eigen::Vector3f direction = world_from_cam_rotation * (ray.z() > 0 ? ray : Eigen::Vector3f(0, 0, 1));
+        packet.ray.org_x[i] = centre.x();
+        packet.ray.org_y[i] = centre.y();
+        packet.ray.org_z[i] = centre.z();
         packet.ray.dir_x[i] = direction.x();
         packet.ray.dir_y[i] = direction.y();
         packet.ray.dir_z[i] = direction.z();
-        packet.ray.tnear[i] = float(camera.near_mm);
-        packet.ray.tfar[i] = float(camera.far_mm);
+        packet.ray.tnear[i] = near_mm;
+        packet.ray.tfar[i] = far_mm;
         packet.ray.time[i] = 0;
         packet.ray.mask[i] = ~0u;
         packet.ray.id[i] = i;
@@ -142,18 +151,29 @@ void RaycastRenderer::Render(const Camera& camera, const Eigen::Isometry3d& worl
         }
       }
     }
+  };
+  const int tile_rows = (camera.height + 3) / 4;
+  if (team) {
+    team->For(tile_rows, render_tile_row);
+  } else {
+    for (int tile_row = 0; tile_row < tile_rows; ++tile_row) render_tile_row(tile_row);
   }
 }
 
 cv::Mat1f RaycastRenderer::RenderDepth(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const {
   cv::Mat1f depth;
-  Render<false>(camera, world_from_cam, &depth, nullptr);
+  Render<false>(camera, world_from_cam, &depth, nullptr, nullptr);
   return depth;
+}
+
+void RaycastRenderer::RenderDepthInto(const Camera& camera, const Eigen::Isometry3d& world_from_cam, cv::Mat1f* depth,
+                                      ParallelTeam* team) const {
+  Render<false>(camera, world_from_cam, depth, nullptr, team);
 }
 
 SurfaceView RaycastRenderer::RenderSurface(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const {
   SurfaceView view;
-  Render<true>(camera, world_from_cam, &view.depth_mm, &view.normal_cam);
+  Render<true>(camera, world_from_cam, &view.depth_mm, &view.normal_cam, nullptr);
   return view;
 }
 

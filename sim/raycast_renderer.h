@@ -18,6 +18,8 @@ class RaycastRenderer : public DepthRenderer {
   RaycastRenderer& operator=(const RaycastRenderer&) = delete;
 
   cv::Mat1f RenderDepth(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const override;
+  void RenderDepthInto(const Camera& camera, const Eigen::Isometry3d& world_from_cam, cv::Mat1f* depth,
+                       ParallelTeam* team) const override;
   SurfaceView RenderSurface(const Camera& camera, const Eigen::Isometry3d& world_from_cam) const override;
   std::string Name() const override { return "raycast"; }
 
@@ -28,8 +30,8 @@ class RaycastRenderer : public DepthRenderer {
 
  private:
   template <bool kWithNormals>
-  void Render(const Camera& camera, const Eigen::Isometry3d& world_from_cam, cv::Mat1f* depth,
-              cv::Mat3f* normals) const;
+  void Render(const Camera& camera, const Eigen::Isometry3d& world_from_cam, cv::Mat1f* depth, cv::Mat3f* normals,
+              ParallelTeam* team) const;
   RTCDeviceTy* device_ = nullptr;
   RTCSceneTy* scene_ = nullptr;
   RTCGeometryTy* geometry_ = nullptr;  // held by a deformable renderer only

@@ -20,3 +20,5 @@ tracker:
     min_ncc: 0.9
     algorithm: neldermead
     absolute_weight: 0.0
+    threads: 2  # a registration that runs alone (mode r, the start) renders on both cores; beside the
+                # ego-motion loop it keeps to one (at most DDVNB_THREADS)

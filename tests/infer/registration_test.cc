@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/depth_metrics.h"
 #include "core/se3.h"
 #include "tests/infer/tracking_fixture.h"
 #include "tests/test_util.h"
@@ -121,6 +122,65 @@ TEST(Registration, PowellKeepsToItsBoxThroughTheObjective) {
   EXPECT_TRUE(boxed.at_bound);
 }
 
+// The fused comparison against the composition it replaces: ClampDepth, ComparedMap, MaskedNcc and cv::mean of
+// the absolute difference, on maps with holes (0), depths past z_max and under a millimetre, with and without a mask.
+TEST(Registration, TheFusedComparisonIsTheClampedMapsNccAndMeanDifference) {
+  cv::RNG rng(5);
+  const int size = 24;
+  for (const char* compared : {"depth", "log_depth"})
+    for (bool masked : {false, true}) {
+      RegistrationOptions options;
+      options.z_max_mm = 40;
+      options.compared = compared;
+      options.absolute_weight = 0.5;
+      cv::Mat1f estimate(size, size), render(size, size);
+      rng.fill(estimate, cv::RNG::UNIFORM, -5.0, 60.0);
+      rng.fill(render, cv::RNG::UNIFORM, -5.0, 60.0);
+      estimate(3, 4) = 0.5f;
+      render(7, 8) = 0.7f;
+      cv::Mat1b mask(size, size, uchar(255));
+      if (masked) mask(cv::Rect(0, 0, 10, size)) = 0;
+      const cv::Mat1f target = ClampDepth(estimate, options.z_max_mm);
+      const cv::Mat1f compared_target = ComparedMap(target, compared);
+      const cv::Mat1b used = masked ? mask : cv::Mat1b();
+      RenderComparison comparison(target, compared_target, options, used);
+      for (int repeat = 0; repeat < 2; ++repeat) {  // the buffer reused
+        render.copyTo(comparison.rendered());
+        double difference = -1;
+        const double ncc = comparison.Ncc(&difference);
+        const cv::Mat1f clamped = ClampDepth(render, options.z_max_mm);
+        EXPECT_EQ(ncc, MaskedNcc(compared_target, ComparedMap(clamped, compared), used)) << compared << masked;
+        const double expected = (masked ? cv::mean(cv::abs(target - clamped), mask)[0]
+                                        : cv::mean(cv::abs(target - clamped))[0]) / options.z_max_mm;
+        EXPECT_NEAR(difference, expected, 1e-9) << compared << masked;
+        EXPECT_GT(ncc, -0.5);
+        EXPECT_LT(ncc, 0.5);
+      }
+      options.absolute_weight = 0;
+      RenderComparison unweighed(target, compared_target, options, used);
+      render.copyTo(unweighed.rendered());
+      double difference = -1;
+      unweighed.Ncc(&difference);
+      EXPECT_EQ(difference, 0.0);
+    }
+}
+
+// Renders shared out over two threads change nothing of a registration: the same renders, the same pose.
+TEST(Registration, TwoThreadsRegisterAsOne) {
+  const testing::TrackingCase scene(25);
+  RegistrationOptions one, two;
+  two.threads = 2;
+  for (const char* compared : {"depth", "log_depth"}) {
+    one.compared = two.compared = compared;
+    const Eigen::Isometry3d start = Perturbed(scene.truth[12].world_from_cam, 3, 5);
+    const RegistrationSummary a = Register(scene.depth[12], scene.camera, start, *scene.renderer, one);
+    const RegistrationSummary b = Register(scene.depth[12], scene.camera, start, *scene.renderer, two);
+    EXPECT_EQ(a.evaluations, b.evaluations);
+    EXPECT_EQ(a.ncc, b.ncc);
+    EXPECT_TRUE(a.world_from_cam.matrix() == b.world_from_cam.matrix()) << compared;
+  }
+}
+
 TEST(Registration, BadInput) {
   const testing::TrackingCase scene(5);
   Eigen::Isometry3d nan = scene.truth[0].world_from_cam;
@@ -137,6 +197,9 @@ TEST(Registration, BadInput) {
   bad = RegistrationOptions();
   bad.compared = "disparity";
   EXPECT_ERROR_MENTIONS(bad.Check("track.yaml"), "track.yaml", "compared");
+  bad = RegistrationOptions();
+  bad.threads = 0;
+  EXPECT_ERROR_MENTIONS(bad.Check("track.yaml"), "track.yaml", "threads");
 }
 
 }  // namespace

@@ -281,6 +281,28 @@ TEST(Renderers, RaycastIsThreadSafe) {
   for (int i = 0; i < 8; ++i) EXPECT_EQ(cv::norm(serial[i], parallel[i], cv::NORM_INF), 0.0);
 }
 
+// Rendered into a kept buffer, its rows shared out over a team, a map is the one RenderDepth makes, bit for bit;
+// a buffer of the size is written in place, one of another size replaced.
+TEST_P(RendererTest, RenderingIntoABufferOverATeamIsRenderDepth) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 3;
+  AirwayMesherOptions mesher;
+  mesher.voxel_mm = 1.5;
+  const AirwayTree tree = GenerateAirwayTree(generator, 5);
+  const auto renderer = MakeRenderer(GetParam(), MeshAirway(tree, mesher));
+  ParallelTeam team(2);
+  cv::Mat1f buffer(7, 5, 3.0f);
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Isometry3d pose = InsideTrachea(tree, 0.15 * i + 0.1);
+    const cv::Mat1f expected = renderer->RenderDepth(SmallCamera(), pose);
+    const float* before = buffer.empty() || buffer.size() != expected.size() ? nullptr : buffer[0];
+    renderer->RenderDepthInto(SmallCamera(), pose, &buffer, i % 2 ? &team : nullptr);
+    ASSERT_EQ(buffer.size(), expected.size());
+    EXPECT_EQ(cv::norm(buffer, expected, cv::NORM_INF), 0.0) << "pose " << i;
+    if (before && GetParam() == std::string("raycast")) EXPECT_EQ(buffer[0], before) << "buffer reallocated";
+  }
+}
+
 TEST_P(RendererTest, ABadMeshIsAnErrorBeforeItsNormalsAreMade) {
   TriangleMesh mesh = testing::Tetrahedron();
   mesh.faces[2][1] = 99;
