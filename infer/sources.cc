@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <ATen/Parallel.h>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "core/error.h"
 #include "core/frame_preparation.h"
 #include "core/image_io.h"
+#include "core/parallel.h"
 #include "core/se3.h"
 #include "core/stderr_capture.h"
 #include "core/video_input.h"
@@ -31,7 +33,11 @@ std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camer
   const FramePreparer preparer(camera, size);
   std::vector<cv::Mat3b> images;
   if (fs::is_directory(frames)) {
-    for (const std::string& file : ListFrames(frames)) images.push_back(preparer.Prepare(ReadColorImage(file), file));
+    // Files decode independently: on every thread the process has (nothing else runs while a recording loads).
+    const std::vector<std::string> files = ListFrames(frames);
+    images.resize(files.size());
+    ParallelFor(static_cast<int>(files.size()), at::get_num_threads(),
+                [&](int i) { images[i] = preparer.Prepare(ReadColorImage(files[i]), files[i]); });
     return images;
   }
   cv::VideoCapture video = OpenVideoFile(frames);

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/frame_preparation.h"
 #include "core/frame_store.h"
 #include "core/image_io.h"
 #include "tests/test_util.h"
@@ -75,6 +76,22 @@ TEST(NetworkDepthSource, AVideoGivesTheFramesAndDepthOfTheSameFramesFolder) {
       EXPECT_GT(MeanAbsDifference(video_depth, from_folder.Depth(j)), same_depth) << i << " vs " << j;
     }
   }
+}
+
+// A folder is decoded on every thread the process has; frame i is still file i, as one Prepare makes it.
+TEST(LoadPreparedFrames, AFolderLoadedOnTwoThreadsIsItsFramesInOrder) {
+  const testing::TempDir dir;
+  std::filesystem::create_directories(dir.Path("rgb"));
+  const int frames = 23;
+  for (int i = 0; i < frames; ++i) WriteImage(dir.Path("rgb/" + FrameName(i)), SyntheticFrame(i % 7));
+  const int threads = at::get_num_threads();
+  at::set_num_threads(2);
+  const std::vector<cv::Mat3b> loaded = LoadPreparedFrames(dir.Path("rgb"), SquareCamera(), 32);
+  at::set_num_threads(threads);
+  const FramePreparer preparer(SquareCamera(), 32);
+  ASSERT_EQ(int(loaded.size()), frames);
+  for (int i = 0; i < frames; ++i)
+    EXPECT_EQ(cv::norm(loaded[i], preparer.Prepare(SyntheticFrame(i % 7), "frame"), cv::NORM_INF), 0.0) << i;
 }
 
 TEST(NetworkDepthSource, AFrameFacesTheWallWhenItShowsNoLumenInsideTheScopeMask) {
