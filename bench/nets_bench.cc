@@ -31,8 +31,10 @@ void BM_GeneratorForward(benchmark::State& state) {
   ResnetGenerator net(profile.generator);
   net->eval();
   torch::NoGradGuard no_grad;
-  const torch::Tensor x = torch::rand({1, 3, profile.size, profile.size}) * 2 - 1;
+  const int batch = int(state.range(1));
+  const torch::Tensor x = torch::rand({batch, 3, profile.size, profile.size}) * 2 - 1;
   for (auto _ : state) benchmark::DoNotOptimize(net->forward(x));
+  state.counters["frames"] = benchmark::Counter(batch, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void BM_PoseNetForward(benchmark::State& state) {
@@ -73,7 +75,8 @@ void BM_GeneratorTrainStep(benchmark::State& state) {
 }
 
 // Arg: 0 = lite, 1 = paper.
-BENCHMARK(BM_GeneratorForward)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+// Batches of the frames a loop asks for at once (offline, every frame is there): per frame, against one at a time.
+BENCHMARK(BM_GeneratorForward)->Args({0, 1})->Args({0, 4})->Args({0, 10})->Args({1, 1})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PoseNetForward)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeneratorTrainStep)->Arg(0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PoseNetTrainStep)->Arg(0)->Unit(benchmark::kMillisecond);

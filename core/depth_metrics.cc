@@ -15,15 +15,26 @@ double MaskedNcc(const cv::Mat1f& a, const cv::Mat1f& b, const cv::Mat1b& mask, 
   if (a.size() != b.size()) throw Error(Cat("ncc: sizes differ (", a.cols, "x", a.rows, " vs ", b.cols, "x", b.rows, ")"));
   if (!mask.empty() && mask.size() != a.size())
     throw Error(Cat("ncc: the mask is ", mask.cols, "x", mask.rows, ", the maps ", a.cols, "x", a.rows));
-  NccSums sums;
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  int n = 0;
   for (int v = 0; v < a.rows; ++v) {
     const float* pa = a[v];
     const float* pb = b[v];
     const uchar* pm = mask.empty() ? nullptr : mask[v];
-    for (int u = 0; u < a.cols; ++u)
-      if (pa[u] > 0 && pb[u] > 0 && (!pm || pm[u])) sums.Add(pa[u], pb[u]);
+    for (int u = 0; u < a.cols; ++u) {
+      if (pa[u] <= 0 || pb[u] <= 0 || (pm && !pm[u])) continue;
+      sa += pa[u];
+      sb += pb[u];
+      saa += double(pa[u]) * pa[u];
+      sbb += double(pb[u]) * pb[u];
+      sab += double(pa[u]) * pb[u];
+      ++n;
+    }
   }
-  return sums.Ncc(min_pixels);
+  if (n < min_pixels) return 0;
+  const double cov = sab - sa * sb / n, va = saa - sa * sa / n, vb = sbb - sb * sb / n;
+  if (va <= 1e-12 || vb <= 1e-12) return 0;
+  return cov / std::sqrt(va * vb);
 }
 
 namespace {

@@ -4,7 +4,6 @@
 // scale drift 1 - mean(z_est) / mean(z_gt); optionally the error by range of true depth (a net's error is rarely
 // even: one that cannot see down the dark lumen compresses the far depths, which a frame's RMSE hides and
 // registration does not forgive). Also the masked NCC registration maximises.
-#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -54,29 +53,6 @@ DepthMetrics SummarizeDepth(const std::vector<DepthFrameMetrics>& frames);
 
 // 0, 10, 20, 40, 80 mm and z_max (those below z_max): wall, near lumen, mid lumen, far lumen.
 std::vector<double> DefaultDepthRangeEdges(double z_max_mm);
-
-// The sums a normalised cross-correlation is made of, added pixel by pixel (in double, in the order given), for
-// callers that compute the pixels' values on the way (registration's evaluation).
-struct NccSums {
-  double a = 0, b = 0, aa = 0, bb = 0, ab = 0;
-  int n = 0;
-  void Add(float va, float vb) {
-    a += va;
-    b += vb;
-    aa += double(va) * va;
-    bb += double(vb) * vb;
-    ab += double(va) * vb;
-    ++n;
-  }
-  // 0 when fewer than `min_pixels` were added or either side is constant. Inline: were the sums' address to
-  // escape, the loops adding to them would keep them in memory (measured: 2.5x slower).
-  double Ncc(int min_pixels = 16) const {
-    if (n < min_pixels) return 0;
-    const double cov = ab - a * b / n, va = aa - a * a / n, vb = bb - b * b / n;
-    if (va <= 1e-12 || vb <= 1e-12) return 0;
-    return cov / std::sqrt(va * vb);
-  }
-};
 
 // Normalised cross-correlation over pixels where both maps are valid (> 0) and `mask` (if given) is set;
 // 0 when fewer than `min_pixels` qualify or either map is constant there.

@@ -119,15 +119,7 @@ double RenderComparison::Ncc(double* mean_difference) {
     for (int i = 0; i < n; ++i) r[i] = std::max(r[i], 1.0f);
     cv::log(rendered_, rendered_);
   }
-  NccSums sums;
-  for (int v = 0; v < rendered_.rows; ++v) {
-    const float* a = compared_target_[v];
-    const float* b = rendered_[v];
-    const uchar* m = mask_.empty() ? nullptr : mask_[v];
-    for (int u = 0; u < rendered_.cols; ++u)
-      if (a[u] > 0 && b[u] > 0 && (!m || m[u])) sums.Add(a[u], b[u]);
-  }
-  return sums.Ncc();
+  return MaskedNcc(compared_target_, rendered_, mask_);
 }
 
 cv::Mat1f ComparedMap(const cv::Mat1f& clamped_depth_mm, const std::string& compared) {

@@ -69,9 +69,9 @@ cv::Mat1f ComparedMap(const cv::Mat1f& clamped_depth_mm, const std::string& comp
 
 // One evaluation's comparison of a render with the estimate, as ClampDepth, ComparedMap and MaskedNcc make it
 // (the render clamped, mapped, its NCC with the estimate) and, where the cost weighs it (absolute_weight > 0),
-// the mean absolute difference, in one pass over a buffer kept from one evaluation to the next (the log, where
-// compared, in a second, cv::log's as ComparedMap's). `target` is the clamped estimate, `compared_target` its
-// ComparedMap; their pixels, and the mask's, are shared, not copied.
+// the mean absolute difference: in place, in a buffer kept from one evaluation to the next, with no map
+// allocated. `target` is the clamped estimate, `compared_target` its ComparedMap; their pixels, and the mask's,
+// are shared, not copied.
 class RenderComparison {
  public:
   RenderComparison(const cv::Mat1f& target, const cv::Mat1f& compared_target, const RegistrationOptions& options,

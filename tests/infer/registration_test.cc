@@ -122,9 +122,9 @@ TEST(Registration, PowellKeepsToItsBoxThroughTheObjective) {
   EXPECT_TRUE(boxed.at_bound);
 }
 
-// The fused comparison against the composition it replaces: ClampDepth, ComparedMap, MaskedNcc and cv::mean of
+// The in-place comparison against the composition it replaces: ClampDepth, ComparedMap, MaskedNcc and cv::mean of
 // the absolute difference, on maps with holes (0), depths past z_max and under a millimetre, with and without a mask.
-TEST(Registration, TheFusedComparisonIsTheClampedMapsNccAndMeanDifference) {
+TEST(Registration, TheRenderComparisonIsTheClampedMapsNccAndMeanDifference) {
   cv::RNG rng(5);
   const int size = 24;
   for (const char* compared : {"depth", "log_depth"})

@@ -263,13 +263,21 @@ TEST(Renderers, BackendsAgreeOnAGeneratedAirway) {
   }
 }
 
-TEST(Renderers, RaycastIsThreadSafe) {
+// A three-generation airway, coarsely meshed: quick to make, enough to render the trachea of.
+AirwayTree SmallAirway() {
   AirwayGeneratorOptions generator;
   generator.max_generation = 3;
+  return GenerateAirwayTree(generator, 5);
+}
+TriangleMesh CoarseMesh(const AirwayTree& tree) {
   AirwayMesherOptions mesher;
   mesher.voxel_mm = 1.5;
-  const AirwayTree tree = GenerateAirwayTree(generator, 5);
-  const RaycastRenderer renderer(MeshAirway(tree, mesher));
+  return MeshAirway(tree, mesher);
+}
+
+TEST(Renderers, RaycastIsThreadSafe) {
+  const AirwayTree tree = SmallAirway();
+  const RaycastRenderer renderer(CoarseMesh(tree));
   std::vector<cv::Mat1f> serial, parallel(8);
   for (int i = 0; i < 8; ++i) serial.push_back(renderer.RenderDepth(SmallCamera(), InsideTrachea(tree, 0.1 * i + 0.1)));
   std::vector<std::thread> threads;
@@ -284,12 +292,8 @@ TEST(Renderers, RaycastIsThreadSafe) {
 // Rendered into a kept buffer, its rows shared out over a team, a map is the one RenderDepth makes, bit for bit;
 // a buffer of the size is written in place, one of another size replaced.
 TEST_P(RendererTest, RenderingIntoABufferOverATeamIsRenderDepth) {
-  AirwayGeneratorOptions generator;
-  generator.max_generation = 3;
-  AirwayMesherOptions mesher;
-  mesher.voxel_mm = 1.5;
-  const AirwayTree tree = GenerateAirwayTree(generator, 5);
-  const auto renderer = MakeRenderer(GetParam(), MeshAirway(tree, mesher));
+  const AirwayTree tree = SmallAirway();
+  const auto renderer = MakeRenderer(GetParam(), CoarseMesh(tree));
   ParallelTeam team(2);
   cv::Mat1f buffer(7, 5, 3.0f);
   for (int i = 0; i < 6; ++i) {
@@ -299,7 +303,9 @@ TEST_P(RendererTest, RenderingIntoABufferOverATeamIsRenderDepth) {
     renderer->RenderDepthInto(SmallCamera(), pose, &buffer, i % 2 ? &team : nullptr);
     ASSERT_EQ(buffer.size(), expected.size());
     EXPECT_EQ(cv::norm(buffer, expected, cv::NORM_INF), 0.0) << "pose " << i;
-    if (before && GetParam() == std::string("raycast")) EXPECT_EQ(buffer[0], before) << "buffer reallocated";
+    if (before && GetParam() == std::string("raycast")) {
+      EXPECT_EQ(buffer[0], before) << "buffer reallocated";
+    }
   }
 }
 
