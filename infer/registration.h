@@ -32,8 +32,8 @@ struct RegistrationOptions {
   // depth (its far range is compressed); the log weighs the near wall, where it is right, as much as the lumen,
   // but says less of the position along the airway: for a loop whose flow carries that (docs/results.md).
   std::string compared = "depth";
-  // Threads one registration's renders are shared out over: 2 where nothing runs beside it (the tracker's
-  // registration every frame, a benchmark); 1 where the ego-motion loop has the other core.
+  // Threads one registration's renders are shared out over. Beside the tracker's ego-motion loop 2 still pays on
+  // 2 cores: the helper takes the core whenever the loop waits (measured, docs/performance.md).
   int threads = 1;
   void Check(const std::string& context = "registration") const;
 };

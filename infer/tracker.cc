@@ -193,11 +193,6 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     return PrepareRegistrationDepth(depth_mm, depth.DepthCamera(), options.registration, nullptr);
   };
   const cv::Mat1b mask = RegistrationMask(depth_mask, depth.DepthCamera(), options.registration);
-  // A registration on a worker beside the ego-motion loop leaves it the other core; one that runs alone takes
-  // registration.threads.
-  const bool overlapped = options.mode != "r" && (options.schedule == "realtime" || options.overlap);
-  RegistrationOptions registration = options.registration;
-  if (overlapped) registration.threads = 1;
   if (options.mode != "r" && !ego_motion) throw Error(Cat("tracker: mode ", options.mode, " needs an ego-motion source"));
   const auto start = std::chrono::steady_clock::now();
   EveryFrame every_frame(depth.Frames(),
@@ -238,12 +233,12 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
                                  const Eigen::Isometry3d& last_good, bool suspect, bool was_lost, bool wall) {
     const auto started = std::chrono::steady_clock::now();
     RegistrationOutcome outcome;
-    outcome.summary = register_in_box(estimate, guess, registration);
+    outcome.summary = register_in_box(estimate, guess, options.registration);
     outcome.wall = wall;
     if (wall) return outcome;
     const auto failed = [&](const RegistrationSummary& r) { return r.ncc < options.lost_ncc || r.at_bound; };
     if (failed(outcome.summary) && options.recover) {
-      RegistrationOptions wide = registration;
+      RegistrationOptions wide = options.registration;
       wide.max_translation_mm *= options.recovery_scale;
       wide.max_rotation_deg = std::min(180.0, wide.max_rotation_deg * options.recovery_scale);
       wide.max_evaluations *= 2;
@@ -260,7 +255,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       stretches = MergedStretches(std::move(stretches));
       if (!stretches.empty()) {
         const RegistrationSummary found = SearchCentreline(*airway, stretches, estimate, camera, renderer,
-                                                           registration, options.search, mask, guess);
+                                                           options.registration, options.search, mask, guess);
         ++searches_run;
         // Along a straight tube NCC is nearly flat, so a search finds poses as good as the registration's far along
         // the axis (measured: 32 mm along a trachea at NCC 0.992 against 0.989, and 34 mm at 0.963 where the
@@ -406,6 +401,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     Eigen::Isometry3d world_from_ref = initial_world_from_cam;
     const bool registering = options.mode == "er";
     const bool realtime = options.schedule == "realtime";
+    const bool overlapped = realtime || options.overlap;
     std::future<RegistrationOutcome> pending;
     RegistrationOutcome offline_outcome;
     bool wall_loop = false, skipped_loop = false;  // this loop's reference faced the wall; and is not registered

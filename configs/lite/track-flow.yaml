@@ -41,5 +41,5 @@ tracker:
     absolute_weight: 0.0
     compared: log_depth        # NCC of log depth: the near wall, where the depth net is right, weighs as much as
                                # the far lumen it reads short (the paper: depth; docs/results.md)
-    threads: 2                 # a registration that runs alone (mode r, the start) renders on both cores;
-                               # beside the ego-motion loop it keeps to one (at most DDVNB_THREADS)
+    threads: 2                 # a registration renders on both cores (at most DDVNB_THREADS); beside the
+                               # ego-motion loop too, where it takes the core the loop leaves idle (docs/performance.md)

@@ -640,7 +640,7 @@ TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
       EXPECT_EQ(options.roll_correction, 1.0) << path;
     }
     EXPECT_EQ(options.wall_frames, flow ? "no_loss" : "register") << path;  // the paper registers every reference
-    EXPECT_EQ(options.registration.threads, 2) << path;  // where a registration runs alone
+    EXPECT_EQ(options.registration.threads, 2) << path;  // both cores, at most DDVNB_THREADS
   }
 }
 
