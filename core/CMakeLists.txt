@@ -25,6 +25,7 @@ add_library(ddvnb_core
   trajectory_metrics.cc
   trajectory_plot.cc
   video_input.cc
+  video_output.cc
 )
 target_link_libraries(ddvnb_core PUBLIC
   Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp CLI11::CLI11 ZLIB::ZLIB Threads::Threads)

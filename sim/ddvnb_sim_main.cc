@@ -11,7 +11,9 @@
 #include "core/error.h"
 #include "core/input_guard.h"
 #include "core/log.h"
+#include "core/image_io.h"
 #include "core/trajectory_io.h"
+#include "core/video_output.h"
 #include "sim/airway_generator.h"
 #include "sim/airway_import.h"
 #include "sim/airway_navigation.h"
@@ -285,6 +287,21 @@ int main(int argc, char** argv) {
     ddvnb::WriteFolderAtomically(render_out, "ddvnb-sim render", [&](const std::string& folder) {
       ddvnb::LogInfo(ddvnb::WriteSequence(*scene, cam, trajectory, folder, options).BriefReport());
     });
+  });
+
+  auto* video = app.add_subcommand("video", "Write a folder of frames (a sequence's rgb/) as a video, as a "
+                                              "bronchoscope's video processor records it");
+  std::string video_frames, video_out;
+  ddvnb::VideoOutputOptions video_options;
+  video->add_option("--frames", video_frames, "Folder of frames (000000.png, ...)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  video->add_option("--out", video_out, "Output video (.mp4, .avi, .mkv, ...)")->required();
+  video->add_option("--codec", video_options.codec, "mp4v (MPEG-4 part 2), MJPG (frame by frame) or FFV1 (lossless)");
+  video->add_option("--fps", video_options.fps, "Frame rate")->check(ddvnb::FiniteRange(0.001, 1000));
+  video->callback([&] {
+    ddvnb::WriteVideo(ddvnb::ListFrames(video_frames), video_out, video_options);
+    ddvnb::LogInfo(ddvnb::Cat("wrote ", video_out));
   });
 
   auto* dataset = app.add_subcommand("dataset", "Write cases x sequences of rendered data");

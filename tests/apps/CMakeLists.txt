@@ -9,7 +9,7 @@ function(ddvnb_app_help_test app)
   set_tests_properties(${app}.no_subcommand PROPERTIES WILL_FAIL TRUE)
 endfunction()
 
-ddvnb_app_help_test(ddvnb-sim airway ct-surface centerline-eval path render dataset)
+ddvnb_app_help_test(ddvnb-sim airway ct-surface centerline-eval path render video dataset)
 # The OpenIGTLink authors' receiver (Debian's openigtlink-examples), built from where Debian puts its source, for
 # the streaming test: the tracker's messages read by code this project did not write.
 set(DDVNB_IGTL_RECEIVER_SOURCE /usr/share/doc/openigtlink-examples/examples/Receiver/ReceiveServer.cxx

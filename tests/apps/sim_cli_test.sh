@@ -52,6 +52,11 @@ expect_error "breathing" "raycast" "osmesa" -- "$sim" render --mesh "$work/airwa
   --camera "$work/camera.yaml" --breathing 5 --backend osmesa --out "$work/x"
 expect_error "nowhere.yaml" "centreline" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
   --camera "$work/camera.yaml" --static-rms 2 --centerline "$work/nowhere.yaml" --out "$work/x"
+# A sequence's frames as a video (what a bronchoscope's recorder gives the tracker); bad input named.
+"$sim" video --frames "$work/seq/rgb" --out "$work/seq.mp4" 2>/dev/null || fail "video"
+[ -s "$work/seq.mp4" ] || fail "video wrote no $work/seq.mp4"
+expect_error "seq.avi" "codec" -- "$sim" video --frames "$work/seq/rgb" --out "$work/seq.avi" --codec XVID
+expect_error "seq.txt" "video" -- "$sim" video --frames "$work/seq/rgb" --out "$work/seq.txt"
 # Flat normals change the shading only.
 "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/camera.yaml" --rgb \
   --flat-normals --out "$work/flat" 2>/dev/null || fail "render with flat normals"
