@@ -1,5 +1,6 @@
 #include "core/parallel.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -13,35 +14,12 @@
 
 namespace ddvnb {
 
-void ParallelFor(int n, int threads, const std::function<void(int)>& fn) {
-  std::atomic<int> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  const auto work = [&] {
-    for (int i; !failed && (i = next++) < n;) {
-      try {
-        fn(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        failed = true;
-      }
-    }
-  };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < std::min(threads, n); ++t) workers.emplace_back(work);
-  work();
-  for (std::thread& worker : workers) worker.join();
-  if (error) std::rethrow_exception(error);
-}
-
 namespace {
 
-// A loop's items are handed out through one 64-bit ticket: the loop's number (24 bits), its item count and the
-// next item (20 bits each). A helper that reads a ticket reads all three at once, so it never takes an item of a
+// A loop's items are handed out through one 64-bit ticket: the loop's number (16 bits, wrapping), its item count
+// and the next item (24 bits each). A helper that reads a ticket reads all three at once, so it never takes an item of a
 // loop it has not seen begin, nor one past a loop's end.
-constexpr int kCountBits = 20;
+constexpr int kCountBits = 24;
 constexpr uint64_t kCountMask = (uint64_t(1) << kCountBits) - 1;
 constexpr uint64_t kLoopMask = (uint64_t(1) << (64 - 2 * kCountBits)) - 1;
 uint64_t Ticket(uint64_t loop, uint64_t count, uint64_t next) {
@@ -145,6 +123,10 @@ void ParallelTeam::For(int n, const std::function<void(int)>& fn) {
   s.Work(loop);
   while (s.done.load() < n) std::this_thread::yield();
   if (s.error) std::rethrow_exception(s.error);
+}
+
+void ParallelFor(int n, int threads, const std::function<void(int)>& fn) {
+  ParallelTeam(std::max(1, std::min(threads, n))).For(n, fn);
 }
 
 }  // namespace ddvnb

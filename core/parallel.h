@@ -1,7 +1,7 @@
 #pragma once
-// Parallel loops. ParallelFor runs fn(i) for i in [0, n) on `threads` worker threads (the caller's thread
-// included), started for the loop. Items are handed out one at a time, so uneven items balance. The first
-// exception thrown stops the hand-out and is rethrown to the caller.
+// Parallel loops: fn(i) for i in [0, n) on worker threads (the caller's thread included). Items are handed out
+// one at a time, so uneven items balance. The first exception thrown stops the hand-out and is rethrown to the
+// caller. ParallelFor starts its threads (at most `threads`, at most n) for the one loop; a ParallelTeam keeps them.
 #include <functional>
 #include <memory>
 
@@ -9,7 +9,7 @@ namespace ddvnb {
 
 void ParallelFor(int n, int threads, const std::function<void(int)>& fn);
 
-// The same loops on a team of threads that outlives them, for loops too short to start threads for: the
+// A team of threads that outlives its loops, for loops too short to start threads for: the
 // renders of one registration (~0.1 ms each, hundreds in a row). Between loops the helpers spin for a moment
 // before they sleep, so a loop that follows within it starts at once, and an idle team costs no CPU. One caller
 // at a time; For is not re-entrant.
