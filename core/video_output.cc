@@ -14,8 +14,8 @@
 namespace ddvnb {
 
 void VideoOutputOptions::Check(const std::string& context) const {
-  CheckOption(codec == "mp4v" || codec == "MJPG" || codec == "FFV1", context, "codec", "must be mp4v, MJPG or FFV1",
-              codec);
+  CheckOption(codec == "avc1" || codec == "mp4v" || codec == "MJPG" || codec == "FFV1", context, "codec",
+              "must be avc1, mp4v, MJPG or FFV1", codec);
   CheckOption(std::isfinite(fps) && fps > 0 && fps <= 1000, context, "fps", "must be in (0, 1000]", fps);
 }
 

@@ -8,7 +8,8 @@
 namespace ddvnb {
 
 struct VideoOutputOptions {
-  std::string codec = "mp4v";  // FourCC: mp4v (MPEG-4 part 2), MJPG (frame by frame) or FFV1 (lossless)
+  // FourCC: avc1 (H.264, libx264's defaults: CRF 23), mp4v (MPEG-4 part 2), MJPG (frame by frame) or FFV1 (lossless)
+  std::string codec = "mp4v";
   double fps = 30;
   void Check(const std::string& context) const;
 };

@@ -3,6 +3,7 @@ find_package(NLopt REQUIRED)
 add_library(ddvnb_infer
   flow_ego_motion.cc
   centreline_search.cc
+  ego_motion_eval.cc
   registration.cc
   sources.cc
   track_job.cc

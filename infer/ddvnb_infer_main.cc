@@ -19,7 +19,11 @@
 #include "core/mosaic.h"
 #include "core/trajectory_metrics.h"
 #include "core/progress.h"
+#include "infer/ego_motion_eval.h"
+#include "infer/flow_ego_motion.h"
 #include "infer/sources.h"
+#include "sim/mesh_io.h"
+#include "sim/raycast_renderer.h"
 #include "nets/checkpoint.h"
 #include "nets/device.h"
 #include "nets/net_config.h"
@@ -234,6 +238,51 @@ int main(int argc, char** argv) {
       by_generation = "\"by_generation\": " + ddvnb::GroupJson(groups);
     }
     if (!eval_out.empty()) ddvnb::WriteFileAtomically(eval_out, metrics.Json(by_generation));
+  });
+
+  auto* ego_eval = app.add_subcommand("ego-eval", "How well the flow ego-motion of a track config follows a simulated "
+                                                 "sequence, from the true pose at every loop's reference");
+  ddvnb::ConfigFlags ego_eval_config;
+  std::string ego_airway, ego_camera, ego_frames, ego_gt, ego_out;
+  ddvnb::AddConfigFlags(ego_eval, &ego_eval_config);
+  ego_eval->add_option("--airway", ego_airway, "Airway mesh the sequence was rendered in (its depth at the true "
+                                               "reference poses is the flow's)")->required();
+  ego_eval->add_option("--camera", ego_camera, "Camera YAML")->required();
+  ego_eval->add_option("--frames", ego_frames, "Frames folder or video file")->required()->check(CLI::ExistingPath);
+  ego_eval->add_option("--gt", ego_gt, "True poses (TUM), one a frame")->required();
+  ego_eval->add_option("--out", ego_out, "JSON report");
+  ego_eval->callback([&] {
+    if (!ego_out.empty())
+      ddvnb::CheckOutputFile("--out", ego_out, {{"--config", ego_eval_config.path}, {"--airway", ego_airway},
+                                                {"--camera", ego_camera}, {"--frames", ego_frames}, {"--gt", ego_gt}});
+    const ddvnb::ConfigReader config = ego_eval_config.Read();
+    const int image_size = config.Get<int>("image_size");
+    const ddvnb::ConfigReader tracker = config.Section("tracker");
+    const ddvnb::TrackerOptions tracker_options = ddvnb::ReadTrackerOptions(tracker);
+    ddvnb::FlowEgoMotionOptions flow_options;
+    if (tracker.Has("flow")) {
+      flow_options = ddvnb::ReadFlowEgoMotionOptions(tracker.Section("flow"));
+      tracker.Section("flow").CheckNoUnknownKeys();  // the rest of the config is the tracker's, not read here
+    }
+    const ddvnb::Camera lens = ddvnb::LoadCamera(ego_camera);
+    const ddvnb::Trajectory truth = ddvnb::ReadTumTrajectory(ego_gt);
+    std::vector<cv::Mat3b> prepared = ddvnb::LoadPreparedFrames(ego_frames, lens, image_size);
+    if (prepared.size() != truth.size())
+      throw ddvnb::Error(ddvnb::Cat(ego_frames, ": ", prepared.size(), " frames but ", ego_gt, " has ", truth.size(),
+                                    " poses"));
+    const ddvnb::FramePreparer preparer(lens, image_size);
+    const ddvnb::RaycastRenderer renderer(ddvnb::LoadMesh(ego_airway));
+    const int frame_count = int(prepared.size());
+    // Without the net as its fallback: a frame without texture goes on at the loop's rate (else the identity).
+    ddvnb::FlowEgoMotion flow(std::move(prepared), preparer.SquareCamera(), preparer.SquareMask(), flow_options);
+    ddvnb::NoDepthSource no_depth(frame_count, preparer.SquareCamera());
+    ddvnb::ProgressBar bar("ego-eval", (frame_count - 1) / tracker_options.m, "loop");
+    const ddvnb::EgoMotionEvalSummary summary =
+        ddvnb::EvaluateEgoMotion(flow, no_depth, truth, frame_count, renderer, preparer.SquareCamera(),
+                                 tracker_options.m, [&](int done, int) { bar.Update(done); });
+    bar.Finish();
+    std::cout << summary.BriefReport() << "\n" << flow.Stats().BriefReport() << "\n";
+    if (!ego_out.empty()) ddvnb::WriteFileAtomically(ego_out, summary.Json());
   });
 
   auto* plot = app.add_subcommand("plot", "Columns of a CSV table as curves (PNG): a panel per --y, a series per "

@@ -45,19 +45,28 @@ cv::Mat1f WeightedSum(const cv::Mat1f& values, const cv::Mat1f& along_u, const c
   return out;
 }
 
-// The scale of the shading the texture leaves out: 3 px at the lite nets' 128.
-double TextureSigmaPx(int width) { return 3.0 * width / 128; }
+const FlowEgoMotionOptions& Checked(const FlowEgoMotionOptions& options) {
+  options.Check();
+  return options;
+}
+
+// The options' scales are in px of a frame 128 px across (the lite nets').
+double AtWidth(double px_at_128, int width) { return px_at_128 * width / 128; }
 
 // The frame's texture with the shading taken out: the light travels with the scope, so its falloff and the
 // vignetting stand still in the image while the wall's texture streams past, and flow on raw grey levels is held
-// back by them. Grey minus its local plane, divided by the local contrast (the auto-gain changes frame to frame).
-cv::Mat1b TextureOf(const cv::Mat3b& frame, const LocalPlaneFit& plane) {
+// back by them. Grey (smoothed by `presmooth_px`) minus its local plane, divided by the local contrast (the
+// auto-gain changes frame to frame).
+cv::Mat1b TextureOf(const cv::Mat3b& frame, const LocalPlaneFit& plane, const FlowEgoMotionOptions& options) {
+  const double presmooth_px = AtWidth(options.presmooth_px, frame.cols);
   cv::Mat gray_8bit;
   cv::cvtColor(frame, gray_8bit, cv::COLOR_BGR2GRAY);
   cv::Mat1f gray, contrast;
   gray_8bit.convertTo(gray, CV_32F);
+  if (presmooth_px > 0) cv::GaussianBlur(gray, gray, cv::Size(), presmooth_px, 0, cv::BORDER_REPLICATE);
   const cv::Mat1f detail = gray - plane.Apply(gray);
-  cv::GaussianBlur(cv::abs(detail), contrast, cv::Size(), 2 * TextureSigmaPx(frame.cols), 0, cv::BORDER_REPLICATE);
+  cv::GaussianBlur(cv::abs(detail), contrast, cv::Size(), 2 * AtWidth(options.texture_sigma_px, frame.cols), 0,
+                   cv::BORDER_REPLICATE);
   cv::Mat1b texture;
   cv::Mat1f(detail / (contrast + 1.0f)).convertTo(texture, CV_8U, 40, 128);
   return texture;
@@ -134,6 +143,9 @@ void FlowEgoMotionOptions::Check(const std::string& context) const {
   CheckOption(min_corner_distance_px >= 1, context, "min_corner_distance_px", "must be >= 1", min_corner_distance_px);
   CheckOption(max_depth_mm > 0, context, "max_depth_mm", "must be > 0", max_depth_mm);
   CheckOption(window_px >= 5 && window_px % 2 == 1, context, "window_px", "must be odd and >= 5", window_px);
+  CheckOption(presmooth_px >= 0 && presmooth_px <= 10, context, "presmooth_px", "must be in [0, 10]", presmooth_px);
+  CheckOption(texture_sigma_px >= 1 && texture_sigma_px <= 20, context, "texture_sigma_px", "must be in [1, 20]",
+              texture_sigma_px);
   CheckOption(max_forward_backward_px > 0, context, "max_forward_backward_px", "must be > 0", max_forward_backward_px);
   CheckOption(reprojection_px > 0, context, "reprojection_px", "must be > 0", reprojection_px);
   CheckOption(min_inliers >= 6, context, "min_inliers", "must be >= 6", min_inliers);
@@ -150,6 +162,8 @@ FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& s) {
   o.min_corner_distance_px = s.Get<double>("min_corner_distance_px", o.min_corner_distance_px);
   o.max_depth_mm = s.Get<double>("max_depth_mm", o.max_depth_mm);
   o.window_px = s.Get<int>("window_px", o.window_px);
+  o.presmooth_px = s.Get<double>("presmooth_px", o.presmooth_px);
+  o.texture_sigma_px = s.Get<double>("texture_sigma_px", o.texture_sigma_px);
   o.max_forward_backward_px = s.Get<double>("max_forward_backward_px", o.max_forward_backward_px);
   o.reprojection_px = s.Get<double>("reprojection_px", o.reprojection_px);
   o.min_inliers = s.Get<int>("min_inliers", o.min_inliers);
@@ -174,10 +188,10 @@ FlowEgoMotion::FlowEgoMotion(std::shared_ptr<const FrameStore> frames, const Cam
                              const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback)
     : frames_(std::move(frames)),
       camera_(depth_camera),
-      plane_(cv::Size(depth_camera.width, depth_camera.height), TextureSigmaPx(depth_camera.width)),
+      plane_(cv::Size(depth_camera.width, depth_camera.height),
+             AtWidth(Checked(options).texture_sigma_px, depth_camera.width)),
       options_(options),
       fallback_(std::move(fallback)) {
-  options_.Check();
   cv::eigen2cv(camera_.K(), camera_matrix_);
   if (mask.empty()) mask = cv::Mat1b(camera_.height, camera_.width, uchar(255));
   CheckDepthCameraSize(mask, camera_, "mask");
@@ -192,7 +206,7 @@ const cv::Mat1b& FlowEgoMotion::Texture(int index) {
   if (texture.empty()) {
     const cv::Mat3b frame = frames_->Frame(index);
     CheckDepthCameraSize(frame, camera_, Cat("frame ", index));
-    texture = TextureOf(frame, plane_);
+    texture = TextureOf(frame, plane_, options_);
   }
   return texture;
 }

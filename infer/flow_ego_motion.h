@@ -33,6 +33,13 @@ struct FlowEgoMotionOptions {
   double min_corner_distance_px = 4;
   double max_depth_mm = 60;         // corners deeper than this are not used (the far lumen's depth is short)
   int window_px = 11;               // Lucas-Kanade window side (odd)
+  // The texture the flow follows is the grey levels, smoothed by a Gaussian of `presmooth_px` (0: not), less their
+  // local plane at the scale `texture_sigma_px` (the shading, which stands still in the image; LocalPlaneFit); both
+  // in px of a frame 128 px across, scaled with the depth camera's width. A coded video (H.264, MPEG-4) moves its
+  // finest detail less than the scene moved: smoothing that away follows such a video closer, and its frames as
+  // rendered less close (`ddvnb-infer ego-eval`, docs/performance.md; configs/lite/track-flow.yaml's choice).
+  double presmooth_px = 0;
+  double texture_sigma_px = 3;
   double max_forward_backward_px = 0.5;  // a track whose backward flow misses its start by more is dropped
   double reprojection_px = 1.0;     // RANSAC inlier threshold
   int min_inliers = 12;             // fewer: the loop's rate so far, or the fallback's answer (see the class)

@@ -26,6 +26,11 @@ tracker:
   flow:
     max_corners: 300
     window_px: 11              # Lucas-Kanade window side (odd)
+    texture_sigma_px: 3        # scale of the shading taken out of the texture the flow follows (px at 128 px);
+                               # 5 follows closer loop by loop, not whole procedures (docs/performance.md)
+    presmooth_px: 0            # smoothing of the grey levels first (px at 128 px): a coded video's flow follows
+                               # closer with 1, clean frames' less, and neither holds a coded whole procedure
+                               # (`ddvnb-infer ego-eval`; docs/performance.md, Compressed video)
     max_depth_mm: 60           # corners deeper than this are not followed
     reprojection_px: 1.0       # PnP RANSAC inlier threshold
     min_inliers: 12

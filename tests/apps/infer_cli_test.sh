@@ -35,6 +35,16 @@ expect_error "0.5" "no ground truth" -- "$infer" eval --gt "$work/gt.txt" --est 
 
 # A small sequence near the carina.
 small_sequence "$sim" 12
+# ego-eval: the config's flow over the one whole loop of 10 frames, from the true poses; poses of another count
+# than the frames, and a flow option out of range, are one line each.
+ego=(ego-eval --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
+     --frames "$work/seq/rgb")
+"$infer" "${ego[@]}" --gt "$work/seq/poses.txt" --out "$work/ego.json" >"$work/ego.out" 2>/dev/null || fail "ego-eval"
+grep -q '"loops": 1,' "$work/ego.json" || fail "ego-eval json: $(cat "$work/ego.json")"
+grep -q '^ego-motion: 1 loops, error ' "$work/ego.out" || fail "ego-eval summary: $(cat "$work/ego.out")"
+grep -v '^#' "$work/seq/poses.txt" | head -5 >"$work/five.txt"
+expect_error "12 frames" "five.txt" "5 poses" -- "$infer" "${ego[@]}" --gt "$work/five.txt"
+expect_error "presmooth_px" -- "$infer" "${ego[@]}" --gt "$work/seq/poses.txt" --set tracker.flow.presmooth_px=-1
 track=(track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
        --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth")
 "$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --out "$work/track.txt" >"$work/track.out" 2>"$work/track.log" || fail "track"

@@ -34,7 +34,7 @@ std::vector<std::string> WriteFrames(const testing::TempDir& dir, int frames) {
 TEST(VideoOutput, AVideoReadBackIsItsFramesInOrder) {
   const testing::TempDir dir;
   const std::vector<std::string> files = WriteFrames(dir, 8);
-  for (const char* codec : {"FFV1", "mp4v"}) {
+  for (const char* codec : {"FFV1", "mp4v", "avc1"}) {
     const std::string path = dir.Path(std::string("clip-") + codec + (codec[0] == 'F' ? ".mkv" : ".mp4"));
     VideoOutputOptions options;
     options.codec = codec;

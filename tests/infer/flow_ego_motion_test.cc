@@ -7,10 +7,13 @@
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "core/error.h"
 #include "core/se3.h"
+#include "infer/ego_motion_eval.h"
 #include "tests/infer/tracking_fixture.h"
+#include "tests/test_util.h"
 
 namespace ddvnb {
 namespace {
@@ -22,8 +25,8 @@ struct TexturedCase {
   std::vector<cv::Mat3b> frames;
   std::vector<cv::Mat1f> depth;
 
-  explicit TexturedCase(int frames_count, const Material& material = DrawMaterial("patient", 5))
-      : path(frames_count), camera(path.camera.Resized(128, 128)) {
+  explicit TexturedCase(int frames_count, const Material& material = DrawMaterial("patient", 5), int size_px = 128)
+      : path(frames_count), camera(path.camera.Resized(size_px, size_px)) {
     testing::TexturedSequence sequence = testing::RenderTexturedSequence(path, camera, material);
     frames = std::move(sequence.frames);
     depth = std::move(sequence.depth);
@@ -82,6 +85,55 @@ TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   EXPECT_GT(flow.Stats().mean_inliers, 30);
   // Following the texture needs no depth but the reference's, which the caller gives.
   EXPECT_TRUE(depth.asked.empty());
+}
+
+// The frames through a video coder (`codec`'s FourCC: as a video processor records them) and back, each then
+// taken to `size_px` as the tracker prepares them.
+std::vector<cv::Mat3b> CodedVideo(const std::vector<cv::Mat3b>& frames, int size_px, const char* codec) {
+  const testing::TempDir dir;
+  const std::string path = dir.Path("coded.mp4");
+  {
+    cv::VideoWriter writer(path, cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]), 30, frames[0].size());
+    EXPECT_TRUE(writer.isOpened());
+    for (const cv::Mat3b& frame : frames) writer.write(frame);
+  }
+  cv::VideoCapture reader(path);
+  std::vector<cv::Mat3b> decoded;
+  for (cv::Mat frame; reader.read(frame);) {
+    cv::Mat resized;
+    cv::resize(frame, resized, cv::Size(size_px, size_px), 0, 0, cv::INTER_AREA);
+    decoded.push_back(resized);
+  }
+  EXPECT_EQ(decoded.size(), frames.size());
+  return decoded;
+}
+
+// A coded video moves its finest detail less than the scene moved (H.264 at libx264's defaults: 0.4 of the motion
+// in the finest band of a simulated procedure, 0.9 at 3-6 px; docs/performance.md), so the flow on it falls short;
+// smoothing the grey levels first (`presmooth_px`) follows it closer, at a cost on clean frames.
+TEST(FlowEgoMotionTest, FollowsACodedVideoCloserWhenTheGreyLevelsAreSmoothed) {
+  const TexturedCase c(61), big(61, DrawMaterial("patient", 5), 256);
+  const auto loop_error = [&](const std::vector<cv::Mat3b>& frames, double presmooth_px, double* motion_mm) {
+    FlowEgoMotionOptions options;
+    options.presmooth_px = presmooth_px;
+    FlowEgoMotion flow(frames, c.camera, cv::Mat1b(), options);
+    testing::MemoryDepthSource depth = c.Source();
+    const EgoMotionEvalSummary summary =
+        EvaluateEgoMotion(flow, depth, c.path.truth, 61, *c.path.renderer, c.camera, 10);
+    *motion_mm = summary.motion_mm;
+    return summary.error_mm;
+  };
+  const double presmooth_px = 1;  // configs/lite/track-flow.yaml's advice for a coded video
+  double motion_mm = 0;
+  // Measured over 22.3 mm of six loops, unsmoothed / smoothed: MPEG-4 part 2 2.89 / 1.90 mm, H.264 3.57 / 2.63 mm;
+  // the frames as rendered 1.54 / 2.26 mm.
+  for (const char* codec : {"mp4v", "avc1"}) {
+    const std::vector<cv::Mat3b> coded = CodedVideo(big.frames, 128, codec);
+    const double raw = loop_error(coded, 0, &motion_mm), smoothed = loop_error(coded, presmooth_px, &motion_mm);
+    EXPECT_LT(smoothed, 0.8 * raw) << codec;
+    EXPECT_LT(smoothed, 0.13 * motion_mm) << codec;
+  }
+  EXPECT_LT(loop_error(c.frames, presmooth_px, &motion_mm), 0.12 * motion_mm);
 }
 
 // A live feed's store: the frames but those it dropped (Frame() on one of those is an Error).
@@ -363,6 +415,13 @@ TEST(FlowEgoMotionTest, SizesThatDoNotMatchTheCameraAreErrors) {
   options = FlowEgoMotionOptions();
   options.window_px = 10;
   EXPECT_THROW(options.Check(), InvalidOptions);
+  // A texture scale of nothing would divide by zero in the plane fit's weights: refused before it is built.
+  options = FlowEgoMotionOptions();
+  options.texture_sigma_px = 0;
+  EXPECT_THROW(FlowEgoMotion(frames, camera, cv::Mat1b(), options), InvalidOptions);
+  options = FlowEgoMotionOptions();
+  options.presmooth_px = -1;
+  EXPECT_THROW(FlowEgoMotion(frames, camera, cv::Mat1b(), options), InvalidOptions);
 }
 
 }  // namespace
