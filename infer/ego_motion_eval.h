@@ -41,8 +41,9 @@ class NoDepthSource : public DepthSource {
   Camera camera_;
 };
 
-// The whole loops of `loop_frames` frames from frame 0 among `frames`; `truth` world_from_cam of every frame; `depth` is handed to the source (which asks for a frame's depth only where it
-// needs one). `on_loop(done, total)` reports progress; may be empty.
+// The whole loops of `loop_frames` frames from frame 0 among `frames`; `truth` world_from_cam of every frame;
+// `depth` is handed to the source (which asks for a frame's depth only where it needs one). `on_loop(done, total)`
+// reports progress; may be empty.
 EgoMotionEvalSummary EvaluateEgoMotion(EgoMotionSource& ego, DepthSource& depth, const Trajectory& truth, int frames,
                                        const DepthRenderer& renderer, const Camera& depth_camera, int loop_frames,
                                        const std::function<void(int, int)>& on_loop = {});

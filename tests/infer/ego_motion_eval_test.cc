@@ -44,7 +44,9 @@ TEST(EgoMotionEval, TheTruthHasNoErrorAndAShortfallIsMeasuredAsOne) {
   ASSERT_EQ(exact.loops, 4);
   double motion_mm = 0;
   for (int ref = 0; ref < 40; ref += 10)
-    motion_mm += RelativePose(scene.truth[ref].world_from_cam, scene.truth[ref + 10].world_from_cam).translation().norm();
+    motion_mm += RelativePose(scene.truth[ref].world_from_cam, scene.truth[ref + 10].world_from_cam)
+                     .translation()
+                     .norm();
   EXPECT_NEAR(exact.motion_mm, motion_mm, 1e-9);
   EXPECT_NEAR(exact.error_mm, 0, 1e-9);
   EXPECT_NEAR(exact.median_along, 1, 1e-9);
