@@ -17,6 +17,12 @@ double Median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
+std::string DirectionJson(const EgoMotionEvalSummary::Direction& d) {
+  return Cat("{\"loops\": ", d.loops, ", \"motion_mm\": ", JsonNumber(d.motion_mm),
+             ", \"error_mm\": ", JsonNumber(d.error_mm),
+             ", \"error_over_motion\": ", JsonNumber(d.motion_mm > 0 ? d.error_mm / d.motion_mm : NAN), "}");
+}
+
 }  // namespace
 
 cv::Mat1f NoDepthSource::Depth(int index) {
@@ -24,9 +30,12 @@ cv::Mat1f NoDepthSource::Depth(int index) {
 }
 
 std::string EgoMotionEvalSummary::BriefReport() const {
+  const auto share = [](double error, double motion) { return motion > 0 ? error / motion : 0.0; };
   return Cat("ego-motion: ", loops, " loops, error ", error_mm, " mm over ", motion_mm, " mm of motion (",
-             motion_mm > 0 ? error_mm / motion_mm : 0.0, "), median relative error ", median_relative_error,
-             ", median along the motion ", median_along, ", rotation error ", mean_rotation_error_deg, " deg");
+             share(error_mm, motion_mm), "; forwards ", share(forwards.error_mm, forwards.motion_mm), " over ",
+             forwards.loops, " loops, backwards ", share(backwards.error_mm, backwards.motion_mm), " over ",
+             backwards.loops, "), median relative error ", median_relative_error, ", median along the motion ",
+             median_along, ", rotation error ", mean_rotation_error_deg, " deg");
 }
 
 std::string EgoMotionEvalSummary::Json() const {
@@ -35,7 +44,9 @@ std::string EgoMotionEvalSummary::Json() const {
              ",\n  \"error_over_motion\": ", JsonNumber(motion_mm > 0 ? error_mm / motion_mm : NAN),
              ",\n  \"median_relative_error\": ", JsonNumber(median_relative_error),
              ",\n  \"median_along\": ", JsonNumber(median_along),
-             ",\n  \"mean_rotation_error_deg\": ", JsonNumber(mean_rotation_error_deg), "\n}\n");
+             ",\n  \"mean_rotation_error_deg\": ", JsonNumber(mean_rotation_error_deg),
+             ",\n  \"forwards\": ", DirectionJson(forwards),
+             ",\n  \"backwards\": ", DirectionJson(backwards), "\n}\n");
 }
 
 EgoMotionEvalSummary EvaluateEgoMotion(EgoMotionSource& ego, DepthSource& depth, const Trajectory& truth, int frames,
@@ -62,6 +73,10 @@ EgoMotionEvalSummary EvaluateEgoMotion(EgoMotionSource& ego, DepthSource& depth,
     ++summary.loops;
     summary.motion_mm += t.norm();
     summary.error_mm += error_mm;
+    EgoMotionEvalSummary::Direction& direction = t.z() >= 0 ? summary.forwards : summary.backwards;
+    ++direction.loops;
+    direction.motion_mm += t.norm();
+    direction.error_mm += error_mm;
     relative.push_back(error_mm / t.norm());
     along.push_back(estimate.translation().dot(t) / t.squaredNorm());
     rotation_deg += Eigen::AngleAxisd((true_ref_from_cur.inverse() * estimate).linear()).angle() * 180 / M_PI;

@@ -24,6 +24,12 @@ struct EgoMotionEvalSummary {
   // Median of t_est . t_true / |t_true|^2: 1 follows the motion, < 1 falls short of it (a coded video's flow).
   double median_along = 0;
   double mean_rotation_error_deg = 0;
+  // The same sums over the loops that move the scope forwards along its optical axis (insertion, as a scope looks
+  // while it is pushed in) and backwards (withdrawal, still looking ahead): the texture streams out or in.
+  struct Direction {
+    int loops = 0;
+    double motion_mm = 0, error_mm = 0;
+  } forwards, backwards;
   std::string BriefReport() const;
   std::string Json() const;
 };

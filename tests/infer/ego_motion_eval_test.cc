@@ -60,6 +60,17 @@ TEST(EgoMotionEval, TheTruthHasNoErrorAndAShortfallIsMeasuredAsOne) {
   EXPECT_NEAR(scaled.median_along, 0.8, 1e-9);
   EXPECT_NEAR(scaled.mean_rotation_error_deg, 0, 1e-6);
   EXPECT_NE(scaled.Json().find("\"error_over_motion\": 0.2"), std::string::npos) << scaled.Json();
+  // The path goes in: every loop forwards. Its frames in reverse are a scope withdrawn: every loop backwards.
+  EXPECT_EQ(scaled.forwards.loops, 4);
+  EXPECT_EQ(scaled.backwards.loops, 0);
+  EXPECT_NEAR(scaled.forwards.error_mm, scaled.error_mm, 1e-12);
+  const Trajectory withdrawn(scene.truth.rbegin(), scene.truth.rend());
+  ScaledEgoMotion short_of_it_out(withdrawn, 0.8);
+  const EgoMotionEvalSummary out =
+      EvaluateEgoMotion(short_of_it_out, no_depth, withdrawn, 41, *scene.renderer, scene.camera, 10);
+  EXPECT_EQ(out.backwards.loops, 4);
+  EXPECT_EQ(out.forwards.loops, 0);
+  EXPECT_NEAR(out.backwards.error_mm / out.backwards.motion_mm, 0.2, 1e-9);
 }
 
 TEST(EgoMotionEval, PosesThatAreNotOneAFrameAndAskedDepthAreErrors) {
