@@ -17,8 +17,8 @@ namespace ddvnb {
 namespace {
 
 // A loop's items are handed out through one 64-bit ticket: the loop's number (16 bits, wrapping), its item count
-// and the next item (24 bits each). A helper that reads a ticket reads all three at once, so it never takes an item of a
-// loop it has not seen begin, nor one past a loop's end.
+// and the next item (24 bits each). A helper that reads a ticket reads all three at once, so it never takes an
+// item of a loop it has not seen begin, nor one past a loop's end.
 constexpr int kCountBits = 24;
 constexpr uint64_t kCountMask = (uint64_t(1) << kCountBits) - 1;
 constexpr uint64_t kLoopMask = (uint64_t(1) << (64 - 2 * kCountBits)) - 1;

@@ -19,7 +19,8 @@ void VideoOutputOptions::Check(const std::string& context) const {
   CheckOption(std::isfinite(fps) && fps > 0 && fps <= 1000, context, "fps", "must be in (0, 1000]", fps);
 }
 
-void WriteVideo(const std::vector<std::string>& frame_files, const std::string& path, const VideoOutputOptions& options) {
+void WriteVideo(const std::vector<std::string>& frame_files, const std::string& path,
+                const VideoOutputOptions& options) {
   options.Check(path);
   CheckVideoExtension(path);
   if (frame_files.empty()) throw Error(Cat(path, ": no frames to write"));

@@ -16,6 +16,7 @@ struct VideoOutputOptions {
 
 // Writes the frames (image files of one size, in order) to `path` (a video extension: .mp4, .avi, .mkv, ...)
 // atomically: an interrupted run leaves no file at `path`. Error naming the path, or the frame of another size.
-void WriteVideo(const std::vector<std::string>& frame_files, const std::string& path, const VideoOutputOptions& options);
+void WriteVideo(const std::vector<std::string>& frame_files, const std::string& path,
+                const VideoOutputOptions& options);
 
 }  // namespace ddvnb

@@ -9,9 +9,9 @@
 #include "core/config.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/image_io.h"
 #include "core/input_guard.h"
 #include "core/log.h"
-#include "core/image_io.h"
 #include "core/trajectory_io.h"
 #include "core/video_output.h"
 #include "sim/airway_generator.h"
@@ -297,7 +297,8 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::ExistingDirectory);
   video->add_option("--out", video_out, "Output video (.mp4, .avi, .mkv, ...)")->required();
-  video->add_option("--codec", video_options.codec, "mp4v (MPEG-4 part 2), avc1 (H.264), MJPG (frame by frame) or FFV1 (lossless)");
+  video->add_option("--codec", video_options.codec,
+                    "mp4v (MPEG-4 part 2), avc1 (H.264), MJPG (frame by frame) or FFV1 (lossless)");
   video->add_option("--fps", video_options.fps, "Frame rate")->check(ddvnb::FiniteRange(0.001, 1000));
   video->callback([&] {
     ddvnb::WriteVideo(ddvnb::ListFrames(video_frames), video_out, video_options);
