@@ -259,11 +259,9 @@ int main(int argc, char** argv) {
     const int image_size = config.Get<int>("image_size");
     const ddvnb::ConfigReader tracker = config.Section("tracker");
     const ddvnb::TrackerOptions tracker_options = ddvnb::ReadTrackerOptions(tracker);
-    ddvnb::FlowEgoMotionOptions flow_options;
-    if (tracker.Has("flow")) {
-      flow_options = ddvnb::ReadFlowEgoMotionOptions(tracker.Section("flow"));
-      tracker.Section("flow").CheckNoUnknownKeys();  // the rest of the config is the tracker's, not read here
-    }
+    const ddvnb::FlowEgoMotionOptions flow_options = ddvnb::ReadFlowEgoMotionOptions(tracker);
+    // The rest of the config is the tracker's, not read here.
+    if (tracker.Has("flow")) tracker.Section("flow").CheckNoUnknownKeys();
     const ddvnb::Camera lens = ddvnb::LoadCamera(ego_camera);
     const ddvnb::Trajectory truth = ddvnb::ReadTumTrajectory(ego_gt);
     std::vector<cv::Mat3b> prepared = ddvnb::LoadPreparedFrames(ego_frames, lens, image_size);

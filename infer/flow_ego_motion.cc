@@ -155,8 +155,10 @@ void FlowEgoMotionOptions::Check(const std::string& context) const {
   CheckOption(max_step_deg > 0, context, "max_step_deg", "must be > 0", max_step_deg);
 }
 
-FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& s) {
+FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& tracker) {
   FlowEgoMotionOptions o;
+  if (!tracker.Has("flow")) return o;
+  const ConfigReader s = tracker.Section("flow");
   o.max_corners = s.Get<int>("max_corners", o.max_corners);
   o.corner_quality = s.Get<double>("corner_quality", o.corner_quality);
   o.min_corner_distance_px = s.Get<double>("min_corner_distance_px", o.min_corner_distance_px);

@@ -49,7 +49,8 @@ struct FlowEgoMotionOptions {
   void Check(const std::string& context = "flow_ego_motion") const;
 };
 
-FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& section);
+// The `flow` section of a config's `tracker` section, checked; the defaults where it has none.
+FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& tracker);
 
 struct FlowEgoMotionStats {
   int estimates = 0, fallbacks = 0;

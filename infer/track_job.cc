@@ -236,9 +236,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
               "tracker.ego_motion", "must be net or flow", configured_ego_motion);
   const std::string ego_motion_source =
       request.ego_motion_source.empty() ? configured_ego_motion : request.ego_motion_source;
-  const FlowEgoMotionOptions flow_options = tracker_config.Has("flow")
-                                                ? ReadFlowEgoMotionOptions(tracker_config.Section("flow"))
-                                                : FlowEgoMotionOptions();
+  const FlowEgoMotionOptions flow_options = ReadFlowEgoMotionOptions(tracker_config);
   config.CheckNoUnknownKeys();
   options.registration.z_max_mm = z_max_mm;
   // Never more threads than the process was given (DDVNB_THREADS): runs side by side keep to their cores.
