@@ -17,13 +17,24 @@ double Median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
+// null (NaN) without motion: a share of nothing.
+std::string ErrorOverMotionJson(double error_mm, double motion_mm) {
+  return JsonNumber(motion_mm > 0 ? error_mm / motion_mm : NAN);
+}
+
 std::string DirectionJson(const EgoMotionEvalSummary::Direction& d) {
   return Cat("{\"loops\": ", d.loops, ", \"motion_mm\": ", JsonNumber(d.motion_mm),
              ", \"error_mm\": ", JsonNumber(d.error_mm),
-             ", \"error_over_motion\": ", JsonNumber(d.motion_mm > 0 ? d.error_mm / d.motion_mm : NAN), "}");
+             ", \"error_over_motion\": ", ErrorOverMotionJson(d.error_mm, d.motion_mm), "}");
 }
 
 }  // namespace
+
+void EgoMotionEvalSummary::Direction::Add(double loop_motion_mm, double loop_error_mm) {
+  ++loops;
+  motion_mm += loop_motion_mm;
+  error_mm += loop_error_mm;
+}
 
 cv::Mat1f NoDepthSource::Depth(int index) {
   throw Error(Cat("ego-motion evaluation: the source asked for the depth of frame ", index, ", which it has none of"));
@@ -41,7 +52,7 @@ std::string EgoMotionEvalSummary::BriefReport() const {
 std::string EgoMotionEvalSummary::Json() const {
   return Cat("{\n  \"loops\": ", loops, ",\n  \"motion_mm\": ", JsonNumber(motion_mm),
              ",\n  \"error_mm\": ", JsonNumber(error_mm),
-             ",\n  \"error_over_motion\": ", JsonNumber(motion_mm > 0 ? error_mm / motion_mm : NAN),
+             ",\n  \"error_over_motion\": ", ErrorOverMotionJson(error_mm, motion_mm),
              ",\n  \"median_relative_error\": ", JsonNumber(median_relative_error),
              ",\n  \"median_along\": ", JsonNumber(median_along),
              ",\n  \"mean_rotation_error_deg\": ", JsonNumber(mean_rotation_error_deg),
@@ -70,17 +81,14 @@ EgoMotionEvalSummary EvaluateEgoMotion(EgoMotionSource& ego, DepthSource& depth,
     const Eigen::Vector3d t = true_ref_from_cur.translation();
     if (t.norm() < kMinScoredLoopMotionMm) continue;
     const double error_mm = (estimate.translation() - t).norm();
-    ++summary.loops;
-    summary.motion_mm += t.norm();
-    summary.error_mm += error_mm;
-    EgoMotionEvalSummary::Direction& direction = t.z() >= 0 ? summary.forwards : summary.backwards;
-    ++direction.loops;
-    direction.motion_mm += t.norm();
-    direction.error_mm += error_mm;
+    (t.z() >= 0 ? summary.forwards : summary.backwards).Add(t.norm(), error_mm);
     relative.push_back(error_mm / t.norm());
     along.push_back(estimate.translation().dot(t) / t.squaredNorm());
     rotation_deg += Eigen::AngleAxisd((true_ref_from_cur.inverse() * estimate).linear()).angle() * 180 / M_PI;
   }
+  summary.loops = summary.forwards.loops + summary.backwards.loops;
+  summary.motion_mm = summary.forwards.motion_mm + summary.backwards.motion_mm;
+  summary.error_mm = summary.forwards.error_mm + summary.backwards.error_mm;
   summary.median_relative_error = Median(relative);
   summary.median_along = Median(along);
   summary.mean_rotation_error_deg = summary.loops > 0 ? rotation_deg / summary.loops : 0;

@@ -17,7 +17,8 @@ namespace ddvnb {
 constexpr double kMinScoredLoopMotionMm = 0.5;
 
 struct EgoMotionEvalSummary {
-  int loops = 0;              // loops scored
+  // Of the loops scored: forwards and backwards together.
+  int loops = 0;
   double motion_mm = 0;       // their true motion, summed
   double error_mm = 0;        // |t_est - t_true| at their ends, summed
   double median_relative_error = 0;  // median of |t_est - t_true| / |t_true|
@@ -29,6 +30,7 @@ struct EgoMotionEvalSummary {
   struct Direction {
     int loops = 0;
     double motion_mm = 0, error_mm = 0;
+    void Add(double loop_motion_mm, double loop_error_mm);
   } forwards, backwards;
   std::string BriefReport() const;
   std::string Json() const;
