@@ -54,9 +54,11 @@ bool IsCameraSource(const std::string& frames) {
 cv::VideoCapture OpenVideoFile(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(Cat(path, ": no such frames folder or video"));
   CheckVideoExtension(path);
-  return OpenQuietly(Cat(path, ": cannot open as a video"), [&](cv::VideoCapture& video) {
-    if (!video.open(path, cv::CAP_FFMPEG)) video.open(path, cv::CAP_ANY);
-  });
+  // FFmpeg alone where OpenCV has it: a file it refuses is no video. GStreamer, asked next, reads no container FFmpeg
+  // lacks, and OpenCV waits for its pipeline to start without a time limit.
+  const int backend = cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
+  return OpenQuietly(Cat(path, ": cannot open as a video"),
+                     [&](cv::VideoCapture& video) { video.open(path, backend); });
 }
 
 cv::VideoCapture OpenCamera(const std::string& source) {

@@ -15,8 +15,9 @@ void CheckVideoExtension(const std::string& path);
 // Whether `frames` names a camera rather than a recording: /dev/..., a camera index (digits), or a pipeline ('!').
 bool IsCameraSource(const std::string& frames);
 
-// FFmpeg first: it reads every container a bronchoscope records, and the other backends (GStreamer where its
-// plugins are installed) print over several lines when they fail. Error naming `path` unless it opens.
+// With FFmpeg, and only FFmpeg where OpenCV has it: it reads every container a bronchoscope records, and the other
+// backends (GStreamer where its plugins are installed) print over several lines when they fail, or hang. Error
+// naming `path` unless it opens.
 cv::VideoCapture OpenVideoFile(const std::string& path);
 
 // Error naming `source` unless it opens (a pipeline without OpenCV's GStreamer backend says so).

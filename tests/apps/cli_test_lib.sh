@@ -27,6 +27,26 @@ small_sequence() {
     --out "$work/seq" --rgb 2>/dev/null || fail "render"
 }
 
+# bounded BINARY: the path of a wrapper that runs BINARY under a time limit (CLI_TEST_LIMIT_S, default 300 s). A
+# command that hangs then fails the test and is named (in $work/hung, printed by finish) where ctest's own timeout
+# would end the whole script and name nothing.
+bounded() {
+  local binary limit=${CLI_TEST_LIMIT_S:-300} wrapper
+  binary=$(printf %q "$1")
+  wrapper="$work/bounded/$(basename "$1")"
+  mkdir -p "$work/bounded"
+  cat >"$wrapper" <<WRAPPER
+#!/usr/bin/env bash
+timeout -k 10 $limit $binary "\$@"
+rc=\$?
+[ \$rc -eq 124 ] && echo "hung, killed after $limit s: $binary \$*" >>"$work/hung"
+exit \$rc
+WRAPPER
+  chmod +x "$wrapper"
+  echo "$wrapper"
+}
+
 finish() {
+  [ -s "$work/hung" ] && fail "$(cat "$work/hung")"
   if [ $failures -eq 0 ]; then echo "1 passed, 0 failed"; else echo "0 passed, 1 failed"; exit 1; fi
 }

@@ -3,11 +3,11 @@
 # depth (the shipped lite net) on a small simulated sequence, and bad inputs, each of which must exit 2 with one
 # line naming the file and the field.
 set -u
-sim=$1
-infer=$2
 config=$3
 models=$4
 source "$(dirname "$0")/cli_test_lib.sh"
+sim=$(bounded "$1")
+infer=$(bounded "$2")
 
 # eval: errors 0, 3 and 12 mm -> ATE 5, SR-5 66.7 %, SR-10 66.7 %.
 printf '0 0 0 0 0 0 0 1\n1 10 0 0 0 0 0 1\n2 20 0 0 0 0 0 1\n' >"$work/gt.txt"
@@ -179,10 +179,16 @@ mkdir -p "$work/videos" && : >"$work/videos/clip.avi"
 expect_error clip.avi "--camera" -- "$infer" depth --models "$models" --frames "$work/videos/clip.avi" --out "$work/x"
 expect_error clip.avi "cannot open" -- "$infer" depth --models "$models" --frames "$work/videos/clip.avi" \
   --camera "$work/camera.yaml" --out "$work/x"
-# A damaged MP4: FFmpeg's complaint goes into the one line, not beside it.
-head -c 3000 /dev/urandom >"$work/videos/bad.mp4"
+# A damaged MP4 (a recording cut short, its index lost): FFmpeg's complaint goes into the one line, not beside it.
+"$sim" video --frames "$work/seq/rgb" --out "$work/videos/whole.mp4" >/dev/null 2>&1 || fail "video"
+head -c 3000 "$work/videos/whole.mp4" >"$work/videos/bad.mp4"
 expect_error bad.mp4 "cannot open as a video" -- "$infer" depth --models "$models" --frames "$work/videos/bad.mp4" \
   --camera "$work/camera.yaml" --out "$work/x"
+# Bytes GStreamer's type finder takes for LRC subtitles ('[' and 500 more): a reader that asks GStreamer after FFmpeg
+# waits there for a video stream without end (2 of 800 files of 3000 random bytes did so).
+{ printf '['; printf 'x%.0s' $(seq 500); } >"$work/videos/lyrics.mp4"
+expect_error lyrics.mp4 "cannot open as a video" -- "$infer" depth --models "$models" \
+  --frames "$work/videos/lyrics.mp4" --camera "$work/camera.yaml" --out "$work/x"
 
 # Bad inputs.
 printf '# nothing\n' >"$work/empty.txt"
