@@ -4,6 +4,7 @@ add_library(ddvnb_infer
   flow_ego_motion.cc
   centreline_search.cc
   ego_motion_eval.cc
+  start_eval.cc
   registration.cc
   sources.cc
   track_job.cc

@@ -22,6 +22,7 @@
 #include "infer/ego_motion_eval.h"
 #include "infer/flow_ego_motion.h"
 #include "infer/sources.h"
+#include "infer/start_eval.h"
 #include "sim/mesh_io.h"
 #include "sim/raycast_renderer.h"
 #include "nets/checkpoint.h"
@@ -31,6 +32,26 @@
 #include "core/interrupt.h"
 #include "infer/track_job.h"
 #include "sim/airway_tree.h"
+
+namespace {
+
+// --start-depth-mm of the commands that start at the trachea on their own (StartAtTrachea's start_depth_mm).
+void AddStartDepthOption(CLI::App* command, double* start_depth_mm, const std::string& what) {
+  command->add_option("--start-depth-mm", *start_depth_mm, what + " (-1: anywhere in the trachea)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            const double mm = std::atof(value.c_str());
+            return mm == -1 || (mm >= 0 && mm <= 1000) ? std::string() : "must be -1 or 0-1000 mm, got " + value;
+          },
+          "-1 or 0-1000"));
+}
+
+std::optional<double> StartDepth(double start_depth_mm) {
+  return start_depth_mm < 0 ? std::nullopt : std::optional<double>(start_depth_mm);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // Debian's LibTorch starts with one thread; set the budget before any tensor work.
@@ -131,16 +152,8 @@ int main(int argc, char** argv) {
                   "video's own frame rate, or --fps): the tracker drops the frames it has no time for");
   track->add_option("--init-pose", init_pose, "TUM file whose first pose is the first frame's");
   double start_depth_mm = ddvnb::kDefaultStartDepthMm;
-  track->add_option("--start-depth-mm", start_depth_mm,
-                    "Without --init-pose: how far below the trachea's entry the video begins (-1: anywhere in the "
-                    "trachea)")
-      ->capture_default_str()
-      ->check(CLI::Validator(
-          [](std::string& value) {
-            const double mm = std::atof(value.c_str());
-            return mm == -1 || (mm >= 0 && mm <= 1000) ? std::string() : "must be -1 or 0-1000 mm, got " + value;
-          },
-          "-1 or 0-1000"));
+  AddStartDepthOption(track, &start_depth_mm,
+                      "Without --init-pose: how far below the trachea's entry the video begins");
   track->add_option("--out", track_out, "Output TUM trajectory")->required();
   auto* mode_flag = track->add_option("--mode", mode, "er (dual loop), e (ego-motion only), r (registration only)")
       ->check(CLI::IsMember({"er", "e", "r"}));
@@ -184,7 +197,7 @@ int main(int argc, char** argv) {
     request.camera = camera;
     request.frames = frames;
     request.init_pose = init_pose;
-    request.start_depth_mm = start_depth_mm < 0 ? std::nullopt : std::optional<double>(start_depth_mm);
+    request.start_depth_mm = StartDepth(start_depth_mm);
     request.out = track_out;
     request.mode = *mode_flag ? mode : "";
     if (*m_flag) request.m = m;
@@ -281,6 +294,66 @@ int main(int argc, char** argv) {
     bar.Finish();
     std::cout << summary.BriefReport() << "\n" << flow.Stats().BriefReport() << "\n";
     if (!ego_out.empty()) ddvnb::WriteFileAtomically(ego_out, summary.Json());
+  });
+
+  auto* start_eval = app.add_subcommand("start-eval", "How well the tracker's automatic start finds the scope: "
+                                                     "every frame started from on its own (ddvnb-sim path --starts)");
+  ddvnb::ConfigFlags start_eval_config;
+  std::string start_models, start_airway, start_camera, start_frames, start_gt, start_true_depth, start_out;
+  double start_eval_depth_mm = ddvnb::kDefaultStartDepthMm;
+  ddvnb::AddConfigFlags(start_eval, &start_eval_config);
+  auto* start_models_flag =
+      start_eval->add_option("--models", start_models, "Folder of trained nets (depth.yaml + g_depth.pt)");
+  start_eval->add_option("--gt-depth", start_true_depth, "Instead of --models: the frames' true depth (the search "
+                                                         "apart from the depth net)")
+      ->excludes(start_models_flag)
+      ->check(CLI::ExistingDirectory);
+  start_eval->add_option("--airway", start_airway, "Airway mesh, its centerline.yaml beside it")->required();
+  start_eval->add_option("--camera", start_camera, "Camera YAML")->required();
+  start_eval->add_option("--frames", start_frames, "Frames folder or video file, a start each")
+      ->required()
+      ->check(CLI::ExistingPath);
+  start_eval->add_option("--gt", start_gt, "True poses (TUM), one a frame")->required();
+  AddStartDepthOption(start_eval, &start_eval_depth_mm, "How far below the trachea's entry the starts are expected");
+  start_eval->add_option("--out", start_out, "JSON report (each start's errors and time)");
+  start_eval->callback([&] {
+    namespace fs = std::filesystem;
+    const std::string centerline = (fs::path(start_airway).parent_path() / "centerline.yaml").string();
+    if (!start_out.empty())
+      ddvnb::CheckOutputFile("--out", start_out, {{"--config", start_eval_config.path}, {"--airway", start_airway},
+                                                  {"--camera", start_camera}, {"--frames", start_frames},
+                                                  {"--gt", start_gt}});
+    const ddvnb::ConfigReader config = start_eval_config.Read();
+    const int image_size = config.Get<int>("image_size");
+    const double z_max_mm = config.Get<double>("z_max_mm");
+    const torch::Device device = ddvnb::ResolveDevice(config.Get<std::string>("device", "auto"), config.source());
+    ddvnb::TrackerOptions options = ddvnb::ReadTrackerOptions(config.Section("tracker"));
+    options.registration.z_max_mm = z_max_mm;
+    options.registration.threads = std::min(options.registration.threads, at::get_num_threads());
+    options.Check(start_eval_config.path);
+    const ddvnb::Camera lens = ddvnb::LoadCamera(start_camera);
+    const ddvnb::Trajectory truth = ddvnb::ReadTumTrajectory(start_gt);
+    const ddvnb::AirwayTree tree = ddvnb::LoadCenterline(centerline);
+    const ddvnb::RaycastRenderer renderer(ddvnb::LoadMesh(start_airway));
+    if (start_models.empty() == start_true_depth.empty())
+      throw ddvnb::Error("start-eval: give --models DIR (the depth net) or --gt-depth DIR (the frames' true depth)");
+    std::unique_ptr<ddvnb::DepthSource> depth;
+    if (start_true_depth.empty())
+      depth = std::make_unique<ddvnb::NetworkDepthSource>(
+          start_frames, lens, ddvnb::LoadTrainedDepthNet(start_models, image_size, z_max_mm), image_size, z_max_mm,
+          device);
+    else
+      depth = std::make_unique<ddvnb::GroundTruthDepthSource>(start_true_depth, lens, image_size);
+    if (depth->Frames() != int(truth.size()))
+      throw ddvnb::Error(ddvnb::Cat(start_true_depth.empty() ? start_frames : start_true_depth, ": ", depth->Frames(),
+                                    " frames but ", start_gt, " has ", truth.size(), " poses"));
+    ddvnb::ProgressBar bar("start-eval", depth->Frames(), "start");
+    const ddvnb::StartEvalSummary summary = ddvnb::EvaluateStarts(
+        *depth, truth, tree, renderer, ddvnb::FramePreparer(lens, image_size).SquareMask(), options,
+        StartDepth(start_eval_depth_mm), [&](int done, int) { bar.Update(done); });
+    bar.Finish();
+    std::cout << summary.BriefReport() << "\n";
+    if (!start_out.empty()) ddvnb::WriteFileAtomically(start_out, summary.Json());
   });
 
   auto* plot = app.add_subcommand("plot", "Columns of a CSV table as curves (PNG): a panel per --y, a series per "

@@ -360,13 +360,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     if (init.empty()) throw Error(Cat(request.init_pose, ": no poses (the first one is the first frame's)"));
     initial = init.front().world_from_cam;
   } else {
-    Camera registration_camera;
-    const cv::Mat1f first = PrepareRegistrationDepth(depth->Depth(first_frame), depth->DepthCamera(), options.registration,
-                                                     &registration_camera);
-    const cv::Mat1b registration_mask = RegistrationMask(mask, depth->DepthCamera(), options.registration);
-    const RegistrationSummary found = InitializeAtTrachea(*airway, first, registration_camera, renderer,
-                                                          options.registration, options.search, registration_mask,
-                                                          request.start_depth_mm);
+    const RegistrationSummary found = StartAtTrachea(*airway, depth->Depth(first_frame), depth->DepthCamera(), mask,
+                                                     renderer, options, request.start_depth_mm);
     LogInfo("initialisation at the trachea: " + found.BriefReport());
     initial = found.world_from_cam;
   }

@@ -182,6 +182,15 @@ cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const Re
   return CenterSquareResize(mask, options.size, cv::INTER_NEAREST);
 }
 
+RegistrationSummary StartAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth_mm, const Camera& depth_camera,
+                                   const cv::Mat1b& mask, const DepthRenderer& renderer, const TrackerOptions& options,
+                                   std::optional<double> start_depth_mm) {
+  Camera registration_camera;
+  const cv::Mat1f depth = PrepareRegistrationDepth(depth_mm, depth_camera, options.registration, &registration_camera);
+  return InitializeAtTrachea(tree, depth, registration_camera, renderer, options.registration, options.search,
+                             RegistrationMask(mask, depth_camera, options.registration), start_depth_mm);
+}
+
 TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
                    const cv::Mat1b& depth_mask, const TrackCallback& callback, const AirwayTree* airway,

@@ -155,4 +155,11 @@ TrackSummary Track(DepthSource& depth, EgoMotionSource* ego_motion, const DepthR
 // empty.
 cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const RegistrationOptions& options);
 
+// The first pose, from the trachea (InitializeAtTrachea with the tracker's registration and search), for a frame's
+// depth at `depth_camera` and its scope mask (optional, the same size): both brought to registration's resolution
+// first, as Track does.
+RegistrationSummary StartAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth_mm, const Camera& depth_camera,
+                                   const cv::Mat1b& mask, const DepthRenderer& renderer, const TrackerOptions& options,
+                                   std::optional<double> start_depth_mm);
+
 }  // namespace ddvnb

@@ -489,4 +489,27 @@ Trajectory PlanPath(const AirwayTree& tree, const PathOptions& options, uint64_t
   return trajectory;
 }
 
+Trajectory PlanStarts(const AirwayTree& tree, const PathOptions& options, int count, double from_mm, double to_mm,
+                      uint64_t seed) {
+  tree.Check("airway");
+  const double deepest_mm = tree.branches.front().Length() - 10;
+  if (count < 1 || count > kMaxPathFrames)
+    throw Error(Cat("starts: ", count, " starts (must be in [1, ", kMaxPathFrames, "])"));
+  if (!(from_mm >= 0 && from_mm <= to_mm && to_mm <= deepest_mm))
+    throw Error(Cat("starts: from ", from_mm, " to ", to_mm, " mm below the trachea's entry (must be 0 <= from <= ",
+                    "to <= ", deepest_mm, ", 10 mm short of this airway's carina)"));
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> depth_mm(from_mm, to_mm);
+  PathOptions first = options;
+  first.frames = 1;
+  Trajectory starts;
+  for (int k = 0; k < count; ++k) {
+    first.start_depth_mm = depth_mm(rng);
+    StampedPose start = PlanPath(tree, first, rng()).front();
+    start.timestamp_s = k / options.fps;
+    starts.push_back(start);
+  }
+  return starts;
+}
+
 }  // namespace ddvnb

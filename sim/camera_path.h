@@ -59,4 +59,11 @@ struct PathSummary {
 
 Trajectory PlanPath(const AirwayTree& tree, const PathOptions& options, uint64_t seed, PathSummary* summary = nullptr);
 
+// `count` first poses of procedures that begin anywhere from `from_mm` to `to_mm` below the trachea's entry (drawn
+// uniformly; `to_mm` at most 10 mm short of the carina), each planned with a seed of its own: off the axis, the view
+// and the roll as the simulator's procedures begin. Pose k at k / fps s. What the tracker's automatic start is
+// measured on (a video begins wherever the scope is when recording starts).
+Trajectory PlanStarts(const AirwayTree& tree, const PathOptions& options, int count, double from_mm, double to_mm,
+                      uint64_t seed);
+
 }  // namespace ddvnb

@@ -177,6 +177,20 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(3)
       ->excludes(target_flag);
+  int start_count = 0;
+  std::vector<double> start_range_mm;
+  auto* starts_flag =
+      path->add_option("--starts", start_count, "Instead of a procedure: N first poses of procedures that begin "
+                                                "anywhere in the upper trachea, each its own (ddvnb-infer init-eval)")
+          ->check(CLI::Range(1, ddvnb::kMaxPathFrames))
+          ->excludes(frames_flag)
+          ->excludes(target_flag)
+          ->excludes("--target-point");
+  path->add_option("--start-range-mm", start_range_mm, "With --starts: from A to B mm below the trachea's entry "
+                                                       "(default: 5 mm to half the trachea)")
+      ->delimiter(',')
+      ->expected(2)
+      ->needs(starts_flag);
   path->callback([&] {
     ddvnb::PathOptions options = path_options;
     if (!path_config.path.empty()) {
@@ -191,6 +205,19 @@ int main(int argc, char** argv) {
     const ddvnb::AirwayTree tree = ddvnb::LoadCenterline(centerline_file);
     if (!target_point.empty())
       options.target_branch = ddvnb::Locate(tree, Eigen::Vector3d(target_point[0], target_point[1], target_point[2])).branch;
+    if (start_count > 0) {
+      const double trachea_mm = tree.branches.front().Length();
+      const double from_mm = start_range_mm.empty() ? 5 : start_range_mm[0];
+      const double to_mm = start_range_mm.empty() ? trachea_mm / 2 : start_range_mm[1];
+      const ddvnb::Trajectory starts =
+          ddvnb::PlanStarts(tree, options, start_count, from_mm, to_mm, uint64_t(path_seed));
+      const std::string report =
+          ddvnb::Cat("path: ", start_count, " starts, ", from_mm, "-", to_mm, " mm below the trachea's entry (",
+                     trachea_mm, " mm long), seed ", path_seed);
+      ddvnb::WriteTumTrajectory(path_out, starts, report);
+      ddvnb::LogInfo(report);
+      return;
+    }
     ddvnb::PathSummary summary;
     const ddvnb::Trajectory poses = ddvnb::PlanPath(tree, options, uint64_t(path_seed), &summary);
     ddvnb::WriteTumTrajectory(path_out, poses, summary.BriefReport());

@@ -38,7 +38,7 @@ endif()
 
 if(DDVNB_WITH_TORCH)
   ddvnb_app_help_test(ddvnb-train pose depth)
-  ddvnb_app_help_test(ddvnb-infer depth track eval depth-eval)
+  ddvnb_app_help_test(ddvnb-infer depth track eval ego-eval start-eval plot depth-eval)
 endif()
 
 add_test(NAME goals.cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/goals_test.sh)

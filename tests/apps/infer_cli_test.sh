@@ -45,6 +45,25 @@ grep -q '^ego-motion: 1 loops, error ' "$work/ego.out" || fail "ego-eval summary
 grep -v '^#' "$work/seq/poses.txt" | head -5 >"$work/five.txt"
 expect_error "12 frames" "five.txt" "5 poses" -- "$infer" "${ego[@]}" --gt "$work/five.txt"
 expect_error "presmooth_px" -- "$infer" "${ego[@]}" --gt "$work/seq/poses.txt" --set tracker.flow.presmooth_px=-1
+# start-eval: starts anywhere in the upper trachea (ddvnb-sim path --starts), each started from on its own, on the
+# true depth and on the depth net's; a range past the carina, and neither depth nor both, are one line each.
+"$sim" path --airway "$work/airway" --starts 3 --start-range-mm 10,30 --seed 2 --out "$work/starts.txt" 2>/dev/null ||
+  fail "path --starts"
+[ "$(grep -vc '^#' "$work/starts.txt")" -eq 3 ] || fail "path --starts wrote not 3 poses: $(cat "$work/starts.txt")"
+expect_error "starts" "from 30 to 10" -- "$sim" path --airway "$work/airway" --starts 3 --start-range-mm 30,10 \
+  --out "$work/x.txt"
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/starts.txt" --camera "$work/camera.yaml" \
+  --out "$work/starts" --rgb 2>/dev/null || fail "render the starts"
+starts=(start-eval --config "$config" --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
+        --frames "$work/starts/rgb" --gt "$work/starts.txt")
+"$infer" "${starts[@]}" --set image_size=64 --gt-depth "$work/starts/depth" --out "$work/starts.json" \
+  >"$work/starts.out" 2>/dev/null || fail "start-eval --gt-depth"
+grep -q '"starts": 3,' "$work/starts.json" || fail "start-eval json: $(cat "$work/starts.json")"
+grep -Eq '^starts: [0-3] of 3 found' "$work/starts.out" || fail "start-eval summary: $(cat "$work/starts.out")"
+"$infer" "${starts[@]}" --models "$models" --start-depth-mm -1 >"$work/starts.out" 2>/dev/null ||
+  fail "start-eval --models"
+grep -Eq '^starts: [0-3] of 3 found' "$work/starts.out" || fail "start-eval summary: $(cat "$work/starts.out")"
+expect_error "--models" "--gt-depth" -- "$infer" "${starts[@]}"
 track=(track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
        --frames "$work/seq/rgb" --mode r --depth-source gt --gt-depth "$work/seq/depth")
 "$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --out "$work/track.txt" >"$work/track.out" 2>"$work/track.log" || fail "track"

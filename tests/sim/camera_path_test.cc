@@ -194,5 +194,37 @@ TEST(CameraPath, BadOptions) {
   EXPECT_ERROR_MENTIONS(PlanPath(Tree(1), options, 1), "speed_mm_s");
 }
 
+TEST(CameraPath, StartsLieAlongTheUpperTracheaAsDrawnEachAProceduresFirstPose) {
+  const AirwayTree tree = Tree(1);
+  const Branch& trachea = tree.branches.front();
+  PathOptions options;
+  options.fps = 20;
+  const Trajectory starts = PlanStarts(tree, options, 40, 10, 40, 7);
+  ASSERT_EQ(starts.size(), 40u);
+  double deepest = 0, shallowest = 1e9;
+  for (size_t k = 0; k < starts.size(); ++k) {
+    EXPECT_DOUBLE_EQ(starts[k].timestamp_s, k / 20.0);
+    const Eigen::Vector3d at = starts[k].world_from_cam.translation();
+    const double below_entry_mm = (at - trachea.start_mm).dot(trachea.Direction());
+    deepest = std::max(deepest, below_entry_mm), shallowest = std::min(shallowest, below_entry_mm);
+    EXPECT_LT(tree.SignedDistance(at), -options.wall_margin_mm + 1e-9);
+    // Each is the first pose of the procedure that begins at its depth: looking down the trachea.
+    EXPECT_GT(starts[k].world_from_cam.linear().col(2).dot(trachea.Direction()), std::cos(30 * M_PI / 180));
+  }
+  // Uniform over 10-40 mm: 40 draws span most of it (off the axis by the wander, a millimetre or two along it).
+  EXPECT_LT(shallowest, 16);
+  EXPECT_GT(deepest, 34);
+  EXPECT_GT(shallowest, 10 - 3);
+  EXPECT_LT(deepest, 40 + 3);
+  // A range of one depth: every start there; a seed gives the same starts again.
+  const Trajectory fixed = PlanStarts(tree, options, 3, 15, 15, 7);
+  for (const StampedPose& start : fixed)
+    EXPECT_NEAR((start.world_from_cam.translation() - trachea.start_mm).dot(trachea.Direction()), 15, 3);
+  EXPECT_EQ(PlanStarts(tree, options, 3, 15, 15, 7).back().world_from_cam.matrix(), fixed.back().world_from_cam.matrix());
+  EXPECT_ERROR_MENTIONS(PlanStarts(tree, options, 3, 20, 10, 7), "starts", "from 20 to 10");
+  EXPECT_ERROR_MENTIONS(PlanStarts(tree, options, 3, 10, trachea.Length(), 7), "10 mm short of this airway's carina");
+  EXPECT_ERROR_MENTIONS(PlanStarts(tree, options, 0, 10, 20, 7), "0 starts");
+}
+
 }  // namespace
 }  // namespace ddvnb
