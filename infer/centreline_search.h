@@ -32,6 +32,11 @@ struct CentrelineSearchOptions {
   bool absolute = true;
   double prior_margin = 0.005;  // the score a candidate turned 180 deg from the rotation prior must gain
   double position_margin = 0.005;  // the score a candidate 10 mm from the prior's position must gain
+  // The first pose's roll (InitializeAtTrachea), which depth hardly sees in a round trachea: a scope held as from
+  // the patient's head, the posterior (membranous) wall at the bottom of the image (the camera's y axis, image
+  // down, towards the back; the simulator's procedures begin so). The score a start turned 180 deg from that roll
+  // must gain, as prior_margin; 0, or an airway without a labelled left main bronchus: no roll expected.
+  double start_roll_margin = 0;
   void Check(const std::string& context = "centreline search") const;
 };
 
@@ -55,6 +60,11 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
                                      const RegistrationOptions& registration,
                                      const CentrelineSearchOptions& options = {}, const cv::Mat1b& mask = cv::Mat1b(),
                                      const std::optional<Eigen::Isometry3d>& world_from_cam_prior = std::nullopt);
+
+// Towards the patient's back, from the anatomy alone, in any right-handed frame (LPS, RAS): superior (against the
+// trachea's direction) x left (along the left main bronchus, lobe "LMB"). None where no child of the trachea is
+// labelled LMB.
+std::optional<Eigen::Vector3d> PosteriorDirection(const AirwayTree& tree);
 
 // The first pose, from the trachea (where a scope starts). `start_depth_mm` (optional): how far below the trachea's
 // entry the first frame is expected (a video that begins as the scope enters); candidates are then ranked down by

@@ -157,6 +157,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
     o.search.absolute = search.Get<bool>("absolute", o.search.absolute);
     o.search.prior_margin = search.Get<double>("prior_margin", o.search.prior_margin);
     o.search.position_margin = search.Get<double>("position_margin", o.search.position_margin);
+    o.search.start_roll_margin = search.Get<double>("start_roll_margin", o.search.start_roll_margin);
   }
   if (s.Has("confidence")) o.confidence = ReadConfidenceOptions(s.Section("confidence"));
   if (s.Has("registration")) o.registration = ReadRegistrationOptions(s.Section("registration"));
