@@ -159,8 +159,8 @@ RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f&
   if (start_depth_mm && (!std::isfinite(*start_depth_mm) || *start_depth_mm < 0))
     throw Error(Cat("initialisation: the start's depth below the trachea's entry must be >= 0 mm (got ",
                     *start_depth_mm, ")"));
-  // The prior: where the start is expected along the trachea (a position only, without start_depth_mm), and its
-  // roll where the anatomy says where the back is (else its rotation, the identity, ranks nothing).
+  // The prior: the start's expected place along the trachea (none without start_depth_mm), and its roll where a
+  // margin asks for one and the anatomy says where the back is (else its rotation, the identity, ranks nothing).
   const Branch& axis = tree.branches[0];
   const double along_mm = start_depth_mm.value_or(0.5 * (trachea.front().from_mm + trachea.front().to_mm));
   CentrelineSearchOptions prior = options;
