@@ -4,11 +4,11 @@
 # python3-jsonschema, and holds what it should: a curve per branch on the centreline's points, and the estimated
 # and true trajectories on the poses.
 set -u
-sim=$1
-infer=$2
 config=$3
 schema=$4
 source "$(dirname "$0")/cli_test_lib.sh"
+sim=$(bounded "$1")
+infer=$(bounded "$2")
 python=/usr/bin/python3  # Debian's, which has python3-jsonschema (scripts/install-deps.sh)
 [ -f "$schema" ] || { fail "Slicer's markups schema is not at $schema (shared/peers/slicer)"; finish; }
 

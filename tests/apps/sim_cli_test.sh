@@ -2,8 +2,8 @@
 # ddvnb-sim end to end through its command line: airway -> path -> render on a small tree, then bad inputs,
 # each of which must exit 2 with one line on stderr naming the file and the field.
 set -u
-sim=$1
 source "$(dirname "$0")/cli_test_lib.sh"
+sim=$(bounded "$1")
 
 cat >"$work/sim.yaml" <<YAML
 dataset: {cases: 1, sequences_per_case: 1, seed: 1, camera: $work/camera.yaml}
