@@ -18,10 +18,23 @@ double Quantile(std::vector<double> values, double share) {
   return values[k];
 }
 
-std::vector<double> Column(const std::vector<StartEvalSummary::Start>& starts, double StartEvalSummary::Start::*field) {
-  std::vector<double> column;
-  for (const StartEvalSummary::Start& start : starts) column.push_back(start.*field);
-  return column;
+// The medians (and a few more figures) over the starts that the report and the JSON give.
+struct Figures {
+  double position_mm = 0, position_p90_mm = 0, along_mm = 0, rotation_deg = 0, view_deg = 0, roll_deg = 0;
+  double seconds = 0, max_seconds = 0;
+};
+
+Figures FiguresOf(const std::vector<StartEvalSummary::Start>& starts) {
+  const auto quantile = [&](double StartEvalSummary::Start::*field, double share) {
+    std::vector<double> column;
+    for (const StartEvalSummary::Start& start : starts) column.push_back(start.*field);
+    return Quantile(column, share);
+  };
+  using Start = StartEvalSummary::Start;
+  return {quantile(&Start::position_error_mm, 0.5), quantile(&Start::position_error_mm, 0.9),
+          quantile(&Start::along_error_mm, 0.5),    quantile(&Start::rotation_error_deg, 0.5),
+          quantile(&Start::view_error_deg, 0.5),    quantile(&Start::roll_error_deg, 0.5),
+          quantile(&Start::seconds, 0.5),           quantile(&Start::seconds, 1.0)};
 }
 
 }  // namespace
@@ -33,21 +46,17 @@ int StartEvalSummary::Found() const {
 }
 
 std::string StartEvalSummary::BriefReport() const {
-  const double n = std::max<size_t>(starts.size(), 1);
-  const std::vector<double> mm = Column(starts, &Start::position_error_mm),
-                            deg = Column(starts, &Start::rotation_error_deg), s = Column(starts, &Start::seconds);
-  return Cat("starts: ", Found(), " of ", starts.size(), " found (", 100.0 * Found() / n, " % within ", kStartFoundMm,
-             " mm and ", kStartFoundDeg, " deg); position error median ", Quantile(mm, 0.5), " mm, 90 % below ",
-             Quantile(mm, 0.9), " mm (along the trachea: median ",
-             Quantile(Column(starts, &Start::along_error_mm), 0.5), " mm, > 0 deeper); rotation error median ", Quantile(deg, 0.5), " deg (view ",
-             Quantile(Column(starts, &Start::view_error_deg), 0.5), ", roll ",
-             Quantile(Column(starts, &Start::roll_error_deg), 0.5), "); time median ",
-             Quantile(s, 0.5), " s, most ", s.empty() ? 0.0 : *std::max_element(s.begin(), s.end()), " s");
+  const Figures f = FiguresOf(starts);
+  return Cat("starts: ", Found(), " of ", starts.size(), " found (",
+             100.0 * Found() / std::max<size_t>(starts.size(), 1), " % within ", kStartFoundMm, " mm and ",
+             kStartFoundDeg, " deg); position error median ", f.position_mm, " mm, 90 % below ", f.position_p90_mm,
+             " mm (along the trachea: median ", f.along_mm, " mm, > 0 deeper); rotation error median ", f.rotation_deg,
+             " deg (view ", f.view_deg, ", roll ", f.roll_deg, "); time median ", f.seconds, " s, most ",
+             f.max_seconds, " s");
 }
 
 std::string StartEvalSummary::Json() const {
-  const std::vector<double> mm = Column(starts, &Start::position_error_mm),
-                            deg = Column(starts, &Start::rotation_error_deg), s = Column(starts, &Start::seconds);
+  const Figures f = FiguresOf(starts);
   std::string each;
   for (size_t i = 0; i < starts.size(); ++i)
     each += Cat(i ? ",\n    " : "", "{\"position_error_mm\": ", JsonNumber(starts[i].position_error_mm),
@@ -56,18 +65,19 @@ std::string StartEvalSummary::Json() const {
                 ", \"roll_error_deg\": ", JsonNumber(starts[i].roll_error_deg),
                 ", \"along_error_mm\": ", JsonNumber(starts[i].along_error_mm),
                 ", \"ncc\": ", JsonNumber(starts[i].ncc), ", \"seconds\": ", JsonNumber(starts[i].seconds), "}");
+  const auto figure = [&](double value) { return JsonNumber(starts.empty() ? NAN : value); };
   return Cat("{\n  \"starts\": ", starts.size(), ",\n  \"found\": ", Found(),
-             ",\n  \"found_percent\": ", JsonNumber(starts.empty() ? NAN : 100.0 * Found() / starts.size()),
+             ",\n  \"found_percent\": ", figure(100.0 * Found() / std::max<size_t>(starts.size(), 1)),
              ",\n  \"found_within_mm\": ", JsonNumber(kStartFoundMm),
              ",\n  \"found_within_deg\": ", JsonNumber(kStartFoundDeg),
-             ",\n  \"median_position_error_mm\": ", JsonNumber(Quantile(mm, 0.5)),
-             ",\n  \"p90_position_error_mm\": ", JsonNumber(Quantile(mm, 0.9)),
-             ",\n  \"median_along_error_mm\": ", JsonNumber(Quantile(Column(starts, &Start::along_error_mm), 0.5)),
-             ",\n  \"median_rotation_error_deg\": ", JsonNumber(Quantile(deg, 0.5)),
-             ",\n  \"median_view_error_deg\": ", JsonNumber(Quantile(Column(starts, &Start::view_error_deg), 0.5)),
-             ",\n  \"median_roll_error_deg\": ", JsonNumber(Quantile(Column(starts, &Start::roll_error_deg), 0.5)),
-             ",\n  \"median_seconds\": ", JsonNumber(Quantile(s, 0.5)),
-             ",\n  \"max_seconds\": ", JsonNumber(s.empty() ? NAN : *std::max_element(s.begin(), s.end())),
+             ",\n  \"median_position_error_mm\": ", figure(f.position_mm),
+             ",\n  \"p90_position_error_mm\": ", figure(f.position_p90_mm),
+             ",\n  \"median_along_error_mm\": ", figure(f.along_mm),
+             ",\n  \"median_rotation_error_deg\": ", figure(f.rotation_deg),
+             ",\n  \"median_view_error_deg\": ", figure(f.view_deg),
+             ",\n  \"median_roll_error_deg\": ", figure(f.roll_deg),
+             ",\n  \"median_seconds\": ", figure(f.seconds),
+             ",\n  \"max_seconds\": ", figure(f.max_seconds),
              ",\n  \"each\": [\n    ", each, "\n  ]\n}\n");
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // How well the tracker's automatic start finds the scope: every frame of a sequence of independent starts
 // (`ddvnb-sim path --starts`: first poses anywhere in the upper trachea) is started from on its own, as a video
-// without a first pose is (the depth of the frame, then StartAtTrachea), and scored against its true pose. The
-// both-cores issue's start goal: >= 95 % within 3 mm and 10 deg, in <= 2 s (`ddvnb-infer start-eval`).
+// without a first pose is (the depth of the frame, then StartAtTrachea), and scored against its true pose. The goal
+// for a patient's CT: >= 95 % within 3 mm and 10 deg, in <= 2 s each (`ddvnb-infer start-eval`).
 #include <functional>
 #include <optional>
 #include <string>
