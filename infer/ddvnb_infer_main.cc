@@ -277,11 +277,11 @@ int main(int argc, char** argv) {
     if (tracker.Has("flow")) tracker.Section("flow").CheckNoUnknownKeys();
     const ddvnb::Camera lens = ddvnb::LoadCamera(ego_camera);
     const ddvnb::Trajectory truth = ddvnb::ReadTumTrajectory(ego_gt);
-    std::vector<cv::Mat3b> prepared = ddvnb::LoadPreparedFrames(ego_frames, lens, image_size);
+    const ddvnb::FramePreparer preparer(lens, image_size);
+    std::vector<cv::Mat3b> prepared = ddvnb::LoadPreparedFrames(ego_frames, preparer);
     if (prepared.size() != truth.size())
       throw ddvnb::Error(ddvnb::Cat(ego_frames, ": ", prepared.size(), " frames but ", ego_gt, " has ", truth.size(),
                                     " poses"));
-    const ddvnb::FramePreparer preparer(lens, image_size);
     const ddvnb::RaycastRenderer renderer(ddvnb::LoadMesh(ego_airway));
     const int frame_count = int(prepared.size());
     // Without the net as its fallback: a frame without texture goes on at the loop's rate (else the identity).

@@ -29,8 +29,7 @@ cv::Mat1f GroundTruthDepthSource::Depth(int index) {
   return preparer_.PrepareDepth(ReadDepthPng(file), file);
 }
 
-std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size) {
-  const FramePreparer preparer(camera, size);
+std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const FramePreparer& preparer) {
   std::vector<cv::Mat3b> images;
   if (fs::is_directory(frames)) {
     // Files decode independently: on every thread the process has (nothing else runs while a recording loads).
@@ -54,8 +53,8 @@ std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camer
 
 NetworkDepthSource::NetworkDepthSource(const std::string& frames, const Camera& camera, ResnetGenerator g_depth,
                                        int size, double z_max_mm, torch::Device device)
-    : NetworkDepthSource(std::make_shared<RecordedFrames>(LoadPreparedFrames(frames, camera, size)), camera,
-                         std::move(g_depth), size, z_max_mm, device) {}
+    : NetworkDepthSource(std::make_shared<RecordedFrames>(LoadPreparedFrames(frames, FramePreparer(camera, size))),
+                         camera, std::move(g_depth), size, z_max_mm, device) {}
 
 NetworkDepthSource::NetworkDepthSource(std::shared_ptr<const FrameStore> frames, const Camera& camera,
                                        ResnetGenerator g_depth, int size, double z_max_mm, torch::Device device)

@@ -32,7 +32,7 @@ class GroundTruthDepthSource : public DepthSource {
 
 // Video frames (a folder of PNGs or a video file), decoded once (a video cannot be re-read at random, and frames
 // are small at the net's size) and prepared as every net input is (core/frame_preparation.h).
-std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const Camera& camera, int size);
+std::vector<cv::Mat3b> LoadPreparedFrames(const std::string& frames, const FramePreparer& preparer);
 
 // Frames through G_depth: a recording (a folder of PNGs or a video file: undistorted when the camera has
 // coefficients, masked, centre-cropped and resized to the net's input, K adjusted), or any store of frames prepared

@@ -256,11 +256,12 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   if (request.depth_source != "gt") depth_net = LoadTrainedDepthNet(request.models_dir, image_size, z_max_mm);
   PoseNet pose_net{nullptr};
   if (needs_pose_net) pose_net = LoadTrainedPoseNet(request.models_dir, image_size, z_max_mm);
+  // Frames as the nets take them (undistorted, masked, square at image_size); its maps made once.
+  const FramePreparer preparer(camera, image_size);
   const auto decoding_started = std::chrono::steady_clock::now();
   std::unique_ptr<DepthSource> depth;
   std::shared_ptr<LiveFeed> feed;
   if (live) {
-    const FramePreparer preparer(camera, image_size);
     if (camera_feed) {
       feed = std::make_shared<LiveFeed>(request.frames, preparer);
     } else if (fs::is_directory(request.frames)) {
@@ -293,9 +294,8 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     if (ego_motion_source == "flow") {  // the pose net answers where the frames give too little texture
       const auto* network = dynamic_cast<const NetworkDepthSource*>(depth.get());
       auto flow_source = std::make_unique<FlowEgoMotion>(
-          network ? network->Store() : std::make_shared<RecordedFrames>(LoadPreparedFrames(request.frames, camera, image_size)),
-          depth->DepthCamera(),
-          FramePreparer(camera, image_size).SquareMask(), flow_options, std::move(ego));
+          network ? network->Store() : std::make_shared<RecordedFrames>(LoadPreparedFrames(request.frames, preparer)),
+          depth->DepthCamera(), preparer.SquareMask(), flow_options, std::move(ego));
       flow = flow_source.get();
       ego = std::move(flow_source);
     }
@@ -346,7 +346,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     target = request.target_branch ? EndOf(*airway, *request.target_branch) : Locate(*airway, *request.target_point_mm);
   }
 
-  const cv::Mat1b mask = FramePreparer(camera, image_size).SquareMask();  // the scope mask at the depth maps' size
+  const cv::Mat1b& mask = preparer.SquareMask();  // the scope mask at the depth maps' size
   // The first frame (a live feed's first to arrive) is where the track starts: its pose is given or found.
   int first_frame = 0;
   if (feed) {

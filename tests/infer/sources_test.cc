@@ -86,7 +86,7 @@ TEST(LoadPreparedFrames, AFolderLoadedOnTwoThreadsIsItsFramesInOrder) {
   for (int i = 0; i < frames; ++i) WriteImage(dir.Path("rgb/" + FrameName(i)), SyntheticFrame(i % 7));
   const int threads = at::get_num_threads();
   at::set_num_threads(2);
-  const std::vector<cv::Mat3b> loaded = LoadPreparedFrames(dir.Path("rgb"), SquareCamera(), 32);
+  const std::vector<cv::Mat3b> loaded = LoadPreparedFrames(dir.Path("rgb"), FramePreparer(SquareCamera(), 32));
   at::set_num_threads(threads);
   const FramePreparer preparer(SquareCamera(), 32);
   ASSERT_EQ(int(loaded.size()), frames);
