@@ -181,7 +181,7 @@ int main(int argc, char** argv) {
   std::vector<double> start_range_mm;
   auto* starts_flag =
       path->add_option("--starts", start_count, "Instead of a procedure: N first poses of procedures that begin "
-                                                "anywhere in the upper trachea, each its own (ddvnb-infer init-eval)")
+                                                "anywhere in the upper trachea, each its own (ddvnb-infer start-eval)")
           ->check(CLI::Range(1, ddvnb::kMaxPathFrames))
           ->excludes(frames_flag)
           ->excludes(target_flag)
