@@ -328,9 +328,7 @@ int main(int argc, char** argv) {
     const double z_max_mm = config.Get<double>("z_max_mm");
     const torch::Device device = ddvnb::ResolveDevice(config.Get<std::string>("device", "auto"), config.source());
     ddvnb::TrackerOptions options = ddvnb::ReadTrackerOptions(config.Section("tracker"));
-    options.registration.z_max_mm = z_max_mm;
-    options.registration.threads = std::min(options.registration.threads, at::get_num_threads());
-    options.Check(start_eval_config.path);
+    ddvnb::FitTrackerOptionsToRun(&options, z_max_mm, start_eval_config.path);
     const ddvnb::Camera lens = ddvnb::LoadCamera(start_camera);
     const ddvnb::Trajectory truth = ddvnb::ReadTumTrajectory(start_gt);
     const ddvnb::AirwayTree tree = ddvnb::LoadCenterline(centerline);

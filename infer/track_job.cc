@@ -204,6 +204,13 @@ std::string TrackOutcome::EndToEndReport() const {
              end_to_end_seconds > 0 ? n / end_to_end_seconds : 0.0, " Hz)");
 }
 
+void FitTrackerOptionsToRun(TrackerOptions* options, double z_max_mm, const std::string& config_path) {
+  options->registration.z_max_mm = z_max_mm;
+  // Never more threads than the process was given (DDVNB_THREADS): runs side by side keep to their cores.
+  options->registration.threads = std::min(options->registration.threads, at::get_num_threads());
+  options->Check(config_path);
+}
+
 TrackOutcome RunTrackJob(const TrackRequest& request) {
   CheckOutputsSpareInputs(request);
   // --mode and --m are overrides like --set, so that OUT_config.yaml records what ran.
@@ -238,10 +245,7 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
       request.ego_motion_source.empty() ? configured_ego_motion : request.ego_motion_source;
   const FlowEgoMotionOptions flow_options = ReadFlowEgoMotionOptions(tracker_config);
   config.CheckNoUnknownKeys();
-  options.registration.z_max_mm = z_max_mm;
-  // Never more threads than the process was given (DDVNB_THREADS): runs side by side keep to their cores.
-  options.registration.threads = std::min(options.registration.threads, at::get_num_threads());
-  options.Check(request.config_path);
+  FitTrackerOptionsToRun(&options, z_max_mm, request.config_path);
 
   const Camera camera = LoadCamera(request.camera);
   const TriangleMesh mesh = LoadMesh(request.airway);

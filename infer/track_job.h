@@ -66,6 +66,10 @@ struct TrackOutcome {
 
 TrackOutcome RunTrackJob(const TrackRequest& request);
 
+// The config's tracker options made this run's, as the track job makes them: registration compares depth up to the
+// config's z_max_mm, on no more threads than the process was given; then checked (Error naming config_path).
+void FitTrackerOptionsToRun(TrackerOptions* options, double z_max_mm, const std::string& config_path);
+
 // The timestamps in a file, one a line (s, increasing; '#' comments): Error naming the file and line otherwise.
 std::vector<double> ReadTimestamps(const std::string& file);
 
