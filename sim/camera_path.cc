@@ -36,7 +36,9 @@ class Noise1d {
 };
 
 // Knots along a branch after `from`, up to `trim_mm` short of its end: thirds of a straight branch (they keep the
-// spline straight along it and bend it only near junctions), a curved branch's axis every 4 mm or so.
+// spline straight along it and bend it only near junctions), a curved branch's axis every 4 mm or so beyond where
+// `from` lies along it (a procedure's first point is start_depth_mm down the trachea: knots before it would turn the
+// scope back towards the entry).
 std::vector<CenterlinePoint> AxisKnots(const Branch& b, const Eigen::Vector3d& from, double trim_mm) {
   std::vector<CenterlinePoint> knots;
   if (b.polyline.size() < 2) {
@@ -48,9 +50,10 @@ std::vector<CenterlinePoint> AxisKnots(const Branch& b, const Eigen::Vector3d& f
   for (size_t i = 1; i < arc.size(); ++i)
     arc[i] = arc[i - 1] + (b.polyline[i].position_mm - b.polyline[i - 1].position_mm).norm();
   const double length = std::max(arc.back() - trim_mm, 0.5 * arc.back());
-  const int spans = std::max(3, int(std::round(length / 4.0)));
+  const double first = std::clamp(b.Project(from).arc_mm, 0.0, 0.99 * length);
+  const int spans = std::max(3, int(std::round((length - first) / 4.0)));
   for (int k = 1, i = 0; k <= spans; ++k) {
-    const double s = length * k / spans;
+    const double s = first + (length - first) * k / spans;
     while (i + 2 < int(arc.size()) && arc[i + 1] < s) ++i;
     const double t = std::clamp((s - arc[i]) / std::max(arc[i + 1] - arc[i], 1e-9), 0.0, 1.0);
     knots.push_back({(1 - t) * b.polyline[i].position_mm + t * b.polyline[i + 1].position_mm,

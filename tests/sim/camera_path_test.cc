@@ -226,5 +226,27 @@ TEST(CameraPath, StartsLieAlongTheUpperTracheaAsDrawnEachAProceduresFirstPose) {
   EXPECT_ERROR_MENTIONS(PlanStarts(tree, options, 0, 10, 20, 7), "0 starts");
 }
 
+// A trachea given as a polyline (as an imported CT's is) is entered as a straight one: the procedure begins
+// start_depth_mm down it, looking and moving down it, not back towards the entry.
+TEST(CameraPath, DownATracheaGivenAsAPolylineTheProcedureBeginsLookingDownIt) {
+  AirwayTree tree = Tree(1);
+  Branch& trachea = tree.branches.front();
+  for (double s = 0; s < trachea.Length(); s += 1)
+    trachea.polyline.push_back({trachea.start_mm + s * trachea.Direction(), trachea.radius_mm});
+  trachea.polyline.push_back({trachea.end_mm, trachea.radius_mm});
+  PathOptions options;
+  options.frames = 60;
+  const Trajectory path = PlanPath(tree, options, 4);
+  double below_entry_mm = 0;
+  for (const StampedPose& pose : path) {
+    EXPECT_GT(pose.world_from_cam.linear().col(2).dot(trachea.Direction()), std::cos(30 * M_PI / 180));
+    const double now_mm = (pose.world_from_cam.translation() - trachea.start_mm).dot(trachea.Direction());
+    EXPECT_GE(now_mm, below_entry_mm - 0.05);  // never back up the trachea (the wander moves it a little)
+    below_entry_mm = std::max(below_entry_mm, now_mm);
+  }
+  EXPECT_NEAR((path.front().world_from_cam.translation() - trachea.start_mm).dot(trachea.Direction()),
+              options.start_depth_mm, 3);
+}
+
 }  // namespace
 }  // namespace ddvnb
