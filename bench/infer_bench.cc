@@ -1,8 +1,8 @@
-// Localisation benchmarks, lite profile: masked NCC, one registration (64x64, true depth, 3 mm / 5 deg from the
-// truth; comparing depth, the paper's, or log depth, the flow config's), one flow ego-motion estimate (128x128
-// patient-style frames, true depth, loops of 10 frames), and the tracker's output rate in the realtime schedule
-// (er, m = 10, frames as fast as they can be processed) with true depth and the ego-motion net's lite architecture
-// (untrained weights: the cost, not the accuracy).
+// Localisation benchmarks, lite profile: masked NCC, the trachea's back from a frame's rings, one registration
+// (64x64, true depth, 3 mm / 5 deg from the truth; comparing depth, the paper's, or log depth, the flow config's),
+// one flow ego-motion estimate (128x128 patient-style frames, true depth, loops of 10 frames), and the tracker's
+// output rate in the realtime schedule (er, m = 10, frames as fast as they can be processed) with true depth and the
+// ego-motion net's lite architecture (untrained weights: the cost, not the accuracy).
 #include <ATen/Parallel.h>
 #include <benchmark/benchmark.h>
 
@@ -14,6 +14,7 @@
 #include "core/depth_metrics.h"
 #include "core/se3.h"
 #include "infer/flow_ego_motion.h"
+#include "infer/posterior_wall.h"
 #include "infer/sources.h"
 #include "nets/depth_prediction.h"
 #include "nets/net_config.h"
@@ -144,6 +145,17 @@ void BM_MaskedNcc(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(sum += MaskedNcc(a, b));
 }
 BENCHMARK(BM_MaskedNcc)->Arg(64)->Arg(128)->Unit(benchmark::kMicrosecond);
+
+// The back of the trachea from a frame's rings (the automatic start's roll), on a 128 px patient-style frame.
+void BM_FindPosteriorWall(benchmark::State& state) {
+  const testing::TrackingCase& scene = Scene();
+  const Camera camera = scene.camera.Resized(128, 128);
+  const Eigen::Isometry3d& pose = scene.truth[0].world_from_cam;
+  const cv::Mat3b frame = ShadeFrame(scene.renderer->RenderSurface(camera, pose), camera, pose,
+                                     DrawMaterial("patient", 5), RingedSegments(scene.tree), 1);
+  for (auto _ : state) benchmark::DoNotOptimize(FindPosteriorWall(frame).contrast);
+}
+BENCHMARK(BM_FindPosteriorWall)->Unit(benchmark::kMillisecond);
 
 // The local plane the flow's texture subtracts, at the lite nets' 128 px: part of each frame's ego-motion time.
 void BM_LocalPlaneFit(benchmark::State& state) {

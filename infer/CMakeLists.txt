@@ -9,6 +9,7 @@ add_library(ddvnb_infer
   sources.cc
   track_job.cc
   tracker.cc
+  posterior_wall.cc
   tracking_confidence.cc
   wall_view.cc
 )

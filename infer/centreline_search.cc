@@ -6,6 +6,7 @@
 
 #include "core/depth_metrics.h"
 #include "core/error.h"
+#include "infer/posterior_wall.h"
 
 namespace ddvnb {
 
@@ -17,8 +18,14 @@ void CentrelineSearchOptions::Check(const std::string& context) const {
   CheckOption(std::isfinite(prior_margin) && prior_margin >= 0, context, "prior_margin", "must be >= 0", prior_margin);
   CheckOption(std::isfinite(position_margin) && position_margin >= 0, context, "position_margin", "must be >= 0",
               position_margin);
+  CheckOption(start_roll == "depth" || start_roll == "bottom" || start_roll == "rings", context, "start_roll",
+              "must be depth, bottom or rings", start_roll);
   CheckOption(std::isfinite(start_roll_margin) && start_roll_margin >= 0, context, "start_roll_margin",
               "must be >= 0", start_roll_margin);
+  CheckOption(start_roll_margin == 0 || start_roll != "depth", context, "start_roll_margin",
+              "needs start_roll bottom or rings (depth expects no roll)", start_roll_margin);
+  CheckOption(start_roll_margin > 0 || start_roll != "bottom", context, "start_roll_margin",
+              "must be > 0 with start_roll bottom", start_roll_margin);
 }
 
 std::vector<AxisStretch> TracheaStretch(const AirwayTree& tree, double first_mm, double last_mm) {
@@ -136,50 +143,47 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
   return best;
 }
 
-std::optional<Eigen::Vector3d> PosteriorDirection(const AirwayTree& tree) {
-  tree.Check("airway");
-  const Branch& trachea = tree.branches[0];
-  for (int child : trachea.children) {
-    const Branch& branch = tree.branches.at(child);
-    if (branch.lobe != "LMB") continue;
-    const Eigen::Vector3d down = trachea.Direction();
-    const Eigen::Vector3d left = branch.Direction() - branch.Direction().dot(down) * down;
-    if (left.norm() < 1e-6) return std::nullopt;
-    return Eigen::Vector3d((-down).cross(left).normalized());
-  }
-  return std::nullopt;
-}
-
 RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth, const Camera& camera,
                                         const DepthRenderer& renderer, const RegistrationOptions& registration,
                                         const CentrelineSearchOptions& options, const cv::Mat1b& mask,
-                                        std::optional<double> start_depth_mm) {
+                                        std::optional<double> start_depth_mm,
+                                        const std::optional<Eigen::Vector2d>& back_in_image) {
+  options.Check();
   const std::vector<AxisStretch> trachea = TracheaStretch(tree);
   if (trachea.front().to_mm < trachea.front().from_mm) throw Error("initialisation: the trachea is too short to search");
   if (start_depth_mm && (!std::isfinite(*start_depth_mm) || *start_depth_mm < 0))
     throw Error(Cat("initialisation: the start's depth below the trachea's entry must be >= 0 mm (got ",
                     *start_depth_mm, ")"));
-  // The prior: the start's expected place along the trachea (none without start_depth_mm), and its roll where a
-  // margin asks for one and the anatomy says where the back is (else its rotation, the identity, ranks nothing).
+  // The prior: the start's expected place along the trachea (none without start_depth_mm), and its roll where one
+  // is expected and the anatomy says where the back is (else its rotation, the identity, ranks nothing).
   const Branch& axis = tree.branches[0];
   const double along_mm = start_depth_mm.value_or(0.5 * (trachea.front().from_mm + trachea.front().to_mm));
+  const std::optional<Eigen::Vector3d> posterior = PosteriorDirection(tree);
+  std::optional<Eigen::Vector2d> back;
+  if (options.start_roll == "bottom") back = Eigen::Vector2d(0, 1);
+  if (options.start_roll == "rings") back = back_in_image;
+  if (!posterior) back.reset();
   CentrelineSearchOptions prior = options;
   prior.position_margin = start_depth_mm ? kStartPositionMargin : 0;
-  prior.prior_margin = 0;
+  prior.prior_margin = back ? options.start_roll_margin : 0;
   Eigen::Isometry3d start = Eigen::Isometry3d::Identity();
   start.translation() = axis.AxisPoint(along_mm);
-  const std::optional<Eigen::Vector3d> posterior = PosteriorDirection(tree);
-  if (posterior && options.start_roll_margin > 0) {
+  if (back) {
     const Eigen::Vector3d z = axis.AxisDirection(along_mm);
     const Eigen::Vector3d y = (*posterior - posterior->dot(z) * z).normalized();
     start.linear().col(0) = y.cross(z);
     start.linear().col(1) = y;
     start.linear().col(2) = z;
-    prior.prior_margin = options.start_roll_margin;
+    start = TurnedToBack(start, *posterior, *back);
   }
-  if (!start_depth_mm && prior.prior_margin == 0)
-    return SearchCentreline(tree, trachea, depth, camera, renderer, registration, options, mask);
-  return SearchCentreline(tree, trachea, depth, camera, renderer, registration, prior, mask, start);
+  RegistrationSummary found =
+      !start_depth_mm && prior.prior_margin == 0
+          ? SearchCentreline(tree, trachea, depth, camera, renderer, registration, options, mask)
+          : SearchCentreline(tree, trachea, depth, camera, renderer, registration, prior, mask, start);
+  // The rings tell the roll where the depth hardly does: the start is turned to them.
+  if (back && options.start_roll == "rings")
+    found.world_from_cam = TurnedToBack(found.world_from_cam, *posterior, *back);
+  return found;
 }
 
 }  // namespace ddvnb

@@ -32,10 +32,16 @@ struct CentrelineSearchOptions {
   bool absolute = true;
   double prior_margin = 0.005;  // the score a candidate turned 180 deg from the rotation prior must gain
   double position_margin = 0.005;  // the score a candidate 10 mm from the prior's position must gain
-  // The first pose's roll (InitializeAtTrachea), which depth hardly sees in a round trachea: a scope held as from
-  // the patient's head, the posterior (membranous) wall at the bottom of the image (the camera's y axis, image
-  // down, towards the back; the simulator's procedures begin so). The score a start turned 180 deg from that roll
-  // must gain, as prior_margin; 0, or an airway without a labelled left main bronchus: no roll expected.
+  // The first pose's roll (InitializeAtTrachea), which depth hardly sees in a round trachea:
+  // "depth": as the search finds it; "bottom": a scope held as from the patient's head, the posterior
+  // (membranous) wall at the bottom of the image (the camera's y axis, image down; the simulator's procedures
+  // begin so), ranked by start_roll_margin; "rings": where the first frame shows the ringless back wall
+  // (infer/posterior_wall.h): the search's candidates ranked by start_roll_margin about it, and the start turned
+  // to it; a frame whose rings are not seen starts as "depth". An airway without a labelled left main bronchus
+  // (PosteriorDirection) has no back to turn to: "depth". Selection starts (patient style, 15 mm below the entry):
+  // roll 54 deg (median) from the depth, 5 deg from the rings (docs/results.md, "The automatic start").
+  std::string start_roll = "rings";
+  // The score a start turned 180 deg from the expected roll must gain, as prior_margin.
   double start_roll_margin = 0;
   void Check(const std::string& context = "centreline search") const;
 };
@@ -61,12 +67,8 @@ RegistrationSummary SearchCentreline(const AirwayTree& tree, const std::vector<A
                                      const CentrelineSearchOptions& options = {}, const cv::Mat1b& mask = cv::Mat1b(),
                                      const std::optional<Eigen::Isometry3d>& world_from_cam_prior = std::nullopt);
 
-// Towards the patient's back, from the anatomy alone, in any right-handed frame (LPS, RAS): superior (against the
-// trachea's direction) x left (along the left main bronchus, lobe "LMB"). None where no child of the trachea is
-// labelled LMB.
-std::optional<Eigen::Vector3d> PosteriorDirection(const AirwayTree& tree);
-
-// The first pose, from the trachea (where a scope starts). `start_depth_mm` (optional): how far below the trachea's
+// The first pose, from the trachea (where a scope starts). `back_in_image`: where the frame shows the posterior
+// wall (FindPosteriorWall), for options.start_roll "rings". `start_depth_mm` (optional): how far below the trachea's
 // entry the first frame is expected (a video that begins as the scope enters); candidates are then ranked down by
 // kStartPositionMargin per 10 mm from that point of the axis. Without it the whole trachea is searched alike, and on
 // the depth net's output the search lands 11-70 mm too deep: the net reads the far carina short, which looks like
@@ -76,6 +78,7 @@ RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f&
                                         const DepthRenderer& renderer, const RegistrationOptions& registration,
                                         const CentrelineSearchOptions& options = {},
                                         const cv::Mat1b& mask = cv::Mat1b(),
-                                        std::optional<double> start_depth_mm = std::nullopt);
+                                        std::optional<double> start_depth_mm = std::nullopt,
+                                        const std::optional<Eigen::Vector2d>& back_in_image = std::nullopt);
 
 }  // namespace ddvnb

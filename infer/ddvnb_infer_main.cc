@@ -335,20 +335,25 @@ int main(int argc, char** argv) {
     const ddvnb::RaycastRenderer renderer(ddvnb::LoadMesh(start_airway));
     if (start_models.empty() == start_true_depth.empty())
       throw ddvnb::Error("start-eval: give --models DIR (the depth net) or --gt-depth DIR (the frames' true depth)");
+    const ddvnb::FramePreparer preparer(lens, image_size);
+    const auto frames =
+        std::make_shared<const ddvnb::RecordedFrames>(ddvnb::LoadPreparedFrames(start_frames, preparer));
     std::unique_ptr<ddvnb::DepthSource> depth;
     if (start_true_depth.empty())
       depth = std::make_unique<ddvnb::NetworkDepthSource>(
-          start_frames, lens, ddvnb::LoadTrainedDepthNet(start_models, image_size, z_max_mm), image_size, z_max_mm,
-          device);
+          frames, lens, ddvnb::LoadTrainedDepthNet(start_models, image_size, z_max_mm), image_size, z_max_mm, device);
     else
       depth = std::make_unique<ddvnb::GroundTruthDepthSource>(start_true_depth, lens, image_size);
+    if (frames->Count() != int(truth.size()))
+      throw ddvnb::Error(ddvnb::Cat(start_frames, ": ", frames->Count(), " frames but ", start_gt, " has ",
+                                    truth.size(), " poses"));
     if (depth->Frames() != int(truth.size()))
       throw ddvnb::Error(ddvnb::Cat(start_true_depth.empty() ? start_frames : start_true_depth, ": ", depth->Frames(),
                                     " frames but ", start_gt, " has ", truth.size(), " poses"));
     ddvnb::ProgressBar bar("start-eval", depth->Frames(), "start");
-    const ddvnb::StartEvalSummary summary = ddvnb::EvaluateStarts(
-        *depth, truth, tree, renderer, ddvnb::FramePreparer(lens, image_size).SquareMask(), options,
-        StartDepth(start_eval_depth_mm), [&](int done, int) { bar.Update(done); });
+    const ddvnb::StartEvalSummary summary =
+        ddvnb::EvaluateStarts(*depth, *frames, truth, tree, renderer, preparer.SquareMask(), options,
+                              StartDepth(start_eval_depth_mm), [&](int done, int) { bar.Update(done); });
     bar.Finish();
     std::cout << summary.BriefReport() << "\n";
     if (!start_out.empty()) ddvnb::WriteFileAtomically(start_out, summary.Json());

@@ -45,14 +45,18 @@ int StartEvalSummary::Found() const {
   }));
 }
 
+int StartEvalSummary::RingsSeen() const {
+  return int(std::count_if(starts.begin(), starts.end(), [](const Start& s) { return s.rings_seen; }));
+}
+
 std::string StartEvalSummary::BriefReport() const {
   const Figures f = FiguresOf(starts);
   return Cat("starts: ", Found(), " of ", starts.size(), " found (",
              100.0 * Found() / std::max<size_t>(starts.size(), 1), " % within ", kStartFoundMm, " mm and ",
              kStartFoundDeg, " deg); position error median ", f.position_mm, " mm, 90 % below ", f.position_p90_mm,
              " mm (along the trachea: median ", f.along_mm, " mm, > 0 deeper); rotation error median ", f.rotation_deg,
-             " deg (view ", f.view_deg, ", roll ", f.roll_deg, "); time median ", f.seconds, " s, most ",
-             f.max_seconds, " s");
+             " deg (view ", f.view_deg, ", roll ", f.roll_deg, "); the roll from the rings in ", RingsSeen(),
+             "; time median ", f.seconds, " s, most ", f.max_seconds, " s");
 }
 
 std::string StartEvalSummary::Json() const {
@@ -64,10 +68,12 @@ std::string StartEvalSummary::Json() const {
                 ", \"view_error_deg\": ", JsonNumber(starts[i].view_error_deg),
                 ", \"roll_error_deg\": ", JsonNumber(starts[i].roll_error_deg),
                 ", \"along_error_mm\": ", JsonNumber(starts[i].along_error_mm),
-                ", \"ncc\": ", JsonNumber(starts[i].ncc), ", \"seconds\": ", JsonNumber(starts[i].seconds), "}");
+                ", \"ncc\": ", JsonNumber(starts[i].ncc), ", \"rings_seen\": ", starts[i].rings_seen ? "true" : "false",
+                ", \"seconds\": ", JsonNumber(starts[i].seconds), "}");
   const auto figure = [&](double value) { return JsonNumber(starts.empty() ? NAN : value); };
   return Cat("{\n  \"starts\": ", starts.size(), ",\n  \"found\": ", Found(),
              ",\n  \"found_percent\": ", figure(100.0 * Found() / std::max<size_t>(starts.size(), 1)),
+             ",\n  \"rings_seen\": ", RingsSeen(),
              ",\n  \"found_within_mm\": ", JsonNumber(kStartFoundMm),
              ",\n  \"found_within_deg\": ", JsonNumber(kStartFoundDeg),
              ",\n  \"median_position_error_mm\": ", figure(f.position_mm),
@@ -81,17 +87,23 @@ std::string StartEvalSummary::Json() const {
              ",\n  \"each\": [\n    ", each, "\n  ]\n}\n");
 }
 
-StartEvalSummary EvaluateStarts(DepthSource& depth, const Trajectory& truth, const AirwayTree& tree,
-                                const DepthRenderer& renderer, const cv::Mat1b& mask, const TrackerOptions& options,
-                                std::optional<double> start_depth_mm, const std::function<void(int, int)>& on_start) {
+StartEvalSummary EvaluateStarts(DepthSource& depth, const FrameStore& frames, const Trajectory& truth,
+                                const AirwayTree& tree, const DepthRenderer& renderer, const cv::Mat1b& mask,
+                                const TrackerOptions& options, std::optional<double> start_depth_mm,
+                                const std::function<void(int, int)>& on_start) {
   if (int(truth.size()) != depth.Frames())
     throw Error(Cat("start evaluation: ", depth.Frames(), " frames but ", truth.size(), " true poses"));
+  if (frames.Count() != depth.Frames())
+    throw Error(Cat("start evaluation: ", depth.Frames(), " depth maps but ", frames.Count(), " frames"));
   StartEvalSummary summary;
   for (int i = 0; i < depth.Frames(); ++i) {
     const auto began = std::chrono::steady_clock::now();
+    PosteriorWall rings;
     const RegistrationSummary found =
-        StartAtTrachea(tree, depth.Depth(i), depth.DepthCamera(), mask, renderer, options, start_depth_mm);
+        StartAtTrachea(tree, depth.Depth(i), depth.DepthCamera(), mask, renderer, options, start_depth_mm,
+                       frames.Frame(i), &rings);
     StartEvalSummary::Start start;
+    start.rings_seen = rings.found;
     start.world_from_cam = found.world_from_cam;
     start.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
     const Eigen::Isometry3d& true_pose = truth[i].world_from_cam;

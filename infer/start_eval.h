@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/frame_store.h"
 #include "core/trajectory_io.h"
 #include "infer/tracker.h"
 #include "sim/airway_tree.h"
@@ -28,19 +29,22 @@ struct StartEvalSummary {
     // Of the position error, the part along the trachea's axis: > 0 found deeper than the scope is.
     double along_error_mm = 0;
     double ncc = 0;
+    bool rings_seen = false;  // the frame's rings told the roll (search.start_roll "rings")
     double seconds = 0;  // the frame's depth and the search
   };
   std::vector<Start> starts;
   int Found() const;  // within kStartFoundMm and kStartFoundDeg
+  int RingsSeen() const;
   std::string BriefReport() const;
   std::string Json() const;
 };
 
-// Frame i of `depth` is started from on its own and scored against truth[i]; `mask` is the scope mask at the depth
-// camera's size (optional); `start_depth_mm` as StartAtTrachea takes it. `on_start(done, total)` reports progress.
-StartEvalSummary EvaluateStarts(DepthSource& depth, const Trajectory& truth, const AirwayTree& tree,
-                                const DepthRenderer& renderer, const cv::Mat1b& mask, const TrackerOptions& options,
-                                std::optional<double> start_depth_mm,
+// Frame i of `depth` is started from on its own and scored against truth[i]; `frames` are the prepared frames, one
+// a start, at the depth camera's size (StartAtTrachea's `frame`); `mask` is the scope mask at that size (optional);
+// `start_depth_mm` as StartAtTrachea takes it. `on_start(done, total)` reports progress.
+StartEvalSummary EvaluateStarts(DepthSource& depth, const FrameStore& frames, const Trajectory& truth,
+                                const AirwayTree& tree, const DepthRenderer& renderer, const cv::Mat1b& mask,
+                                const TrackerOptions& options, std::optional<double> start_depth_mm,
                                 const std::function<void(int, int)>& on_start = {});
 
 }  // namespace ddvnb

@@ -358,27 +358,31 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     if (!first) throw Error(Cat(request.frames, ": no frames", Interrupted() ? " before the interrupt" : ""));
     first_frame = *first;
   }
-  Eigen::Isometry3d initial;
-  if (!request.init_pose.empty()) {
-    const Trajectory init = ReadTumTrajectory(request.init_pose);
-    if (init.empty()) throw Error(Cat(request.init_pose, ": no poses (the first one is the first frame's)"));
-    initial = init.front().world_from_cam;
-  } else {
-    const RegistrationSummary found = StartAtTrachea(*airway, depth->Depth(first_frame), depth->DepthCamera(), mask,
-                                                     renderer, options, request.start_depth_mm);
-    LogInfo("initialisation at the trachea: " + found.BriefReport());
-    initial = found.world_from_cam;
-  }
-
   // Frame i as the depth net saw it (the first tile of the mosaic, the IMAGE a navigation display shows).
   const Camera& depth_camera = depth->DepthCamera();
   const std::vector<std::string> frame_files =
       fs::is_directory(request.frames) ? ListFrames(request.frames) : std::vector<std::string>();
   const auto frame_image = [&](int i) {
     if (const auto* net = dynamic_cast<const NetworkDepthSource*>(depth.get())) return net->Frame(i).clone();
-    if (!frame_files.empty()) return cv::Mat3b(CenterSquareResize(ReadColorImage(frame_files[i]), depth_camera.width, cv::INTER_AREA));
+    if (!frame_files.empty())
+      return cv::Mat3b(CenterSquareResize(ReadColorImage(frame_files[i]), depth_camera.width, cv::INTER_AREA));
     return cv::Mat3b(depth_camera.height, depth_camera.width, cv::Vec3b(0, 0, 0));
   };
+
+  Eigen::Isometry3d initial;
+  if (!request.init_pose.empty()) {
+    const Trajectory init = ReadTumTrajectory(request.init_pose);
+    if (init.empty()) throw Error(Cat(request.init_pose, ": no poses (the first one is the first frame's)"));
+    initial = init.front().world_from_cam;
+  } else {
+    PosteriorWall rings;
+    const RegistrationSummary found = StartAtTrachea(*airway, depth->Depth(first_frame), depth->DepthCamera(), mask,
+                                                     renderer, options, request.start_depth_mm,
+                                                     frame_image(first_frame), &rings);
+    if (options.search.start_roll == "rings") LogInfo("the first frame's rings: " + rings.BriefReport());
+    LogInfo("initialisation at the trachea: " + found.BriefReport());
+    initial = found.world_from_cam;
+  }
 
   std::unique_ptr<IgtlSender> sender;
   if (!request.igtl.empty()) {

@@ -157,6 +157,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
     o.search.absolute = search.Get<bool>("absolute", o.search.absolute);
     o.search.prior_margin = search.Get<double>("prior_margin", o.search.prior_margin);
     o.search.position_margin = search.Get<double>("position_margin", o.search.position_margin);
+    o.search.start_roll = search.Get<std::string>("start_roll", o.search.start_roll);
     o.search.start_roll_margin = search.Get<double>("start_roll_margin", o.search.start_roll_margin);
   }
   if (s.Has("confidence")) o.confidence = ReadConfidenceOptions(s.Section("confidence"));
@@ -185,11 +186,20 @@ cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const Re
 
 RegistrationSummary StartAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth_mm, const Camera& depth_camera,
                                    const cv::Mat1b& mask, const DepthRenderer& renderer, const TrackerOptions& options,
-                                   std::optional<double> start_depth_mm) {
+                                   std::optional<double> start_depth_mm, const cv::Mat3b& frame,
+                                   PosteriorWall* rings) {
   Camera registration_camera;
   const cv::Mat1f depth = PrepareRegistrationDepth(depth_mm, depth_camera, options.registration, &registration_camera);
+  // The registration's crop and resampling are square and centred: a direction in the frame is the same there.
+  std::optional<Eigen::Vector2d> back_in_image;
+  if (options.search.start_roll == "rings" && !frame.empty()) {
+    const PosteriorWall wall = FindPosteriorWall(frame, mask.size() == frame.size() ? mask : cv::Mat1b());
+    if (wall.found) back_in_image = wall.back_in_image;
+    if (rings) *rings = wall;
+  }
   return InitializeAtTrachea(tree, depth, registration_camera, renderer, options.registration, options.search,
-                             RegistrationMask(mask, depth_camera, options.registration), start_depth_mm);
+                             RegistrationMask(mask, depth_camera, options.registration), start_depth_mm,
+                             back_in_image);
 }
 
 TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,

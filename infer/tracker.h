@@ -17,6 +17,7 @@
 #include <opencv2/core.hpp>
 
 #include "infer/centreline_search.h"
+#include "infer/posterior_wall.h"
 #include "infer/registration.h"
 #include "infer/tracking_confidence.h"
 #include "sim/airway_tree.h"
@@ -157,9 +158,12 @@ cv::Mat1b RegistrationMask(const cv::Mat1b& mask, const Camera& camera, const Re
 
 // The first pose, from the trachea (InitializeAtTrachea with the tracker's registration and search), for a frame's
 // depth at `depth_camera` and its scope mask (optional, the same size): both brought to registration's resolution
-// first, as Track does.
+// first, as Track does. `frame`: the prepared frame at the depth's size, where search.start_roll "rings" looks for
+// the back (empty: none to look at, the start's roll is the depth's); what it saw goes to `rings` (optional; left
+// as it was where nothing was looked at).
 RegistrationSummary StartAtTrachea(const AirwayTree& tree, const cv::Mat1f& depth_mm, const Camera& depth_camera,
                                    const cv::Mat1b& mask, const DepthRenderer& renderer, const TrackerOptions& options,
-                                   std::optional<double> start_depth_mm);
+                                   std::optional<double> start_depth_mm, const cv::Mat3b& frame,
+                                   PosteriorWall* rings = nullptr);
 
 }  // namespace ddvnb

@@ -34,11 +34,12 @@ VoxelGrid<float> SampleDistanceField(const AirwayTree& tree, const AirwayMesherO
   VoxelGrid<float> grid;
   grid.Cover(bounds, options.voxel_mm, margin, band, "mesher (raise voxel_mm)");
   const float k = float(options.blend_mm);
+  const Eigen::Vector3d back = PosteriorAxis(tree);
   for (const Branch& b : tree.branches) {
     // The flattened trachea is its capsule intersected with the half-space in front of the posterior wall.
     const bool flat_back = b.parent < 0 && options.trachea_flattening > 0;
     const Eigen::Vector3d axis = b.Direction();
-    const Eigen::Vector3d posterior = (Eigen::Vector3d::UnitY() - Eigen::Vector3d::UnitY().dot(axis) * axis).normalized();
+    const Eigen::Vector3d posterior = (back - back.dot(axis) * axis).normalized();
     const double wall_mm = (1 - options.trachea_flattening) * b.radius_mm;
     // A curved branch is the plain union of its polyline's tapered pieces (a smooth one would bulge at every
     // joint), gathered in a box of its own before it joins the tree smoothly.

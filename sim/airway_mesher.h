@@ -16,8 +16,8 @@ struct AirwayMesherOptions {
   double blend_mm = 1.0;   // smooth-union radius at bifurcations
   double simplify_error_mm = 0.02;  // quadric-error simplification bound after meshing (0: keep every triangle)
   // The trachea's flat membranous posterior wall (AIRWAY-FACTS): the fraction of its radius cut off at the back
-  // (world +y, the generator's posterior), so the wall lies (1 - f) r behind the axis. 0 keeps a round tube, whose
-  // depth maps cannot show roll about the tube's axis; 0.2 is about the anatomy's D shape.
+  // (PosteriorAxis: world +y in the generator's frame), so the wall lies (1 - f) r behind the axis. 0 keeps a
+  // round tube, whose depth maps cannot show roll about the tube's axis; 0.2 is about the anatomy's D shape.
   double trachea_flattening = 0;
   void Check(const std::string& context = "mesher") const;
 };

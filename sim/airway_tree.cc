@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/Geometry>
 #include <yaml-cpp/yaml.h>
 
 #include "core/atomic_file.h"
@@ -167,6 +168,28 @@ Eigen::Vector3d AirwayTree::KeepInside(const Eigen::Vector3d& point, double marg
   const Eigen::Vector3d off_axis = point - nearest.axis_point_mm;
   const double allowed = std::max(0.0, nearest.radius_mm - margin_mm);
   return off_axis.norm() > allowed ? Eigen::Vector3d(nearest.axis_point_mm + off_axis.normalized() * allowed) : point;
+}
+
+std::optional<Eigen::Vector3d> PosteriorDirection(const AirwayTree& tree) {
+  tree.Check("airway");
+  const Branch& trachea = tree.branches[0];
+  for (int child : trachea.children) {
+    const Branch& branch = tree.branches.at(child);
+    if (branch.lobe != "LMB") continue;
+    const Eigen::Vector3d down = trachea.Direction();
+    const Eigen::Vector3d left = branch.Direction() - branch.Direction().dot(down) * down;
+    if (left.norm() < 1e-6) return std::nullopt;
+    return Eigen::Vector3d((-down).cross(left).normalized());
+  }
+  return std::nullopt;
+}
+
+Eigen::Vector3d PosteriorAxis(const AirwayTree& tree) {
+  const std::optional<Eigen::Vector3d> anatomy = PosteriorDirection(tree);
+  if (!anatomy) return Eigen::Vector3d::UnitY();
+  Eigen::Index axis = 0;
+  anatomy->cwiseAbs().maxCoeff(&axis);
+  return Eigen::Vector3d::Unit(axis) * ((*anatomy)[axis] < 0 ? -1 : 1);
 }
 
 const std::vector<std::string>& GenerationGroupNames() {

@@ -2,6 +2,7 @@
 // The airway as a branch graph: each branch a straight segment from its parent's end (or the trachea's
 // entry) to its own end, with a lumen radius. It is what the generator grows, what a branch table describes,
 // what the mesher turns into a surface and what paths follow. Written as centerline.yaml.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,16 @@ struct AirwayTree {
   // whose wall is nearest (on its axis where the branch is narrower than twice the margin).
   Eigen::Vector3d KeepInside(const Eigen::Vector3d& point_mm, double margin_mm) const;
 };
+
+// Towards the patient's back, from the anatomy alone, in any right-handed frame (LPS, RAS): superior (against the
+// trachea's direction) x left (along the left main bronchus, lobe "LMB"). None where no child of the trachea is
+// labelled LMB.
+std::optional<Eigen::Vector3d> PosteriorDirection(const AirwayTree& tree);
+// The patient's back as one of the frame's axes: a CT's frame is the patient's axes (LPS, RAS; the generator's is
+// LPS), and the anatomy (PosteriorDirection) says which of them points to the back, and which way. +y (LPS) where
+// the tree's left main bronchus is not labelled. What the simulator draws there: the trachea's ringless,
+// flattened back wall and the scope's first roll.
+Eigen::Vector3d PosteriorAxis(const AirwayTree& tree);
 
 // Generations as the tables group them: the trachea (0), 1-2, 3-4 and 5+ (the periphery, where targets lie).
 const std::vector<std::string>& GenerationGroupNames();

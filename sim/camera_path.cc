@@ -447,7 +447,7 @@ Trajectory PlanPath(const AirwayTree& tree, const PathOptions& options, uint64_t
   // Orientation: look ahead along the path, with tremor and roll.
   const int n = int(schedule.size());
   Trajectory trajectory(n);
-  Eigen::Vector3d up_reference = Eigen::Vector3d::UnitY();  // posterior; parallel-transported over the frames
+  Eigen::Vector3d up_reference = PosteriorAxis(tree);  // the image's down; parallel-transported over the frames
   double min_clearance = std::numeric_limits<double>::infinity();
   for (int i = 0; i < n; ++i) {
     const Leg& leg = legs[schedule[i].leg];

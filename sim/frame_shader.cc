@@ -122,9 +122,10 @@ Material DrawMaterial(const std::string& style, uint64_t case_seed) {
 }
 
 std::vector<RingedSegment> RingedSegments(const AirwayTree& tree) {
+  const Eigen::Vector3d posterior = PosteriorAxis(tree);
   std::vector<RingedSegment> rings;
   for (const Branch& b : tree.branches)
-    if (b.generation <= 1) rings.push_back({b.start_mm, b.end_mm, b.radius_mm, Eigen::Vector3d::UnitY()});
+    if (b.generation <= 1) rings.push_back({b.start_mm, b.end_mm, b.radius_mm, posterior});
   return rings;
 }
 

@@ -42,7 +42,7 @@ struct RingedSegment {
   double radius_mm = 0;
   Eigen::Vector3d posterior = Eigen::Vector3d::UnitY();
 };
-// The trachea and main bronchi of a tree.
+// The trachea and main bronchi of a tree, their ringless back towards PosteriorAxis.
 std::vector<RingedSegment> RingedSegments(const AirwayTree& tree);
 
 // 8-bit BGR frame (OpenCV order). `frame_seed` drives only the sensor noise.

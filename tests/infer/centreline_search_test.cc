@@ -93,32 +93,12 @@ TEST(Initialisation, FromTheUpperTracheaTheAbsoluteTermMissesWhatNccWithHopsOrTh
   }
 }
 
-// The airway turned 180 deg about z, as a CT in RAS holds what the generator makes in LPS.
-AirwayTree TurnedToRas(AirwayTree tree) {
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  for (Branch& b : tree.branches) b.start_mm = turn * b.start_mm, b.end_mm = turn * b.end_mm;
-  return tree;
-}
-
-TEST(Initialisation, TheBackIsTheAnatomysInAnyRightHandedFrame) {
-  const AirwayTree tree = SmallAirway::Tree();
-  const std::optional<Eigen::Vector3d> posterior = PosteriorDirection(tree);
-  ASSERT_TRUE(posterior);
-  EXPECT_GT(posterior->dot(Eigen::Vector3d::UnitY()), std::cos(20 * M_PI / 180)) << posterior->transpose();  // LPS
-  EXPECT_NEAR(posterior->dot(tree.branches[0].Direction()), 0, 1e-9);
-  const std::optional<Eigen::Vector3d> turned = PosteriorDirection(TurnedToRas(tree));
-  ASSERT_TRUE(turned);
-  EXPECT_LT((*turned - Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()) * *posterior).norm(), 1e-9);
-  AirwayTree unlabelled = tree;
-  for (Branch& b : unlabelled.branches) b.lobe = "";
-  EXPECT_FALSE(PosteriorDirection(unlabelled));
-}
-
 // A start's roll follows the depth, unless a start_roll_margin holds it where a scope is held, the back at the bottom
 // of the image, found from the anatomy (here in RAS, where the frame's y axis is anterior). A margin of 1 outweighs
-// any NCC: the start held so keeps that roll against a depth that shows the scope turned 90 deg from it.
-TEST(Initialisation, AStartRollMarginHoldsTheBackAtTheBottomOfTheImage) {
-  const AirwayTree tree = TurnedToRas(SmallAirway::Tree());
+// any NCC: the start held so keeps that roll against a depth that shows the scope turned 90 deg from it. Told where
+// the frame shows the back (start_roll "rings"), the start is turned to it, where it is and looking as it did.
+TEST(Initialisation, AStartRollMarginHoldsTheBackAtTheBottomOfTheImageAndTheRingsTurnIt) {
+  const AirwayTree tree = testing::TurnedToRas(SmallAirway::Tree());
   TriangleMesh mesh = SmallAirway::Mesh(SmallAirway::Tree());
   for (Eigen::Vector3f& v : mesh.vertices) v = Eigen::AngleAxisf(float(M_PI), Eigen::Vector3f::UnitZ()) * v;
   const RaycastRenderer renderer(mesh);
@@ -133,16 +113,36 @@ TEST(Initialisation, AStartRollMarginHoldsTheBackAtTheBottomOfTheImage) {
   truth.linear() << y.cross(z), y, z;
   const cv::Mat1f depth = renderer.RenderDepth(camera, truth);
   CentrelineSearchOptions search;
-  const auto start = [&] {
-    return InitializeAtTrachea(tree, depth, camera, renderer, RegistrationOptions(), search, {}, below_entry_mm);
+  const auto start = [&](std::optional<Eigen::Vector2d> back_in_image = std::nullopt) {
+    return InitializeAtTrachea(tree, depth, camera, renderer, RegistrationOptions(), search, {}, below_entry_mm,
+                               back_in_image);
   };
   const double within = std::cos(10 * M_PI / 180);
   const RegistrationSummary free = start();
   EXPECT_GT(free.world_from_cam.linear().col(1).dot(y), within) << free.BriefReport();
+  search.start_roll = "bottom";
   search.start_roll_margin = 1;
   const RegistrationSummary held = start();
   EXPECT_GT(held.world_from_cam.linear().col(1).dot(back), within) << held.BriefReport();
+
+  search.start_roll = "rings";
+  search.start_roll_margin = 0;
+  const RegistrationSummary unseen = start();  // no rings seen: the depth's roll
+  EXPECT_TRUE(unseen.world_from_cam.isApprox(free.world_from_cam, 1e-12));
+  const RegistrationSummary turned = start(Eigen::Vector2d(1, 0));  // the back at the image's right
+  EXPECT_GT(turned.world_from_cam.linear().col(0).dot(back), within) << turned.BriefReport();
+  EXPECT_LT((turned.world_from_cam.translation() - free.world_from_cam.translation()).norm(), 1e-9);
+  EXPECT_GT(turned.world_from_cam.linear().col(2).dot(free.world_from_cam.linear().col(2)), 1 - 1e-12);
+
   search.start_roll_margin = -1;
+  EXPECT_THROW(start(), Error);
+  search.start_roll = "depth";  // a margin for a roll nobody expects
+  search.start_roll_margin = 1;
+  EXPECT_THROW(start(), Error);
+  search.start_roll = "bottom";
+  search.start_roll_margin = 0;
+  EXPECT_THROW(start(), Error);
+  search.start_roll = "up";
   EXPECT_THROW(start(), Error);
 }
 

@@ -24,12 +24,16 @@ TEST(StartEval, ScoresEachStartAgainstItsTruePoseAlongTheTracheaViewAndRoll) {
   for (const StampedPose& start : starts)
     depth.push_back(airway.renderer->RenderDepth(airway.camera, start.world_from_cam));
   MemoryDepthSource source(depth, airway.camera);
+  // The frames are what start_roll "rings" (the default) looks at: here unlit, no rings seen, the depth's roll.
+  const RecordedFrames frames(std::vector<cv::Mat3b>(2, cv::Mat3b(64, 64, cv::Vec3b(0, 0, 0))));
   TrackerOptions options;
   options.registration.threads = 1;
   const StartEvalSummary found =
-      EvaluateStarts(source, starts, airway.tree, *airway.renderer, cv::Mat1b(), options, std::nullopt);
+      EvaluateStarts(source, frames, starts, airway.tree, *airway.renderer, cv::Mat1b(), options, std::nullopt);
   ASSERT_EQ(found.starts.size(), 2u);
   EXPECT_EQ(found.Found(), 2) << found.BriefReport();
+  EXPECT_EQ(found.RingsSeen(), 0);  // unlit frames
+  EXPECT_NE(found.Json().find("\"rings_seen\": 0,"), std::string::npos) << found.Json();
   for (const StartEvalSummary::Start& start : found.starts) EXPECT_GT(start.seconds, 0);
 
   // Against truth of the poses found, moved 2 mm down the trachea and rolled 20 deg about their optical axes: the
@@ -43,7 +47,7 @@ TEST(StartEval, ScoresEachStartAgainstItsTruePoseAlongTheTracheaViewAndRoll) {
     moved.push_back(pose);
   }
   const StartEvalSummary scored =
-      EvaluateStarts(source, moved, airway.tree, *airway.renderer, cv::Mat1b(), options, std::nullopt);
+      EvaluateStarts(source, frames, moved, airway.tree, *airway.renderer, cv::Mat1b(), options, std::nullopt);
   for (const StartEvalSummary::Start& start : scored.starts) {
     EXPECT_NEAR(start.position_error_mm, 2, 1e-9);
     EXPECT_NEAR(start.along_error_mm, -2, 1e-9);  // found 2 mm shallower than this truth
@@ -54,9 +58,13 @@ TEST(StartEval, ScoresEachStartAgainstItsTruePoseAlongTheTracheaViewAndRoll) {
   EXPECT_EQ(scored.Found(), 0);
   EXPECT_NE(scored.Json().find("\"found_percent\": 0,"), std::string::npos) << scored.Json();
 
-  EXPECT_ERROR_MENTIONS(EvaluateStarts(source, Trajectory(starts.begin(), starts.begin() + 1), airway.tree,
+  EXPECT_ERROR_MENTIONS(EvaluateStarts(source, frames, Trajectory(starts.begin(), starts.begin() + 1), airway.tree,
                                        *airway.renderer, cv::Mat1b(), options, std::nullopt),
                         "2 frames but 1 true poses");
+  const RecordedFrames one_frame(std::vector<cv::Mat3b>{frames.Frame(0)});
+  EXPECT_ERROR_MENTIONS(EvaluateStarts(source, one_frame, starts, airway.tree, *airway.renderer, cv::Mat1b(), options,
+                                       std::nullopt),
+                        "2 depth maps but 1 frames");
 }
 
 }  // namespace

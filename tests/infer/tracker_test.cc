@@ -644,5 +644,38 @@ TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
   }
 }
 
+// The automatic start on a frame of the upper trachea, whose depth shows no roll: the first frame's rings (the
+// default start_roll) turn the start to the roll the scope has, here the back at the image's right; without a
+// frame to look at, the start is the depth's, as start_roll "depth" gives it.
+TEST(StartAtTrachea, TheFirstFramesRingsGiveTheStartItsRoll) {
+  const testing::TrackingCase scene(1);
+  const Camera camera = scene.camera.Resized(128, 128);
+  const Branch& trachea = scene.tree.branches[0];
+  const Eigen::Vector3d z = trachea.AxisDirection(15), axis = PosteriorAxis(scene.tree);
+  const Eigen::Vector3d back = (axis - axis.dot(z) * z).normalized();
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d y = z.cross(back);  // the image's down, the back to its right
+  truth.linear() << y.cross(z), y, z;
+  truth.translation() = trachea.AxisPoint(15);
+  ASSERT_GT(truth.linear().col(0).dot(back), 0.999);
+  const cv::Mat1f depth = scene.renderer->RenderDepth(camera, truth);
+  const cv::Mat3b frame = ShadeFrame(scene.renderer->RenderSurface(camera, truth), camera, truth,
+                                     DrawMaterial("patient", 5), RingedSegments(scene.tree), 1);
+  TrackerOptions options;
+  options.registration.threads = 1;
+  const RegistrationSummary ringed =
+      StartAtTrachea(scene.tree, depth, camera, cv::Mat1b(), *scene.renderer, options, 15.0, frame);
+  const Eigen::Matrix3d error = truth.linear().transpose() * ringed.world_from_cam.linear();
+  EXPECT_LT(SplitViewAndRoll(error).roll_rad * 180 / M_PI, 15) << ringed.BriefReport();
+  EXPECT_LT((ringed.world_from_cam.translation() - truth.translation()).norm(), 3) << ringed.BriefReport();
+
+  const RegistrationSummary unlooked =
+      StartAtTrachea(scene.tree, depth, camera, cv::Mat1b(), *scene.renderer, options, 15.0, cv::Mat3b());
+  options.search.start_roll = "depth";
+  const RegistrationSummary by_depth =
+      StartAtTrachea(scene.tree, depth, camera, cv::Mat1b(), *scene.renderer, options, 15.0, frame);
+  EXPECT_TRUE(unlooked.world_from_cam.isApprox(by_depth.world_from_cam, 1e-12));
+}
+
 }  // namespace
 }  // namespace ddvnb

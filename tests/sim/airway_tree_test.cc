@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 
+#include "sim/airway_generator.h"
 #include "sim/centerline_accuracy.h"
 #include "tests/sim/test_airways.h"
 #include "tests/test_util.h"
@@ -93,6 +94,27 @@ TEST(CenterlineAccuracy, ABronchusMovedOffItsAxisIsCountedOff) {
   const CenterlineAccuracy moved = CompareCenterlines(truth, extracted, scanner_from_model);
   EXPECT_DOUBLE_EQ(moved.points_near_axis, 101.0 / 142) << moved.BriefReport();
   EXPECT_EQ(moved.lobe_mismatches, 1);
+}
+
+// Superior x left is the back in any right-handed frame; a CT's frame has it along one of its axes.
+TEST(AirwayTree, TheBackIsTheAnatomysInAnyRightHandedFrame) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 4;
+  const AirwayTree tree = GenerateAirwayTree(generator, 12);
+  const std::optional<Eigen::Vector3d> posterior = PosteriorDirection(tree);
+  ASSERT_TRUE(posterior);
+  EXPECT_GT(posterior->dot(Eigen::Vector3d::UnitY()), std::cos(20 * M_PI / 180)) << posterior->transpose();  // LPS
+  EXPECT_NEAR(posterior->dot(tree.branches[0].Direction()), 0, 1e-9);
+  EXPECT_EQ(PosteriorAxis(tree), Eigen::Vector3d::UnitY());
+  const AirwayTree ras = testing::TurnedToRas(tree);
+  const std::optional<Eigen::Vector3d> turned = PosteriorDirection(ras);
+  ASSERT_TRUE(turned);
+  EXPECT_LT((*turned - Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()) * *posterior).norm(), 1e-9);
+  EXPECT_EQ(PosteriorAxis(ras), -Eigen::Vector3d::UnitY());  // RAS: y is anterior
+  AirwayTree unlabelled = tree;
+  for (Branch& b : unlabelled.branches) b.lobe = "";
+  EXPECT_FALSE(PosteriorDirection(unlabelled));
+  EXPECT_EQ(PosteriorAxis(unlabelled), Eigen::Vector3d::UnitY());
 }
 
 }  // namespace

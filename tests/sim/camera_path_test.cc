@@ -7,6 +7,7 @@
 
 #include "core/se3.h"
 #include "sim/airway_generator.h"
+#include "tests/sim/test_airways.h"
 #include "tests/test_util.h"
 
 namespace ddvnb {
@@ -224,6 +225,18 @@ TEST(CameraPath, StartsLieAlongTheUpperTracheaAsDrawnEachAProceduresFirstPose) {
   EXPECT_ERROR_MENTIONS(PlanStarts(tree, options, 3, 20, 10, 7), "starts", "from 20 to 10");
   EXPECT_ERROR_MENTIONS(PlanStarts(tree, options, 3, 10, trachea.Length(), 7), "10 mm short of this airway's carina");
   EXPECT_ERROR_MENTIONS(PlanStarts(tree, options, 0, 10, 20, 7), "0 starts");
+}
+
+// The scope begins held from the patient's head, the back at the bottom of the image (the camera's y axis), in a CT
+// frame of either handedness of the axes' signs: LPS as the generator makes it, or RAS.
+TEST(CameraPath, AProcedureBeginsWithTheBackAtTheBottomOfTheImageInLpsAndRas) {
+  for (const AirwayTree& tree : {Tree(1), testing::TurnedToRas(Tree(1))}) {
+    const Eigen::Vector3d back = PosteriorAxis(tree);
+    PathOptions options;
+    options.frames = 1;
+    const Eigen::Matrix3d first = PlanPath(tree, options, 4).front().world_from_cam.linear();
+    EXPECT_GT(first.col(1).dot(back), std::cos(30 * M_PI / 180)) << "back " << back.transpose();
+  }
 }
 
 // A trachea given as a polyline (as an imported CT's is) is entered as a straight one: the procedure begins

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/airway_generator.h"
+#include "tests/sim/test_airways.h"
 #include "tests/test_util.h"
 
 namespace ddvnb {
@@ -132,6 +134,19 @@ TEST(FrameShader, ValueNoiseIsSmoothAndBounded) {
     EXPECT_LT(std::abs(value - previous), 0.05);
     previous = value;
   }
+}
+
+// The rings leave the trachea's and main bronchi's back open, the back as the anatomy has it in the CT's frame.
+TEST(FrameShader, TheRingsBackIsTheAnatomysInLpsAndRas) {
+  AirwayGeneratorOptions generator;
+  generator.max_generation = 3;
+  const AirwayTree lps = GenerateAirwayTree(generator, 4);
+  for (const AirwayTree& tree : {lps, testing::TurnedToRas(lps)}) {
+    const std::vector<RingedSegment> rings = RingedSegments(tree);
+    ASSERT_EQ(rings.size(), 3u);  // the trachea and the two main bronchi
+    for (const RingedSegment& ring : rings) EXPECT_EQ(ring.posterior, PosteriorAxis(tree));
+  }
+  EXPECT_EQ(RingedSegments(testing::TurnedToRas(lps)).front().posterior, -Eigen::Vector3d::UnitY());
 }
 
 }  // namespace

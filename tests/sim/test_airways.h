@@ -1,5 +1,9 @@
 #pragma once
 // Small branch trees with closed-form geometry for the tests of what reads a centreline.
+#include <cmath>
+
+#include <Eigen/Geometry>
+
 #include "sim/airway_tree.h"
 
 namespace ddvnb::testing {
@@ -21,6 +25,16 @@ inline AirwayTree TwoTubes() {
   bronchus.generation = 3;
   tree.branches = {trachea, bronchus};
   tree.Check("test");
+  return tree;
+}
+
+// The airway turned 180 deg about z, as a CT in RAS holds what the generator makes in LPS.
+inline AirwayTree TurnedToRas(AirwayTree tree) {
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (Branch& b : tree.branches) {
+    b.start_mm = turn * b.start_mm, b.end_mm = turn * b.end_mm;
+    for (CenterlinePoint& point : b.polyline) point.position_mm = turn * point.position_mm;
+  }
   return tree;
 }
 
