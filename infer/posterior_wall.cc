@@ -54,6 +54,13 @@ PosteriorWall FindPosteriorWall(const cv::Mat3b& frame, const cv::Mat1b& mask, c
   cv::split(frame, channels);
   cv::Mat1b lit = cv::max(cv::max(channels[0], channels[1]), channels[2]) > 8;
   if (!mask.empty()) lit &= mask;
+  // The image's area: the lit pixels and the dark ones they enclose (a lumen black to the sensor is inside it, the
+  // black corners beyond a scope's round image are not), where the lumen is looked for.
+  cv::Mat1b area = lit.clone();
+  for (int v = 0; v < area.rows; ++v)
+    for (int u = 0; u < area.cols; ++u)
+      if ((v == 0 || u == 0 || v + 1 == area.rows || u + 1 == area.cols) && area(v, u) == 0)
+        cv::floodFill(area, cv::Point(u, v), 128);
   const int rim = 2 * int(std::lround(kRimPx * scale / 2)) + 1;
   cv::erode(lit, lit, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(rim, rim)));
   cv::Mat1f green, lumen_blur, fine, coarse;
@@ -70,7 +77,7 @@ PosteriorWall FindPosteriorWall(const cv::Mat3b& frame, const cv::Mat1b& mask, c
   double darkest = std::numeric_limits<double>::infinity();
   for (int v = 0; v < frame.rows; ++v)
     for (int u = 0; u < frame.cols; ++u)
-      if (lit(v, u) && lumen_blur(v, u) < darkest) {
+      if (area(v, u) != 128 && lumen_blur(v, u) < darkest) {
         darkest = lumen_blur(v, u);
         wall.lumen_px = {u, v};
       }

@@ -16,7 +16,7 @@ namespace ddvnb {
 
 struct PosteriorWallOptions {
   // The ringless arc's width in image angle. The simulator's shader drops the rings where the wall faces within
-  // 53-66 deg of the back; 126 deg gave the best directions on the selection starts (100 and 150: worse).
+  // 53-66 deg of the back; 126 deg gave the best directions on the selection starts (108 and 137: worse).
   double arc_deg = 126;
   // Whether the frame shows concentric edges at all: the radial share of the lit wall's gradient energy about the
   // lumen, 1 for concentric edges only, 0 for edges every way, < 0 where a fast scope's blur smears the frame
@@ -27,8 +27,8 @@ struct PosteriorWallOptions {
   // (median): the cue is for the trachea, where a start is.
   double min_ring_share = 0.1;
   // The least contrast of the arc (the radial share beside it minus within it) at which its direction is trusted.
-  // Selection starts and first frames (patient and phantom styles, 128 px, unprepared): below 0.15 the direction is
-  // off by 25 deg (median), 0.15-0.2 by 13, above 0.2 by 4-7 deg.
+  // Selection starts and first frames (patient and phantom styles, 128 px; a 2-5 px band on unprepared frames, as
+  // first measured): below 0.15 the direction is off by 25 deg (median), 0.15-0.2 by 13, above 0.2 by 4-7 deg.
   double min_contrast = 0.2;
   void Check(const std::string& context = "posterior wall") const;
 };

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/error.h"
 #include "tests/infer/tracking_fixture.h"
@@ -39,6 +40,14 @@ TEST(PosteriorWall, TheRinglessArcIsWhereTheShaderPutTheBackAtEveryRoll) {
       EXPECT_TRUE(wall.found) << "roll " << roll_deg << ": " << wall.BriefReport();
       const Eigen::Vector3d seen = world_from_cam.linear().transpose() * back;
       errors_deg.push_back(AngleBetweenDeg(wall.back_in_image, seen.head<2>()));
+      // A lumen black to the sensor (here everything darker than a tenth of full scale) is still the lumen.
+      cv::Mat3b clipped = frame.clone();
+      cv::Mat1b grey;
+      cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+      clipped.setTo(cv::Scalar::all(0), grey < 25);
+      const PosteriorWall black = FindPosteriorWall(clipped);
+      EXPECT_LT((black.lumen_px - wall.lumen_px).norm(), 6) << "roll " << roll_deg;
+      EXPECT_LT(AngleBetweenDeg(black.back_in_image, wall.back_in_image), 10) << "roll " << roll_deg;
     }
   }
   std::sort(errors_deg.begin(), errors_deg.end());
