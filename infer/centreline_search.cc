@@ -148,7 +148,6 @@ RegistrationSummary InitializeAtTrachea(const AirwayTree& tree, const cv::Mat1f&
                                         const CentrelineSearchOptions& options, const cv::Mat1b& mask,
                                         std::optional<double> start_depth_mm,
                                         const std::optional<Eigen::Vector2d>& back_in_image) {
-  options.Check();
   const std::vector<AxisStretch> trachea = TracheaStretch(tree);
   if (trachea.front().to_mm < trachea.front().from_mm) throw Error("initialisation: the trachea is too short to search");
   if (start_depth_mm && (!std::isfinite(*start_depth_mm) || *start_depth_mm < 0))

@@ -193,7 +193,7 @@ RegistrationSummary StartAtTrachea(const AirwayTree& tree, const cv::Mat1f& dept
   // The registration's crop and resampling are square and centred: a direction in the frame is the same there.
   std::optional<Eigen::Vector2d> back_in_image;
   if (options.search.start_roll == "rings" && !frame.empty()) {
-    const PosteriorWall wall = FindPosteriorWall(frame, mask.size() == frame.size() ? mask : cv::Mat1b());
+    const PosteriorWall wall = FindPosteriorWall(frame, mask);
     if (wall.found) back_in_image = wall.back_in_image;
     if (rings) *rings = wall;
   }
