@@ -173,6 +173,339 @@ class LiveSchedule : public FrameSchedule {
   int first_;
 };
 
+}  // namespace
+
+std::string TrackOutcome::EndToEndReport() const {
+  const size_t n = summary.frames.size();
+  return Cat("end to end: ", n, " frames in ", end_to_end_seconds, " s (",
+             end_to_end_seconds > 0 ? n / end_to_end_seconds : 0.0, " Hz)");
+}
+
+void FitTrackerOptionsToRun(TrackerOptions* options, double z_max_mm, const std::string& config_path) {
+  options->registration.z_max_mm = z_max_mm;
+  // Never more threads than the process was given (DDVNB_THREADS): runs side by side keep to their cores.
+  options->registration.threads = std::min(options->registration.threads, at::get_num_threads());
+  options->Check(config_path);
+}
+
+namespace {
+
+// What a run is, as its config and command line say, before anything is loaded.
+struct TrackPlan {
+  explicit TrackPlan(ConfigReader reader) : config(std::move(reader)) {}
+  ConfigReader config;  // --mode, --m and a live feed's schedule are among its overrides: OUT_config.yaml says what ran
+  int image_size = 0;
+  double z_max_mm = 0;
+  torch::Device device = torch::kCPU;
+  TrackerOptions options;
+  std::string ego_motion_source;  // net, flow or gt
+  FlowEgoMotionOptions flow_options;
+  bool camera_feed = false;  // a camera, live by nature
+  bool live = false;         // a camera, or a recording replayed as one (--paced)
+  bool NeedsPoseNet() const { return options.mode != "r" && ego_motion_source != "gt"; }  // flow's fallback too
+};
+
+TrackPlan PlanTrack(const TrackRequest& request) {
+  std::vector<std::string> overrides = request.overrides;
+  if (request.fps) CheckFrameRate(*request.fps);
+  const bool camera_feed = IsCameraSource(request.frames);
+  if (request.paced && camera_feed)
+    throw Error(Cat("--paced replays a recording (a frames folder or a video file); ", request.frames,
+                    " is a camera, live already"));
+  const bool live = camera_feed || request.paced;
+  // On a live feed the tracker cannot wait for a registration (offline's rule): it applies it when it is done.
+  if (live) overrides.push_back("tracker.schedule=realtime");
+  if (!request.mode.empty()) overrides.push_back("tracker.mode=" + request.mode);
+  if (request.m) {
+    if (*request.m < 1) throw Error(Cat("--m must be >= 1 (got ", *request.m, ")"));
+    overrides.push_back(Cat("tracker.m=", *request.m));
+  }
+  TrackPlan plan(ConfigReader::FromFile(request.config_path, overrides));
+  plan.camera_feed = camera_feed;
+  plan.live = live;
+  const ConfigReader& config = plan.config;
+  plan.image_size = config.Get<int>("image_size");
+  plan.z_max_mm = config.Get<double>("z_max_mm");
+  config.Get<std::string>("profile", "");
+  plan.device = ResolveDevice(config.Get<std::string>("device", "auto"), config.source());
+  const ConfigReader tracker_config = config.Section("tracker");
+  if (live && (request.depth_source != "net" || request.ego_motion_source == "gt"))
+    throw Error(Cat(request.frames, ": a live feed is tracked with the nets (--depth-source gt and --ego-motion-source "
+                    "gt read a recording's true depth and poses)"));
+  plan.options = ReadTrackerOptions(tracker_config);
+  const std::string configured_ego_motion = tracker_config.Get<std::string>("ego_motion", "net");
+  CheckOption(configured_ego_motion == "net" || configured_ego_motion == "flow", tracker_config.source(),
+              "tracker.ego_motion", "must be net or flow", configured_ego_motion);
+  plan.ego_motion_source = request.ego_motion_source.empty() ? configured_ego_motion : request.ego_motion_source;
+  plan.flow_options = ReadFlowEgoMotionOptions(tracker_config);
+  config.CheckNoUnknownKeys();
+  FitTrackerOptionsToRun(&plan.options, plan.z_max_mm, request.config_path);
+  return plan;
+}
+
+// Where the frames' depth and the motion between them come from.
+struct FrameSources {
+  std::shared_ptr<LiveFeed> feed;        // a live feed (or a recording paced as one); null for a recording
+  std::unique_ptr<DepthSource> depth;
+  std::unique_ptr<EgoMotionSource> ego;  // null with --mode r
+  FlowEgoMotion* flow = nullptr;         // owned by `ego`, for its report
+};
+
+FrameSources OpenFrameSources(const TrackRequest& request, const TrackPlan& plan, const Camera& camera,
+                              const FramePreparer& preparer, ResnetGenerator depth_net, PoseNet pose_net) {
+  FrameSources sources;
+  if (plan.live) {
+    if (plan.camera_feed) {
+      sources.feed = std::make_shared<LiveFeed>(request.frames, preparer);
+    } else if (fs::is_directory(request.frames)) {
+      sources.feed = std::make_shared<LiveFeed>(
+          request.frames, preparer,
+          FrameTimestamps(static_cast<int>(ListFrames(request.frames).size()), request.timestamps, request.frames,
+                          request.fps.value_or(kDefaultFps)),
+          request.timestamps, 0.0);
+    } else {  // a video: its own frame rate unless told
+      sources.feed = std::make_shared<LiveFeed>(
+          request.frames, preparer,
+          request.timestamps.empty() ? std::vector<double>() : ReadTimestamps(request.timestamps),
+          request.timestamps, request.fps.value_or(0.0));
+    }
+    sources.depth = std::make_unique<NetworkDepthSource>(sources.feed, camera, depth_net, plan.image_size,
+                                                         plan.z_max_mm, plan.device);
+  } else if (request.depth_source == "gt") {
+    if (request.gt_depth.empty()) throw Error("--depth-source gt needs --gt-depth DIR");
+    sources.depth = std::make_unique<GroundTruthDepthSource>(request.gt_depth, camera, plan.image_size);
+    const int maps = sources.depth->Frames();
+    const size_t frames = fs::is_directory(request.frames) ? ListFrames(request.frames).size() : maps;
+    if (static_cast<int>(frames) != maps)
+      throw Error(Cat(request.frames, ": ", frames, " frames but ", request.gt_depth, " has ", maps, " depth maps"));
+  } else {
+    sources.depth = std::make_unique<NetworkDepthSource>(request.frames, camera, depth_net, plan.image_size,
+                                                         plan.z_max_mm, plan.device);
+  }
+  if (plan.NeedsPoseNet()) {
+    sources.ego = std::make_unique<PoseNetEgoMotion>(pose_net, plan.z_max_mm, plan.device);
+    if (plan.ego_motion_source == "flow") {  // the pose net answers where the frames give too little texture
+      const auto* network = dynamic_cast<const NetworkDepthSource*>(sources.depth.get());
+      auto flow = std::make_unique<FlowEgoMotion>(
+          network ? network->Store() : std::make_shared<RecordedFrames>(LoadPreparedFrames(request.frames, preparer)),
+          sources.depth->DepthCamera(), preparer.SquareMask(), plan.flow_options, std::move(sources.ego));
+      sources.flow = flow.get();
+      sources.ego = std::move(flow);
+    }
+  } else if (plan.options.mode != "r") {
+    if (request.gt_poses.empty()) throw Error("--ego-motion-source gt needs --gt-poses FILE");
+    Trajectory truth = ReadTumTrajectory(request.gt_poses);
+    if (static_cast<int>(truth.size()) != sources.depth->Frames())
+      throw Error(Cat(request.gt_poses, ": ", truth.size(), " poses but ", sources.depth->Frames(), " frames"));
+    sources.ego = std::make_unique<OracleEgoMotion>(std::move(truth));
+  }
+  return sources;
+}
+
+// A recording's timestamps, one a frame: a video's at its own frame rate unless --fps says otherwise (as when it is
+// replayed), a folder's from timestamps.txt or --fps. A live feed's come with its frames (none here).
+std::vector<double> RecordingTimestamps(const TrackRequest& request, bool live, int frames) {
+  if (live) return {};
+  double recording_fps = request.fps.value_or(kDefaultFps);
+  if (!request.fps && request.timestamps.empty() && !fs::is_directory(request.frames)) {
+    const double own = OpenVideoFile(request.frames).get(cv::CAP_PROP_FPS);
+    if (own > 0 && std::isfinite(own)) recording_fps = own;
+  }
+  return FrameTimestamps(frames, request.timestamps, request.frames, recording_fps);
+}
+
+std::string CentrelineBeside(const std::string& airway) {
+  return (fs::path(airway).parent_path() / "centerline.yaml").string();
+}
+
+// The centreline beside the mesh: the lumen every pose is kept in, where a lost scope is searched for, and the
+// trachea a track without --init-pose starts in. None beside the mesh: the track goes on without (warned), unless it
+// has to start in the trachea.
+std::optional<AirwayTree> LoadCentrelineBeside(const TrackRequest& request, const TriangleMesh& mesh) {
+  const std::string centreline_file = CentrelineBeside(request.airway);
+  std::optional<AirwayTree> airway;
+  if (fs::exists(centreline_file)) {
+    airway = LoadCenterline(centreline_file);
+    // A centreline of another frame than the mesh (a mesh moved to CT coordinates beside its old centreline) would
+    // pull every pose into the wrong place.
+    Eigen::AlignedBox3d box = mesh.Bounds().cast<double>();
+    box.extend(box.min() - Eigen::Vector3d::Constant(1.0)).extend(box.max() + Eigen::Vector3d::Constant(1.0));
+    for (const Branch& b : airway->branches)
+      if (!box.contains(b.start_mm) || !box.contains(b.end_mm))
+        throw Error(Cat(centreline_file, ": branch ", b.id, " lies outside ", request.airway,
+                        "'s bounds: the centreline is not of this mesh, or not in its frame"));
+  }
+  if (!airway && request.init_pose.empty())
+    throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline_file,
+                    " (ddvnb-sim airway writes one beside its mesh, also from a --branches table in the mesh's "
+                    "frame, and --mesh imports a CT surface with its centreline); or give --init-pose"));
+  if (!airway)
+    LogWarning(Cat("no ", centreline_file, " beside --airway: poses are not kept inside the lumen and a lost "
+                   "scope is searched for only around its estimate (ddvnb-sim airway writes one)"));
+  return airway;
+}
+
+// --target or --target-point on the centreline; none without either.
+std::optional<AirwayLocation> NavigationTarget(const TrackRequest& request, const std::optional<AirwayTree>& airway) {
+  if (!request.target_branch && !request.target_point_mm) return std::nullopt;
+  if (!airway) throw Error(Cat("--target and --target-point need the centreline ", CentrelineBeside(request.airway)));
+  return request.target_branch ? EndOf(*airway, *request.target_branch) : Locate(*airway, *request.target_point_mm);
+}
+
+// Frame i as the depth net saw it (the first tile of the mosaic, the IMAGE a navigation display shows): the net's
+// prepared frame, else the folder's image cut to the depth maps' square, else black.
+class DepthNetFrames {
+ public:
+  DepthNetFrames(DepthSource& depth, const std::string& frames)
+      : depth_(depth),
+        camera_(depth.DepthCamera()),
+        files_(fs::is_directory(frames) ? ListFrames(frames) : std::vector<std::string>()) {}
+  cv::Mat3b operator()(int i) const {
+    if (const auto* net = dynamic_cast<const NetworkDepthSource*>(&depth_)) return net->Frame(i).clone();
+    if (!files_.empty()) return CenterSquareResize(ReadColorImage(files_[i]), camera_.width, cv::INTER_AREA);
+    return cv::Mat3b(camera_.height, camera_.width, cv::Vec3b(0, 0, 0));
+  }
+  // The folder's frames (none for a video or a camera).
+  size_t RecordedFrames() const { return files_.size(); }
+
+ private:
+  DepthSource& depth_;
+  const Camera& camera_;
+  std::vector<std::string> files_;
+};
+
+// The first frame's pose: --init-pose's first, else found in the trachea from the frame and its depth.
+Eigen::Isometry3d FirstPose(const TrackRequest& request, const TrackerOptions& options,
+                            const std::optional<AirwayTree>& airway, DepthSource& depth, int first_frame,
+                            const cv::Mat1b& mask, const RaycastRenderer& renderer, const DepthNetFrames& frame_image) {
+  if (!request.init_pose.empty()) {
+    const Trajectory init = ReadTumTrajectory(request.init_pose);
+    if (init.empty()) throw Error(Cat(request.init_pose, ": no poses (the first one is the first frame's)"));
+    return init.front().world_from_cam;
+  }
+  PosteriorWall rings;
+  const RegistrationSummary found =
+      StartAtTrachea(*airway, depth.Depth(first_frame), depth.DepthCamera(), mask, renderer, options,
+                     request.start_depth_mm, frame_image(first_frame), &rings);
+  if (options.search.start_roll == "rings") LogInfo("the first frame's rings: " + rings.BriefReport());
+  LogInfo("initialisation at the trachea: " + found.BriefReport());
+  return found.world_from_cam;
+}
+
+// The OpenIGTLink sender of --igtl; null without it.
+std::unique_ptr<IgtlSender> OpenIgtlSender(const TrackRequest& request, const std::optional<AirwayTree>& airway) {
+  if (request.igtl.empty()) return nullptr;
+  IgtlSenderOptions igtl = ParseIgtlAddress(request.igtl);
+  if (request.igtl_device.empty() || request.igtl_device.size() > 20)
+    throw Error(Cat("--igtl-device must be 1-20 characters (OpenIGTLink's device name; got '", request.igtl_device,
+                    "')"));
+  if (request.igtl_status && !airway)
+    throw Error(Cat("--igtl-status needs the centreline ", CentrelineBeside(request.airway)));
+  igtl.transform_device = request.igtl_device;
+  return std::make_unique<IgtlSender>(igtl);
+}
+
+// Per frame tracked, from its arrival to its pose out, or on the socket where `sent` (NaN where it was not sent).
+std::vector<double> LatenciesMs(const TrackSummary& summary,
+                                const std::vector<std::chrono::steady_clock::time_point>* sent) {
+  std::vector<double> latency_ms;
+  for (const FrameResult& f : summary.frames) {
+    const auto out = sent ? (*sent)[f.frame] : f.reported;
+    latency_ms.push_back(out == std::chrono::steady_clock::time_point()
+                             ? std::numeric_limits<double>::quiet_NaN()
+                             : std::chrono::duration<double, std::milli>(out - f.arrived).count());
+  }
+  return latency_ms;
+}
+
+// OUT_frames.csv: a row a frame tracked; with the centreline where the scope is, with a target the way there.
+std::string FramesCsv(const TrackSummary& summary, const std::vector<double>& stamps, const std::string& mode,
+                      const std::optional<AirwayTree>& airway, const std::optional<AirwayLocation>& target,
+                      const std::vector<double>& latency_ms) {
+  std::ostringstream csv;
+  csv << "timestamp,mode,ncc,guess_ncc,registered,lost,confidence,searched,outside_mm,depth_ms,ego_ms,registration_ms";
+  if (airway) csv << ",branch,generation,lobe,from_carina_mm";
+  if (target) csv << ",to_target_mm,next_branch";
+  csv << ",latency_ms\n";
+  for (size_t i = 0; i < summary.frames.size(); ++i) {
+    const FrameResult& f = summary.frames[i];
+    csv << FormatExact(stamps[i]) << ',' << mode << ',' << f.ncc << ',' << f.guess_ncc << ',' << f.registered << ','
+        << f.lost << ',' << f.confidence << ',' << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ','
+        << f.ego_ms << ',' << f.registration_ms;
+    if (airway) {
+      const AirwayLocation at = Locate(*airway, f.world_from_cam.translation());
+      const Branch& branch = airway->branches[at.branch];
+      csv << ',' << at.branch << ',' << branch.generation << ',' << branch.lobe << ',' << FromCarinaMm(*airway, at);
+      if (target) {
+        const Guidance guidance = GuideTo(*airway, at, *target);
+        csv << ',' << guidance.to_target_mm << ',' << guidance.next_branch;
+      }
+    }
+    csv << ',';
+    if (std::isfinite(latency_ms[i])) csv << latency_ms[i];  // empty: not sent
+    csv << '\n';
+  }
+  return csv.str();
+}
+
+// The true poses of the frames tracked, at the estimate's timestamps, when the frames come from a simulated sequence
+// of this airway: the poses beside them, one a frame, within the mesh's bounds. Poses of another world (the mesh
+// moved to CT coordinates, or an EM tracker's) are left out (warned), not taken as the truth.
+Trajectory TruthOfTrackedFrames(const std::string& frames, const std::string& poses, const TriangleMesh& mesh,
+                                size_t recorded_frames, const TrackSummary& summary,
+                                const std::vector<double>& tracked_stamps) {
+  if (!fs::is_directory(frames) || !fs::exists(poses)) return {};
+  const Trajectory truth = ReadTumTrajectory(poses);
+  if (truth.empty()) return {};
+  const Eigen::AlignedBox3d mesh_box = mesh.Bounds().cast<double>();
+  const bool inside = std::all_of(truth.begin(), truth.end(), [&](const StampedPose& p) {
+    return mesh_box.contains(p.world_from_cam.translation());
+  });
+  if (truth.size() != recorded_frames || !inside) {
+    LogWarning(Cat(poses, ": not taken as ground truth (", truth.size(), " poses for ", recorded_frames, " frames",
+                   inside ? "" : ", not all within the airway mesh's bounds", ")"));
+    return {};
+  }
+  // Those of the frames tracked (all, those before an interrupt, or a live feed's taken); --timestamps may replay
+  // them at another rate.
+  Trajectory tracked;
+  for (size_t k = 0; k < summary.frames.size(); ++k)
+    tracked.push_back({tracked_stamps[k], truth[summary.frames[k].frame].world_from_cam});
+  return tracked;
+}
+
+// The plot: the trajectories over the centreline in grey, the route to the target in blue.
+cv::Mat3b DrawTrajectoryPlot(const Trajectory& estimate, const Trajectory& truth, const TriangleMesh& mesh,
+                             const std::optional<AirwayTree>& airway, const std::optional<AirwayLocation>& target) {
+  std::vector<Segment3d> centreline;
+  std::vector<cv::Scalar> colors;
+  if (airway) {
+    const std::vector<int> route = target ? airway->RouteTo(target->branch) : std::vector<int>();
+    for (const Branch& b : airway->branches) {
+      const bool on_route = std::find(route.begin(), route.end(), b.id) != route.end();
+      const std::vector<CenterlinePoint> axis = b.AxisPoints();
+      for (size_t k = 1; k < axis.size(); ++k) {
+        centreline.emplace_back(axis[k - 1].position_mm, axis[k].position_mm);
+        colors.push_back(on_route ? cv::Scalar(220, 120, 30) : cv::Scalar(200, 200, 200));
+      }
+    }
+  }
+  return PlotTrajectories(estimate, truth, centreline, mesh.vertices, 400, colors);
+}
+
+// The same for Slicer, beside the model: the estimate in orange, the truth in green.
+void WriteTrajectoryMarkups(const std::string& path, const Trajectory& estimate, const Trajectory& truth,
+                            const std::string& estimate_description, const std::string& truth_description) {
+  const auto positions = [](const Trajectory& poses) {
+    std::vector<Eigen::Vector3d> points;
+    for (const StampedPose& p : poses) points.push_back(p.world_from_cam.translation());
+    return points;
+  };
+  std::vector<MarkupsCurve> curves = {{"estimate", positions(estimate), {1.0, 0.5, 0.0}, estimate_description}};
+  if (!truth.empty()) curves.push_back({"truth", positions(truth), {0.2, 0.8, 0.2}, truth_description});
+  WriteMarkupsJson(path, curves);
+}
+
 // Of a stream of unknown length, at most 2 * kept items spread evenly over it (every stride-th, the stride
 // doubling as it goes): the frames a live track's mosaic is drawn from once the feed has let them go.
 class EvenlySpacedKeeper {
@@ -196,159 +529,58 @@ class EvenlySpacedKeeper {
   std::vector<std::pair<int, cv::Mat3b>> items_;
 };
 
+// Six evenly spaced frames tracked: frame | estimated depth | depth rendered at the estimated pose. A live feed's
+// from those kept as it went (it has let the others go).
+cv::Mat3b DrawMosaic(const FrameSources& sources, const EvenlySpacedKeeper& kept_frames,
+                     const DepthNetFrames& frame_image, const Trajectory& estimate, const RaycastRenderer& renderer,
+                     double z_max_mm) {
+  const Camera& depth_camera = sources.depth->DepthCamera();
+  std::vector<cv::Mat3b> tiles;
+  const auto add_tiles = [&](const cv::Mat3b& image, const cv::Mat1f& estimated_depth, int position) {
+    tiles.push_back(image);
+    tiles.push_back(ColorizeDepth(estimated_depth, z_max_mm));
+    tiles.push_back(ColorizeDepth(renderer.RenderDepth(depth_camera, estimate[position].world_from_cam), z_max_mm));
+  };
+  if (sources.feed) {
+    const auto& kept = kept_frames.Items();
+    auto& network = dynamic_cast<NetworkDepthSource&>(*sources.depth);
+    for (const int k : EvenlySpacedFrames(static_cast<int>(kept.size()), 6))
+      add_tiles(kept[k].second, network.DepthOf(kept[k].second), kept[k].first);
+  } else {
+    for (const int i : EvenlySpacedFrames(static_cast<int>(estimate.size()), 6))
+      add_tiles(frame_image(i), sources.depth->Depth(i), i);
+  }
+  return TileImages(tiles, 3, std::min(depth_camera.width, 160));
+}
+
 }  // namespace
-
-std::string TrackOutcome::EndToEndReport() const {
-  const size_t n = summary.frames.size();
-  return Cat("end to end: ", n, " frames in ", end_to_end_seconds, " s (",
-             end_to_end_seconds > 0 ? n / end_to_end_seconds : 0.0, " Hz)");
-}
-
-void FitTrackerOptionsToRun(TrackerOptions* options, double z_max_mm, const std::string& config_path) {
-  options->registration.z_max_mm = z_max_mm;
-  // Never more threads than the process was given (DDVNB_THREADS): runs side by side keep to their cores.
-  options->registration.threads = std::min(options->registration.threads, at::get_num_threads());
-  options->Check(config_path);
-}
 
 TrackOutcome RunTrackJob(const TrackRequest& request) {
   CheckOutputsSpareInputs(request);
-  // --mode and --m are overrides like --set, so that OUT_config.yaml records what ran.
-  std::vector<std::string> overrides = request.overrides;
-  if (request.fps) CheckFrameRate(*request.fps);
-  const bool camera_feed = IsCameraSource(request.frames);
-  if (request.paced && camera_feed)
-    throw Error(Cat("--paced replays a recording (a frames folder or a video file); ", request.frames,
-                    " is a camera, live already"));
-  const bool live = camera_feed || request.paced;
-  // On a live feed the tracker cannot wait for a registration (offline's rule): it applies it when it is done.
-  if (live) overrides.push_back("tracker.schedule=realtime");
-  if (!request.mode.empty()) overrides.push_back("tracker.mode=" + request.mode);
-  if (request.m) {
-    if (*request.m < 1) throw Error(Cat("--m must be >= 1 (got ", *request.m, ")"));
-    overrides.push_back(Cat("tracker.m=", *request.m));
-  }
-  const ConfigReader config = ConfigReader::FromFile(request.config_path, overrides);
-  const int image_size = config.Get<int>("image_size");
-  const double z_max_mm = config.Get<double>("z_max_mm");
-  config.Get<std::string>("profile", "");
-  const torch::Device device = ResolveDevice(config.Get<std::string>("device", "auto"), config.source());
-  const ConfigReader tracker_config = config.Section("tracker");
-  if (live && (request.depth_source != "net" || request.ego_motion_source == "gt"))
-    throw Error(Cat(request.frames, ": a live feed is tracked with the nets (--depth-source gt and --ego-motion-source "
-                    "gt read a recording's true depth and poses)"));
-  TrackerOptions options = ReadTrackerOptions(tracker_config);
-  const std::string configured_ego_motion = tracker_config.Get<std::string>("ego_motion", "net");
-  CheckOption(configured_ego_motion == "net" || configured_ego_motion == "flow", tracker_config.source(),
-              "tracker.ego_motion", "must be net or flow", configured_ego_motion);
-  const std::string ego_motion_source =
-      request.ego_motion_source.empty() ? configured_ego_motion : request.ego_motion_source;
-  const FlowEgoMotionOptions flow_options = ReadFlowEgoMotionOptions(tracker_config);
-  config.CheckNoUnknownKeys();
-  FitTrackerOptionsToRun(&options, z_max_mm, request.config_path);
+  const TrackPlan plan = PlanTrack(request);
+  const TrackerOptions& options = plan.options;
 
   const Camera camera = LoadCamera(request.camera);
   const TriangleMesh mesh = LoadMesh(request.airway);
   const RaycastRenderer renderer(mesh);
-  const bool needs_pose_net = options.mode != "r" && ego_motion_source != "gt";  // flow's fallback too
-  if ((request.depth_source == "net" || needs_pose_net) && request.models_dir.empty())
+  if ((request.depth_source == "net" || plan.NeedsPoseNet()) && request.models_dir.empty())
     throw Error(Cat("--models is needed with --depth-source ", request.depth_source, " --mode ", options.mode,
-                    " --ego-motion-source ", ego_motion_source));
-
+                    " --ego-motion-source ", plan.ego_motion_source));
   // The nets are loaded before the end-to-end clock starts: it times what a user waits for per video.
   ResnetGenerator depth_net{nullptr};
-  if (request.depth_source != "gt") depth_net = LoadTrainedDepthNet(request.models_dir, image_size, z_max_mm);
+  if (request.depth_source != "gt")
+    depth_net = LoadTrainedDepthNet(request.models_dir, plan.image_size, plan.z_max_mm);
   PoseNet pose_net{nullptr};
-  if (needs_pose_net) pose_net = LoadTrainedPoseNet(request.models_dir, image_size, z_max_mm);
+  if (plan.NeedsPoseNet()) pose_net = LoadTrainedPoseNet(request.models_dir, plan.image_size, plan.z_max_mm);
   // Frames as the nets take them (undistorted, masked, square at image_size); its maps made once.
-  const FramePreparer preparer(camera, image_size);
+  const FramePreparer preparer(camera, plan.image_size);
   const auto decoding_started = std::chrono::steady_clock::now();
-  std::unique_ptr<DepthSource> depth;
-  std::shared_ptr<LiveFeed> feed;
-  if (live) {
-    if (camera_feed) {
-      feed = std::make_shared<LiveFeed>(request.frames, preparer);
-    } else if (fs::is_directory(request.frames)) {
-      feed = std::make_shared<LiveFeed>(
-          request.frames, preparer,
-          FrameTimestamps(static_cast<int>(ListFrames(request.frames).size()), request.timestamps, request.frames,
-                          request.fps.value_or(kDefaultFps)),
-          request.timestamps, 0.0);
-    } else {  // a video: its own frame rate unless told
-      feed = std::make_shared<LiveFeed>(
-          request.frames, preparer,
-          request.timestamps.empty() ? std::vector<double>() : ReadTimestamps(request.timestamps),
-          request.timestamps, request.fps.value_or(0.0));
-    }
-    depth = std::make_unique<NetworkDepthSource>(feed, camera, depth_net, image_size, z_max_mm, device);
-  } else if (request.depth_source == "gt") {
-    if (request.gt_depth.empty()) throw Error("--depth-source gt needs --gt-depth DIR");
-    depth = std::make_unique<GroundTruthDepthSource>(request.gt_depth, camera, image_size);
-    const size_t frames = fs::is_directory(request.frames) ? ListFrames(request.frames).size() : depth->Frames();
-    if (static_cast<int>(frames) != depth->Frames())
-      throw Error(Cat(request.frames, ": ", frames, " frames but ", request.gt_depth, " has ", depth->Frames(),
-                      " depth maps"));
-  } else {
-    depth = std::make_unique<NetworkDepthSource>(request.frames, camera, depth_net, image_size, z_max_mm, device);
-  }
-  std::unique_ptr<EgoMotionSource> ego;
-  FlowEgoMotion* flow = nullptr;  // owned by `ego`, for its report
-  if (needs_pose_net) {
-    ego = std::make_unique<PoseNetEgoMotion>(pose_net, z_max_mm, device);
-    if (ego_motion_source == "flow") {  // the pose net answers where the frames give too little texture
-      const auto* network = dynamic_cast<const NetworkDepthSource*>(depth.get());
-      auto flow_source = std::make_unique<FlowEgoMotion>(
-          network ? network->Store() : std::make_shared<RecordedFrames>(LoadPreparedFrames(request.frames, preparer)),
-          depth->DepthCamera(), preparer.SquareMask(), flow_options, std::move(ego));
-      flow = flow_source.get();
-      ego = std::move(flow_source);
-    }
-  } else if (options.mode != "r") {
-    if (request.gt_poses.empty()) throw Error("--ego-motion-source gt needs --gt-poses FILE");
-    Trajectory truth = ReadTumTrajectory(request.gt_poses);
-    if (static_cast<int>(truth.size()) != depth->Frames())
-      throw Error(Cat(request.gt_poses, ": ", truth.size(), " poses but ", depth->Frames(), " frames"));
-    ego = std::make_unique<OracleEgoMotion>(std::move(truth));
-  }
-  // A live feed's timestamps come with its frames; a video's are at its own frame rate unless --fps says otherwise
-  // (as when it is replayed), a folder's from timestamps.txt or --fps.
-  double recording_fps = request.fps.value_or(kDefaultFps);
-  if (!live && !request.fps && request.timestamps.empty() && !fs::is_directory(request.frames)) {
-    const double own = OpenVideoFile(request.frames).get(cv::CAP_PROP_FPS);
-    if (own > 0 && std::isfinite(own)) recording_fps = own;
-  }
-  const std::vector<double> stamps =
-      live ? std::vector<double>()
-           : FrameTimestamps(depth->Frames(), request.timestamps, request.frames, recording_fps);
-
-  // The centreline beside the mesh: the lumen every pose is kept in, where a lost scope is searched for, and the
-  // trachea a track without --init-pose starts in.
-  const fs::path centreline_file = fs::path(request.airway).parent_path() / "centerline.yaml";
-  std::optional<AirwayTree> airway;
-  if (fs::exists(centreline_file)) {
-    airway = LoadCenterline(centreline_file.string());
-    // A centreline of another frame than the mesh (a mesh moved to CT coordinates beside its old centreline) would
-    // pull every pose into the wrong place.
-    Eigen::AlignedBox3d box = mesh.Bounds().cast<double>();
-    box.extend(box.min() - Eigen::Vector3d::Constant(1.0)).extend(box.max() + Eigen::Vector3d::Constant(1.0));
-    for (const Branch& b : airway->branches)
-      if (!box.contains(b.start_mm) || !box.contains(b.end_mm))
-        throw Error(Cat(centreline_file.string(), ": branch ", b.id, " lies outside ", request.airway,
-                        "'s bounds: the centreline is not of this mesh, or not in its frame"));
-  }
-  if (!airway && request.init_pose.empty())
-    throw Error(Cat("without --init-pose the tracker starts at the trachea, which needs ", centreline_file.string(),
-                    " (ddvnb-sim airway writes one beside its mesh, also from a --branches table in the mesh's "
-                    "frame, and --mesh imports a CT surface with its centreline); or give --init-pose"));
-  if (!airway)
-    LogWarning(Cat("no ", centreline_file.string(), " beside --airway: poses are not kept inside the lumen and a lost "
-                   "scope is searched for only around its estimate (ddvnb-sim airway writes one)"));
-
-  std::optional<AirwayLocation> target;
-  if (request.target_branch || request.target_point_mm) {
-    if (!airway) throw Error(Cat("--target and --target-point need the centreline ", centreline_file.string()));
-    target = request.target_branch ? EndOf(*airway, *request.target_branch) : Locate(*airway, *request.target_point_mm);
-  }
+  const FrameSources sources = OpenFrameSources(request, plan, camera, preparer, depth_net, pose_net);
+  DepthSource& depth = *sources.depth;
+  const std::shared_ptr<LiveFeed>& feed = sources.feed;
+  const std::vector<double> stamps = RecordingTimestamps(request, plan.live, depth.Frames());
+  const std::optional<AirwayTree> airway = LoadCentrelineBeside(request, mesh);
+  const std::optional<AirwayLocation> target = NavigationTarget(request, airway);
 
   const cv::Mat1b& mask = preparer.SquareMask();  // the scope mask at the depth maps' size
   // The first frame (a live feed's first to arrive) is where the track starts: its pose is given or found.
@@ -358,49 +590,16 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     if (!first) throw Error(Cat(request.frames, ": no frames", Interrupted() ? " before the interrupt" : ""));
     first_frame = *first;
   }
-  // Frame i as the depth net saw it (the first tile of the mosaic, the IMAGE a navigation display shows).
-  const Camera& depth_camera = depth->DepthCamera();
-  const std::vector<std::string> frame_files =
-      fs::is_directory(request.frames) ? ListFrames(request.frames) : std::vector<std::string>();
-  const auto frame_image = [&](int i) {
-    if (const auto* net = dynamic_cast<const NetworkDepthSource*>(depth.get())) return net->Frame(i).clone();
-    if (!frame_files.empty())
-      return cv::Mat3b(CenterSquareResize(ReadColorImage(frame_files[i]), depth_camera.width, cv::INTER_AREA));
-    return cv::Mat3b(depth_camera.height, depth_camera.width, cv::Vec3b(0, 0, 0));
-  };
+  const DepthNetFrames frame_image(depth, request.frames);
+  const Eigen::Isometry3d initial =
+      FirstPose(request, options, airway, depth, first_frame, mask, renderer, frame_image);
 
-  Eigen::Isometry3d initial;
-  if (!request.init_pose.empty()) {
-    const Trajectory init = ReadTumTrajectory(request.init_pose);
-    if (init.empty()) throw Error(Cat(request.init_pose, ": no poses (the first one is the first frame's)"));
-    initial = init.front().world_from_cam;
-  } else {
-    PosteriorWall rings;
-    const RegistrationSummary found = StartAtTrachea(*airway, depth->Depth(first_frame), depth->DepthCamera(), mask,
-                                                     renderer, options, request.start_depth_mm,
-                                                     frame_image(first_frame), &rings);
-    if (options.search.start_roll == "rings") LogInfo("the first frame's rings: " + rings.BriefReport());
-    LogInfo("initialisation at the trachea: " + found.BriefReport());
-    initial = found.world_from_cam;
-  }
-
-  std::unique_ptr<IgtlSender> sender;
-  if (!request.igtl.empty()) {
-    IgtlSenderOptions igtl = ParseIgtlAddress(request.igtl);
-    if (request.igtl_device.empty() || request.igtl_device.size() > 20)
-      throw Error(Cat("--igtl-device must be 1-20 characters (OpenIGTLink's device name; got '", request.igtl_device,
-                      "')"));
-    if (request.igtl_status && !airway)
-      throw Error(Cat("--igtl-status needs the centreline ", centreline_file.string()));
-    igtl.transform_device = request.igtl_device;
-    sender = std::make_unique<IgtlSender>(igtl);
-  }
+  const std::unique_ptr<IgtlSender> sender = OpenIgtlSender(request, airway);
   const auto stream = [&](int i, double stamp, const FrameResult& result) {
     if (!sender) return;
     sender->SendTransform(i, stamp, result.world_from_cam);
     if (request.igtl_frames) sender->SendImage(stamp, frame_image(i));
-    if (request.igtl_status)
-      sender->SendString(stamp, NavigationStatus(*airway, result, target));
+    if (request.igtl_status) sender->SendString(stamp, NavigationStatus(*airway, result, target));
   };
 
   // A live feed lets each frame go once tracked: its timestamp, and frames for the mosaic, are kept as it goes.
@@ -408,10 +607,10 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   EvenlySpacedKeeper mosaic_frames(6);
   std::optional<LiveSchedule> live_schedule;
   if (feed) live_schedule.emplace(*feed, first_frame);
-  ProgressBar bar("track", live ? 0 : depth->Frames(), "frame");
+  ProgressBar bar("track", plan.live ? 0 : depth.Frames(), "frame");
   TrackOutcome outcome;
   outcome.summary = Track(
-      *depth, ego.get(), renderer, initial, options, mask,
+      depth, sources.ego.get(), renderer, initial, options, mask,
       [&](int i, const FrameResult& result) {
         const double stamp = feed ? feed->Timestamp(i) : stamps[i];
         tracked_stamps.push_back(stamp);
@@ -425,143 +624,54 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   outcome.end_to_end_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - decoding_started).count();
   bar.Finish(outcome.summary.BriefReport());
-  const int n = static_cast<int>(outcome.summary.frames.size());
-  const int last_frame = outcome.summary.frames.back().frame;
-  outcome.interrupted = live ? Interrupted() : n < depth->Frames();
+  const TrackSummary& summary = outcome.summary;
+  const int n = static_cast<int>(summary.frames.size());
+  const int last_frame = summary.frames.back().frame;
+  outcome.interrupted = plan.live ? Interrupted() : n < depth.Frames();
   if (outcome.interrupted)
-    LogWarning(Cat("interrupted after frame ", last_frame, live ? "" : Cat(" of ", depth->Frames()), ": writing the ", n,
-                   " frames tracked"));
+    LogWarning(Cat("interrupted after frame ", last_frame, plan.live ? "" : Cat(" of ", depth.Frames()),
+                   ": writing the ", n, " frames tracked"));
   if (feed) {
     outcome.feed_report = feed->Summary().BriefReport();
     LogInfo(outcome.feed_report);
   }
-  if (flow) LogInfo(flow->Stats().BriefReport());
-  // Latency: from a frame's arrival to its pose out, or on the socket with --igtl (NaN where it was not sent).
-  std::vector<double> latency_ms(n);
+  if (sources.flow) LogInfo(sources.flow->Stats().BriefReport());
   std::vector<std::chrono::steady_clock::time_point> sent;
   if (sender) {
     outcome.igtl_report = sender->Close().BriefReport();
     sent = sender->TransformSentTimes(last_frame + 1);
   }
-  for (int i = 0; i < n; ++i) {
-    const FrameResult& f = outcome.summary.frames[i];
-    const auto out = sender ? sent[f.frame] : f.reported;
-    latency_ms[i] = out == std::chrono::steady_clock::time_point()
-                        ? std::numeric_limits<double>::quiet_NaN()
-                        : std::chrono::duration<double, std::milli>(out - f.arrived).count();
-  }
+  const std::vector<double> latency_ms = LatenciesMs(summary, sender ? &sent : nullptr);
   outcome.latency_report =
       LatencyReport(latency_ms, sender ? "a frame's arrival to its pose on the socket" : "a frame's arrival to its pose");
 
   Trajectory estimate;
-  std::ostringstream csv;
-  csv << "timestamp,mode,ncc,guess_ncc,registered,lost,confidence,searched,outside_mm,depth_ms,ego_ms,registration_ms";
-  if (airway) csv << ",branch,generation,lobe,from_carina_mm";
-  if (target) csv << ",to_target_mm,next_branch";
-  csv << ",latency_ms\n";
-  for (size_t i = 0; i < outcome.summary.frames.size(); ++i) {
-    const FrameResult& f = outcome.summary.frames[i];
-    estimate.push_back({tracked_stamps[i], f.world_from_cam});
-    csv << FormatExact(tracked_stamps[i]) << ',' << options.mode << ',' << f.ncc << ',' << f.guess_ncc << ',' << f.registered
-        << ',' << f.lost << ',' << f.confidence << ',' << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ',' << f.ego_ms << ','
-        << f.registration_ms;
-    if (airway) {
-      const AirwayLocation at = Locate(*airway, f.world_from_cam.translation());
-      const Branch& branch = airway->branches[at.branch];
-      csv << ',' << at.branch << ',' << branch.generation << ',' << branch.lobe << ',' << FromCarinaMm(*airway, at);
-      if (target) {
-        const Guidance guidance = GuideTo(*airway, at, *target);
-        csv << ',' << guidance.to_target_mm << ',' << guidance.next_branch;
-      }
-    }
-    csv << ',';
-    if (std::isfinite(latency_ms[i])) csv << latency_ms[i];  // empty: not sent
-    csv << '\n';
-  }
+  for (int i = 0; i < n; ++i) estimate.push_back({tracked_stamps[i], summary.frames[i].world_from_cam});
   WriteTumTrajectory(request.out, estimate,
                      Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,
-                         ", ego-motion ", options.mode == "r" ? "none" : ego_motion_source, "\n",
-                         outcome.summary.BriefReport(), "\n", outcome.EndToEndReport()));
+                         ", ego-motion ", options.mode == "r" ? "none" : plan.ego_motion_source, "\n",
+                         summary.BriefReport(), "\n", outcome.EndToEndReport()));
   outcome.csv_path = OutputBeside(request.out, "_frames.csv");
   outcome.plot_path = OutputBeside(request.out, "_plot.png");
-  WriteFileAtomically(outcome.csv_path, csv.str());
-  config.SaveEffective(OutputBeside(request.out, "_config.yaml"));
+  WriteFileAtomically(outcome.csv_path, FramesCsv(summary, tracked_stamps, options.mode, airway, target, latency_ms));
+  plan.config.SaveEffective(OutputBeside(request.out, "_config.yaml"));
 
-  // Ground truth for the plot and a summary, when the frames come from a simulated sequence of this airway: the
-  // poses beside them, one a frame, within the mesh's bounds. Poses of another world (the mesh moved to CT
-  // coordinates, or an EM tracker's) are left out, not drawn as the truth.
-  Trajectory truth;
-  const fs::path poses = fs::path(request.frames).parent_path() / "poses.txt";
-  if (fs::is_directory(request.frames) && fs::exists(poses)) truth = ReadTumTrajectory(poses.string());
-  if (!truth.empty()) {
-    const Eigen::AlignedBox3d mesh_box = mesh.Bounds().cast<double>();
-    const bool inside = std::all_of(truth.begin(), truth.end(), [&](const StampedPose& p) {
-      return mesh_box.contains(p.world_from_cam.translation());
-    });
-    const size_t recorded = frame_files.size();
-    if (truth.size() != recorded || !inside) {
-      LogWarning(Cat(poses.string(), ": not taken as ground truth (", truth.size(), " poses for ", recorded,
-                     " frames", inside ? "" : ", not all within the airway mesh's bounds", ")"));
-      truth.clear();
-    } else {  // the poses of the frames tracked (all, those before an interrupt, or a live feed's taken), at the
-              // estimate's timestamps (--timestamps may replay them at another rate)
-      Trajectory tracked;
-      for (int k = 0; k < n; ++k)
-        tracked.push_back({tracked_stamps[k], truth[outcome.summary.frames[k].frame].world_from_cam});
-      truth = std::move(tracked);
-    }
-  }
-  // The centreline in grey, the route to the target in blue.
-  std::vector<Segment3d> centreline;
-  std::vector<cv::Scalar> colors;
-  if (airway) {
-    const std::vector<int> route = target ? airway->RouteTo(target->branch) : std::vector<int>();
-    for (const Branch& b : airway->branches) {
-      const bool on_route = std::find(route.begin(), route.end(), b.id) != route.end();
-      const std::vector<CenterlinePoint> axis = b.AxisPoints();
-      for (size_t k = 1; k < axis.size(); ++k) {
-        centreline.emplace_back(axis[k - 1].position_mm, axis[k].position_mm);
-        colors.push_back(on_route ? cv::Scalar(220, 120, 30) : cv::Scalar(200, 200, 200));
-      }
-    }
-  }
-  WriteImage(outcome.plot_path, PlotTrajectories(estimate, truth, centreline, mesh.vertices, 400, colors));
-  // The same for Slicer, beside the model: the estimate in orange, the truth in green.
-  const auto positions = [](const Trajectory& poses) {
-    std::vector<Eigen::Vector3d> points;
-    for (const StampedPose& p : poses) points.push_back(p.world_from_cam.translation());
-    return points;
-  };
-  std::vector<MarkupsCurve> curves = {{"estimate", positions(estimate), {1.0, 0.5, 0.0},
-                                       Cat("ddvnb-infer track, mode ", options.mode, ", ", request.frames)}};
-  if (!truth.empty()) curves.push_back({"truth", positions(truth), {0.2, 0.8, 0.2}, poses.string()});
+  const std::string poses = (fs::path(request.frames).parent_path() / "poses.txt").string();
+  const Trajectory truth =
+      TruthOfTrackedFrames(request.frames, poses, mesh, frame_image.RecordedFrames(), summary, tracked_stamps);
+  WriteImage(outcome.plot_path, DrawTrajectoryPlot(estimate, truth, mesh, airway, target));
   outcome.markups_path = OutputBeside(request.out, "_markups.mrk.json");
-  WriteMarkupsJson(outcome.markups_path, curves);
-
-  // Mosaic of six evenly spaced frames: frame | estimated depth | depth rendered at the estimated pose.
+  WriteTrajectoryMarkups(outcome.markups_path, estimate, truth,
+                         Cat("ddvnb-infer track, mode ", options.mode, ", ", request.frames), poses);
   outcome.mosaic_path = OutputBeside(request.out, "_mosaic.png");
-  std::vector<cv::Mat3b> tiles;
-  const auto add_tiles = [&](const cv::Mat3b& image, const cv::Mat1f& estimated_depth, int position) {
-    tiles.push_back(image);
-    tiles.push_back(ColorizeDepth(estimated_depth, z_max_mm));
-    tiles.push_back(ColorizeDepth(renderer.RenderDepth(depth_camera, estimate[position].world_from_cam), z_max_mm));
-  };
-  if (feed) {  // the frames kept as the feed went
-    const auto& kept = mosaic_frames.Items();
-    auto& network = dynamic_cast<NetworkDepthSource&>(*depth);
-    for (const int k : EvenlySpacedFrames(static_cast<int>(kept.size()), 6))
-      add_tiles(kept[k].second, network.DepthOf(kept[k].second), kept[k].first);
-  } else {
-    for (const int i : EvenlySpacedFrames(n, 6)) add_tiles(frame_image(i), depth->Depth(i), i);
-  }
-  WriteImage(outcome.mosaic_path, TileImages(tiles, 3, std::min(depth_camera.width, 160)));
+  WriteImage(outcome.mosaic_path, DrawMosaic(sources, mosaic_frames, frame_image, estimate, renderer, plan.z_max_mm));
   if (!truth.empty()) {
     std::string table = EvaluateTrajectory(truth, estimate).Table();
     if (airway)
       table += GroupTable(EvaluateTrajectoryGroups(truth, estimate, GenerationGroups(*airway, truth),
                                                    GenerationGroupNames()),
                           "generation");
-    LogInfo("against " + poses.string() + ":\n" + table);
+    LogInfo("against " + poses + ":\n" + table);
   }
   return outcome;
 }
