@@ -12,7 +12,7 @@ add_library(ddvnb_core
   image_io.cc
   input_guard.cc
   interrupt.cc
-  json_number.cc
+  json_text.cc
   lens_rays.cc
   log.cc
   markups_json.cc
@@ -28,4 +28,4 @@ add_library(ddvnb_core
   video_output.cc
 )
 target_link_libraries(ddvnb_core PUBLIC
-  Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp CLI11::CLI11 ZLIB::ZLIB Threads::Threads)
+  Eigen3::Eigen ${OpenCV_LIBS} yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)

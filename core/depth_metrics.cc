@@ -6,8 +6,10 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
-#include "core/json_number.h"
+#include "core/json_text.h"
 
 namespace ddvnb {
 
@@ -190,22 +192,25 @@ std::string DepthMetrics::Table() const {
 }
 
 std::string DepthMetrics::Json() const {
-  std::ostringstream out;
-  out.precision(10);
-  out << "{\n  \"frames\": " << frames << ",\n  \"frames_without_truth\": " << frames_without_truth
-      << ",\n  \"ssim\": " << ssim_mean << ",\n  \"ncc\": " << ncc_mean
-      << ",\n  \"mae_mm\": " << mae_mean_mm << ",\n  \"mae_std_mm\": " << mae_std_mm << ",\n  \"rmse_mm\": " << rmse_mean_mm
-      << ",\n  \"rmse_std_mm\": " << rmse_std_mm << ",\n  \"scale_drift\": " << scale_drift_mean
-      << ",\n  \"scale_drift_std\": " << scale_drift_std << ",\n  \"by_true_depth\": [";
-  // Key names unlike the summary's: scripts read those with a line-wise match.
-  for (size_t k = 0; k < ranges.size(); ++k) {
-    const DepthRangeError& r = ranges[k];
-    out << (k ? "," : "") << "\n    {\"from_mm\": " << r.from_mm << ", \"to_mm\": " << r.to_mm << ", \"pixels\": " << r.pixels
-        << ", \"mean_error_mm\": " << JsonNumber(r.MeanErrorMm()) << ", \"mean_abs_error_mm\": "
-        << JsonNumber(r.MeanAbsErrorMm()) << ", \"est_over_true\": " << JsonNumber(r.MeanRatio()) << "}";
-  }
-  out << (ranges.empty() ? "]\n}\n" : "\n  ]\n}\n");
-  return out.str();
+  nlohmann::ordered_json by_true_depth = nlohmann::ordered_json::array();
+  for (const DepthRangeError& r : ranges)
+    by_true_depth.push_back({{"from_mm", r.from_mm},
+                             {"to_mm", r.to_mm},
+                             {"pixels", r.pixels},
+                             {"mean_error_mm", r.MeanErrorMm()},
+                             {"mean_abs_error_mm", r.MeanAbsErrorMm()},
+                             {"est_over_true", r.MeanRatio()}});
+  return JsonText({{"frames", frames},
+                   {"frames_without_truth", frames_without_truth},
+                   {"ssim", ssim_mean},
+                   {"ncc", ncc_mean},
+                   {"mae_mm", mae_mean_mm},
+                   {"mae_std_mm", mae_std_mm},
+                   {"rmse_mm", rmse_mean_mm},
+                   {"rmse_std_mm", rmse_std_mm},
+                   {"scale_drift", scale_drift_mean},
+                   {"scale_drift_std", scale_drift_std},
+                   {"by_true_depth", by_true_depth}});
 }
 
 }  // namespace ddvnb

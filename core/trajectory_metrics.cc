@@ -7,8 +7,10 @@
 #include <numeric>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
-#include "core/json_number.h"
+#include "core/json_text.h"
 #include "core/se3.h"
 
 namespace ddvnb {
@@ -144,24 +146,6 @@ std::string TrajectoryMetrics::Table() const {
   return buffer;
 }
 
-std::string TrajectoryMetrics::Json(const std::string& members) const {
-  std::ostringstream out;
-  out.precision(10);
-  out << "{\n  \"frames\": " << frames << ",\n  \"ground_truth_frames\": " << ground_truth_frames
-      << ",\n  \"ate_mean_mm\": " << ate_mean_mm << ",\n  \"ate_std_mm\": " << ate_std_mm
-      << ",\n  \"ate_rmse_mm\": " << ate_rmse_mm << ",\n  \"ate_median_mm\": " << ate_median_mm
-      << ",\n  \"ate_max_mm\": " << ate_max_mm << ",\n  \"sr5_percent\": " << sr5_percent
-      << ",\n  \"sr10_percent\": " << sr10_percent << ",\n  \"rotation_mean_deg\": " << rotation_mean_deg
-      << ",\n  \"rotation_median_deg\": " << rotation_median_deg
-      << ",\n  \"view_direction_mean_deg\": " << view_direction_mean_deg << ",\n  \"roll_mean_deg\": " << roll_mean_deg
-      << ",\n  \"rpe_frames\": " << rpe_frames << ",\n  \"rpe_pairs\": " << rpe_pairs
-      << ",\n  \"rpe_translation_mean_mm\": " << JsonNumber(rpe_translation_mean_mm)
-      << ",\n  \"rpe_rotation_mean_deg\": " << JsonNumber(rpe_rotation_mean_deg)
-      << ",\n  \"rpe_roll_mean_deg\": " << JsonNumber(rpe_roll_mean_deg) << (members.empty() ? "" : ",\n  ")
-      << members << "\n}\n";
-  return out.str();
-}
-
 std::vector<GroupMetrics> EvaluateTrajectoryGroups(const Trajectory& gt, const Trajectory& est,
                                                    const std::vector<int>& group_of_gt,
                                                    const std::vector<std::string>& names,
@@ -207,19 +191,38 @@ std::string GroupTable(const std::vector<GroupMetrics>& groups, const std::strin
   return out.str();
 }
 
-std::string GroupJson(const std::vector<GroupMetrics>& groups) {
-  std::ostringstream out;
-  out.precision(10);
-  out << "{";
-  for (size_t k = 0; k < groups.size(); ++k) {
-    const TrajectoryMetrics& m = groups[k].metrics;
-    out << (k ? ",\n  " : "\n  ") << '"' << groups[k].name << "\": {\"frames\": " << m.frames
-        << ", \"ate_mean_mm\": " << m.ate_mean_mm << ", \"sr5_percent\": " << m.sr5_percent
-        << ", \"sr10_percent\": " << m.sr10_percent << ", \"rotation_mean_deg\": " << m.rotation_mean_deg
-        << ", \"roll_mean_deg\": " << m.roll_mean_deg << "}";
+std::string TrajectoryMetrics::Json(const std::vector<GroupMetrics>& by_generation) const {
+  nlohmann::ordered_json report = {{"frames", frames},
+                                   {"ground_truth_frames", ground_truth_frames},
+                                   {"ate_mean_mm", ate_mean_mm},
+                                   {"ate_std_mm", ate_std_mm},
+                                   {"ate_rmse_mm", ate_rmse_mm},
+                                   {"ate_median_mm", ate_median_mm},
+                                   {"ate_max_mm", ate_max_mm},
+                                   {"sr5_percent", sr5_percent},
+                                   {"sr10_percent", sr10_percent},
+                                   {"rotation_mean_deg", rotation_mean_deg},
+                                   {"rotation_median_deg", rotation_median_deg},
+                                   {"view_direction_mean_deg", view_direction_mean_deg},
+                                   {"roll_mean_deg", roll_mean_deg},
+                                   {"rpe_frames", rpe_frames},
+                                   {"rpe_pairs", rpe_pairs},
+                                   {"rpe_translation_mean_mm", rpe_translation_mean_mm},
+                                   {"rpe_rotation_mean_deg", rpe_rotation_mean_deg},
+                                   {"rpe_roll_mean_deg", rpe_roll_mean_deg}};
+  if (!by_generation.empty()) {
+    nlohmann::ordered_json& groups = report["by_generation"] = nlohmann::ordered_json::object();
+    for (const GroupMetrics& g : by_generation) {
+      const TrajectoryMetrics& m = g.metrics;
+      groups[g.name] = {{"frames", m.frames},
+                        {"ate_mean_mm", m.ate_mean_mm},
+                        {"sr5_percent", m.sr5_percent},
+                        {"sr10_percent", m.sr10_percent},
+                        {"rotation_mean_deg", m.rotation_mean_deg},
+                        {"roll_mean_deg", m.roll_mean_deg}};
+    }
   }
-  out << "\n}";
-  return out.str();
+  return JsonText(report);
 }
 
 }  // namespace ddvnb

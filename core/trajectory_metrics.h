@@ -11,6 +11,8 @@
 
 namespace ddvnb {
 
+struct GroupMetrics;
+
 struct TrajectoryMetrics {
   int frames = 0;              // estimated poses, each paired with a true one
   int ground_truth_frames = 0;  // poses of the truth: more than `frames` when the estimate covers part of it
@@ -21,8 +23,9 @@ struct TrajectoryMetrics {
   double rpe_translation_mean_mm = 0, rpe_rotation_mean_deg = 0, rpe_roll_mean_deg = 0;  // NaN without pairs
   std::vector<double> position_errors_mm, rotation_errors_deg;  // per associated frame
   std::string Table() const;  // a human-readable table
-  // `members`: more members of the object, as JSON text ("\"name\": value, ...").
-  std::string Json(const std::string& members = "") const;
+  // The same as a JSON object (RPE figures null without pairs); with `by_generation` (EvaluateTrajectoryGroups) an
+  // object "by_generation" of a member a group: frames, ATE, SR-5, SR-10, rotation and roll.
+  std::string Json(const std::vector<GroupMetrics>& by_generation = {}) const;
 };
 
 // Pairs each estimated pose with the ground-truth pose of the same timestamp (within `max_dt_s`); an estimate
@@ -51,8 +54,7 @@ std::vector<GroupMetrics> EvaluateTrajectoryGroups(const Trajectory& gt, const T
                                                    const std::vector<int>& group_of_gt,
                                                    const std::vector<std::string>& names,
                                                    const TrajectoryEvalOptions& options = {});
-// A row a group: frames, ATE, SR-5, SR-10, rotation and roll; and the same as a JSON object of objects.
+// A row a group: frames, ATE, SR-5, SR-10, rotation and roll.
 std::string GroupTable(const std::vector<GroupMetrics>& groups, const std::string& title);
-std::string GroupJson(const std::vector<GroupMetrics>& groups);
 
 }  // namespace ddvnb

@@ -242,13 +242,12 @@ int main(int argc, char** argv) {
     const ddvnb::Trajectory truth = ddvnb::ReadTumTrajectory(gt), estimate = ddvnb::ReadTumTrajectory(est);
     const ddvnb::TrajectoryMetrics metrics = ddvnb::EvaluateTrajectory(truth, estimate, eval_options);
     std::cout << metrics.Table();
-    std::string by_generation;
+    std::vector<ddvnb::GroupMetrics> by_generation;
     if (!eval_centerline.empty()) {
-      const std::vector<ddvnb::GroupMetrics> groups = ddvnb::EvaluateTrajectoryGroups(
+      by_generation = ddvnb::EvaluateTrajectoryGroups(
           truth, estimate, ddvnb::GenerationGroups(ddvnb::LoadCenterline(eval_centerline), truth),
           ddvnb::GenerationGroupNames(), eval_options);
-      std::cout << ddvnb::GroupTable(groups, "generation");
-      by_generation = "\"by_generation\": " + ddvnb::GroupJson(groups);
+      std::cout << ddvnb::GroupTable(by_generation, "generation");
     }
     if (!eval_out.empty()) ddvnb::WriteFileAtomically(eval_out, metrics.Json(by_generation));
   });

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
-#include "core/json_number.h"
+#include "core/json_text.h"
 #include "core/se3.h"
 
 namespace ddvnb {
@@ -17,15 +19,14 @@ double Median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-// null (NaN) without motion: a share of nothing.
-std::string ErrorOverMotionJson(double error_mm, double motion_mm) {
-  return JsonNumber(motion_mm > 0 ? error_mm / motion_mm : NAN);
-}
+// NaN (null in the report) without motion: a share of nothing.
+double ErrorOverMotion(double error_mm, double motion_mm) { return motion_mm > 0 ? error_mm / motion_mm : NAN; }
 
-std::string DirectionJson(const EgoMotionEvalSummary::Direction& d) {
-  return Cat("{\"loops\": ", d.loops, ", \"motion_mm\": ", JsonNumber(d.motion_mm),
-             ", \"error_mm\": ", JsonNumber(d.error_mm),
-             ", \"error_over_motion\": ", ErrorOverMotionJson(d.error_mm, d.motion_mm), "}");
+nlohmann::ordered_json DirectionJson(const EgoMotionEvalSummary::Direction& d) {
+  return {{"loops", d.loops},
+          {"motion_mm", d.motion_mm},
+          {"error_mm", d.error_mm},
+          {"error_over_motion", ErrorOverMotion(d.error_mm, d.motion_mm)}};
 }
 
 }  // namespace
@@ -50,14 +51,15 @@ std::string EgoMotionEvalSummary::BriefReport() const {
 }
 
 std::string EgoMotionEvalSummary::Json() const {
-  return Cat("{\n  \"loops\": ", loops, ",\n  \"motion_mm\": ", JsonNumber(motion_mm),
-             ",\n  \"error_mm\": ", JsonNumber(error_mm),
-             ",\n  \"error_over_motion\": ", ErrorOverMotionJson(error_mm, motion_mm),
-             ",\n  \"median_relative_error\": ", JsonNumber(median_relative_error),
-             ",\n  \"median_along\": ", JsonNumber(median_along),
-             ",\n  \"mean_rotation_error_deg\": ", JsonNumber(mean_rotation_error_deg),
-             ",\n  \"forwards\": ", DirectionJson(forwards),
-             ",\n  \"backwards\": ", DirectionJson(backwards), "\n}\n");
+  return JsonText({{"loops", loops},
+                   {"motion_mm", motion_mm},
+                   {"error_mm", error_mm},
+                   {"error_over_motion", ErrorOverMotion(error_mm, motion_mm)},
+                   {"median_relative_error", median_relative_error},
+                   {"median_along", median_along},
+                   {"mean_rotation_error_deg", mean_rotation_error_deg},
+                   {"forwards", DirectionJson(forwards)},
+                   {"backwards", DirectionJson(backwards)}});
 }
 
 EgoMotionEvalSummary EvaluateEgoMotion(EgoMotionSource& ego, DepthSource& depth, const Trajectory& truth, int frames,

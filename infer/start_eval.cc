@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
-#include "core/json_number.h"
+#include "core/json_text.h"
 #include "core/se3.h"
 
 namespace ddvnb {
@@ -61,30 +63,32 @@ std::string StartEvalSummary::BriefReport() const {
 
 std::string StartEvalSummary::Json() const {
   const Figures f = FiguresOf(starts);
-  std::string each;
-  for (size_t i = 0; i < starts.size(); ++i)
-    each += Cat(i ? ",\n    " : "", "{\"position_error_mm\": ", JsonNumber(starts[i].position_error_mm),
-                ", \"rotation_error_deg\": ", JsonNumber(starts[i].rotation_error_deg),
-                ", \"view_error_deg\": ", JsonNumber(starts[i].view_error_deg),
-                ", \"roll_error_deg\": ", JsonNumber(starts[i].roll_error_deg),
-                ", \"along_error_mm\": ", JsonNumber(starts[i].along_error_mm),
-                ", \"ncc\": ", JsonNumber(starts[i].ncc), ", \"rings_seen\": ", starts[i].rings_seen ? "true" : "false",
-                ", \"seconds\": ", JsonNumber(starts[i].seconds), "}");
-  const auto figure = [&](double value) { return JsonNumber(starts.empty() ? NAN : value); };
-  return Cat("{\n  \"starts\": ", starts.size(), ",\n  \"found\": ", Found(),
-             ",\n  \"found_percent\": ", figure(100.0 * Found() / std::max<size_t>(starts.size(), 1)),
-             ",\n  \"rings_seen\": ", RingsSeen(),
-             ",\n  \"found_within_mm\": ", JsonNumber(kStartFoundMm),
-             ",\n  \"found_within_deg\": ", JsonNumber(kStartFoundDeg),
-             ",\n  \"median_position_error_mm\": ", figure(f.position_mm),
-             ",\n  \"p90_position_error_mm\": ", figure(f.position_p90_mm),
-             ",\n  \"median_along_error_mm\": ", figure(f.along_mm),
-             ",\n  \"median_rotation_error_deg\": ", figure(f.rotation_deg),
-             ",\n  \"median_view_error_deg\": ", figure(f.view_deg),
-             ",\n  \"median_roll_error_deg\": ", figure(f.roll_deg),
-             ",\n  \"median_seconds\": ", figure(f.seconds),
-             ",\n  \"max_seconds\": ", figure(f.max_seconds),
-             ",\n  \"each\": [\n    ", each, "\n  ]\n}\n");
+  nlohmann::ordered_json each = nlohmann::ordered_json::array();
+  for (const Start& s : starts)
+    each.push_back({{"position_error_mm", s.position_error_mm},
+                    {"rotation_error_deg", s.rotation_error_deg},
+                    {"view_error_deg", s.view_error_deg},
+                    {"roll_error_deg", s.roll_error_deg},
+                    {"along_error_mm", s.along_error_mm},
+                    {"ncc", s.ncc},
+                    {"rings_seen", s.rings_seen},
+                    {"seconds", s.seconds}});
+  const auto figure = [&](double value) { return starts.empty() ? NAN : value; };  // null: a figure of no starts
+  return JsonText({{"starts", starts.size()},
+                   {"found", Found()},
+                   {"found_percent", figure(100.0 * Found() / std::max<size_t>(starts.size(), 1))},
+                   {"rings_seen", RingsSeen()},
+                   {"found_within_mm", kStartFoundMm},
+                   {"found_within_deg", kStartFoundDeg},
+                   {"median_position_error_mm", figure(f.position_mm)},
+                   {"p90_position_error_mm", figure(f.position_p90_mm)},
+                   {"median_along_error_mm", figure(f.along_mm)},
+                   {"median_rotation_error_deg", figure(f.rotation_deg)},
+                   {"median_view_error_deg", figure(f.view_deg)},
+                   {"median_roll_error_deg", figure(f.roll_deg)},
+                   {"median_seconds", figure(f.seconds)},
+                   {"max_seconds", figure(f.max_seconds)},
+                   {"each", each}});
 }
 
 StartEvalSummary EvaluateStarts(DepthSource& depth, const FrameStore& frames, const Trajectory& truth,

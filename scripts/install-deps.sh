@@ -13,6 +13,7 @@ packages=(
   libassimp-dev                     # STL/OBJ/PLY import
   libyaml-cpp-dev                   # configs
   libcli11-dev                      # command lines
+  nlohmann-json3-dev                # the JSON reports and Slicer markups
   libembree-dev                     # fast depth ray casting
   libnlopt-cxx-dev                  # derivative-free optimisers (registration)
   zlib1g-dev                        # PNG chunk and checkpoint CRCs

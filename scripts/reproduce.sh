@@ -242,7 +242,7 @@ track() {  # PROTOCOL NAME SEQUENCE START CONFIG ARGS... -> <run_path>.{txt,hz,j
   fi
   [ -f "$out.hz" ] || sed -n 's/.*(\([0-9.e+]*\) Hz).*/\1/p' "$out.txt" | head -1 > "$out.hz"
   # Evaluated again when the report predates a metric (the trajectory is what costs).
-  grep -q rpe_translation_mean_mm "$out.json" || evaluate_track "$infer" "$seq" "$out" || exit 1
+  jq -e 'has("rpe_translation_mean_mm")' "$out.json" >/dev/null 2>&1 || evaluate_track "$infer" "$seq" "$out" || exit 1
 }
 
 # The tracker config of a row: the paper's dual loop, or the one with flow ego-motion (EGO flow).
@@ -267,7 +267,8 @@ wait_for_slot() { while [ "$(jobs -rp | wc -l)" -ge "$1" ]; do wait -n || exit 1
 
 ratio_of() {  # FROM_MM FILES... -> mean est / true over the depth-eval range starting at FROM_MM
   local from=$1; shift
-  for f in "$@"; do sed -n "s/.*\"from_mm\": $from,.*\"est_over_true\": \([-0-9.e+naif]*\)}.*/\1/p" "$f"; done | average
+  { [ $# -eq 0 ] || jq -r --argjson from "$from" '.by_true_depth[] | select(.from_mm == $from) | .est_over_true | numbers' "$@"; } |
+    average
 }
 
 {
@@ -320,7 +321,7 @@ for p in $protocols; do
           "$infer" depth --models "$models" --frames "$seq/rgb" --out "$est" >/dev/null 2>&1
         fi
         # Evaluated again when the report predates a metric (the depth maps are what costs).
-        if [ -d "$est" ] && ! grep -q by_true_depth "$est.json" 2>/dev/null; then
+        if [ -d "$est" ] && ! jq -e 'has("by_true_depth")' "$est.json" >/dev/null 2>&1; then
           "$infer" depth-eval --config "$models/depth.yaml" --gt "$seq/depth" --est "$est" --out "$est.json" >/dev/null
         fi
         [ -f "$est.json" ] && reports+=("$est.json")

@@ -1,7 +1,7 @@
 # Sourced by the scripts that track simulated sequences and read the reports (choose-epoch.sh, reproduce.sh).
-# json FILE KEY: the number KEY has in FILE, a flat JSON report of `ddvnb-infer eval` or `depth-eval`; nothing
-# when it is null (a mean over nothing), so that means over several reports leave it out.
-json() { sed -n "s/.*\"$2\": \([-0-9.e+naif]*\),\{0,1\}$/\1/p" "$1"; }
+# json FILE KEY: the number KEY has at the top of FILE, a JSON report of `ddvnb-infer eval` or `depth-eval`; nothing
+# when it is null (a mean over nothing) or missing, so that means over several reports leave it out.
+json() { jq -r --arg k "$2" '.[$k] | numbers' "$1"; }
 average() {  # [DECIMALS]: the mean of the numbers on stdin, one a line; n/a when there are none
   awk -v d="${1:-2}" '{s += $1; n++} END {if (n) printf "%." d "f", s / n; else printf "n/a"}'
 }

@@ -14,9 +14,9 @@ printf '0 0 0 0 0 0 0 1\n1 10 0 0 0 0 0 1\n2 20 0 0 0 0 0 1\n' >"$work/gt.txt"
 printf '0 0 0 0 0 0 0 1\n1 13 0 0 0 0 0 1\n2 20 0 12 0 0 0 1\n' >"$work/est.txt"
 "$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --out "$work/eval.json" >"$work/table" 2>/dev/null || fail "eval"
 grep -q "5.000 +-" "$work/table" || fail "eval ATE: $(cat "$work/table")"
-grep -q '"sr5_percent": 66.666' "$work/eval.json" || fail "eval json: $(cat "$work/eval.json")"
+jq -e '.sr5_percent > 66.666 and .sr5_percent < 66.667' "$work/eval.json" >/dev/null || fail "eval json: $(cat "$work/eval.json")"
 # RPE over one frame: 3 mm, then |(7, 0, 12) - (10, 0, 0)| = 12.369 mm -> mean 7.685.
-grep -q '"rpe_translation_mean_mm": 7.684' "$work/eval.json" || fail "eval rpe: $(cat "$work/eval.json")"
+jq -e '.rpe_translation_mean_mm > 7.684 and .rpe_translation_mean_mm < 7.685' "$work/eval.json" >/dev/null || fail "eval rpe: $(cat "$work/eval.json")"
 expect_error "rpe_frames" -- "$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --rpe-frames 0
 # plot: a CSV's columns as a PNG; a column the header lacks, a cell that is not a number: one line each.
 printf 'series,mm,ate\na,0,1\na,2,3\nb,1,2\n' >"$work/table.csv"
@@ -29,7 +29,7 @@ expect_error "bad.csv" "line 2" "oops" -- "$infer" plot --csv "$work/bad.csv" --
 "$infer" eval --gt "$work/gt.txt" --est "$work/est.txt" --rpe-frames 3 --out "$work/rpe3.json" >"$work/table" 2>/dev/null ||
   fail "eval --rpe-frames 3"
 grep -q "RPE (3 frames) n/a" "$work/table" || fail "eval rpe without pairs: $(cat "$work/table")"
-grep -q '"rpe_translation_mean_mm": null' "$work/rpe3.json" || fail "eval rpe json without pairs: $(cat "$work/rpe3.json")"
+jq -e '.rpe_translation_mean_mm == null and .rpe_pairs == 0' "$work/rpe3.json" >/dev/null || fail "eval rpe json without pairs: $(cat "$work/rpe3.json")"
 printf '0.5 0 0 0 0 0 0 1\n' >"$work/late.txt"
 expect_error "0.5" "no ground truth" -- "$infer" eval --gt "$work/gt.txt" --est "$work/late.txt"
 
@@ -40,7 +40,7 @@ small_sequence "$sim" 12
 ego=(ego-eval --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
      --frames "$work/seq/rgb")
 "$infer" "${ego[@]}" --gt "$work/seq/poses.txt" --out "$work/ego.json" >"$work/ego.out" 2>/dev/null || fail "ego-eval"
-grep -q '"loops": 1,' "$work/ego.json" || fail "ego-eval json: $(cat "$work/ego.json")"
+jq -e '.loops == 1' "$work/ego.json" >/dev/null || fail "ego-eval json: $(cat "$work/ego.json")"
 grep -q '^ego-motion: 1 loops, error ' "$work/ego.out" || fail "ego-eval summary: $(cat "$work/ego.out")"
 grep -v '^#' "$work/seq/poses.txt" | head -5 >"$work/five.txt"
 expect_error "12 frames" "five.txt" "5 poses" -- "$infer" "${ego[@]}" --gt "$work/five.txt"
@@ -58,7 +58,7 @@ starts=(start-eval --config "$config" --airway "$work/airway/airway.ply" --camer
         --frames "$work/starts/rgb" --gt "$work/starts.txt")
 "$infer" "${starts[@]}" --set image_size=64 --gt-depth "$work/starts/depth" --out "$work/starts.json" \
   >"$work/starts.out" 2>/dev/null || fail "start-eval --gt-depth"
-grep -q '"starts": 3,' "$work/starts.json" || fail "start-eval json: $(cat "$work/starts.json")"
+jq -e '.starts == 3 and (.each | length) == 3' "$work/starts.json" >/dev/null || fail "start-eval json: $(cat "$work/starts.json")"
 grep -Eq '^starts: [0-3] of 3 found' "$work/starts.out" || fail "start-eval summary: $(cat "$work/starts.out")"
 "$infer" "${starts[@]}" --models "$models" --start-depth-mm -1 >"$work/starts.out" 2>/dev/null ||
   fail "start-eval --models"
@@ -127,7 +127,7 @@ expect_error "--start-depth-mm" "must be -1 or 0-1000 mm" -- "$infer" "${track[@
 grep -q "^# .*depth gt, ego-motion gt" "$work/oracle.txt" || fail "the trajectory does not say what its sources were"
 "$infer" eval --gt "$work/seq/poses.txt" --est "$work/oracle.txt" --out "$work/oracle.json" >/dev/null 2>&1 ||
   fail "eval of the oracle track"
-oracle_ate=$(sed -n 's/.*"ate_mean_mm": \([-0-9.e+]*\).*/\1/p' "$work/oracle.json")
+oracle_ate=$(jq -r '.ate_mean_mm' "$work/oracle.json")
 awk -v ate="$oracle_ate" 'BEGIN {exit !(ate != "" && ate < 1e-6)}' || fail "oracle track is not the truth: ATE '$oracle_ate' mm"
 oracle=(track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
         --frames "$work/seq/rgb" --mode e --depth-source gt --gt-depth "$work/seq/depth" --init-pose "$work/seq/poses.txt"
@@ -158,11 +158,11 @@ expect_error "max_depth_mm" "must be > 0" -- "$infer" "${oracle[@]}" --gt-poses 
 # depth-eval: the truth against itself is perfect; against a copy with one map removed it is an error.
 "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --config "$config" --out "$work/depth.json" >"$work/table" 2>/dev/null ||
   fail "depth-eval"
-grep -q '"mae_mm": 0' "$work/depth.json" || fail "depth-eval json: $(cat "$work/depth.json")"
+jq -e '.mae_mm == 0' "$work/depth.json" >/dev/null || fail "depth-eval json: $(cat "$work/depth.json")"
 # The breakdown by true depth: every range the edges ask for, each with est / true = 1 against itself.
 "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --range-edges 0 20 1000 --out "$work/ranges.json" \
   >/dev/null 2>&1 || fail "depth-eval --range-edges"
-[ "$(grep -c '"est_over_true": 1}' "$work/ranges.json")" -eq 2 ] || fail "depth-eval ranges: $(cat "$work/ranges.json")"
+jq -e '(.by_true_depth | length) == 2 and all(.by_true_depth[]; .est_over_true == 1)' "$work/ranges.json" >/dev/null || fail "depth-eval ranges: $(cat "$work/ranges.json")"
 expect_error "must increase" -- "$infer" depth-eval --gt "$work/seq/depth" --est "$work/seq/depth" --range-edges 0 40 20
 # Only pixels inside the scope's image are scored: with a mask that shows nothing (the camera.yaml beside the
 # truth, or --camera), no frame has a pixel to score.

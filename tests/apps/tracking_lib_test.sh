@@ -33,6 +33,7 @@ cat >"$work/g.json" <<'JSON'
 }
 JSON
 expect_equal "a group" "$(generation_of "$work/g.json" "3-4" ate_mean_mm)" 3
+expect_equal "json reads the top level only" "$(json "$work/g.json" rotation_mean_deg)" ""
 expect_equal "a null group" "$(generation_of "$work/g.json" "5+" ate_mean_mm)" ""
 expect_equal "no groups" "$(generation_of "$work/a.json" "3-4" ate_mean_mm)" ""
 expect_equal "past the trachea" "$(past_trachea "$work/g.json" rotation_mean_deg)" 7

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "tests/test_util.h"
@@ -133,19 +134,16 @@ TEST(DepthMetrics, RangesSumOverFramesByPixel) {
   EXPECT_TRUE(std::isnan(s.ranges[0].MeanErrorMm()));
   EXPECT_TRUE(std::isnan(s.ranges[0].MeanRatio()));
   EXPECT_NE(s.Table().find("  0.0 -   10.0     0                      n/a"), std::string::npos) << s.Table();
-  EXPECT_NE(s.Json().find("\"pixels\": 0, \"mean_error_mm\": null, \"mean_abs_error_mm\": null, \"est_over_true\": null}"),
-            std::string::npos)
-      << s.Json();
-  // The JSON keeps the summary keys once each (scripts read them line by line) and lists every range.
-  const std::string json = s.Json();
-  const auto count = [&](const std::string& key) {
-    size_t n = 0;
-    for (size_t at = json.find(key); at != std::string::npos; at = json.find(key, at + 1)) ++n;
-    return n;
-  };
-  EXPECT_EQ(count("\"mae_mm\":"), 1u);
-  EXPECT_EQ(count("\"rmse_mm\":"), 1u);
-  EXPECT_EQ(count("\"from_mm\":"), 5u);
+  // The report lists every range, the empty one with null figures.
+  const nlohmann::json report = nlohmann::json::parse(s.Json());
+  ASSERT_EQ(report["by_true_depth"].size(), 5u) << s.Json();
+  const nlohmann::json& empty = report["by_true_depth"][0];
+  EXPECT_EQ(empty["pixels"].get<int>(), 0);
+  for (const char* key : {"mean_error_mm", "mean_abs_error_mm", "est_over_true"}) EXPECT_TRUE(empty[key].is_null()) << key;
+  EXPECT_EQ(report["by_true_depth"][3]["pixels"].get<int>(), 16);
+  EXPECT_NEAR(report["by_true_depth"][3]["mean_abs_error_mm"].get<double>(), 2, 1e-6);
+  EXPECT_EQ(report["by_true_depth"][3]["to_mm"].get<double>(), s.ranges[3].to_mm);
+  EXPECT_EQ(report["rmse_mm"].get<double>(), s.rmse_mean_mm);
   EXPECT_NE(s.Table().find("est / true"), std::string::npos);
 }
 
@@ -162,7 +160,7 @@ TEST(DepthMetrics, FramesWithoutTruthAreLeftOutOfTheMeansNotCountedAsPerfect) {
   EXPECT_EQ(s.per_frame.size(), 3u);
   EXPECT_NE(s.Table().find("frames        2  (and 1 without valid true depth, left out)"), std::string::npos)
       << s.Table();
-  EXPECT_NE(s.Json().find("\"frames_without_truth\": 1,"), std::string::npos) << s.Json();
+  EXPECT_EQ(nlohmann::json::parse(s.Json())["frames_without_truth"].get<int>(), 1) << s.Json();
   EXPECT_ERROR_MENTIONS(SummarizeDepth({blank, blank}), "none of the 2 frames", "valid true depth");
   EXPECT_EQ(SummarizeDepth({}).frames, 0);
 }

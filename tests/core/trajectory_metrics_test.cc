@@ -1,6 +1,7 @@
 #include "core/trajectory_metrics.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/se3.h"
 #include "tests/test_util.h"
@@ -27,7 +28,7 @@ TEST(TrajectoryMetrics, HandComputedAteAndSuccessRates) {
   EXPECT_DOUBLE_EQ(m.sr5_percent, 50.0);                                // 0 and 3
   EXPECT_DOUBLE_EQ(m.sr10_percent, 75.0);
   EXPECT_NEAR(m.rotation_errors_deg[3], 0.1 * 180 / M_PI, 1e-9);
-  EXPECT_NE(m.Json().find("\"sr10_percent\": 75"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(m.Json())["sr10_percent"].get<double>(), 75.0);
   EXPECT_EQ(m.ground_truth_frames, 4);
   EXPECT_NE(m.Table().find("frames          4\n"), std::string::npos) << m.Table();
   // An estimate that stops after two frames is scored on those, and the table says of how many.
@@ -35,7 +36,8 @@ TEST(TrajectoryMetrics, HandComputedAteAndSuccessRates) {
   EXPECT_EQ(early.frames, 2);
   EXPECT_DOUBLE_EQ(early.ate_mean_mm, 1.5);
   EXPECT_NE(early.Table().find("frames          2 (of 4 in the ground truth)\n"), std::string::npos) << early.Table();
-  EXPECT_NE(early.Json().find("\"ground_truth_frames\": 4,"), std::string::npos) << early.Json();
+  EXPECT_EQ(nlohmann::json::parse(early.Json())["ground_truth_frames"].get<int>(), 4) << early.Json();
+  EXPECT_FALSE(nlohmann::json::parse(early.Json()).contains("by_generation"));
 }
 
 TEST(TrajectoryMetrics, TimestampsAreAssociatedOrRejected) {
@@ -111,9 +113,12 @@ TEST(TrajectoryMetrics, GapLongerThanTheTrajectoryHasNoRelativePoseErrorRatherTh
   EXPECT_TRUE(std::isnan(none.rpe_rotation_mean_deg));
   EXPECT_NEAR(none.ate_mean_mm, 1.0, 1e-12);  // the ATE does not need pairs
   EXPECT_NE(none.Table().find("RPE (3 frames) n/a"), std::string::npos) << none.Table();
-  EXPECT_NE(none.Json().find("\"rpe_translation_mean_mm\": null"), std::string::npos) << none.Json();
-  EXPECT_NE(none.Json().find("\"rpe_roll_mean_deg\": null\n}"), std::string::npos) << none.Json();
-  EXPECT_NE(two.Json().find("\"rpe_translation_mean_mm\": 0"), std::string::npos) << two.Json();
+  // No pairs, no figure: null in the report, not 0 (scripts leave nulls out of their means).
+  const nlohmann::json none_report = nlohmann::json::parse(none.Json());
+  EXPECT_TRUE(none_report["rpe_translation_mean_mm"].is_null()) << none.Json();
+  EXPECT_TRUE(none_report["rpe_roll_mean_deg"].is_null()) << none.Json();
+  EXPECT_EQ(none_report["ate_mean_mm"].get<double>(), none.ate_mean_mm);
+  EXPECT_NEAR(nlohmann::json::parse(two.Json())["rpe_translation_mean_mm"].get<double>(), 0.0, 1e-12) << two.Json();
 }
 
 TEST(TrajectoryMetrics, GroupsAreScoredOnTheirOwnFrames) {
@@ -135,8 +140,13 @@ TEST(TrajectoryMetrics, GroupsAreScoredOnTheirOwnFrames) {
   const Trajectory shuffled = {est[3], est[0], est[2], est[1]};
   EXPECT_DOUBLE_EQ(EvaluateTrajectoryGroups(gt, shuffled, {1, 0, 1, 0}, {"a", "b"})[1].metrics.ate_mean_mm, 2.0);
   EXPECT_NE(GroupTable(groups, "generation").find("shallow"), std::string::npos);
-  EXPECT_NE(GroupJson(groups).find("\"deep\": {\"frames\": 2, \"ate_mean_mm\": 9,"), std::string::npos)
-      << GroupJson(groups);
+  // In the report, an object of groups by name, in the order given.
+  const nlohmann::json report = nlohmann::json::parse(EvaluateTrajectory(gt, est).Json(groups));
+  ASSERT_EQ(report["by_generation"].size(), 2u) << report;
+  EXPECT_EQ(report["by_generation"]["deep"]["frames"].get<int>(), 2);
+  EXPECT_EQ(report["by_generation"]["deep"]["ate_mean_mm"].get<double>(), 9.0);
+  EXPECT_EQ(report["by_generation"]["shallow"]["sr5_percent"].get<double>(), 100.0);
+  EXPECT_EQ(report["ate_mean_mm"].get<double>(), (1 + 6 + 3 + 12) / 4.0);
   EXPECT_ERROR_MENTIONS(EvaluateTrajectoryGroups(gt, est, {0, 0}, {"a"}), "2 labels for 4");
   EXPECT_ERROR_MENTIONS(EvaluateTrajectoryGroups(gt, est, {0, 0, 0, 5}, {"a"}), "no group 5");
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/se3.h"
@@ -59,7 +60,10 @@ TEST(EgoMotionEval, TheTruthHasNoErrorAndAShortfallIsMeasuredAsOne) {
   EXPECT_NEAR(scaled.median_relative_error, 0.2, 1e-9);
   EXPECT_NEAR(scaled.median_along, 0.8, 1e-9);
   EXPECT_NEAR(scaled.mean_rotation_error_deg, 0, 1e-6);
-  EXPECT_NE(scaled.Json().find("\"error_over_motion\": 0.2"), std::string::npos) << scaled.Json();
+  const nlohmann::json report = nlohmann::json::parse(scaled.Json());
+  EXPECT_NEAR(report["error_over_motion"].get<double>(), 0.2, 1e-9) << scaled.Json();
+  EXPECT_NEAR(report["forwards"]["error_over_motion"].get<double>(), 0.2, 1e-9) << scaled.Json();
+  EXPECT_TRUE(report["backwards"]["error_over_motion"].is_null()) << scaled.Json();  // no loop backwards: no share
   // The path goes in: every loop forwards. Its frames in reverse are a scope withdrawn: every loop backwards.
   EXPECT_EQ(scaled.forwards.loops, 4);
   EXPECT_EQ(scaled.backwards.loops, 0);

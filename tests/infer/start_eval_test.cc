@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "tests/infer/tracking_fixture.h"
@@ -33,7 +34,11 @@ TEST(StartEval, ScoresEachStartAgainstItsTruePoseAlongTheTracheaViewAndRoll) {
   ASSERT_EQ(found.starts.size(), 2u);
   EXPECT_EQ(found.Found(), 2) << found.BriefReport();
   EXPECT_EQ(found.RingsSeen(), 0);  // unlit frames
-  EXPECT_NE(found.Json().find("\"rings_seen\": 0,"), std::string::npos) << found.Json();
+  const nlohmann::json report = nlohmann::json::parse(found.Json());
+  EXPECT_EQ(report["rings_seen"].get<int>(), 0) << found.Json();
+  ASSERT_EQ(report["each"].size(), 2u) << found.Json();
+  EXPECT_FALSE(report["each"][1]["rings_seen"].get<bool>());
+  EXPECT_EQ(report["each"][1]["position_error_mm"].get<double>(), found.starts[1].position_error_mm);
   for (const StartEvalSummary::Start& start : found.starts) EXPECT_GT(start.seconds, 0);
 
   // Against truth of the poses found, moved 2 mm down the trachea and rolled 20 deg about their optical axes: the
@@ -56,7 +61,7 @@ TEST(StartEval, ScoresEachStartAgainstItsTruePoseAlongTheTracheaViewAndRoll) {
     EXPECT_NEAR(start.view_error_deg, 0, 1e-6);
   }
   EXPECT_EQ(scored.Found(), 0);
-  EXPECT_NE(scored.Json().find("\"found_percent\": 0,"), std::string::npos) << scored.Json();
+  EXPECT_EQ(nlohmann::json::parse(scored.Json())["found_percent"].get<double>(), 0.0) << scored.Json();
 
   EXPECT_ERROR_MENTIONS(EvaluateStarts(source, frames, Trajectory(starts.begin(), starts.begin() + 1), airway.tree,
                                        *airway.renderer, cv::Mat1b(), options, std::nullopt),
