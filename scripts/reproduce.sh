@@ -271,26 +271,159 @@ ratio_of() {  # FROM_MM FILES... -> mean est / true over the depth-eval range st
     average
 }
 
-{
-echo "# Results on simulated data"
-echo
-echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$protocols\", VARIANTS=\"$variants\", STARTS=$starts,"
-echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
-echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
-echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test); mismatch protocol"
-echo "\`configs/sim/mismatch.yaml\` (dataset.seed 7000, 3 cases, patient's nets; scored on the model). Nets:"
-echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's); every depth net at the"
-echo "epoch that tracks the protocol's selection sequences best with F+R (\`scripts/choose-epoch.sh\`, the table of epochs in"
-echo "MODELS_DIR/epoch_tracking.md): 3 unseen airways of the style (dataset.seed 9100) for patient and"
-echo "phantom-style, the phantom airway's right-lung sequences" \
-     "$((phantom_train_sequences + 1))-$((phantom_train_sequences + phantom_selection_sequences)), which its training"
-echo "does not see, for phantom. Means over the test sequences, each tracked from $starts start$([ "$starts" = 1 ] || echo s) (its true first pose$([ "$starts" = 1 ] || echo ", and that pose moved by 0.01 mm along $((starts - 1)) diagonals of a cube")). Rotation: mean angle of R_gt^T R_est, and the part of it that is roll about the optical axis; RPE:"
-echo "relative pose error over one frame (the motion's drift)."
-} > "$work/results.md"
+header() {  # what was run, on what, how the figures are made
+  echo "# Results on simulated data"
+  echo
+  echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$protocols\", VARIANTS=\"$variants\", STARTS=$starts,"
+  echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
+  echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
+  echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test); mismatch protocol"
+  echo "\`configs/sim/mismatch.yaml\` (dataset.seed 7000, 3 cases, patient's nets; scored on the model). Nets:"
+  echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's); every depth net at the"
+  echo "epoch that tracks the protocol's selection sequences best with F+R (\`scripts/choose-epoch.sh\`, the table of epochs in"
+  echo "MODELS_DIR/epoch_tracking.md): 3 unseen airways of the style (dataset.seed 9100) for patient and"
+  echo "phantom-style, the phantom airway's right-lung sequences" \
+       "$((phantom_train_sequences + 1))-$((phantom_train_sequences + phantom_selection_sequences)), which its training"
+  echo "does not see, for phantom. Means over the test sequences, each tracked from $starts start$([ "$starts" = 1 ] || echo s) (its true first pose$([ "$starts" = 1 ] || echo ", and that pose moved by 0.01 mm along $((starts - 1)) diagonals of a cube")). Rotation: mean angle of R_gt^T R_est, and the part of it that is roll about the optical axis; RPE:"
+  echo "relative pose error over one frame (the motion's drift)."
+}
 
 flow_row="ours, flow ego-motion (F+R)"  # the dual loop with the ego-motion measured from the frames' texture
 not_run() { echo "| $1 |$(printf ' not run |%.0s' $(seq "$2"))"; }
 
+# The test sequences of the protocol being reported ($seqs) and the files they are made of ($seq_files).
+depth_row() {  # PROTOCOL NETS VARIANT: the variant's depth maps of the test sequences against the truth
+  local p=$1 nets=$2 v=$3 reports=() seq id est
+  # Its stdout is the table's: what trains, chooses and tracks says what it does on stderr.
+  if find_models "$nets" "$v" >&2 && [ ${#seqs[@]} -gt 0 ] &&
+     keep_results "$work/$p/depth/$v" "$models/depth.yaml" "$models/g_depth.pt" "${seq_files[@]}" >&2; then
+    for seq in "${seqs[@]}"; do
+      id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
+      est="$work/$p/depth/$v/$id"
+      if [ ! -d "$est" ] && [ "$report_only" != 1 ]; then
+        "$infer" depth --models "$models" --frames "$seq/rgb" --out "$est" >/dev/null 2>&1
+      fi
+      # Evaluated again when the report predates a metric (the depth maps are what costs).
+      if [ -d "$est" ] && ! jq -e 'has("by_true_depth")' "$est.json" >/dev/null 2>&1; then
+        "$infer" depth-eval --config "$models/depth.yaml" --gt "$seq/depth" --est "$est" --out "$est.json" >/dev/null
+      fi
+      [ -f "$est.json" ] && reports+=("$est.json")
+    done
+  fi
+  if [ ${#reports[@]} -eq 0 ] || [ ${#reports[@]} -lt ${#seqs[@]} ]; then not_run "$v" 7; return; fi
+  echo "| $v | $(mean_of "${reports[@]}" ssim) | $(mean_of "${reports[@]}" ncc) | $(mean_of "${reports[@]}" mae_mm) |" \
+       "$(mean_of "${reports[@]}" rmse_mm) | $(mean_of "${reports[@]}" scale_drift) |" \
+       "$(ratio_of 40 "${reports[@]}") | $(ratio_of 80 "${reports[@]}") |"
+}
+
+depth_table() {  # PROTOCOL NETS
+  echo "### Depth (paper Table II)"
+  echo
+  echo "| method | SSIM | NCC | MAE (mm) | RMSE (mm) | scale drift | est / true, 40-80 mm | est / true, >= 80 mm |"
+  echo "|---|---|---|---|---|---|---|---|"
+  local v
+  for v in $variants; do depth_row "$1" "$2" "$v"; done
+}
+
+localisation_rows() {  # the rows of the variants asked for: "LABEL|DEPTH_NET|MODE[|EGO]", the bound first
+  echo "true depth + R|gt|r"
+  local v
+  for v in $variants; do
+    case $v in
+      ours) printf '%s\n' "ours w/o R|ours|e" "ours w/o E|ours|r" "ours|ours|er" "ours, true ego-motion|ours|er|true_ego" \
+                          "$flow_row|ours|er|flow" "$flow_row, automatic start (no first pose)|ours|er|flow_auto" ;;
+      cyclegan) printf '%s\n' "CycleGAN+R|cyclegan|r" "CycleGAN+E|cyclegan|e" "CycleGAN+E+R|cyclegan|er" \
+                              "CycleGAN, flow ego-motion (F+R)|cyclegan|er|flow" ;;
+    esac
+  done
+}
+
+track_starts() {  # PROTOCOL NAME DEPTH_NET MODE EGO STARTS: every test sequence from each start
+  local p=$1 name=$2 v=$3 mode=$4 ego=$5 row_starts=$6 seq k
+  # The true start of every sequence one at a time on every core (its rate is the row's Hz), then the moved
+  # starts JOBS at a time, one thread each.
+  for seq in "${seqs[@]}"; do track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" 0 || true; done
+  for ((k = 1; k < row_starts; k++)); do
+    for seq in "${seqs[@]}"; do
+      if [ "$jobs" -le 1 ] || [ "$report_only" = 1 ]; then
+        track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" $k || true; continue
+      fi
+      wait_for_slot "$jobs"
+      ( export DDVNB_THREADS=1; track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" $k || true ) &
+    done
+  done
+  wait_for_slot 1
+}
+
+# localisation_row PROTOCOL NETS ROW: the row's runs tracked (or kept) and its line of the table; the row's ATE,
+# SR-5, SR-10 and Hz go into row_ate, row_sr5, row_sr10, row_hz (goals_line), its line by airway generation into
+# generation_rows.
+localisation_row() {
+  local p=$1 nets=$2 label v mode ego name inputs row_starts k seq f runs=() by_sequence="" by_start=() start_runs
+  local seq_runs hz starts_range
+  IFS='|' read -r label v mode ego <<< "$3"
+  name="${v}_$mode${ego:+_$ego}"
+  inputs=("$(row_config "$ego")" "${seq_files[@]}")
+  if [ "$v" != gt ]; then
+    find_models "$nets" "$v" >&2 || { not_run "$label" 10; return; }
+    inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})
+  fi
+  keep_results "$work/$p/runs/$name" "${inputs[@]}" >&2 || { not_run "$label" 10; return; }
+  row_starts=$starts  # an automatic start has no first pose to move
+  [ "$ego" != flow_auto ] || row_starts=1
+  track_starts "$p" "$name" "$v" "$mode" "$ego" "$row_starts" >&2
+  for ((k = 0; k < row_starts; k++)); do
+    start_runs=()
+    for seq in "${seqs[@]}"; do
+      f="$(run_path "$p" "$name" "$seq" $k).json"
+      if [ -f "$f" ]; then runs+=("$f") start_runs+=("$f"); fi
+    done
+    by_start+=("$(mean_of "${start_runs[@]}" ate_mean_mm)")
+  done
+  if [ ${#seqs[@]} -eq 0 ] || [ ${#runs[@]} -lt $((${#seqs[@]} * row_starts)) ]; then not_run "$label" 10; return; fi
+  for seq in "${seqs[@]}"; do
+    seq_runs=()
+    for ((k = 0; k < row_starts; k++)); do seq_runs+=("$(run_path "$p" "$name" "$seq" $k).json"); done
+    by_sequence+="${by_sequence:+ / }$(mean_of "${seq_runs[@]}" ate_mean_mm)"
+  done
+  hz=$(for seq in "${seqs[@]}"; do cat "$(run_path "$p" "$name" "$seq" 0).hz"; done | average 1)
+  starts_range=$(printf '%s\n' "${by_start[@]}" | sort -g | sed -n '1p;$p' | paste -sd- | sed 's/-/ - /')
+  row_ate[$label]=$(mean_of "${runs[@]}" ate_mean_mm) row_sr5[$label]=$(mean_of "${runs[@]}" sr5_percent)
+  row_sr10[$label]=$(mean_of "${runs[@]}" sr10_percent) row_hz[$label]=$hz
+  echo "| $label | ${row_ate[$label]} | ${row_sr5[$label]} |" \
+       "${row_sr10[$label]} | $(mean_of "${runs[@]}" rotation_mean_deg) |" \
+       "$(mean_of "${runs[@]}" roll_mean_deg) |" \
+       "$(mean_of "${runs[@]}" rpe_translation_mean_mm) / $(mean_of "${runs[@]}" rpe_rotation_mean_deg) | $hz |" \
+       "$by_sequence | ${by_start[0]} | $starts_range |"
+  generation_rows+=("$(generation_row "$label" "${runs[@]}")")
+}
+
+localisation_tables() {  # PROTOCOL NETS: the table of every row, the one by airway generation, the goals
+  echo
+  echo "### Localisation (paper Tables III/IV)"
+  echo
+  echo "| method | ATE (mm) | SR-5 (%) | SR-10 (%) | rotation (deg) | roll (deg) | RPE (mm / deg per frame) | Hz (offline, incl. depth net) | ATE by sequence (mm) | ATE from the true start (mm) | ATE by start, lowest - highest (mm) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
+  generation_rows=()
+  unset row_ate row_sr5 row_sr10 row_hz
+  declare -gA row_ate row_sr5 row_sr10 row_hz
+  local row rows
+  mapfile -t rows < <(localisation_rows)
+  for row in "${rows[@]}"; do localisation_row "$1" "$2" "$row"; done
+  if [ ${#generation_rows[@]} -gt 0 ]; then
+    echo
+    echo "By airway generation (ATE mm / SR-5 %, the frames of each group of every run), and the tracker's losses:"
+    echo
+    echo "| method | trachea (0) | 1-2 | 3-4 | 5+ | rotation / roll past the trachea (deg) | frames lost (a run) | recoveries (slowest, frames) | lost at the end (frames, a run) |"
+    echo "|---|---|---|---|---|---|---|---|---|"
+    printf '%s\n' "${generation_rows[@]}"
+  fi
+  echo
+  goals_line
+  [ -z "${row_ate[$flow_row]:-}" ] || { echo; goals_line "$flow_row"; }
+}
+
+header > "$work/results.md"
 for p in $protocols; do
   echo "== protocol $p" >&2
   nets=$(nets_of "$p")
@@ -305,116 +438,9 @@ for p in $protocols; do
     echo "## Protocol: $p"
     echo
     [ -z "$stale" ] || { echo "**Stale:** $stale; its tables are from that simulator."; echo; }
-    echo "### Depth (paper Table II)"
-    echo
-    echo "| method | SSIM | NCC | MAE (mm) | RMSE (mm) | scale drift | est / true, 40-80 mm | est / true, >= 80 mm |"
-    echo "|---|---|---|---|---|---|---|---|"
+    depth_table "$p" "$nets"
+    localisation_tables "$p" "$nets"
   } >> "$work/results.md"
-  for v in $variants; do
-    reports=()
-    if find_models "$nets" "$v" && [ ${#seqs[@]} -gt 0 ] &&
-       keep_results "$work/$p/depth/$v" "$models/depth.yaml" "$models/g_depth.pt" "${seq_files[@]}"; then
-      for seq in "${seqs[@]}"; do
-        id=$(echo "$seq" | sed "s|$work/$p/test/||; s|/|_|g")
-        est="$work/$p/depth/$v/$id"
-        if [ ! -d "$est" ] && [ "$report_only" != 1 ]; then
-          "$infer" depth --models "$models" --frames "$seq/rgb" --out "$est" >/dev/null 2>&1
-        fi
-        # Evaluated again when the report predates a metric (the depth maps are what costs).
-        if [ -d "$est" ] && ! jq -e 'has("by_true_depth")' "$est.json" >/dev/null 2>&1; then
-          "$infer" depth-eval --config "$models/depth.yaml" --gt "$seq/depth" --est "$est" --out "$est.json" >/dev/null
-        fi
-        [ -f "$est.json" ] && reports+=("$est.json")
-      done
-    fi
-    if [ ${#reports[@]} -eq 0 ] || [ ${#reports[@]} -lt ${#seqs[@]} ]; then not_run "$v" 7 >> "$work/results.md"; continue; fi
-    echo "| $v | $(mean_of "${reports[@]}" ssim) | $(mean_of "${reports[@]}" ncc) | $(mean_of "${reports[@]}" mae_mm) |" \
-         "$(mean_of "${reports[@]}" rmse_mm) | $(mean_of "${reports[@]}" scale_drift) |" \
-         "$(ratio_of 40 "${reports[@]}") | $(ratio_of 80 "${reports[@]}") |" >> "$work/results.md"
-  done
-  {
-    echo
-    echo "### Localisation (paper Tables III/IV)"
-    echo
-    echo "| method | ATE (mm) | SR-5 (%) | SR-10 (%) | rotation (deg) | roll (deg) | RPE (mm / deg per frame) | Hz (offline, incl. depth net) | ATE by sequence (mm) | ATE from the true start (mm) | ATE by start, lowest - highest (mm) |"
-    echo "|---|---|---|---|---|---|---|---|---|---|---|"
-  } >> "$work/results.md"
-  rows=("true depth + R|gt|r")
-  generation_rows=()
-  unset row_ate row_sr5 row_sr10 row_hz
-  declare -A row_ate row_sr5 row_sr10 row_hz
-  for v in $variants; do
-    case $v in
-      ours) rows+=("ours w/o R|ours|e" "ours w/o E|ours|r" "ours|ours|er" "ours, true ego-motion|ours|er|true_ego"
-                   "$flow_row|ours|er|flow" "$flow_row, automatic start (no first pose)|ours|er|flow_auto") ;;
-      cyclegan) rows+=("CycleGAN+R|cyclegan|r" "CycleGAN+E|cyclegan|e" "CycleGAN+E+R|cyclegan|er"
-                       "CycleGAN, flow ego-motion (F+R)|cyclegan|er|flow") ;;
-    esac
-  done
-  for row in "${rows[@]}"; do
-    IFS='|' read -r label v mode ego <<< "$row"
-    name="${v}_$mode${ego:+_$ego}"
-    inputs=("$(row_config "$ego")" "${seq_files[@]}")
-    if [ "$v" != gt ]; then
-      find_models "$nets" "$v" || { not_run "$label" 10 >> "$work/results.md"; continue; }
-      inputs+=("$models"/{depth.yaml,g_depth.pt,pose.yaml,pose_net.pt})
-    fi
-    keep_results "$work/$p/runs/$name" "${inputs[@]}" || { not_run "$label" 10 >> "$work/results.md"; continue; }
-    row_starts=$starts  # an automatic start has no first pose to move
-    [ "$ego" != flow_auto ] || row_starts=1
-    # The true start of every sequence one at a time on every core (its rate is the row's Hz), then the moved
-    # starts JOBS at a time, one thread each.
-    for seq in "${seqs[@]}"; do track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" 0 || true; done
-    for ((k = 1; k < row_starts; k++)); do
-      for seq in "${seqs[@]}"; do
-        if [ "$jobs" -le 1 ] || [ "$report_only" = 1 ]; then
-          track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" $k || true; continue
-        fi
-        wait_for_slot "$jobs"
-        ( export DDVNB_THREADS=1; track_row "$p" "$name" "$v" "$mode" "$ego" "$seq" $k || true ) &
-      done
-    done
-    wait_for_slot 1
-    runs=() by_sequence="" by_start=()
-    for ((k = 0; k < row_starts; k++)); do
-      start_runs=()
-      for seq in "${seqs[@]}"; do
-        f="$(run_path "$p" "$name" "$seq" $k).json"
-        if [ -f "$f" ]; then runs+=("$f") start_runs+=("$f"); fi
-      done
-      by_start+=("$(mean_of "${start_runs[@]}" ate_mean_mm)")
-    done
-    if [ ${#seqs[@]} -eq 0 ] || [ ${#runs[@]} -lt $((${#seqs[@]} * row_starts)) ]; then
-      not_run "$label" 10 >> "$work/results.md"; continue
-    fi
-    for seq in "${seqs[@]}"; do
-      seq_runs=()
-      for ((k = 0; k < row_starts; k++)); do seq_runs+=("$(run_path "$p" "$name" "$seq" $k).json"); done
-      by_sequence+="${by_sequence:+ / }$(mean_of "${seq_runs[@]}" ate_mean_mm)"
-    done
-    hz=$(for seq in "${seqs[@]}"; do cat "$(run_path "$p" "$name" "$seq" 0).hz"; done | average 1)
-    starts_range=$(printf '%s\n' "${by_start[@]}" | sort -g | sed -n '1p;$p' | paste -sd- | sed 's/-/ - /')
-    row_ate[$label]=$(mean_of "${runs[@]}" ate_mean_mm) row_sr5[$label]=$(mean_of "${runs[@]}" sr5_percent)
-    row_sr10[$label]=$(mean_of "${runs[@]}" sr10_percent) row_hz[$label]=$hz
-    echo "| $label | ${row_ate[$label]} | ${row_sr5[$label]} |" \
-         "${row_sr10[$label]} | $(mean_of "${runs[@]}" rotation_mean_deg) |" \
-         "$(mean_of "${runs[@]}" roll_mean_deg) |" \
-         "$(mean_of "${runs[@]}" rpe_translation_mean_mm) / $(mean_of "${runs[@]}" rpe_rotation_mean_deg) | $hz |" \
-         "$by_sequence | ${by_start[0]} | $starts_range |" \
-         >> "$work/results.md"
-    generation_rows+=("$(generation_row "$label" "${runs[@]}")")
-  done
-  if [ ${#generation_rows[@]} -gt 0 ]; then
-    {
-      echo
-      echo "By airway generation (ATE mm / SR-5 %, the frames of each group of every run), and the tracker's losses:"
-      echo
-      echo "| method | trachea (0) | 1-2 | 3-4 | 5+ | rotation / roll past the trachea (deg) | frames lost (a run) | recoveries (slowest, frames) | lost at the end (frames, a run) |"
-      echo "|---|---|---|---|---|---|---|---|---|"
-      printf '%s\n' "${generation_rows[@]}"
-    } >> "$work/results.md"
-  fi
-  { echo; goals_line; [ -z "${row_ate[$flow_row]:-}" ] || { echo; goals_line "$flow_row"; }; } >> "$work/results.md"
 done
 cat >> "$work/results.md" <<'PAPER'
 
