@@ -136,6 +136,15 @@ std::string LatencyReport(const std::vector<double>& latencies_ms, const std::st
              known.size(), " frames)");
 }
 
+// The centreline a track reads: the one beside the airway mesh.
+std::string CentrelineBeside(const std::string& airway) {
+  return (fs::path(airway).parent_path() / "centerline.yaml").string();
+}
+// The true poses of a simulated sequence, beside its frames folder (the ground truth of the plot and the log).
+std::string PosesBeside(const std::string& frames) {
+  return (fs::path(frames).parent_path() / "poses.txt").string();
+}
+
 // None of them may overwrite what the track reads, named or found beside its inputs.
 void CheckOutputsSpareInputs(const TrackRequest& request) {
   const fs::path frames_parent = fs::path(request.frames).parent_path();
@@ -143,10 +152,10 @@ void CheckOutputsSpareInputs(const TrackRequest& request) {
       {"--config", request.config_path},
       {"--models", request.models_dir},
       {"--airway", request.airway},
-      {"the centerline.yaml beside --airway", (fs::path(request.airway).parent_path() / "centerline.yaml").string()},
+      {"the centerline.yaml beside --airway", CentrelineBeside(request.airway)},
       {"--camera", request.camera},
       {"--frames", request.frames},
-      {"the poses.txt beside --frames", (frames_parent / "poses.txt").string()},
+      {"the poses.txt beside --frames", PosesBeside(request.frames)},
       {"the timestamps.txt beside --frames", (frames_parent / "timestamps.txt").string()},
       {"--init-pose", request.init_pose},
       {"--gt-depth", request.gt_depth},
@@ -314,10 +323,6 @@ std::vector<double> RecordingTimestamps(const TrackRequest& request, bool live, 
   return FrameTimestamps(frames, request.timestamps, request.frames, recording_fps);
 }
 
-std::string CentrelineBeside(const std::string& airway) {
-  return (fs::path(airway).parent_path() / "centerline.yaml").string();
-}
-
 // The centreline beside the mesh: the lumen every pose is kept in, where a lost scope is searched for, and the
 // trachea a track without --init-pose starts in. None beside the mesh: the track goes on without (warned), unless it
 // has to start in the trachea.
@@ -366,7 +371,7 @@ class DepthNetFrames {
     return cv::Mat3b(camera_.height, camera_.width, cv::Vec3b(0, 0, 0));
   }
   // The folder's frames (none for a video or a camera).
-  size_t RecordedFrames() const { return files_.size(); }
+  size_t FolderFrames() const { return files_.size(); }
 
  private:
   DepthSource& depth_;
@@ -656,9 +661,9 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   WriteFileAtomically(outcome.csv_path, FramesCsv(summary, tracked_stamps, options.mode, airway, target, latency_ms));
   plan.config.SaveEffective(OutputBeside(request.out, "_config.yaml"));
 
-  const std::string poses = (fs::path(request.frames).parent_path() / "poses.txt").string();
+  const std::string poses = PosesBeside(request.frames);
   const Trajectory truth =
-      TruthOfTrackedFrames(request.frames, poses, mesh, frame_image.RecordedFrames(), summary, tracked_stamps);
+      TruthOfTrackedFrames(request.frames, poses, mesh, frame_image.FolderFrames(), summary, tracked_stamps);
   WriteImage(outcome.plot_path, DrawTrajectoryPlot(estimate, truth, mesh, airway, target));
   outcome.markups_path = OutputBeside(request.out, "_markups.mrk.json");
   WriteTrajectoryMarkups(outcome.markups_path, estimate, truth,
