@@ -271,13 +271,30 @@ ratio_of() {  # FROM_MM FILES... -> mean est / true over the depth-eval range st
     average
 }
 
+# The commit the tables are of ("+ changes" when tracked files differ from it), for the header.
+code_version() {
+  local commit; commit=$(git rev-parse --short HEAD 2>/dev/null) || { echo "no git checkout"; return; }
+  git diff --quiet HEAD -- 2>/dev/null && echo "commit $commit" || echo "commit $commit + changes"
+}
+
+# The wall time of each protocol's last run (training, choosing and tracking what it did not keep from before),
+# recorded by the protocol loop below.
+wall_times() {
+  local p times=()
+  for p in $protocols; do
+    [ -f "$work/$p/wall_time_s" ] && times+=("$p $(( ($(cat "$work/$p/wall_time_s") + 30) / 60 )) min")
+  done
+  if [ ${#times[@]} -eq 0 ]; then echo "not recorded"; else printf '%s, ' "${times[@]}" | sed 's/, $//'; fi
+}
+
 header() {  # what was run, on what, how the figures are made
   echo "# Results on simulated data"
   echo
-  echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d) (PROTOCOLS=\"$protocols\", VARIANTS=\"$variants\", STARTS=$starts,"
-  echo "FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU. Seeds: training airways"
-  echo "\`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed 7000 (3 cases);"
-  echo "phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test); mismatch protocol"
+  echo "Written by \`scripts/reproduce.sh\` on $(date -u +%Y-%m-%d), $(code_version) (PROTOCOLS=\"$protocols\", VARIANTS=\"$variants\","
+  echo "STARTS=$starts, FRAMES=$frames), lite profile, this machine: $(nproc) CPU cores, no GPU; wall time: $(wall_times)."
+  echo "Seeds: training airways \`configs/sim/patient.yaml\` (dataset.seed 2024, 6 cases), unseen test airways dataset.seed"
+  echo "7000 (3 cases); phantom protocol \`configs/sim/phantom.yaml\` (seed 77, right lung to train, left lung to test);"
+  echo "mismatch protocol"
   echo "\`configs/sim/mismatch.yaml\` (dataset.seed 7000, 3 cases, patient's nets; scored on the model). Nets:"
   echo "\`configs/lite/*.yaml\` (depth nets seed $seed, the ego-motion net weights/lite's); every depth net at the"
   echo "epoch that tracks the protocol's selection sequences best with F+R (\`scripts/choose-epoch.sh\`, the table of epochs in"
@@ -423,9 +440,14 @@ localisation_tables() {  # PROTOCOL NETS: the table of every row, the one by air
   [ -z "${row_ate[$flow_row]:-}" ] || { echo; goals_line "$flow_row"; }
 }
 
-header > "$work/results.md"
+# The tables are written beside results.md and renamed onto it at the end: an interrupted run leaves the last
+# whole one.
+sections="$work/.results-sections.$$"
+trap 'rm -f "$sections" "$work/.results.$$"' EXIT
+: > "$sections"
 for p in $protocols; do
   echo "== protocol $p" >&2
+  protocol_start=$SECONDS
   nets=$(nets_of "$p")
   # Another protocol's nets need that protocol's data only where they are not weights/lite's.
   [ "$nets" = "$p" ] || ! needs_training "$nets" || simulate "$nets" "validation selection train"
@@ -440,9 +462,13 @@ for p in $protocols; do
     [ -z "$stale" ] || { echo "**Stale:** $stale; its tables are from that simulator."; echo; }
     depth_table "$p" "$nets"
     localisation_tables "$p" "$nets"
-  } >> "$work/results.md"
+  } >> "$sections"
+  [ "$report_only" = 1 ] || echo $((SECONDS - protocol_start)) > "$work/$p/wall_time_s"
 done
-cat >> "$work/results.md" <<'PAPER'
+{
+header
+cat "$sections"
+cat <<'PAPER'
 
 ## The paper's own figures (for comparison; not reproduced here)
 
@@ -467,4 +493,6 @@ registration; the paper's Tables II-IV. EndoSLAM is not reproduced in this proje
 | Ours w/o E | 7.35 | 50.2 % | 70.2 % | 3.8 | 15.97 | 26.3 % | 53.8 % | 3.8 |
 | Ours | 4.7 | 59.2 % | 88.7 % | 33.9 | 6.49 | 47.1 % | 85.0 % | 12.2 |
 PAPER
+} > "$work/.results.$$"
+mv "$work/.results.$$" "$work/results.md"
 cat "$work/results.md"

@@ -19,8 +19,8 @@ tracker:
   realtime_fps: 30
   ego_motion: flow             # net (the paper's ego-motion net) or flow; the net answers where flow finds no texture
   ego_reference_depth: model   # estimate (the depth net's) or model (the airway model at the reference's pose)
-  axial_correction: 0.03       # share of registration's step along the optical axis applied (1 = the paper);
-                               # chosen on the three protocols' selection sets at once (docs/results.md)
+  axial_correction: 0.1        # share of registration's step along the optical axis applied (1 = the paper);
+                               # chosen on whole procedures of the protocols' selection sets (docs/results.md)
   roll_correction: 0.5         # share of registration's turn about the optical axis applied (1 = the paper): depth
                                # does not see roll in a round tube; chosen on 6 whole procedures (CHANGELOG.md)
   flow:

@@ -632,7 +632,7 @@ TEST(ShippedTrackConfigs, ThePapersLoopIsThePapersAndTheFlowLoopIsItsOwn) {
     EXPECT_EQ(options.registration.compared, flow ? "log_depth" : "depth") << path;
     if (flow) {
       EXPECT_GT(options.axial_correction, 0) << path;
-      EXPECT_LT(options.axial_correction, 0.1) << path;
+      EXPECT_LT(options.axial_correction, 0.5) << path;  // a share: the flow carries most of the axis
       EXPECT_GT(options.roll_correction, 0) << path;
       EXPECT_LT(options.roll_correction, 1) << path;
     } else {
