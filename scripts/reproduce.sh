@@ -271,10 +271,10 @@ ratio_of() {  # FROM_MM FILES... -> mean est / true over the depth-eval range st
     average
 }
 
-# The commit the tables are of ("+ changes" when tracked files differ from it), for the header.
+# The commit the tables are of ("+ changes" when tracked files but the docs differ from it), for the header.
 code_version() {
   local commit; commit=$(git rev-parse --short HEAD 2>/dev/null) || { echo "no git checkout"; return; }
-  git diff --quiet HEAD -- 2>/dev/null && echo "commit $commit" || echo "commit $commit + changes"
+  git diff --quiet HEAD -- . ':!docs' ':!*.md' 2>/dev/null && echo "commit $commit" || echo "commit $commit + changes"
 }
 
 # The wall time of each protocol's last run (training, choosing and tracking what it did not keep from before),
