@@ -39,7 +39,7 @@ struct CentrelineSearchOptions {
   // (infer/posterior_wall.h): the search's candidates ranked by start_roll_margin about it, and the start turned
   // to it; a frame whose rings are not seen starts as "depth". An airway without a labelled left main bronchus
   // (PosteriorDirection) has no back to turn to: "depth". Selection starts (patient style, 15 mm below the entry):
-  // roll 54 deg (median) from the depth, 5 deg from the rings (docs/results.md, "The automatic start").
+  // roll 54 deg (median) from the depth, 5 deg from the rings (docs/tuning.md, "The automatic start").
   std::string start_roll = "rings";
   // The score a start turned 180 deg from the expected roll must gain, as prior_margin.
   double start_roll_margin = 0;

@@ -2,7 +2,7 @@
 // How well an ego-motion source follows a sequence, apart from registration: loops of m frames, each begun at the
 // true pose of its reference with the airway model's depth rendered there (what F+R gives the flow,
 // ego_reference_depth: model, where the tracker is right), scored at the loop's end against the true relative
-// pose. A whole procedure's ATE turns on single stretches (docs/results.md); this error does not, so it tells
+// pose. A whole procedure's ATE turns on single stretches (docs/tuning.md); this error does not, so it tells
 // small changes to the flow (`ddvnb-infer ego-eval`) apart where tracking cannot.
 #include <functional>
 #include <string>

@@ -7,7 +7,7 @@
 //
 // Why beside the paper's depth-only net: inside a tube a depth map hardly changes when the scope moves along the
 // axis, so a net fed two depth maps sees forward motion only through the far lumen, which the depth net gets
-// short (docs/results.md). The wall's texture streams outwards with every millimetre of advance. It needs texture:
+// short (docs/tuning.md). The wall's texture streams outwards with every millimetre of advance. It needs texture:
 // on the faint mottling of the phantom style's silicone most corners fail the forward-backward check within a loop.
 // So when too few are left after a solve, new corners of the current frame are added, lifted to 3D with the
 // reference depth carried to the current frame at the solved pose; frames that still have too few go on at the
@@ -68,7 +68,7 @@ cv::Mat1f DepthCarriedTo(const cv::Mat1f& ref_depth, const Camera& camera, const
 // `sigma_px` out to 3 sigma, pixels inside the image only): away from the border, the Gaussian blur. The texture the
 // flow follows is the grey levels less this. Near the border a blur must invent what lies beyond: mirroring brings
 // in texture that moves the other way, and repeating the edge bends the vignetting's slope, which stands still in
-// the image; either leaves a band that holds the corners near the border back (docs/results.md). A plane follows a
+// the image; either leaves a band that holds the corners near the border back (docs/tuning.md). A plane follows a
 // slope to the edge and invents nothing.
 class LocalPlaneFit {
  public:

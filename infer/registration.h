@@ -30,7 +30,7 @@ struct RegistrationOptions {
   std::string algorithm = "neldermead";  // neldermead, bobyqa or praxis (NLopt); chosen by measurement
   // What the NCC compares, of the clamped maps: depth (the paper) or log_depth. A depth net's error grows with
   // depth (its far range is compressed); the log weighs the near wall, where it is right, as much as the lumen,
-  // but says less of the position along the airway: for a loop whose flow carries that (docs/results.md).
+  // but says less of the position along the airway: for a loop whose flow carries that (docs/tuning.md).
   std::string compared = "depth";
   // Threads one registration's renders are shared out over. Beside the tracker's ego-motion loop 2 still pays on
   // 2 cores: the helper takes the core whenever the loop waits (measured, docs/performance.md).

@@ -71,12 +71,12 @@ struct TrackerOptions {
   // A reference whose frame faces the wall (DepthSource::FacesWall): "register" (as any other, the paper), "skip"
   // (not registered: its loop is ego-motion's alone) or "no_loss" (registered, the result kept only where it holds
   // and moves the pose less than lost_correction_mm; a failure there is no loss and searches nothing). F+R takes
-  // no_loss (docs/results.md: skip helped the patient style and hurt the phantoms', where the cue misfires).
+  // no_loss (docs/tuning.md: skip helped the patient style and hurt the phantoms', where the cue misfires).
   std::string wall_frames = "register";
   CentrelineSearchOptions search;
   double realtime_fps = 30;          // realtime: frames arrive at this rate (a live feed); 0 = as fast as possible
   // Share of a registration's step along the optical axis that is applied (1 = all, the paper). In a tube that
-  // step is the one registration is least sure of, and on estimated depth it is biased (docs/results.md); an
+  // step is the one registration is least sure of, and on estimated depth it is biased (docs/tuning.md); an
   // ego-motion that measures it (flow) can carry it instead.
   double axial_correction = 1.0;
   // Share of a registration's turn about the optical axis (roll) that is applied (1 = all, the paper). Depth does

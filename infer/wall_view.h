@@ -1,7 +1,7 @@
 #pragma once
 // Whether a frame shows any lumen. With the light at the scope, the lumen ahead is the dark part of a frame; a
 // scope facing the wall, close, sees it lit nearly evenly, and a scope against it sees nearly nothing. The depth
-// net reads a lumen into such frames as into any other (docs/results.md: a patient test airway is lost so), and
+// net reads a lumen into such frames as into any other (docs/tuning.md), and
 // the tracker can leave them unregistered (tracker.wall_frames).
 #include <opencv2/core.hpp>
 

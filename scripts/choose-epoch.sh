@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Chooses a depth net's epoch by how well the dual-loop tracker does with it instead of by its depth RMSE
-# (docs/results.md, "Choosing the depth net's epoch by tracking"). Every RUN_DIR/epochs/g_depth_NNN.pt of a
+# (docs/tuning.md, "The depth net's epoch: chosen by tracking"). Every RUN_DIR/epochs/g_depth_NNN.pt of a
 # `ddvnb-train depth --set train.keep_epoch_weights=true` run, with the ego-motion net of POSE_DIR, tracks every
 # simulated sequence under the DATASET roots; the epoch of lowest mean ATE goes, with its configs and a record of
 # the choice (chosen_epoch.yaml), to RUN_DIR/chosen_by_tracking/ (a models folder for `ddvnb-infer track

@@ -18,7 +18,7 @@
 #   STARTS     starts each test sequence is tracked from (default 9, at most 9): its true first pose, and for STARTS > 1
 #              that pose moved by 0.01 mm along the diagonals of a cube (scripts/tracking.sh's moved_start). The
 #              dual loop is chaotic: a start no one could tell apart can move a sequence's ATE by millimetres, so a
-#              table of one start per sequence ranks a draw (docs/results.md). The figures are means over every
+#              table of one start per sequence ranks a draw (docs/tuning.md). The figures are means over every
 #              sequence and start; the rate is the true starts', each tracked alone on every core.
 #   JOBS       depth-net variants trained side by side, one thread each (default 1: one at a time on every core);
 #              also the moved starts tracked side by side.
@@ -115,7 +115,7 @@ simulate() {  # PROTOCOL [DATASETS] -> $work/PROTOCOL/{train,test,validation,sel
   # Model selection for every variant alike, on sequences like the test's that neither training nor test holds:
   # unseen airways of the protocol's style (scripts/train-lite.sh's), or, for the phantom, whose test is the left
   # lung of the one training airway, that airway's right-lung sequences after the training's (unseen airways,
-  # tried first, did not order the phantom's epochs as its test does: docs/results.md).
+  # tried first, did not order the phantom's epochs as its test does: docs/tuning.md).
   local -A args=([validation]="$(validation_args $style)" [selection]="$(selection_args $style)")
   case $p in
     patient) args[train]="--config configs/sim/patient.yaml --set dataset.cases=6 $common"

@@ -86,7 +86,7 @@ track_from() {
 }
 # moved_start POSES K: POSES with the first position moved by 0.01 mm along the K-th diagonal of a cube (K 1-8,
 # the signs of x, y, z from K-1's binary digits), the rest as it is. A start that no one could tell from the true
-# one: the dual loop's track can still end millimetres apart (docs/results.md), so a table tracks several.
+# one: the dual loop's track can still end millimetres apart (docs/tuning.md), so a table tracks several.
 moved_start() {
   awk -v k="$2" 'BEGIN {s = 0.01 / sqrt(3); b = k - 1
                         dx = b % 2 ? s : -s; dy = int(b / 2) % 2 ? s : -s; dz = int(b / 4) % 2 ? s : -s}

@@ -40,7 +40,7 @@ echo "== training the depth net (configs/lite/depth.yaml)"
 "$train" depth --config configs/lite/depth.yaml --real "$work/train" --virtual "$work/train" --pose-net "$work/pose" \
   --validation "$work/validation" --set train.keep_epoch_weights=true --out "$work/depth" $(resume_flag "$work/depth")
 # GAN training wanders between epochs, and the epoch of lowest depth RMSE is not the one that tracks best
-# (docs/results.md): the kept epochs track the selection airways with F+R (choose-epoch.sh's default), the best is
+# (docs/tuning.md): the kept epochs track the selection airways with F+R (choose-epoch.sh's default), the best is
 # shipped (which epochs: scripts/datasets.sh).
 echo "== choosing the depth net's epoch by tracking 3 unseen airways with F+R (scripts/choose-epoch.sh)"
 epoch=$(scripts/choose-epoch.sh "$work/depth" "$work/pose" "$work/selection")
