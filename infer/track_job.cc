@@ -72,11 +72,25 @@ std::vector<double> ReadTimestamps(const std::string& file) {
   return stamps;
 }
 
+// The centreline a track reads: the one beside the airway mesh.
+std::string CentrelineBeside(const std::string& airway) {
+  return (fs::path(airway).parent_path() / "centerline.yaml").string();
+}
+// The true poses of a simulated sequence, beside its frames folder (the ground truth of the plot and the log).
+std::string PosesBeside(const std::string& frames) {
+  return (fs::path(frames).parent_path() / "poses.txt").string();
+}
+
+// A recording's frame times, beside its frames folder.
+std::string TimestampsBeside(const std::string& frames) {
+  return (fs::path(frames).parent_path() / "timestamps.txt").string();
+}
+
 std::vector<double> FrameTimestamps(int n, const std::string& timestamps_file, const std::string& frames, double fps) {
   std::string file = timestamps_file;
   if (file.empty() && fs::is_directory(frames)) {
-    const fs::path beside = fs::path(frames).parent_path() / "timestamps.txt";
-    if (fs::exists(beside)) file = beside.string();
+    const std::string beside = TimestampsBeside(frames);
+    if (fs::exists(beside)) file = beside;
   }
   if (file.empty()) {
     CheckFrameRate(fps);
@@ -136,18 +150,8 @@ std::string LatencyReport(const std::vector<double>& latencies_ms, const std::st
              known.size(), " frames)");
 }
 
-// The centreline a track reads: the one beside the airway mesh.
-std::string CentrelineBeside(const std::string& airway) {
-  return (fs::path(airway).parent_path() / "centerline.yaml").string();
-}
-// The true poses of a simulated sequence, beside its frames folder (the ground truth of the plot and the log).
-std::string PosesBeside(const std::string& frames) {
-  return (fs::path(frames).parent_path() / "poses.txt").string();
-}
-
 // None of them may overwrite what the track reads, named or found beside its inputs.
 void CheckOutputsSpareInputs(const TrackRequest& request) {
-  const fs::path frames_parent = fs::path(request.frames).parent_path();
   const std::vector<CommandInput> inputs = {
       {"--config", request.config_path},
       {"--models", request.models_dir},
@@ -156,7 +160,7 @@ void CheckOutputsSpareInputs(const TrackRequest& request) {
       {"--camera", request.camera},
       {"--frames", request.frames},
       {"the poses.txt beside --frames", PosesBeside(request.frames)},
-      {"the timestamps.txt beside --frames", (frames_parent / "timestamps.txt").string()},
+      {"the timestamps.txt beside --frames", TimestampsBeside(request.frames)},
       {"--init-pose", request.init_pose},
       {"--gt-depth", request.gt_depth},
       {"--gt-poses", request.gt_poses},
