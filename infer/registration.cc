@@ -135,6 +135,20 @@ double RenderedNcc(const cv::Mat1f& estimate, const Camera& camera, const Eigen:
   return MaskedNcc(ClampDepth(estimate, z_max_mm), rendered, mask);
 }
 
+double AxialSharpness(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,
+                      const DepthRenderer& renderer, const RegistrationOptions& options, double step_mm,
+                      const cv::Mat1b& mask) {
+  const cv::Mat1f target = ClampDepth(estimate, options.z_max_mm);
+  RenderComparison comparison(target, ComparedMap(target, options.compared), options, mask);
+  const auto ncc_along_axis = [&](double z_mm) {
+    renderer.RenderDepthInto(camera, Eigen::Isometry3d(world_from_cam * Eigen::Translation3d(0, 0, z_mm)),
+                             &comparison.rendered(), nullptr);
+    return comparison.Ncc(nullptr);
+  };
+  const double at_pose = ncc_along_axis(0);
+  return at_pose - std::max(ncc_along_axis(step_mm), ncc_along_axis(-step_mm));
+}
+
 RegistrationSummary Register(const cv::Mat1f& estimate, const Camera& camera,
                              const Eigen::Isometry3d& initial_world_from_cam, const DepthRenderer& renderer,
                              const RegistrationOptions& options, const cv::Mat1b& mask) {

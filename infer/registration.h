@@ -94,4 +94,12 @@ class RenderComparison {
 double RenderedNcc(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,
                    const DepthRenderer& renderer, double z_max_mm, const cv::Mat1b& mask = cv::Mat1b());
 
+// How sharply the match at `world_from_cam` falls off along the camera's optical axis: its NCC, as registration
+// compares the maps (options.compared), less the better of the NCCs `step_mm` ahead and `step_mm` behind. Near 0 in
+// a straight tube, where depth does not tell the position along the axis; larger where a carina or a bend does.
+// `estimate` and `camera` as Register takes them.
+double AxialSharpness(const cv::Mat1f& estimate, const Camera& camera, const Eigen::Isometry3d& world_from_cam,
+                      const DepthRenderer& renderer, const RegistrationOptions& options, double step_mm,
+                      const cv::Mat1b& mask = cv::Mat1b());
+
 }  // namespace ddvnb

@@ -56,6 +56,7 @@ struct RegistrationOutcome {
   RegistrationSummary summary;
   bool searched = false;  // the pose is a centreline search's
   bool wall = false;      // of a reference facing the wall (wall_frames no_loss): neither retried nor searched
+  double axial_sharpness = 0;  // of the registered pose (AxialSharpness), where the tracker weighs it
 };
 
 // Frames after a loss began in which the tracker's state is not trusted yet.
@@ -114,6 +115,10 @@ void TrackerOptions::Check(const std::string& context) const {
               "must be estimate or model", ego_reference_depth);
   CheckOption(axial_correction >= 0 && axial_correction <= 1, context, "axial_correction", "must be in [0, 1]",
               axial_correction);
+  CheckOption(std::isfinite(axial_sharpness) && axial_sharpness >= 0, context, "axial_sharpness", "must be >= 0",
+              axial_sharpness);
+  CheckOption(std::isfinite(axial_probe_mm) && axial_probe_mm > 0, context, "axial_probe_mm", "must be > 0",
+              axial_probe_mm);
   CheckOption(roll_correction >= 0 && roll_correction <= 1, context, "roll_correction", "must be in [0, 1]",
               roll_correction);
   CheckOption(std::isfinite(lumen_margin_mm) && lumen_margin_mm >= 0, context, "lumen_margin_mm", "must be >= 0",
@@ -141,6 +146,8 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
   o.recovery_scale = s.Get<double>("recovery_scale", o.recovery_scale);
   o.realtime_fps = s.Get<double>("realtime_fps", o.realtime_fps);
   o.axial_correction = s.Get<double>("axial_correction", o.axial_correction);
+  o.axial_sharpness = s.Get<double>("axial_sharpness", o.axial_sharpness);
+  o.axial_probe_mm = s.Get<double>("axial_probe_mm", o.axial_probe_mm);
   o.roll_correction = s.Get<double>("roll_correction", o.roll_correction);
   o.ego_reference_depth = s.Get<std::string>("ego_reference_depth", o.ego_reference_depth);
   o.lumen_margin_mm = s.Get<double>("lumen_margin_mm", o.lumen_margin_mm);
@@ -292,6 +299,9 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
         }
       }
     }
+    if (options.axial_sharpness > 0 && !outcome.searched && !failed(outcome.summary))
+      outcome.axial_sharpness = AxialSharpness(estimate, camera, outcome.summary.world_from_cam, renderer,
+                                               options.registration, options.axial_probe_mm, mask);
     outcome.summary.seconds = Milliseconds(started) / 1e3;  // all of it: the retry and the search too
     return outcome;
   };
@@ -342,7 +352,10 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     if (!ego_carries || outcome.searched || (options.axial_correction == 1 && options.roll_correction == 1))
       return outcome.summary.world_from_cam;
     Eigen::Isometry3d guess_from_registered = guess.inverse() * outcome.summary.world_from_cam;
-    guess_from_registered.translation().z() *= options.axial_correction;
+    // Of the axis, what the match's fall-off along it shows (0 where axial_sharpness is off, 1 at a sharp optimum).
+    const double axis_seen =
+        options.axial_sharpness > 0 ? std::clamp(outcome.axial_sharpness / options.axial_sharpness, 0.0, 1.0) : 0.0;
+    guess_from_registered.translation().z() *= options.axial_correction + (1 - options.axial_correction) * axis_seen;
     guess_from_registered.linear() = ScaleRoll(guess_from_registered.linear(), options.roll_correction);
     Eigen::Isometry3d refined = guess * guess_from_registered;
     // The step is taken out of the registered pose and put back: rounding that would compound loop after loop.

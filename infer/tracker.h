@@ -79,6 +79,11 @@ struct TrackerOptions {
   // step is the one registration is least sure of, and on estimated depth it is biased (docs/tuning.md); an
   // ego-motion that measures it (flow) can carry it instead.
   double axial_correction = 1.0;
+  // Where the registered match falls off sharply along the optical axis (AxialSharpness, `axial_probe_mm` either
+  // side: a carina ahead, a bend), depth sees the axis after all: the share rises from axial_correction to 1 as that
+  // fall reaches `axial_sharpness` (0 = off: always axial_correction).
+  double axial_sharpness = 0.0;
+  double axial_probe_mm = 2.0;
   // Share of a registration's turn about the optical axis (roll) that is applied (1 = all, the paper). Depth does
   // not see roll in a round tube, and on estimated depth registration's roll wanders there; flow measures it.
   double roll_correction = 1.0;

@@ -152,6 +152,8 @@ expect_error "ego_reference_depth" "must be estimate or model" -- "$infer" "${or
   --set tracker.ego_reference_depth=truth
 expect_error "axial_correction" "must be in [0, 1]" -- "$infer" "${oracle[@]}" --gt-poses "$work/seq/poses.txt" \
   --set tracker.axial_correction=2
+expect_error "axial_sharpness" "must be >= 0" -- "$infer" "${oracle[@]}" --gt-poses "$work/seq/poses.txt" \
+  --set tracker.axial_sharpness=-0.1
 expect_error "max_depth_mm" "must be > 0" -- "$infer" "${oracle[@]}" --gt-poses "$work/seq/poses.txt" \
   --set tracker.flow.max_depth_mm=0
 

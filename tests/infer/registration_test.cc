@@ -5,6 +5,7 @@
 #include "core/depth_metrics.h"
 #include "core/se3.h"
 #include "tests/infer/tracking_fixture.h"
+#include "tests/sim/test_meshes.h"
 #include "tests/test_util.h"
 
 namespace ddvnb {
@@ -89,6 +90,45 @@ TEST(Registration, RenderedNccIsBlindToScaleAndOffsetButNotToAMovedPose) {
   Eigen::Isometry3d aside = truth;
   aside.translation() += truth.linear() * Eigen::Vector3d(2, 0, 0);
   EXPECT_LT(RenderedNcc(affine, scene.camera, aside, *scene.renderer, 150), 0.99);
+}
+
+// In a straight open tube whose far end lies beyond z_max, a step along the axis changes nothing the camera sees:
+// no sharpness. Facing the tube's closed end 30 mm ahead, a 2 mm step either way moves it: the match falls off.
+TEST(Registration, AxialSharpnessSeesTheAxisOnlyWhereTheTubeEnds) {
+  const double radius = 8;
+  TriangleMesh open_tube = testing::Tube(radius, -20, 400, 64, 4), closed_tube = testing::Tube(radius, -20, 30, 64, 4);
+  // The end cap: a fan from a centre vertex to the last ring, wound to face the camera.
+  const int centre = int(closed_tube.vertices.size()), last_ring = centre - 64;
+  closed_tube.vertices.emplace_back(0.f, 0.f, 30.f);
+  for (int i = 0; i < 64; ++i) closed_tube.faces.emplace_back(centre, last_ring + (i + 1) % 64, last_ring + i);
+  Camera camera;
+  camera.width = camera.height = 32;
+  camera.fx = camera.fy = 16;
+  camera.cx = camera.cy = 15.5;
+  camera.far_mm = 500;
+  for (const std::string compared : {"depth", "log_depth"}) {
+    RegistrationOptions options;
+    options.compared = compared;
+    const RaycastRenderer open_renderer(open_tube), closed_renderer(closed_tube);
+    const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    const double in_tube = AxialSharpness(open_renderer.RenderDepth(camera, pose), camera, pose, open_renderer,
+                                          options, 2.0);
+    const double facing_end = AxialSharpness(closed_renderer.RenderDepth(camera, pose), camera, pose,
+                                             closed_renderer, options, 2.0);
+    EXPECT_NEAR(in_tube, 0, 1e-6) << compared;
+    EXPECT_GT(facing_end, 1e-4) << compared;  // log depth sees the cap's move less: a near-uniform offset there
+    if (compared == "depth") {
+      // The match at the true pose is exact (NCC 1): the sharpness is 1 less the better neighbour's, as
+      // RenderedNcc, the plain comparison, has them.
+      const cv::Mat1f truth = closed_renderer.RenderDepth(camera, pose);
+      const auto ncc_at = [&](double z_mm) {
+        return RenderedNcc(truth, camera, Eigen::Isometry3d(Eigen::Translation3d(0, 0, z_mm)), closed_renderer,
+                           options.z_max_mm);
+      };
+      EXPECT_GT(facing_end, 1e-3);
+      EXPECT_NEAR(facing_end, 1 - std::max(ncc_at(2), ncc_at(-2)), 1e-5);
+    }
+  }
 }
 
 // PRAXIS (Powell) keeps to its box through the objective: from 3 mm / 5 deg off it registers, and with the truth

@@ -28,10 +28,11 @@ class TrackerTest : public ::testing::Test {
   static testing::TrackingCase* scene_;
 
   TrajectoryMetrics Run(const std::string& mode, EgoMotionSource* ego, const std::string& schedule = "offline",
-                        double axial_correction = 1, double roll_correction = 1) {
+                        double axial_correction = 1, double roll_correction = 1, double axial_sharpness = 0) {
     TrackerOptions options;
     options.mode = mode;
     options.axial_correction = axial_correction;
+    options.axial_sharpness = axial_sharpness;
     options.roll_correction = roll_correction;
     options.m = 10;
     options.schedule = schedule;
@@ -93,6 +94,22 @@ TEST_F(TrackerTest, WithoutTheAxialCorrectionRegistrationFixesAllButTheStepAlong
   // The camera looks along the airway, so the forward drift stays, bent a little by the path's turns.
   EXPECT_GT(forwards_kept.ate_mean_mm, 0.7 * forwards_drift.ate_mean_mm) << forwards_kept.Table();
   EXPECT_GT(forwards_kept.ate_mean_mm, 2 * forwards_corrected.ate_mean_mm);
+}
+
+// Towards the carina the match falls off along the axis (AxialSharpness): with axial_sharpness on, the step left to
+// ego-motion (axial_correction 0) is taken there after all, and the forward drift goes as with the whole step.
+TEST_F(TrackerTest, WhereTheMatchShowsTheAxisItsStepIsTakenAfterAll) {
+  Vector6d forwards;
+  forwards << 0.0, 0.0, 0.15, 0.0, 0.0, 0.0;
+  OracleEgoMotion drifting_forwards(scene_->truth, PoseFromVector(forwards));
+  const TrajectoryMetrics corrected = Run("er", &drifting_forwards, "offline", 1);
+  const TrajectoryMetrics kept = Run("er", &drifting_forwards, "offline", 0);
+  const TrajectoryMetrics seen = Run("er", &drifting_forwards, "offline", 0, 1, 1e-4);
+  EXPECT_LT(seen.ate_mean_mm, 0.5 * kept.ate_mean_mm) << seen.Table();
+  EXPECT_LT(seen.ate_mean_mm, 1.5 * corrected.ate_mean_mm) << seen.Table() << corrected.Table();
+  // A threshold no fall-off reaches leaves the share where axial_correction puts it.
+  const TrajectoryMetrics unseen = Run("er", &drifting_forwards, "offline", 0, 1, 1e3);
+  EXPECT_NEAR(unseen.ate_mean_mm, kept.ate_mean_mm, 0.05 * kept.ate_mean_mm);
 }
 
 // The same for the turn about the optical axis: the bifurcation ahead shows roll, and registration fixes a drifting
