@@ -106,24 +106,23 @@ TEST(Registration, AxialSharpnessSeesTheAxisOnlyWhereTheTubeEnds) {
   camera.fx = camera.fy = 16;
   camera.cx = camera.cy = 15.5;
   camera.far_mm = 500;
+  const RaycastRenderer open_renderer(open_tube), closed_renderer(closed_tube);
+  const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  const cv::Mat1f in_tube_depth = open_renderer.RenderDepth(camera, pose);
+  const cv::Mat1f facing_end_depth = closed_renderer.RenderDepth(camera, pose);
   for (const std::string compared : {"depth", "log_depth"}) {
     RegistrationOptions options;
     options.compared = compared;
-    const RaycastRenderer open_renderer(open_tube), closed_renderer(closed_tube);
-    const Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-    const double in_tube = AxialSharpness(open_renderer.RenderDepth(camera, pose), camera, pose, open_renderer,
-                                          options, 2.0);
-    const double facing_end = AxialSharpness(closed_renderer.RenderDepth(camera, pose), camera, pose,
-                                             closed_renderer, options, 2.0);
+    const double in_tube = AxialSharpness(in_tube_depth, camera, pose, open_renderer, options, 2.0);
+    const double facing_end = AxialSharpness(facing_end_depth, camera, pose, closed_renderer, options, 2.0);
     EXPECT_NEAR(in_tube, 0, 1e-6) << compared;
     EXPECT_GT(facing_end, 1e-4) << compared;  // log depth sees the cap's move less: a near-uniform offset there
     if (compared == "depth") {
       // The match at the true pose is exact (NCC 1): the sharpness is 1 less the better neighbour's, as
       // RenderedNcc, the plain comparison, has them.
-      const cv::Mat1f truth = closed_renderer.RenderDepth(camera, pose);
       const auto ncc_at = [&](double z_mm) {
-        return RenderedNcc(truth, camera, Eigen::Isometry3d(Eigen::Translation3d(0, 0, z_mm)), closed_renderer,
-                           options.z_max_mm);
+        return RenderedNcc(facing_end_depth, camera, Eigen::Isometry3d(Eigen::Translation3d(0, 0, z_mm)),
+                           closed_renderer, options.z_max_mm);
       };
       EXPECT_GT(facing_end, 1e-3);
       EXPECT_NEAR(facing_end, 1 - std::max(ncc_at(2), ncc_at(-2)), 1e-5);
