@@ -329,33 +329,41 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
     if (!lost) lost_since = frame;
     lost = true;
   };
-  // Applies a registration outcome at `frame`: a lost registration keeps the guess (ego-motion carries on). With
-  // ego-motion carrying them, only shares of registration's step along the optical axis and turn about it are taken.
+  // Applies a registration outcome at `frame` and records it there: a lost registration keeps the guess (ego-motion
+  // carries on). With ego-motion carrying them, only shares of registration's step along the optical axis and turn
+  // about it are taken.
   const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess, bool ego_carries,
-                          int frame) {
+                          FrameResult& frame) {
     ++summary.registrations;
-    evidence.ncc = outcome.summary.ncc;
-    evidence.guess_ncc = outcome.summary.initial_ncc;
-    last_registration_frame = frame;
+    frame.registered = true;
+    frame.searched = outcome.searched;
+    frame.ncc = evidence.ncc = outcome.summary.ncc;
+    frame.guess_ncc = evidence.guess_ncc = outcome.summary.initial_ncc;
+    Eigen::Isometry3d guess_from_registered = guess.inverse() * outcome.summary.world_from_cam;
+    frame.step_axial_mm = guess_from_registered.translation().z();
+    frame.step_lateral_mm = guess_from_registered.translation().head<2>().norm();
+    frame.axial_share = 0;
+    last_registration_frame = frame.frame;
     const bool good = outcome.summary.ncc >= options.lost_ncc && !outcome.summary.at_bound;
     if (outcome.wall && (!good || moved_too_far(outcome.summary, guess))) return guess;  // a frame facing the wall: its failure is no loss
     if (!good) {
-      mark_lost(frame);
+      mark_lost(frame.frame);
       return guess;
     }
     if (lost) {
       ++summary.recoveries;
-      summary.frames_to_recover.push_back(frame - lost_since);
+      summary.frames_to_recover.push_back(frame.frame - lost_since);
     }
     lost = false;
+    frame.axial_share = 1;
     // A centreline search found the pose anew: none of the guess is kept.
     if (!ego_carries || outcome.searched || (options.axial_correction == 1 && options.roll_correction == 1))
       return outcome.summary.world_from_cam;
-    Eigen::Isometry3d guess_from_registered = guess.inverse() * outcome.summary.world_from_cam;
     // Of the axis, what the match's fall-off along it shows (0 where axial_sharpness is off, 1 at a sharp optimum).
     const double axis_seen =
         options.axial_sharpness > 0 ? std::clamp(outcome.axial_sharpness / options.axial_sharpness, 0.0, 1.0) : 0.0;
-    guess_from_registered.translation().z() *= options.axial_correction + (1 - options.axial_correction) * axis_seen;
+    frame.axial_share = options.axial_correction + (1 - options.axial_correction) * axis_seen;
+    guess_from_registered.translation().z() *= frame.axial_share;
     guess_from_registered.linear() = ScaleRoll(guess_from_registered.linear(), options.roll_correction);
     Eigen::Isometry3d refined = guess * guess_from_registered;
     // The step is taken out of the registered pose and put back: rounding that would compound loop after loop.
@@ -420,12 +428,8 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
       const RegistrationOutcome outcome =
           register_once(for_registration(current), previous, last_good, false, recently_lost(i), wall);
       frame.registration_ms = Milliseconds(t0);
-      previous = keep_inside(accept(outcome, previous, false, i), frame);  // no ego-motion to carry a share
+      previous = keep_inside(accept(outcome, previous, false, frame), frame);  // no ego-motion to carry a share
       frame.world_from_cam = previous;
-      frame.registered = true;
-      frame.searched = outcome.searched;
-      frame.ncc = outcome.summary.ncc;
-      frame.guess_ncc = outcome.summary.initial_ncc;
       report(frame);
       schedule->Passed(i);
     }
@@ -478,13 +482,8 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
         if (registering && !skipped_loop) {
           const RegistrationOutcome outcome = overlapped ? pending.get() : offline_outcome;
           frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
-          const Eigen::Isometry3d refined_world_from_ref =
-              accept(outcome, world_from_ref, true, i);
+          const Eigen::Isometry3d refined_world_from_ref = accept(outcome, world_from_ref, true, frame);
           frame.world_from_cam = keep_inside(refined_world_from_ref * ref_from_cur, frame);
-          frame.registered = true;
-          frame.searched = outcome.searched;
-          frame.ncc = outcome.summary.ncc;
-          frame.guess_ncc = outcome.summary.initial_ncc;
         }
         ref = i;
         ref_depth = depth.Depth(i);

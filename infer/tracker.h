@@ -106,6 +106,10 @@ struct FrameResult {
   bool searched = false;    // the pose applied here is a centreline search's
   double ncc = 0;           // of the registration applied here (0 if none)
   double guess_ncc = 0;     // the same registration's at its guess, where it started
+  // The same registration's step from its guess, in the guess's camera frame: along the optical axis (+ forwards)
+  // and across it, and the share of the axial step the tracker took (0: none, the registration lost or not
+  // applied; axial_correction, more where the match shows the axis; 1: all of it).
+  double step_axial_mm = 0, step_lateral_mm = 0, axial_share = 0;
   double outside_mm = 0;    // how far the pose was moved back inside the lumen
   double confidence = 1;    // 0-1, how much the pose can be trusted (TrackingConfidence); 0 while lost
   double depth_ms = 0, ego_ms = 0, registration_ms = 0;

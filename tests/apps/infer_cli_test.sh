@@ -97,15 +97,16 @@ grep -q "against" "$work/moved.log" && fail "summarised against poses of another
 # candidate of every registration).
 # With the centreline beside the mesh, where the scope is: its branch, generation, lobe, distance from the carina.
 [ "$(head -1 "$work/track_frames.csv")" = \
-  "timestamp,mode,ncc,guess_ncc,registered,lost,confidence,searched,outside_mm,depth_ms,ego_ms,registration_ms,branch,generation,lobe,from_carina_mm,latency_ms" ] ||
+  "timestamp,mode,ncc,guess_ncc,registered,lost,confidence,searched,outside_mm,depth_ms,ego_ms,registration_ms,step_axial_mm,step_lateral_mm,axial_share,branch,generation,lobe,from_carina_mm,latency_ms" ] ||
   fail "track csv header: $(head -1 "$work/track_frames.csv")"
 # With a target (a main bronchus, below the trachea the scope goes down), the way there: the remaining distance
 # falls as the scope goes on.
 "$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --target 1 --out "$work/nav.txt" >/dev/null 2>&1 ||
   fail "track --target"
 head -1 "$work/nav_frames.csv" | grep -q ',from_carina_mm,to_target_mm,next_branch,latency_ms$' || fail "nav csv header: $(head -1 "$work/nav_frames.csv")"
-awk -F, 'NR == 2 {first = $17} NR > 1 {last = $17; if ($17 < 0) bad = 1} END {exit bad || !(last < first)}' \
-  "$work/nav_frames.csv" || fail "to_target_mm does not fall: $(cut -d, -f13- "$work/nav_frames.csv" | head -13)"
+awk -F, 'NR == 1 {for (i = 1; i <= NF; i++) if ($i == "to_target_mm") c = i; next}
+          NR == 2 {first = $c} {last = $c; if ($c < 0) bad = 1} END {exit !c || bad || !(last < first)}' \
+  "$work/nav_frames.csv" || fail "to_target_mm does not fall: $(cut -d, -f16- "$work/nav_frames.csv" | head -13)"
 expect_error "no branch 999" -- "$infer" "${track[@]}" --init-pose "$work/seq/poses.txt" --target 999 --out "$work/nav2.txt"
 awk -F, 'NR > 1 && $5 == 1 {n++; if ($4 > $3 + 1e-9 || $4 == 0) bad++} END {exit !(n > 0 && !bad)}' \
   "$work/track_frames.csv" || fail "track csv: guess_ncc missing or above ncc: $(sed -n 1,4p "$work/track_frames.csv")"

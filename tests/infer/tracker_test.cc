@@ -96,6 +96,40 @@ TEST_F(TrackerTest, WithoutTheAxialCorrectionRegistrationFixesAllButTheStepAlong
   EXPECT_GT(forwards_kept.ate_mean_mm, 2 * forwards_corrected.ate_mean_mm);
 }
 
+// Each registered frame records registration's step from its guess and the share of its axial step taken. A
+// forward drift of 1.5 mm a loop: corrected in full, every step is back along the axis by about a loop's drift and
+// all of it is taken; with a tenth taken, the drift left over accumulates and the steps grow loop by loop.
+TEST_F(TrackerTest, EachRegistrationRecordsItsStepAndTheShareTaken) {
+  Vector6d forwards;
+  forwards << 0.0, 0.0, 0.15, 0.0, 0.0, 0.0;
+  OracleEgoMotion drifting_forwards(scene_->truth, PoseFromVector(forwards));
+  const auto registered = [&] {
+    std::vector<FrameResult> frames;
+    for (const FrameResult& f : last_.frames)
+      if (f.registered) frames.push_back(f);
+    return frames;
+  };
+  Run("er", &drifting_forwards, "offline", 1);
+  const std::vector<FrameResult> full = registered();
+  ASSERT_EQ(full.size(), 8u);
+  // The first registers the start, which is the truth.
+  EXPECT_NEAR(full.front().step_axial_mm, 0, 0.2);
+  for (const FrameResult& f : std::vector<FrameResult>(full.begin() + 1, full.end())) {
+    EXPECT_LT(f.step_axial_mm, -0.8) << "frame " << f.frame;
+    EXPECT_GT(f.step_axial_mm, -2.2) << "frame " << f.frame;
+    EXPECT_LT(f.step_lateral_mm, 0.6) << "frame " << f.frame;
+    EXPECT_EQ(f.axial_share, 1.0);
+  }
+  Run("er", &drifting_forwards, "offline", 0.1);
+  const std::vector<FrameResult> tenth = registered();
+  ASSERT_EQ(tenth.size(), 8u);
+  for (const FrameResult& f : tenth) EXPECT_DOUBLE_EQ(f.axial_share, 0.1);
+  // 0.9 of each loop's drift stays: the error, and the step that sees it, grow towards ten loops' drift.
+  EXPECT_LT(tenth.back().step_axial_mm, 3 * tenth[1].step_axial_mm);
+  for (const FrameResult& f : last_.frames)
+    if (!f.registered) EXPECT_EQ(f.axial_share, 0.0) << "frame " << f.frame;
+}
+
 // Towards the carina the match falls off along the axis (AxialSharpness): with axial_sharpness on, the step left to
 // ego-motion (axial_correction 0) is taken there after all, and the forward drift goes as with the whole step.
 TEST_F(TrackerTest, WhereTheMatchShowsTheAxisItsStepIsTakenAfterAll) {
