@@ -564,46 +564,138 @@ cv::Mat3b DrawMosaic(const FrameSources& sources, const EvenlySpacedKeeper& kept
   return TileImages(tiles, 3, std::min(depth_camera.width, 160));
 }
 
+// The nets the request needs (none for the true depth and ego-motion), loaded before the end-to-end clock starts:
+// it times what a user waits for per video.
+struct TrackNets {
+  ResnetGenerator depth{nullptr};
+  PoseNet pose{nullptr};
+};
+
+TrackNets LoadTrackNets(const TrackRequest& request, const TrackPlan& plan) {
+  if ((request.depth_source == "net" || plan.NeedsPoseNet()) && request.models_dir.empty())
+    throw Error(Cat("--models is needed with --depth-source ", request.depth_source, " --mode ", plan.options.mode,
+                    " --ego-motion-source ", plan.ego_motion_source));
+  TrackNets nets;
+  if (request.depth_source != "gt")
+    nets.depth = LoadTrainedDepthNet(request.models_dir, plan.image_size, plan.z_max_mm);
+  if (plan.NeedsPoseNet()) nets.pose = LoadTrainedPoseNet(request.models_dir, plan.image_size, plan.z_max_mm);
+  return nets;
+}
+
+// The first frame (a live feed's first to arrive) is where the track starts: its pose is given or found.
+int FirstFrame(const TrackRequest& request, LiveFeed* feed) {
+  if (!feed) return 0;
+  const std::optional<int> first = feed->Newest(-1);
+  if (!first) throw Error(Cat(request.frames, ": no frames", Interrupted() ? " before the interrupt" : ""));
+  return *first;
+}
+
+// The frames tracked, as the outputs need them: their timestamps and, on a live feed (which lets each frame go once
+// tracked), the frames kept for the mosaic.
+struct TrackedFrames {
+  std::vector<double> stamps;
+  EvenlySpacedKeeper mosaic_frames{6};
+};
+
+// The summary lines after a track (an interrupt, the live feed, the flow, the sender, the latency); the latency of
+// each frame tracked.
+std::vector<double> ReportTrack(const TrackPlan& plan, int frames, const FrameSources& sources, IgtlSender* sender,
+                                TrackOutcome* outcome) {
+  const TrackSummary& summary = outcome->summary;
+  const int n = static_cast<int>(summary.frames.size());
+  const int last_frame = summary.frames.back().frame;
+  outcome->interrupted = plan.live ? Interrupted() : n < frames;
+  if (outcome->interrupted)
+    LogWarning(Cat("interrupted after frame ", last_frame, plan.live ? "" : Cat(" of ", frames), ": writing the ", n,
+                   " frames tracked"));
+  if (sources.feed) {
+    outcome->feed_report = sources.feed->Summary().BriefReport();
+    LogInfo(outcome->feed_report);
+  }
+  if (sources.flow) LogInfo(sources.flow->Stats().BriefReport());
+  std::vector<std::chrono::steady_clock::time_point> sent;
+  if (sender) {
+    outcome->igtl_report = sender->Close().BriefReport();
+    sent = sender->TransformSentTimes(last_frame + 1);
+  }
+  const std::vector<double> latency_ms = LatenciesMs(summary, sender ? &sent : nullptr);
+  outcome->latency_report =
+      LatencyReport(latency_ms, sender ? "a frame's arrival to its pose on the socket" : "a frame's arrival to its pose");
+  return latency_ms;
+}
+
+// What a track ran in: the model, its renderer, the centreline beside it and the target on it.
+struct TrackModel {
+  const TriangleMesh& mesh;
+  const RaycastRenderer& renderer;
+  const std::optional<AirwayTree>& airway;
+  const std::optional<AirwayLocation>& target;
+};
+
+// The trajectory, _frames.csv, _config.yaml, the plot, the markups and the mosaic, each written whole under its
+// name; against the truth beside the frames, where there is one, the accuracy in the log.
+void WriteTrackOutputs(const TrackRequest& request, const TrackPlan& plan, const TrackModel& model,
+                       const FrameSources& sources, const DepthNetFrames& frame_image, const TrackedFrames& tracked,
+                       const std::vector<double>& latency_ms, TrackOutcome* outcome) {
+  const TrackerOptions& options = plan.options;
+  const TrackSummary& summary = outcome->summary;
+  Trajectory estimate;
+  for (size_t i = 0; i < summary.frames.size(); ++i)
+    estimate.push_back({tracked.stamps[i], summary.frames[i].world_from_cam});
+  WriteTumTrajectory(request.out, estimate,
+                     Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,
+                         ", ego-motion ", options.mode == "r" ? "none" : plan.ego_motion_source, "\n",
+                         summary.BriefReport(), "\n", outcome->EndToEndReport()));
+  outcome->csv_path = OutputBeside(request.out, "_frames.csv");
+  outcome->plot_path = OutputBeside(request.out, "_plot.png");
+  WriteFileAtomically(outcome->csv_path,
+                      FramesCsv(summary, tracked.stamps, options.mode, model.airway, model.target, latency_ms));
+  plan.config.SaveEffective(OutputBeside(request.out, "_config.yaml"));
+
+  const std::string poses = PosesBeside(request.frames);
+  const Trajectory truth =
+      TruthOfTrackedFrames(request.frames, poses, model.mesh, frame_image.FolderFrames(), summary, tracked.stamps);
+  WriteImage(outcome->plot_path, DrawTrajectoryPlot(estimate, truth, model.mesh, model.airway, model.target));
+  outcome->markups_path = OutputBeside(request.out, "_markups.mrk.json");
+  WriteTrajectoryMarkups(outcome->markups_path, estimate, truth,
+                         Cat("ddvnb-infer track, mode ", options.mode, ", ", request.frames), poses);
+  outcome->mosaic_path = OutputBeside(request.out, "_mosaic.png");
+  WriteImage(outcome->mosaic_path,
+             DrawMosaic(sources, tracked.mosaic_frames, frame_image, estimate, model.renderer, plan.z_max_mm));
+  if (!truth.empty()) {
+    std::string table = EvaluateTrajectory(truth, estimate).Table();
+    if (model.airway)
+      table += GroupTable(EvaluateTrajectoryGroups(truth, estimate, GenerationGroups(*model.airway, truth),
+                                                   GenerationGroupNames()),
+                          "generation");
+    LogInfo("against " + poses + ":\n" + table);
+  }
+}
+
 }  // namespace
 
 TrackOutcome RunTrackJob(const TrackRequest& request) {
   CheckOutputsSpareInputs(request);
   const TrackPlan plan = PlanTrack(request);
-  const TrackerOptions& options = plan.options;
-
   const Camera camera = LoadCamera(request.camera);
   const TriangleMesh mesh = LoadMesh(request.airway);
   const RaycastRenderer renderer(mesh);
-  if ((request.depth_source == "net" || plan.NeedsPoseNet()) && request.models_dir.empty())
-    throw Error(Cat("--models is needed with --depth-source ", request.depth_source, " --mode ", options.mode,
-                    " --ego-motion-source ", plan.ego_motion_source));
-  // The nets are loaded before the end-to-end clock starts: it times what a user waits for per video.
-  ResnetGenerator depth_net{nullptr};
-  if (request.depth_source != "gt")
-    depth_net = LoadTrainedDepthNet(request.models_dir, plan.image_size, plan.z_max_mm);
-  PoseNet pose_net{nullptr};
-  if (plan.NeedsPoseNet()) pose_net = LoadTrainedPoseNet(request.models_dir, plan.image_size, plan.z_max_mm);
+  const TrackNets nets = LoadTrackNets(request, plan);
   // Frames as the nets take them (undistorted, masked, square at image_size); its maps made once.
   const FramePreparer preparer(camera, plan.image_size);
   const auto decoding_started = std::chrono::steady_clock::now();
-  const FrameSources sources = OpenFrameSources(request, plan, camera, preparer, depth_net, pose_net);
+  const FrameSources sources = OpenFrameSources(request, plan, camera, preparer, nets.depth, nets.pose);
   DepthSource& depth = *sources.depth;
-  const std::shared_ptr<LiveFeed>& feed = sources.feed;
+  LiveFeed* feed = sources.feed.get();
   const std::vector<double> stamps = RecordingTimestamps(request, plan.live, depth.Frames());
   const std::optional<AirwayTree> airway = LoadCentrelineBeside(request, mesh);
   const std::optional<AirwayLocation> target = NavigationTarget(request, airway);
 
   const cv::Mat1b& mask = preparer.SquareMask();  // the scope mask at the depth maps' size
-  // The first frame (a live feed's first to arrive) is where the track starts: its pose is given or found.
-  int first_frame = 0;
-  if (feed) {
-    const std::optional<int> first = feed->Newest(-1);
-    if (!first) throw Error(Cat(request.frames, ": no frames", Interrupted() ? " before the interrupt" : ""));
-    first_frame = *first;
-  }
+  const int first_frame = FirstFrame(request, feed);
   const DepthNetFrames frame_image(depth, request.frames);
   const Eigen::Isometry3d initial =
-      FirstPose(request, options, airway, depth, first_frame, mask, renderer, frame_image);
+      FirstPose(request, plan.options, airway, depth, first_frame, mask, renderer, frame_image);
 
   const std::unique_ptr<IgtlSender> sender = OpenIgtlSender(request, airway);
   const auto stream = [&](int i, double stamp, const FrameResult& result) {
@@ -613,21 +705,19 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
     if (request.igtl_status) sender->SendString(stamp, NavigationStatus(*airway, result, target));
   };
 
-  // A live feed lets each frame go once tracked: its timestamp, and frames for the mosaic, are kept as it goes.
-  std::vector<double> tracked_stamps;
-  EvenlySpacedKeeper mosaic_frames(6);
+  TrackedFrames tracked;
   std::optional<LiveSchedule> live_schedule;
   if (feed) live_schedule.emplace(*feed, first_frame);
   ProgressBar bar("track", plan.live ? 0 : depth.Frames(), "frame");
   TrackOutcome outcome;
   outcome.summary = Track(
-      depth, sources.ego.get(), renderer, initial, options, mask,
+      depth, sources.ego.get(), renderer, initial, plan.options, mask,
       [&](int i, const FrameResult& result) {
         const double stamp = feed ? feed->Timestamp(i) : stamps[i];
-        tracked_stamps.push_back(stamp);
+        tracked.stamps.push_back(stamp);
         stream(i, stamp, result);
-        if (feed) mosaic_frames.Offer(static_cast<int>(tracked_stamps.size()) - 1, frame_image(i));
-        const int dropped = i + 1 - static_cast<int>(tracked_stamps.size()) - first_frame;
+        if (feed) tracked.mosaic_frames.Offer(static_cast<int>(tracked.stamps.size()) - 1, frame_image(i));
+        const int dropped = i + 1 - static_cast<int>(tracked.stamps.size()) - first_frame;
         bar.Update(i + 1, dropped > 0 ? Cat(dropped, " dropped") : "");
         return !Interrupted();
       },
@@ -635,55 +725,9 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   outcome.end_to_end_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - decoding_started).count();
   bar.Finish(outcome.summary.BriefReport());
-  const TrackSummary& summary = outcome.summary;
-  const int n = static_cast<int>(summary.frames.size());
-  const int last_frame = summary.frames.back().frame;
-  outcome.interrupted = plan.live ? Interrupted() : n < depth.Frames();
-  if (outcome.interrupted)
-    LogWarning(Cat("interrupted after frame ", last_frame, plan.live ? "" : Cat(" of ", depth.Frames()),
-                   ": writing the ", n, " frames tracked"));
-  if (feed) {
-    outcome.feed_report = feed->Summary().BriefReport();
-    LogInfo(outcome.feed_report);
-  }
-  if (sources.flow) LogInfo(sources.flow->Stats().BriefReport());
-  std::vector<std::chrono::steady_clock::time_point> sent;
-  if (sender) {
-    outcome.igtl_report = sender->Close().BriefReport();
-    sent = sender->TransformSentTimes(last_frame + 1);
-  }
-  const std::vector<double> latency_ms = LatenciesMs(summary, sender ? &sent : nullptr);
-  outcome.latency_report =
-      LatencyReport(latency_ms, sender ? "a frame's arrival to its pose on the socket" : "a frame's arrival to its pose");
-
-  Trajectory estimate;
-  for (int i = 0; i < n; ++i) estimate.push_back({tracked_stamps[i], summary.frames[i].world_from_cam});
-  WriteTumTrajectory(request.out, estimate,
-                     Cat("ddvnb-infer track, mode ", options.mode, ", m ", options.m, ", depth ", request.depth_source,
-                         ", ego-motion ", options.mode == "r" ? "none" : plan.ego_motion_source, "\n",
-                         summary.BriefReport(), "\n", outcome.EndToEndReport()));
-  outcome.csv_path = OutputBeside(request.out, "_frames.csv");
-  outcome.plot_path = OutputBeside(request.out, "_plot.png");
-  WriteFileAtomically(outcome.csv_path, FramesCsv(summary, tracked_stamps, options.mode, airway, target, latency_ms));
-  plan.config.SaveEffective(OutputBeside(request.out, "_config.yaml"));
-
-  const std::string poses = PosesBeside(request.frames);
-  const Trajectory truth =
-      TruthOfTrackedFrames(request.frames, poses, mesh, frame_image.FolderFrames(), summary, tracked_stamps);
-  WriteImage(outcome.plot_path, DrawTrajectoryPlot(estimate, truth, mesh, airway, target));
-  outcome.markups_path = OutputBeside(request.out, "_markups.mrk.json");
-  WriteTrajectoryMarkups(outcome.markups_path, estimate, truth,
-                         Cat("ddvnb-infer track, mode ", options.mode, ", ", request.frames), poses);
-  outcome.mosaic_path = OutputBeside(request.out, "_mosaic.png");
-  WriteImage(outcome.mosaic_path, DrawMosaic(sources, mosaic_frames, frame_image, estimate, renderer, plan.z_max_mm));
-  if (!truth.empty()) {
-    std::string table = EvaluateTrajectory(truth, estimate).Table();
-    if (airway)
-      table += GroupTable(EvaluateTrajectoryGroups(truth, estimate, GenerationGroups(*airway, truth),
-                                                   GenerationGroupNames()),
-                          "generation");
-    LogInfo("against " + poses + ":\n" + table);
-  }
+  const std::vector<double> latency_ms = ReportTrack(plan, depth.Frames(), sources, sender.get(), &outcome);
+  WriteTrackOutputs(request, plan, {mesh, renderer, airway, target}, sources, frame_image, tracked, latency_ms,
+                    &outcome);
   return outcome;
 }
 
