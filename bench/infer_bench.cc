@@ -16,6 +16,7 @@
 #include "infer/flow_ego_motion.h"
 #include "infer/posterior_wall.h"
 #include "infer/sources.h"
+#include "nets/cpu_blas.h"
 #include "nets/depth_prediction.h"
 #include "nets/net_config.h"
 #include "nets/trained_models.h"
@@ -215,6 +216,7 @@ BENCHMARK(BM_TrackerRealtime)->Unit(benchmark::kMillisecond)->Iterations(3);
 int main(int argc, char** argv) {
   at::set_num_threads(1);  // registration's worker takes the other core
   benchmark::Initialize(&argc, argv);
+  benchmark::AddCustomContext("cpu_blas", ddvnb::FindCpuBlas().Describe());
   benchmark::RunSpecifiedBenchmarks();
   return 0;
 }

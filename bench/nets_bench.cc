@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "losses/pose_loss.h"
+#include "nets/cpu_blas.h"
 #include "nets/net_config.h"
 #include "nets/pose_net.h"
 #include "nets/resnet_generator.h"
@@ -90,6 +91,7 @@ BENCHMARK(BM_PoseNetTrainStep)->Arg(1)->Iterations(1)->Repetitions(1)->Unit(benc
 int main(int argc, char** argv) {
   at::set_num_threads(2);
   benchmark::Initialize(&argc, argv);
+  benchmark::AddCustomContext("cpu_blas", ddvnb::FindCpuBlas().Describe());
   benchmark::RunSpecifiedBenchmarks();
   return 0;
 }

@@ -1,6 +1,7 @@
 add_library(ddvnb_nets
   checkpoint.cc
   correlation.cc
+  cpu_blas.cc
   depth_prediction.cc
   device.cc
   net_config.cc

@@ -1,12 +1,17 @@
 #include "nets/device.h"
 
 #include "core/error.h"
+#include "nets/cpu_blas.h"
 
 namespace ddvnb {
 
 torch::Device ResolveDevice(const std::string& name, const std::string& context) {
-  if (name == "cpu") return torch::kCPU;
-  if (name == "auto") return torch::cuda::is_available() ? torch::Device(torch::kCUDA, 0) : torch::Device(torch::kCPU);
+  const bool cpu = name == "cpu" || (name == "auto" && !torch::cuda::is_available());
+  if (cpu) {
+    WarnOfSlowCpuBlas();
+    return torch::kCPU;
+  }
+  if (name == "auto") return torch::Device(torch::kCUDA, 0);
   const std::string digits = name.rfind("cuda:", 0) == 0 ? name.substr(5) : "0";
   const bool cuda = name == "cuda" || (name.rfind("cuda:", 0) == 0 && !digits.empty() && digits.size() <= 3 &&
                                        digits.find_first_not_of("0123456789") == std::string::npos);
