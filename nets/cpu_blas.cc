@@ -54,7 +54,7 @@ CpuBlas FindCpuBlas() {
 
 std::string SlowBlasWarning(const CpuBlas& blas) {
   if (!blas.reference) return "";
-  return Cat("LibTorch calls the reference BLAS (", blas.library, "): the nets run up to 2.5x slower than on ",
+  return Cat("LibTorch calls the reference BLAS (", blas.library, "): the nets run 1.6-2.8x slower than on ",
              "OpenBLAS; apt-get install libopenblas0-openmp (scripts/install-deps.sh does)");
 }
 

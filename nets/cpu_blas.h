@@ -1,6 +1,6 @@
 #pragma once
 // Which BLAS LibTorch's CPU kernels call. Its transposed convolutions and linear layers go through sgemm_, and
-// Debian's default libblas3 is the reference implementation (plain loops): on it the lite nets run 1.2-2.5x slower
+// Debian's default libblas3 is the reference implementation (plain loops): on it the lite nets run 1.6-2.8x slower
 // than on OpenBLAS (docs/performance.md). A LibTorch that carries its own MKL exports no sgemm_ and is fine.
 #include <string>
 
