@@ -1,14 +1,15 @@
 #pragma once
-// Which BLAS LibTorch's CPU kernels call. Its transposed convolutions and linear layers go through sgemm_, and
-// Debian's default libblas3 is the reference implementation (plain loops): on it the lite nets run 1.6-2.8x slower
-// than on OpenBLAS (docs/performance.md). A LibTorch that carries its own MKL exports no sgemm_ and is fine.
+// Which BLAS LibTorch's CPU kernels call. Part of its convolutions (the transposed ones among them) go through
+// sgemm_, and Debian's default libblas3 is the reference implementation (plain loops): on it the lite nets run
+// 1.6-2.8x slower than on OpenBLAS (docs/performance.md). A LibTorch that carries its own MKL exports no sgemm_
+// and is fine.
 #include <string>
 
 namespace ddvnb {
 
 struct CpuBlas {
   std::string library;     // the shared object that provides sgemm_, links resolved; "" where none is exported
-  std::string name;        // "OpenBLAS 0.3.21 ...", "BLIS ...", "MKL ...", "reference", "unknown", "" (none)
+  std::string name;        // "OpenBLAS 0.3.21 ...", "BLIS ...", "MKL", "reference", "unknown", "" (none)
   bool reference = false;  // Debian's reference BLAS (libblas3)
   std::string Describe() const;  // "name (library)", or "none exported (LibTorch's own)"
 };
