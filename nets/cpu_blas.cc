@@ -45,7 +45,6 @@ CpuBlas FindCpuBlas() {
     blas.name = "MKL";
   } else if (IsDebianReferencePath(blas.library)) {
     blas.name = "reference";
-    blas.reference = true;
   } else {
     blas.name = "unknown";
   }
@@ -53,7 +52,7 @@ CpuBlas FindCpuBlas() {
 }
 
 std::string SlowBlasWarning(const CpuBlas& blas) {
-  if (!blas.reference) return "";
+  if (!blas.IsReference()) return "";
   return Cat("LibTorch calls the reference BLAS (", blas.library, "): the nets run 1.6-2.8x slower than on ",
              "OpenBLAS; apt-get install libopenblas0-openmp (scripts/install-deps.sh does)");
 }

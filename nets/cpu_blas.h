@@ -10,7 +10,7 @@ namespace ddvnb {
 struct CpuBlas {
   std::string library;     // the shared object that provides sgemm_, links resolved; "" where none is exported
   std::string name;        // "OpenBLAS 0.3.21 ...", "BLIS ...", "MKL", "reference", "unknown", "" (none)
-  bool reference = false;  // Debian's reference BLAS (libblas3)
+  bool IsReference() const { return name == "reference"; }  // Debian's reference BLAS (libblas3)
   std::string Describe() const;  // "name (library)", or "none exported (LibTorch's own)"
 };
 

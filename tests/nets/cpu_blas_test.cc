@@ -46,16 +46,16 @@ TEST(CpuBlas, FindsTheLibraryThatProvidesSgemm) {
 // scripts/install-deps.sh installs OpenBLAS for LibTorch; the figures in docs/performance.md are measured on it.
 TEST(CpuBlas, TheInstalledBlasIsNotTheReferenceLoops) {
   const CpuBlas blas = FindCpuBlas();
-  EXPECT_FALSE(blas.reference) << blas.Describe() << ": " << SlowBlasWarning(blas);
+  EXPECT_FALSE(blas.IsReference()) << blas.Describe() << ": " << SlowBlasWarning(blas);
 }
 
 TEST(CpuBlas, OnlyTheReferenceBlasIsWarnedOf) {
-  CpuBlas reference{"/usr/lib/x86_64-linux-gnu/blas/libblas.so.3.11.0", "reference", true};
+  CpuBlas reference{"/usr/lib/x86_64-linux-gnu/blas/libblas.so.3.11.0", "reference"};
   const std::string warning = SlowBlasWarning(reference);
   EXPECT_NE(warning.find(reference.library), std::string::npos) << warning;
   EXPECT_NE(warning.find("libopenblas0-openmp"), std::string::npos) << warning;
   EXPECT_EQ(warning.find('\n'), std::string::npos);
-  EXPECT_EQ(SlowBlasWarning({"/usr/lib/x86_64-linux-gnu/openblas-openmp/libblas.so.3", "OpenBLAS 0.3.21", false}), "");
+  EXPECT_EQ(SlowBlasWarning({"/usr/lib/x86_64-linux-gnu/openblas-openmp/libblas.so.3", "OpenBLAS 0.3.21"}), "");
   EXPECT_EQ(SlowBlasWarning({}), "");
 }
 
