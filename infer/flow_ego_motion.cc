@@ -1,5 +1,6 @@
 #include "infer/flow_ego_motion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -148,6 +149,7 @@ void FlowEgoMotionOptions::Check(const std::string& context) const {
               texture_sigma_px);
   CheckOption(max_forward_backward_px > 0, context, "max_forward_backward_px", "must be > 0", max_forward_backward_px);
   CheckOption(reprojection_px > 0, context, "reprojection_px", "must be > 0", reprojection_px);
+  CheckOption(held_inliers >= 0 && held_inliers <= 1, context, "held_inliers", "must be in [0, 1]", held_inliers);
   CheckOption(min_inliers >= 6, context, "min_inliers", "must be >= 6", min_inliers);
   CheckOption(top_up_below >= 0 && top_up_below <= max_corners, context, "top_up_below", "must be in [0, max_corners]",
               top_up_below);
@@ -168,6 +170,7 @@ FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& tracker) {
   o.texture_sigma_px = s.Get<double>("texture_sigma_px", o.texture_sigma_px);
   o.max_forward_backward_px = s.Get<double>("max_forward_backward_px", o.max_forward_backward_px);
   o.reprojection_px = s.Get<double>("reprojection_px", o.reprojection_px);
+  o.held_inliers = s.Get<double>("held_inliers", o.held_inliers);
   o.min_inliers = s.Get<int>("min_inliers", o.min_inliers);
   o.top_up_below = s.Get<int>("top_up_below", o.top_up_below);
   o.max_step_mm = s.Get<double>("max_step_mm", o.max_step_mm);
@@ -177,8 +180,9 @@ FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& tracker) {
 }
 
 std::string FlowEgoMotionStats::BriefReport() const {
-  return Cat("flow ego-motion: ", estimates, " estimates, ", fallbacks, " without enough texture, ", mean_inliers,
-             " inliers on average");
+  const std::string held_part = held > 0 ? Cat(" (", held, " from the last solve's inliers)") : "";
+  return Cat("flow ego-motion: ", estimates, " estimates", held_part, ", ", fallbacks, " without enough texture, ",
+             mean_inliers, " inliers on average");
 }
 
 FlowEgoMotion::FlowEgoMotion(std::vector<cv::Mat3b> frames, const Camera& depth_camera, cv::Mat1b mask,
@@ -237,6 +241,7 @@ void FlowEgoMotion::StartReference(int ref_index, const cv::Mat1f& ref_depth) {
     points_in_ref_.emplace_back(point.x(), point.y(), point.z());
     pixels_.push_back(corner);
   }
+  held_.assign(pixels_.size(), 0);
   ref_depth_ = ref_depth;
   ref_index_ = followed_index_ = ref_index;
   solved_frames_ = 0;
@@ -264,9 +269,11 @@ void FlowEgoMotion::FollowTo(int cur_index) {
           cv::norm(backward[j] - pixels_[j]) > options_.max_forward_backward_px)
         continue;
       points_in_ref_[kept] = points_in_ref_[j];
+      held_[kept] = held_[j];
       pixels_[kept++] = p;
     }
     points_in_ref_.resize(kept);
+    held_.resize(kept);
     pixels_.resize(kept);
     last = k;
   }
@@ -292,6 +299,7 @@ void FlowEgoMotion::TopUp(int cur_index, const Eigen::Isometry3d& cur_from_ref) 
     const Eigen::Vector3d point = ref_from_cur * camera_.BackProject({corner.x, corner.y}, z);
     points_in_ref_.emplace_back(point.x(), point.y(), point.z());
     pixels_.push_back(corner);
+    held_.push_back(1);  // lifted at the solve's pose: one of its inliers
   }
 }
 
@@ -308,6 +316,38 @@ bool FlowEgoMotion::Plausible(const Eigen::Isometry3d& cur_from_ref, const std::
   return true;
 }
 
+std::vector<int> FlowEgoMotion::InliersAt(const cv::Mat& rvec, const cv::Mat& tvec, double threshold_px) const {
+  std::vector<cv::Point2f> projected;
+  cv::projectPoints(points_in_ref_, rvec, tvec, camera_matrix_, cv::noArray(), projected);
+  std::vector<int> inliers;
+  for (size_t j = 0; j < projected.size(); ++j)
+    if (cv::norm(projected[j] - pixels_[j]) <= threshold_px) inliers.push_back(static_cast<int>(j));
+  return inliers;
+}
+
+// The last solve's inliers, followed to this frame, refined from its pose; then every corner within the
+// reprojection threshold there. The consensus holds when nearly all of those are still among them: what RANSAC's
+// samples would find again, at the cost of two refinements.
+bool FlowEgoMotion::SolveFromHeld(cv::Mat& rvec, cv::Mat& tvec, std::vector<int>& inliers) const {
+  std::vector<cv::Point3f> object;
+  std::vector<cv::Point2f> image;
+  for (size_t j = 0; j < held_.size(); ++j)
+    if (held_[j]) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
+  if (static_cast<int>(object.size()) < options_.min_inliers) return false;
+  cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
+  // Those that followed the flow astray pull that refinement off: refined again without them (twice the threshold)
+  // before the inliers are counted.
+  object.clear(), image.clear();
+  for (int j : InliersAt(rvec, tvec, 2 * options_.reprojection_px))
+    object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
+  if (static_cast<int>(object.size()) < options_.min_inliers) return false;
+  cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
+  inliers = InliersAt(rvec, tvec, options_.reprojection_px);
+  const auto still_held = std::count_if(inliers.begin(), inliers.end(), [&](int j) { return held_[j] != 0; });
+  return static_cast<int>(inliers.size()) >= options_.min_inliers &&
+         still_held >= options_.held_inliers * double(object.size());
+}
+
 Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,
                                             DepthSource& depth) {
   if (ref_index < 0 || cur_index < ref_index || !frames_->Has(cur_index))
@@ -318,16 +358,21 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
   std::vector<int> inliers;
   Eigen::Isometry3d cur_from_ref;  // of this frame's solve
   bool solved = false;
-  // From the last solve (the motion so far), then, where that lands on a mirror solution (seen on the first frame
-  // of a loop, whose flow is a pixel or less), from EPnP's closed form without a guess.
-  for (const bool from_last_solve : {true, false}) {
+  // The cheapest first: within a loop, the last solve's inliers where they hold; else RANSAC from the last solve
+  // (the motion so far), and where that lands on a mirror solution (seen on the first frame of a loop, whose flow is
+  // a pixel or less), from EPnP's closed form without a guess.
+  enum class Start { kHeldInliers, kLastSolve, kClosedForm };
+  for (const Start start : {Start::kHeldInliers, Start::kLastSolve, Start::kClosedForm}) {
     if (solved || static_cast<int>(pixels_.size()) < options_.min_inliers) break;
     cv::Mat rvec = rvec_.clone(), tvec = tvec_.clone();
-    solved = cv::solvePnPRansac(points_in_ref_, pixels_, camera_matrix_, cv::noArray(), rvec, tvec, from_last_solve,
-                                200, float(options_.reprojection_px), 0.999, inliers,
-                                from_last_solve ? cv::SOLVEPNP_ITERATIVE : cv::SOLVEPNP_EPNP) &&
-             static_cast<int>(inliers.size()) >= options_.min_inliers;
-    if (!solved) continue;
+    if (start == Start::kHeldInliers) {
+      if (solved_frames_ == 0 || options_.held_inliers == 0 || !SolveFromHeld(rvec, tvec, inliers)) continue;
+    } else if (!cv::solvePnPRansac(points_in_ref_, pixels_, camera_matrix_, cv::noArray(), rvec, tvec,
+                                   start == Start::kLastSolve, 200, float(options_.reprojection_px), 0.999, inliers,
+                                   start == Start::kLastSolve ? cv::SOLVEPNP_ITERATIVE : cv::SOLVEPNP_EPNP) ||
+               static_cast<int>(inliers.size()) < options_.min_inliers) {
+      continue;
+    }
     std::vector<cv::Point3f> object;
     std::vector<cv::Point2f> image;
     for (int j : inliers) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
@@ -335,7 +380,10 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
     cur_from_ref = IsometryOf(rvec, tvec);
     solved = Plausible(cur_from_ref, object, cur_index - ref_index);
     if (solved) {
+      if (start == Start::kHeldInliers) ++stats_.held;
       rvec_ = rvec, tvec_ = tvec;
+      held_.assign(pixels_.size(), 0);
+      for (int j : inliers) held_[j] = 1;
       if (static_cast<int>(pixels_.size()) < options_.top_up_below) TopUp(cur_index, cur_from_ref);
     }
   }

@@ -2,8 +2,8 @@
 // Ego-motion from the video frames' texture and a reference depth map: corners of the reference frame are
 // followed frame by frame with pyramidal Lucas-Kanade flow, lifted to 3D with the reference depth the tracker
 // gives (TrackerOptions::ego_reference_depth: the depth net's, or the airway model rendered at the reference's
-// pose), and ref_from_cur is the PnP pose of those 3D points in the current frame (RANSAC, then refined on the
-// inliers).
+// pose), and ref_from_cur is the PnP pose of those 3D points in the current frame (RANSAC, or the last solve's
+// inliers where they still hold; then refined on the inliers).
 //
 // Why beside the paper's depth-only net: inside a tube a depth map hardly changes when the scope moves along the
 // axis, so a net fed two depth maps sees forward motion only through the far lumen, which the depth net gets
@@ -41,7 +41,13 @@ struct FlowEgoMotionOptions {
   double presmooth_px = 0;
   double texture_sigma_px = 3;
   double max_forward_backward_px = 0.5;  // a track whose backward flow misses its start by more is dropped
-  double reprojection_px = 1.0;     // RANSAC inlier threshold
+  double reprojection_px = 1.0;     // inlier threshold
+  // `held_inliers` > 0: within a loop a frame is solved from the last solve's inliers, followed to it and refined
+  // from its pose, where at least that share of them are still inliers; RANSAC (200 samples, most of a frame's flow
+  // time when the inliers are under half the corners) answers the loop's first frame and the frames where they do
+  // not hold. 0 (shipped): RANSAC every frame; 0.5 makes F+R up to 1.5x as fast on patient-style whole procedures
+  // (less on the phantom's, where fewer frames hold) and loses more of them (docs/tuning.md).
+  double held_inliers = 0;
   int min_inliers = 12;             // fewer: the loop's rate so far, or the fallback's answer (see the class)
   int top_up_below = 100;           // fewer corners followed after a solve: new ones are added (0: never)
   // A PnP answer that moves more than this per frame of the gap is a failed solve, answered like too few inliers.
@@ -54,6 +60,7 @@ FlowEgoMotionOptions ReadFlowEgoMotionOptions(const ConfigReader& tracker);
 
 struct FlowEgoMotionStats {
   int estimates = 0, fallbacks = 0;
+  int held = 0;  // of the estimates, solved from the last solve's inliers (the rest by RANSAC or a fallback)
   double mean_inliers = 0;
   std::string BriefReport() const;
 };
@@ -106,6 +113,8 @@ class FlowEgoMotion : public EgoMotionSource {
   void FollowTo(int cur_index);
   void TopUp(int cur_index, const Eigen::Isometry3d& cur_from_ref);
   bool Plausible(const Eigen::Isometry3d& cur_from_ref, const std::vector<cv::Point3f>& points, int frames) const;
+  bool SolveFromHeld(cv::Mat& rvec, cv::Mat& tvec, std::vector<int>& inliers) const;
+  std::vector<int> InliersAt(const cv::Mat& rvec, const cv::Mat& tvec, double threshold_px) const;
 
   std::shared_ptr<const FrameStore> frames_;
   struct FrameTexture {
@@ -125,6 +134,7 @@ class FlowEgoMotion : public EgoMotionSource {
   cv::Mat1f ref_depth_;
   std::vector<cv::Point3f> points_in_ref_;
   std::vector<cv::Point2f> pixels_;
+  std::vector<uchar> held_;  // per corner: an inlier of the last solve (or added at it)
   cv::Mat rvec_, tvec_;  // the last cur_from_ref, the next solve's starting point
   int solved_frames_ = 0;  // frames from the reference to the last solve in this loop (0: none yet)
 };

@@ -277,8 +277,9 @@ code_version() {
   git diff --quiet HEAD -- . ':!docs' ':!*.md' 2>/dev/null && echo "commit $commit" || echo "commit $commit + changes"
 }
 
-# The wall time of each protocol's last run (training, choosing and tracking what it did not keep from before),
-# recorded by the protocol loop below.
+# The wall time of each protocol's last run that made anything (training, choosing and tracking what it did not keep
+# from before), recorded by the protocol loop below: a run that kept every result leaves the figure of the run that
+# made them.
 wall_times() {
   local p times=()
   for p in $protocols; do
@@ -442,11 +443,12 @@ localisation_tables() {  # PROTOCOL NETS: the table of every row, the one by air
 # The tables are written beside results.md and renamed onto it at the end: an interrupted run leaves the last
 # whole one.
 sections="$work/.results-sections.$$"
-trap 'rm -f "$sections" "$work/.results.$$"' EXIT
+trap 'rm -f "$sections" "$work/.results.$$" "$work/.protocol-start.$$"' EXIT
 : > "$sections"
 for p in $protocols; do
   echo "== protocol $p" >&2
   protocol_start=$SECONDS
+  touch "$work/.protocol-start.$$"
   nets=$(nets_of "$p")
   # Another protocol's nets need that protocol's data only where they are not weights/lite's.
   [ "$nets" = "$p" ] || ! needs_training "$nets" || simulate "$nets" "validation selection train"
@@ -462,7 +464,11 @@ for p in $protocols; do
     depth_table "$p" "$nets"
     localisation_tables "$p" "$nets"
   } >> "$sections"
-  [ "$report_only" = 1 ] || echo $((SECONDS - protocol_start)) > "$work/$p/wall_time_s"
+  # What a run rewrites whatever it keeps (the record of the inputs) is not something made.
+  if [ "$report_only" != 1 ] &&
+     [ -n "$(find "$work/$p" -type f -newer "$work/.protocol-start.$$" ! -name inputs.sha1 -print -quit)" ]; then
+    echo $((SECONDS - protocol_start)) > "$work/$p/wall_time_s"
+  fi
 done
 {
 header

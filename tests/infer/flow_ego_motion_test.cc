@@ -87,6 +87,71 @@ TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   EXPECT_TRUE(depth.asked.empty());
 }
 
+// Loops of 10 frames from frames 0, 10 and 20 as the tracker pairs them: the error at each loop's end (mm, summed),
+// and the motion it is of.
+double LoopEndErrors(const TexturedCase& c, FlowEgoMotion& flow, double* motion_mm) {
+  testing::MemoryDepthSource depth = c.Source();
+  double error_mm = 0;
+  *motion_mm = 0;
+  for (int ref : {0, 10, 20}) {
+    Eigen::Isometry3d estimate;
+    for (int cur = ref + 1; cur <= ref + 10; ++cur) estimate = flow.RefFromCur(ref, c.depth[ref], cur, depth);
+    const Eigen::Isometry3d truth = c.TrueRefFromCur(ref, ref + 10);
+    error_mm += (estimate.translation() - truth.translation()).norm();
+    *motion_mm += truth.translation().norm();
+  }
+  return error_mm;
+}
+
+// The share of the last solve's inliers that must hold, as docs/tuning.md measured it.
+constexpr double kHeldInliers = 0.5;
+
+// Within a loop a frame is solved from the last solve's inliers where they hold, and RANSAC's samples, solved every
+// frame, find no better.
+TEST(FlowEgoMotionTest, TheLastSolvesInliersFollowAsWellAsRansac) {
+  const TexturedCase c(31);
+  FlowEgoMotionOptions options;
+  options.held_inliers = kHeldInliers;
+  FlowEgoMotion ransac(c.frames, c.camera, cv::Mat1b(), FlowEgoMotionOptions()),
+      held(c.frames, c.camera, cv::Mat1b(), options);
+  double motion_mm = 0;
+  const double ransac_mm = LoopEndErrors(c, ransac, &motion_mm), held_mm = LoopEndErrors(c, held, &motion_mm);
+  EXPECT_EQ(ransac.Stats().held, 0);
+  EXPECT_GT(held.Stats().held, 27 / 2);  // of the 27 frames after a loop's first
+  EXPECT_LT(held_mm, 1.2 * ransac_mm + 0.02 * motion_mm);
+}
+
+// From frame 25 on, the right half of each frame shows what it showed three frames earlier: the flow follows it
+// (the texture moves on), but those corners no longer fit the scope's motion, and the last solve's inliers do not
+// hold. RANSAC solves frame 25 again, and the frames of the break are found about as well as by RANSAC every frame.
+TEST(FlowEgoMotionTest, AConsensusThatBreaksIsSolvedByRansacAgain) {
+  TexturedCase c(31);
+  const int half = c.frames[0].cols / 2;
+  for (int k = 30; k >= 25; --k)  // from the last, so that each copies a frame as rendered
+    c.frames[k - 3].colRange(half, c.frames[k].cols).copyTo(c.frames[k].colRange(half, c.frames[k].cols));
+  // The mean error over frames 25-30 of the loop from frame 20; `held_solves`: after each of its frames.
+  const auto break_error = [&](double held_inliers, std::vector<int>* held_solves) {
+    FlowEgoMotionOptions options;
+    options.held_inliers = held_inliers;
+    FlowEgoMotion flow(c.frames, c.camera, cv::Mat1b(), options);
+    testing::MemoryDepthSource depth = c.Source();
+    double error_mm = 0;
+    for (int cur = 21; cur <= 30; ++cur) {
+      const Eigen::Isometry3d estimate = flow.RefFromCur(20, c.depth[20], cur, depth);
+      held_solves->push_back(flow.Stats().held);
+      if (cur >= 25) error_mm += (estimate.translation() - c.TrueRefFromCur(20, cur).translation()).norm() / 6;
+    }
+    return error_mm;
+  };
+  std::vector<int> none, held_solves;
+  const double ransac_mm = break_error(0, &none), held_mm = break_error(kHeldInliers, &held_solves);
+  EXPECT_EQ(held_solves[24 - 21], 3);  // frames 22-24
+  EXPECT_EQ(held_solves[25 - 21], 3) << "frame 25 was solved from the inliers that no longer hold";
+  // Measured: 0.66 mm held, 0.59 by RANSAC every frame, over a motion of 2.0-4.1 mm.
+  EXPECT_LT(held_mm, 1.3 * ransac_mm + 0.05);
+  EXPECT_LT(held_mm, 0.25 * c.TrueRefFromCur(20, 30).translation().norm());
+}
+
 // The frames through a video coder (`codec`'s FourCC: as a video processor records them) and back, each then
 // taken to `size_px` as the tracker prepares them.
 std::vector<cv::Mat3b> CodedVideo(const std::vector<cv::Mat3b>& frames, int size_px, const char* codec) {
@@ -421,6 +486,9 @@ TEST(FlowEgoMotionTest, SizesThatDoNotMatchTheCameraAreErrors) {
   EXPECT_THROW(FlowEgoMotion(frames, camera, cv::Mat1b(), options), InvalidOptions);
   options = FlowEgoMotionOptions();
   options.presmooth_px = -1;
+  EXPECT_THROW(FlowEgoMotion(frames, camera, cv::Mat1b(), options), InvalidOptions);
+  options = FlowEgoMotionOptions();
+  options.held_inliers = 1.5;  // a share
   EXPECT_THROW(FlowEgoMotion(frames, camera, cv::Mat1b(), options), InvalidOptions);
 }
 
