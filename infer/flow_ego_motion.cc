@@ -325,8 +325,9 @@ std::vector<int> FlowEgoMotion::InliersAt(const cv::Mat& rvec, const cv::Mat& tv
   return inliers;
 }
 
-// The last solve's inliers, followed to this frame, refined from its pose; then every corner within the
-// reprojection threshold there. The consensus holds when nearly all of those are still among them: what RANSAC's
+// The last solve's inliers, followed to this frame, refined from its pose; refined again on the corners within twice
+// the threshold there (those that followed the flow astray pulled the first refinement off). The consensus holds
+// when at least `held_inliers` of those near corners are last-solve inliers back within the threshold: what RANSAC's
 // samples would find again, at the cost of two refinements.
 bool FlowEgoMotion::SolveFromHeld(cv::Mat& rvec, cv::Mat& tvec, std::vector<int>& inliers) const {
   std::vector<cv::Point3f> object;
@@ -335,17 +336,15 @@ bool FlowEgoMotion::SolveFromHeld(cv::Mat& rvec, cv::Mat& tvec, std::vector<int>
     if (held_[j]) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
   if (static_cast<int>(object.size()) < options_.min_inliers) return false;
   cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
-  // Those that followed the flow astray pull that refinement off: refined again without them (twice the threshold)
-  // before the inliers are counted.
+  const std::vector<int> near = InliersAt(rvec, tvec, 2 * options_.reprojection_px);
+  if (static_cast<int>(near.size()) < options_.min_inliers) return false;
   object.clear(), image.clear();
-  for (int j : InliersAt(rvec, tvec, 2 * options_.reprojection_px))
-    object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
-  if (static_cast<int>(object.size()) < options_.min_inliers) return false;
+  for (int j : near) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
   cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
   inliers = InliersAt(rvec, tvec, options_.reprojection_px);
   const auto still_held = std::count_if(inliers.begin(), inliers.end(), [&](int j) { return held_[j] != 0; });
   return static_cast<int>(inliers.size()) >= options_.min_inliers &&
-         still_held >= options_.held_inliers * double(object.size());
+         still_held >= options_.held_inliers * double(near.size());
 }
 
 Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index,

@@ -43,9 +43,9 @@ struct FlowEgoMotionOptions {
   double max_forward_backward_px = 0.5;  // a track whose backward flow misses its start by more is dropped
   double reprojection_px = 1.0;     // inlier threshold
   // `held_inliers` > 0: within a loop a frame is solved from the last solve's inliers, followed to it and refined
-  // from its pose, where at least that share of them are still inliers; RANSAC (200 samples, most of a frame's flow
-  // time when the inliers are under half the corners) answers the loop's first frame and the frames where they do
-  // not hold. 0 (shipped): RANSAC every frame; 0.5 makes F+R up to 1.5x as fast on patient-style whole procedures
+  // from its pose, where at least that share of the corners near the refined pose (within twice the threshold) are
+  // last-solve inliers back within it; RANSAC (200 samples, most of a frame's flow time when the inliers are under
+  // half the corners) answers the loop's first frame and the frames where they do not hold. 0 (shipped): RANSAC every frame; 0.5 makes F+R up to 1.5x as fast on patient-style whole procedures
   // (less on the phantom's, where fewer frames hold) and loses more of them (docs/tuning.md).
   double held_inliers = 0;
   int min_inliers = 12;             // fewer: the loop's rate so far, or the fallback's answer (see the class)
