@@ -325,21 +325,29 @@ std::vector<int> FlowEgoMotion::InliersAt(const cv::Mat& rvec, const cv::Mat& tv
   return inliers;
 }
 
+void FlowEgoMotion::Correspondences(const std::vector<int>& indices, std::vector<cv::Point3f>& object,
+                                    std::vector<cv::Point2f>& image) const {
+  object.clear();
+  image.clear();
+  for (int j : indices) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
+}
+
 // The last solve's inliers, followed to this frame, refined from its pose; refined again on the corners within twice
 // the threshold there (those that followed the flow astray pulled the first refinement off). The consensus holds
 // when at least `held_inliers` of those near corners are last-solve inliers back within the threshold: what RANSAC's
 // samples would find again, at the cost of two refinements.
 bool FlowEgoMotion::SolveFromHeld(cv::Mat& rvec, cv::Mat& tvec, std::vector<int>& inliers) const {
+  std::vector<int> held;
+  for (size_t j = 0; j < held_.size(); ++j)
+    if (held_[j]) held.push_back(static_cast<int>(j));
+  if (static_cast<int>(held.size()) < options_.min_inliers) return false;
   std::vector<cv::Point3f> object;
   std::vector<cv::Point2f> image;
-  for (size_t j = 0; j < held_.size(); ++j)
-    if (held_[j]) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
-  if (static_cast<int>(object.size()) < options_.min_inliers) return false;
+  Correspondences(held, object, image);
   cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
   const std::vector<int> near = InliersAt(rvec, tvec, 2 * options_.reprojection_px);
   if (static_cast<int>(near.size()) < options_.min_inliers) return false;
-  object.clear(), image.clear();
-  for (int j : near) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
+  Correspondences(near, object, image);
   cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
   inliers = InliersAt(rvec, tvec, options_.reprojection_px);
   const auto still_held = std::count_if(inliers.begin(), inliers.end(), [&](int j) { return held_[j] != 0; });
@@ -374,7 +382,7 @@ Eigen::Isometry3d FlowEgoMotion::RefFromCur(int ref_index, const cv::Mat1f& ref_
     }
     std::vector<cv::Point3f> object;
     std::vector<cv::Point2f> image;
-    for (int j : inliers) object.push_back(points_in_ref_[j]), image.push_back(pixels_[j]);
+    Correspondences(inliers, object, image);
     cv::solvePnPRefineLM(object, image, camera_matrix_, cv::noArray(), rvec, tvec);
     cur_from_ref = IsometryOf(rvec, tvec);
     solved = Plausible(cur_from_ref, object, cur_index - ref_index);

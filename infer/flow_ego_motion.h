@@ -115,6 +115,9 @@ class FlowEgoMotion : public EgoMotionSource {
   bool Plausible(const Eigen::Isometry3d& cur_from_ref, const std::vector<cv::Point3f>& points, int frames) const;
   bool SolveFromHeld(cv::Mat& rvec, cv::Mat& tvec, std::vector<int>& inliers) const;
   std::vector<int> InliersAt(const cv::Mat& rvec, const cv::Mat& tvec, double threshold_px) const;
+  // PnP's correspondences of the followed corners `indices`: their points in the reference, their pixels here.
+  void Correspondences(const std::vector<int>& indices, std::vector<cv::Point3f>& object,
+                       std::vector<cv::Point2f>& image) const;
 
   std::shared_ptr<const FrameStore> frames_;
   struct FrameTexture {

@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libtorch-dev                      # LibTorch 1.13 (CPU)
-  libopenblas0-openmp               # the BLAS LibTorch's transposed convolutions and linear layers call: Debian's default
+  libopenblas0-openmp               # the BLAS part of LibTorch's CPU kernels call (nets/cpu_blas.h): Debian's default
                                     # (libblas3, the reference loops) makes the nets 1.6-2.8x slower; the OpenMP build
                                     # shares LibTorch's threads instead of starting its own
   libgloo-dev                       # the headers of the Gloo that LibTorch's c10d runs on (data-parallel training)
