@@ -209,299 +209,382 @@ RegistrationSummary StartAtTrachea(const AirwayTree& tree, const cv::Mat1f& dept
                              back_in_image);
 }
 
+namespace {
+
+// One run of Track: the state its loops share (the loss, the evidence of the confidence, the summary so far) and
+// the steps they are made of. RegisterOnce also runs on the registration's worker thread: it reads what the run
+// was given and counts its searches atomically, nothing else.
+class TrackRun {
+ public:
+  TrackRun(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
+           const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
+           const cv::Mat1b& depth_mask, const TrackCallback& callback, const AirwayTree* airway,
+           FrameSchedule* schedule);
+  TrackSummary Run();
+
+ private:
+  cv::Mat1f ForRegistration(const cv::Mat1f& depth_mm) const {
+    return PrepareRegistrationDepth(depth_mm, depth_.DepthCamera(), options_.registration, nullptr);
+  }
+  RegistrationSummary RegisterInBox(const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
+                                    const RegistrationOptions& box) const;
+  // A registration that moves the pose this far from its guess is not trusted as it is.
+  bool MovedTooFar(const RegistrationSummary& r, const Eigen::Isometry3d& guess) const {
+    return (r.world_from_cam.translation() - guess.translation()).norm() > options_.lost_correction_mm;
+  }
+  bool WallReference(int i);
+  RegistrationOutcome RegisterOnce(const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
+                                   const Eigen::Isometry3d& last_good, bool suspect, bool was_lost, bool wall) const;
+  Eigen::Isometry3d KeepInside(Eigen::Isometry3d pose, FrameResult& frame);
+  bool RecentlyLost(int frame) const {
+    return lost_ || (lost_since_ >= 0 && frame - lost_since_ <= kRecentLossFrames);
+  }
+  void MarkLost(int frame) {
+    if (!lost_) lost_since_ = frame;
+    lost_ = true;
+  }
+  Eigen::Isometry3d Accept(const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess, bool ego_carries,
+                           FrameResult& frame);
+  void CheckOutside(const FrameResult& frame, int i);
+  FrameResult* NextFrame();
+  void Report(FrameResult& frame);
+  void TrackRegistrationOnly();
+  void TrackDualLoop(int first_index, cv::Mat1f ref_depth);
+
+  const TrackerOptions& options_;
+  OnDemandDepth depth_;
+  EgoMotionSource* ego_motion_;
+  const DepthRenderer& renderer_;
+  const Eigen::Isometry3d initial_world_from_cam_;
+  const TrackCallback& callback_;
+  const AirwayTree* airway_;
+  const Camera camera_;   // of the registration's depth maps
+  const cv::Mat1b mask_;  // at the registration's size
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  EveryFrame every_frame_;
+  FrameSchedule* schedule_;
+  std::optional<ScheduledFrame> first_;
+
+  TrackSummary summary_;
+  mutable std::atomic<int> searches_run_{0};  // counted by RegisterOnce, on the registration's worker thread too
+  bool lost_ = false;
+  int lost_since_ = -1;  // the frame at which the current loss began
+  Eigen::Isometry3d last_good_;
+  // Ego-motion left the lumen since the last registration: the next one searches the centreline.
+  bool suspect_ = false;
+  // What a frame's confidence rests on: the last registration's match, and when the last pose left the lumen.
+  ConfidenceEvidence evidence_;
+  int last_registration_frame_ = 0, last_outside_frame_ = -1;
+  bool go_on_ = true;  // the callback has not asked to stop
+};
+
+const TrackerOptions& Checked(const TrackerOptions& options) {
+  options.Check();
+  return options;
+}
+
+TrackRun::TrackRun(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
+                   const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
+                   const cv::Mat1b& depth_mask, const TrackCallback& callback, const AirwayTree* airway,
+                   FrameSchedule* schedule)
+    : options_(Checked(options)),
+      depth_(depth_source),
+      ego_motion_(ego_motion),
+      renderer_(renderer),
+      initial_world_from_cam_(initial_world_from_cam),
+      callback_(callback),
+      airway_(airway),
+      camera_(depth_.DepthCamera().CenterSquare(options.registration.size)),
+      mask_(RegistrationMask(depth_mask, depth_.DepthCamera(), options.registration)),
+      every_frame_(depth_.Frames(), options.schedule == "realtime" && options.mode != "r" ? options.realtime_fps : 0.0),
+      schedule_(schedule ? schedule : &every_frame_),
+      last_good_(initial_world_from_cam) {
+  if (options.mode != "r" && !ego_motion) throw Error(Cat("tracker: mode ", options.mode, " needs an ego-motion source"));
+  first_ = schedule_->Next(-1);
+  if (!first_) throw Error("tracker: no frames");
+  last_registration_frame_ = first_->index;
+}
+
+// An optimum on the face of the search box may lie beyond it: the search is re-centred there once; an optimum
+// still on its face is not used (the tracker treats it as lost).
+RegistrationSummary TrackRun::RegisterInBox(const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
+                                            const RegistrationOptions& box) const {
+  RegistrationSummary found = Register(estimate, camera_, guess, renderer_, box, mask_);
+  if (!found.at_bound) return found;
+  RegistrationSummary again = Register(estimate, camera_, found.world_from_cam, renderer_, box, mask_);
+  again.evaluations += found.evaluations;
+  again.seconds += found.seconds;
+  return again;
+}
+
+// Whether frame i's reference faces the wall where wall_frames treats such references apart (counted).
+bool TrackRun::WallReference(int i) {
+  const bool wall = options_.wall_frames != "register" && depth_.FacesWall(i);
+  summary_.wall_references += wall;
+  return wall;
+}
+
+// `suspect`: ego-motion left the lumen since the last registration, which a good NCC here need not contradict.
+// `was_lost`: the tracker was lost within the last kRecentLossFrames frames (a recovery then may have been to the
+// wrong place); any other loss is just seen, and searched for within half of search_radius_mm: a scope tracked a
+// moment ago is near its estimate.
+RegistrationOutcome TrackRun::RegisterOnce(const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
+                                           const Eigen::Isometry3d& last_good, bool suspect, bool was_lost,
+                                           bool wall) const {
+  const auto started = std::chrono::steady_clock::now();
+  RegistrationOutcome outcome;
+  outcome.summary = RegisterInBox(estimate, guess, options_.registration);
+  outcome.wall = wall;
+  if (wall) return outcome;
+  const auto failed = [&](const RegistrationSummary& r) { return r.ncc < options_.lost_ncc || r.at_bound; };
+  if (failed(outcome.summary) && options_.recover) {
+    RegistrationOptions wide = options_.registration;
+    wide.max_translation_mm *= options_.recovery_scale;
+    wide.max_rotation_deg = std::min(180.0, wide.max_rotation_deg * options_.recovery_scale);
+    wide.max_evaluations *= 2;
+    const RegistrationSummary retry = RegisterInBox(estimate, guess, wide);
+    if (!retry.at_bound && (retry.ncc > outcome.summary.ncc || outcome.summary.at_bound)) outcome.summary = retry;
+  }
+  const bool jumped = MovedTooFar(outcome.summary, guess);
+  if (options_.recover && airway_ && (failed(outcome.summary) || jumped || suspect)) {
+    // The scope may be anywhere near where it was last seen or where ego-motion has taken the estimate since.
+    const double radius_mm = was_lost ? options_.search_radius_mm : 0.5 * options_.search_radius_mm;
+    std::vector<AxisStretch> stretches = StretchesNear(*airway_, last_good.translation(), radius_mm);
+    for (const AxisStretch& s : StretchesNear(*airway_, guess.translation(), radius_mm)) stretches.push_back(s);
+    stretches = MergedStretches(std::move(stretches));
+    if (!stretches.empty()) {
+      const RegistrationSummary found = SearchCentreline(*airway_, stretches, estimate, camera_, renderer_,
+                                                         options_.registration, options_.search, mask_, guess);
+      ++searches_run_;
+      // Along a straight tube NCC is nearly flat, so a search finds poses as good as the registration's far along
+      // the axis (measured: 32 mm along a trachea at NCC 0.992 against 0.989, and 34 mm at 0.963 where the
+      // registration had stopped on its box). It replaces a registration whose match holds (NCC above lost_ncc,
+      // on the box or not) only when clearly better.
+      const bool match_lost = outcome.summary.ncc < options_.lost_ncc;
+      const bool taken = !found.at_bound && (match_lost || suspect ||
+                                             found.ncc > outcome.summary.ncc + kSearchNccMargin);
+      if (taken) {
+        const int evaluations = outcome.summary.evaluations + found.evaluations;
+        outcome.summary = found;
+        outcome.summary.evaluations = evaluations;
+        outcome.searched = true;
+      }
+    }
+  }
+  if (options_.axial_sharpness > 0 && !outcome.searched && !failed(outcome.summary))
+    outcome.axial_sharpness = AxialSharpness(estimate, camera_, outcome.summary.world_from_cam, renderer_,
+                                             options_.registration, options_.axial_probe_mm, mask_);
+  outcome.summary.seconds = Milliseconds(started) / 1e3;  // all of it: the retry and the search too
+  return outcome;
+}
+
+// Every output pose inside the lumen: a pose outside is moved to the nearest point that is not.
+Eigen::Isometry3d TrackRun::KeepInside(Eigen::Isometry3d pose, FrameResult& frame) {
+  if (!airway_) return pose;
+  const Eigen::Vector3d inside = airway_->KeepInside(pose.translation(), options_.lumen_margin_mm);
+  frame.outside_mm = (inside - pose.translation()).norm();
+  if (frame.outside_mm > 0) {
+    ++summary_.kept_inside;
+    last_outside_frame_ = frame.frame;
+  }
+  pose.translation() = inside;
+  return pose;
+}
+
+// Applies a registration outcome at `frame` and records it there: a lost registration keeps the guess (ego-motion
+// carries on). With ego-motion carrying them, only shares of registration's step along the optical axis and turn
+// about it are taken.
+Eigen::Isometry3d TrackRun::Accept(const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess,
+                                   bool ego_carries, FrameResult& frame) {
+  ++summary_.registrations;
+  frame.registered = true;
+  frame.searched = outcome.searched;
+  frame.ncc = evidence_.ncc = outcome.summary.ncc;
+  frame.guess_ncc = evidence_.guess_ncc = outcome.summary.initial_ncc;
+  Eigen::Isometry3d guess_from_registered = guess.inverse() * outcome.summary.world_from_cam;
+  frame.step_axial_mm = guess_from_registered.translation().z();
+  frame.step_lateral_mm = guess_from_registered.translation().head<2>().norm();
+  frame.axial_share = 0;
+  last_registration_frame_ = frame.frame;
+  const bool good = outcome.summary.ncc >= options_.lost_ncc && !outcome.summary.at_bound;
+  if (outcome.wall && (!good || MovedTooFar(outcome.summary, guess))) return guess;  // a frame facing the wall: its failure is no loss
+  if (!good) {
+    MarkLost(frame.frame);
+    return guess;
+  }
+  if (lost_) {
+    ++summary_.recoveries;
+    summary_.frames_to_recover.push_back(frame.frame - lost_since_);
+  }
+  lost_ = false;
+  frame.axial_share = 1;
+  // A centreline search found the pose anew: none of the guess is kept.
+  if (!ego_carries || outcome.searched || (options_.axial_correction == 1 && options_.roll_correction == 1))
+    return outcome.summary.world_from_cam;
+  // Of the axis, what the match's fall-off along it shows (0 where axial_sharpness is off, 1 at a sharp optimum).
+  const double axis_seen =
+      options_.axial_sharpness > 0 ? std::clamp(outcome.axial_sharpness / options_.axial_sharpness, 0.0, 1.0) : 0.0;
+  frame.axial_share = options_.axial_correction + (1 - options_.axial_correction) * axis_seen;
+  guess_from_registered.translation().z() *= frame.axial_share;
+  guess_from_registered.linear() = ScaleRoll(guess_from_registered.linear(), options_.roll_correction);
+  Eigen::Isometry3d refined = guess * guess_from_registered;
+  // The step is taken out of the registered pose and put back: rounding that would compound loop after loop.
+  refined.linear() = Eigen::Quaterniond(refined.linear()).normalized().toRotationMatrix();
+  return refined;
+}
+
+// Ego-motion that leaves the lumen is a loss, and makes the next registration search the centreline.
+void TrackRun::CheckOutside(const FrameResult& frame, int i) {
+  if (frame.outside_mm <= options_.lost_outside_mm) return;
+  MarkLost(i);
+  suspect_ = true;
+}
+
+// The next frame's result, or none: the schedule has no more, or the callback asked to stop.
+FrameResult* TrackRun::NextFrame() {
+  if (!go_on_) return nullptr;
+  const int last = summary_.frames.empty() ? -1 : summary_.frames.back().frame;
+  const std::optional<ScheduledFrame> next = summary_.frames.empty() ? first_ : schedule_->Next(last);
+  if (!next) return nullptr;
+  if (next->index <= last) throw Error(Cat("tracker: frame ", next->index, " scheduled after frame ", last));
+  summary_.dropped_frames += next->index - last - 1;
+  FrameResult& frame = summary_.frames.emplace_back();
+  frame.frame = next->index;
+  frame.arrived = next->arrived;
+  return &frame;
+}
+
+void TrackRun::Report(FrameResult& frame) {
+  frame.lost = lost_;
+  if (lost_) ++summary_.lost_frames;
+  evidence_.lost = lost_;
+  evidence_.frames_since_registration = frame.frame - last_registration_frame_;
+  evidence_.frames_since_outside = last_outside_frame_ < 0 ? -1 : frame.frame - last_outside_frame_;
+  frame.confidence = TrackingConfidence(evidence_, options_.confidence);
+  if (frame.registered && !lost_) last_good_ = frame.world_from_cam;
+  frame.reported = std::chrono::steady_clock::now();
+  if (callback_ && !callback_(frame.frame, frame)) go_on_ = false;
+}
+
+TrackSummary TrackRun::Run() {
+  FrameResult* frame = NextFrame();
+  const int first_index = frame->frame;
+  cv::Mat1f ref_depth = depth_.Depth(first_index);
+  frame->depth_ms = depth_.TakeMilliseconds();
+  frame->world_from_cam = initial_world_from_cam_;
+  Report(*frame);
+  if (options_.mode == "r")
+    TrackRegistrationOnly();
+  else
+    TrackDualLoop(first_index, ref_depth);
+  if (lost_) summary_.unrecovered_frames = summary_.frames.back().frame + 1 - lost_since_;
+  summary_.searches = searches_run_;
+  summary_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  return std::move(summary_);
+}
+
+// Mode r: each frame registered from the previous result.
+void TrackRun::TrackRegistrationOnly() {
+  Eigen::Isometry3d previous = initial_world_from_cam_;
+  while (FrameResult* frame_ptr = NextFrame()) {
+    FrameResult& frame = *frame_ptr;
+    const int i = frame.frame;
+    const cv::Mat1f current = depth_.Depth(i);
+    frame.depth_ms = depth_.TakeMilliseconds();
+    const bool wall = WallReference(i);
+    if (wall && options_.wall_frames == "skip") {
+      frame.world_from_cam = previous;
+      Report(frame);
+      schedule_->Passed(i);
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const RegistrationOutcome outcome =
+        RegisterOnce(ForRegistration(current), previous, last_good_, false, RecentlyLost(i), wall);
+    frame.registration_ms = Milliseconds(t0);
+    previous = KeepInside(Accept(outcome, previous, false, frame), frame);  // no ego-motion to carry a share
+    frame.world_from_cam = previous;
+    Report(frame);
+    schedule_->Passed(i);
+  }
+}
+
+// Modes er and e: ego-motion every frame from the reference; in er the reference's registration is applied m frames
+// on (offline: at ref + m; realtime: at the first frame after it has finished).
+void TrackRun::TrackDualLoop(int first_index, cv::Mat1f ref_depth) {
+  int ref = first_index;
+  Eigen::Isometry3d world_from_ref = initial_world_from_cam_;
+  const bool registering = options_.mode == "er";
+  const bool realtime = options_.schedule == "realtime";
+  const bool overlapped = realtime || options_.overlap;
+  std::future<RegistrationOutcome> pending;
+  RegistrationOutcome offline_outcome;
+  bool wall_loop = false, skipped_loop = false;  // this loop's reference faced the wall; and is not registered
+  const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess, int frame) {
+    wall_loop = registering && WallReference(frame);
+    skipped_loop = wall_loop && options_.wall_frames == "skip";
+    if (!registering || skipped_loop) return;
+    const bool searching = !wall_loop && std::exchange(suspect_, false);  // a wall's registration searches nothing
+    const bool was_lost = RecentlyLost(frame);
+    if (overlapped) {
+      pending = std::async(std::launch::async, [this, reference, guess, good = last_good_, searching, was_lost,
+                                                wall = wall_loop] {
+        return RegisterOnce(reference, guess, good, searching, was_lost, wall);
+      });
+    } else {
+      offline_outcome = RegisterOnce(reference, guess, last_good_, searching, was_lost, wall_loop);
+    }
+  };
+  const auto registration_done = [&] {
+    return !registering || skipped_loop || !realtime ||
+           pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+  };
+  const auto ego_reference = [&](const cv::Mat1f& estimate) {
+    return options_.ego_reference_depth == "model" ? renderer_.RenderDepth(depth_.DepthCamera(), world_from_ref)
+                                                   : estimate;
+  };
+  cv::Mat1f ego_ref_depth = ego_reference(ref_depth);
+  auto registration_started = std::chrono::steady_clock::now();
+  start_registration(ForRegistration(ref_depth), world_from_ref, first_index);
+  while (FrameResult* frame_ptr = NextFrame()) {
+    FrameResult& frame = *frame_ptr;
+    const int i = frame.frame;
+    const auto t0 = std::chrono::steady_clock::now();
+    const Eigen::Isometry3d ref_from_cur = ego_motion_->RefFromCur(ref, ego_ref_depth, i, depth_);
+    frame.depth_ms = depth_.TakeMilliseconds();  // when the ego-motion asked for frame i's depth
+    frame.ego_ms = Milliseconds(t0) - frame.depth_ms;
+    frame.world_from_cam = KeepInside(world_from_ref * ref_from_cur, frame);
+    CheckOutside(frame, i);
+    if (i - ref >= options_.m && registration_done()) {
+      if (registering && !skipped_loop) {
+        const RegistrationOutcome outcome = overlapped ? pending.get() : offline_outcome;
+        frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
+        const Eigen::Isometry3d refined_world_from_ref = Accept(outcome, world_from_ref, true, frame);
+        frame.world_from_cam = KeepInside(refined_world_from_ref * ref_from_cur, frame);
+      }
+      ref = i;
+      ref_depth = depth_.Depth(i);
+      frame.depth_ms += depth_.TakeMilliseconds();
+      world_from_ref = frame.world_from_cam;
+      ego_ref_depth = ego_reference(ref_depth);
+      registration_started = std::chrono::steady_clock::now();
+      start_registration(ForRegistration(ref_depth), world_from_ref, i);
+    }
+    Report(frame);
+    schedule_->Passed(ref - 1);  // the reference's frame is the flow's next start
+  }
+  if (pending.valid()) pending.wait();
+}
+
+}  // namespace
+
 TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
                    const cv::Mat1b& depth_mask, const TrackCallback& callback, const AirwayTree* airway,
                    FrameSchedule* schedule) {
-  options.Check();
-  OnDemandDepth depth(depth_source);
-  const Camera camera = depth.DepthCamera().CenterSquare(options.registration.size);
-  const auto for_registration = [&](const cv::Mat1f& depth_mm) {
-    return PrepareRegistrationDepth(depth_mm, depth.DepthCamera(), options.registration, nullptr);
-  };
-  const cv::Mat1b mask = RegistrationMask(depth_mask, depth.DepthCamera(), options.registration);
-  if (options.mode != "r" && !ego_motion) throw Error(Cat("tracker: mode ", options.mode, " needs an ego-motion source"));
-  const auto start = std::chrono::steady_clock::now();
-  EveryFrame every_frame(depth.Frames(),
-                         options.schedule == "realtime" && options.mode != "r" ? options.realtime_fps : 0.0);
-  if (!schedule) schedule = &every_frame;
-  const std::optional<ScheduledFrame> first = schedule->Next(-1);
-  if (!first) throw Error("tracker: no frames");
-  TrackSummary summary;
-  bool lost = false;
-
-  // An optimum on the face of the search box may lie beyond it: the search is re-centred there once; an optimum
-  // still on its face is not used (the tracker treats it as lost).
-  const auto register_in_box = [&](const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
-                                   const RegistrationOptions& box) {
-    RegistrationSummary found = Register(estimate, camera, guess, renderer, box, mask);
-    if (!found.at_bound) return found;
-    RegistrationSummary again = Register(estimate, camera, found.world_from_cam, renderer, box, mask);
-    again.evaluations += found.evaluations;
-    again.seconds += found.seconds;
-    return again;
-  };
-  // A registration that moves the pose this far from its guess is not trusted as it is.
-  const auto moved_too_far = [&](const RegistrationSummary& r, const Eigen::Isometry3d& guess) {
-    return (r.world_from_cam.translation() - guess.translation()).norm() > options.lost_correction_mm;
-  };
-  // Whether frame i's reference faces the wall where wall_frames treats such references apart (counted).
-  const auto wall_reference = [&](int i) {
-    const bool wall = options.wall_frames != "register" && depth.FacesWall(i);
-    summary.wall_references += wall;
-    return wall;
-  };
-  std::atomic<int> searches_run{0};  // counted on the registration's worker thread too
-  // `suspect`: ego-motion left the lumen since the last registration, which a good NCC here need not contradict.
-  // `was_lost`: the tracker was lost within the last kRecentLossFrames frames (a recovery then may have been to the
-  // wrong place); any other loss is just seen, and searched for within half of search_radius_mm: a scope tracked a
-  // moment ago is near its estimate.
-  const auto register_once = [&](const cv::Mat1f& estimate, const Eigen::Isometry3d& guess,
-                                 const Eigen::Isometry3d& last_good, bool suspect, bool was_lost, bool wall) {
-    const auto started = std::chrono::steady_clock::now();
-    RegistrationOutcome outcome;
-    outcome.summary = register_in_box(estimate, guess, options.registration);
-    outcome.wall = wall;
-    if (wall) return outcome;
-    const auto failed = [&](const RegistrationSummary& r) { return r.ncc < options.lost_ncc || r.at_bound; };
-    if (failed(outcome.summary) && options.recover) {
-      RegistrationOptions wide = options.registration;
-      wide.max_translation_mm *= options.recovery_scale;
-      wide.max_rotation_deg = std::min(180.0, wide.max_rotation_deg * options.recovery_scale);
-      wide.max_evaluations *= 2;
-      const RegistrationSummary retry = register_in_box(estimate, guess, wide);
-      if (!retry.at_bound && (retry.ncc > outcome.summary.ncc || outcome.summary.at_bound)) outcome.summary = retry;
-    }
-    const bool jumped = moved_too_far(outcome.summary, guess);
-    if (options.recover && airway && (failed(outcome.summary) || jumped || suspect)) {
-      // The scope may be anywhere near where it was last seen or where ego-motion has taken the estimate since.
-      const double radius_mm = was_lost ? options.search_radius_mm : 0.5 * options.search_radius_mm;
-      std::vector<AxisStretch> stretches = StretchesNear(*airway, last_good.translation(), radius_mm);
-      for (const AxisStretch& s : StretchesNear(*airway, guess.translation(), radius_mm))
-        stretches.push_back(s);
-      stretches = MergedStretches(std::move(stretches));
-      if (!stretches.empty()) {
-        const RegistrationSummary found = SearchCentreline(*airway, stretches, estimate, camera, renderer,
-                                                           options.registration, options.search, mask, guess);
-        ++searches_run;
-        // Along a straight tube NCC is nearly flat, so a search finds poses as good as the registration's far along
-        // the axis (measured: 32 mm along a trachea at NCC 0.992 against 0.989, and 34 mm at 0.963 where the
-        // registration had stopped on its box). It replaces a registration whose match holds (NCC above lost_ncc,
-        // on the box or not) only when clearly better.
-        const bool match_lost = outcome.summary.ncc < options.lost_ncc;
-        const bool taken = !found.at_bound && (match_lost || suspect ||
-                                               found.ncc > outcome.summary.ncc + kSearchNccMargin);
-        if (taken) {
-          const int evaluations = outcome.summary.evaluations + found.evaluations;
-          outcome.summary = found;
-          outcome.summary.evaluations = evaluations;
-          outcome.searched = true;
-        }
-      }
-    }
-    if (options.axial_sharpness > 0 && !outcome.searched && !failed(outcome.summary))
-      outcome.axial_sharpness = AxialSharpness(estimate, camera, outcome.summary.world_from_cam, renderer,
-                                               options.registration, options.axial_probe_mm, mask);
-    outcome.summary.seconds = Milliseconds(started) / 1e3;  // all of it: the retry and the search too
-    return outcome;
-  };
-  // What a frame's confidence rests on: the last registration's match, and when the last pose left the lumen.
-  ConfidenceEvidence evidence;
-  int last_registration_frame = first->index, last_outside_frame = -1;
-  // Every output pose inside the lumen: a pose outside is moved to the nearest point that is not.
-  const auto keep_inside = [&](Eigen::Isometry3d pose, FrameResult& frame) {
-    if (!airway) return pose;
-    const Eigen::Vector3d inside = airway->KeepInside(pose.translation(), options.lumen_margin_mm);
-    frame.outside_mm = (inside - pose.translation()).norm();
-    if (frame.outside_mm > 0) {
-      ++summary.kept_inside;
-      last_outside_frame = frame.frame;
-    }
-    pose.translation() = inside;
-    return pose;
-  };
-  int lost_since = -1;  // the frame at which the current loss began
-  Eigen::Isometry3d last_good = initial_world_from_cam;
-  const auto recently_lost = [&](int frame) {
-    return lost || (lost_since >= 0 && frame - lost_since <= kRecentLossFrames);
-  };
-  const auto mark_lost = [&](int frame) {
-    if (!lost) lost_since = frame;
-    lost = true;
-  };
-  // Applies a registration outcome at `frame` and records it there: a lost registration keeps the guess (ego-motion
-  // carries on). With ego-motion carrying them, only shares of registration's step along the optical axis and turn
-  // about it are taken.
-  const auto accept = [&](const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess, bool ego_carries,
-                          FrameResult& frame) {
-    ++summary.registrations;
-    frame.registered = true;
-    frame.searched = outcome.searched;
-    frame.ncc = evidence.ncc = outcome.summary.ncc;
-    frame.guess_ncc = evidence.guess_ncc = outcome.summary.initial_ncc;
-    Eigen::Isometry3d guess_from_registered = guess.inverse() * outcome.summary.world_from_cam;
-    frame.step_axial_mm = guess_from_registered.translation().z();
-    frame.step_lateral_mm = guess_from_registered.translation().head<2>().norm();
-    frame.axial_share = 0;
-    last_registration_frame = frame.frame;
-    const bool good = outcome.summary.ncc >= options.lost_ncc && !outcome.summary.at_bound;
-    if (outcome.wall && (!good || moved_too_far(outcome.summary, guess))) return guess;  // a frame facing the wall: its failure is no loss
-    if (!good) {
-      mark_lost(frame.frame);
-      return guess;
-    }
-    if (lost) {
-      ++summary.recoveries;
-      summary.frames_to_recover.push_back(frame.frame - lost_since);
-    }
-    lost = false;
-    frame.axial_share = 1;
-    // A centreline search found the pose anew: none of the guess is kept.
-    if (!ego_carries || outcome.searched || (options.axial_correction == 1 && options.roll_correction == 1))
-      return outcome.summary.world_from_cam;
-    // Of the axis, what the match's fall-off along it shows (0 where axial_sharpness is off, 1 at a sharp optimum).
-    const double axis_seen =
-        options.axial_sharpness > 0 ? std::clamp(outcome.axial_sharpness / options.axial_sharpness, 0.0, 1.0) : 0.0;
-    frame.axial_share = options.axial_correction + (1 - options.axial_correction) * axis_seen;
-    guess_from_registered.translation().z() *= frame.axial_share;
-    guess_from_registered.linear() = ScaleRoll(guess_from_registered.linear(), options.roll_correction);
-    Eigen::Isometry3d refined = guess * guess_from_registered;
-    // The step is taken out of the registered pose and put back: rounding that would compound loop after loop.
-    refined.linear() = Eigen::Quaterniond(refined.linear()).normalized().toRotationMatrix();
-    return refined;
-  };
-  // Ego-motion that leaves the lumen is a loss, and makes the next registration search the centreline.
-  bool suspect = false;
-  const auto check_outside = [&](const FrameResult& frame, int i) {
-    if (frame.outside_mm <= options.lost_outside_mm) return;
-    mark_lost(i);
-    suspect = true;
-  };
-  // The next frame's result, or none: the schedule has no more, or the callback asked to stop.
-  bool go_on = true;
-  const auto next_frame = [&]() -> FrameResult* {
-    if (!go_on) return nullptr;
-    const int last = summary.frames.empty() ? -1 : summary.frames.back().frame;
-    const std::optional<ScheduledFrame> next = summary.frames.empty() ? first : schedule->Next(last);
-    if (!next) return nullptr;
-    if (next->index <= last) throw Error(Cat("tracker: frame ", next->index, " scheduled after frame ", last));
-    summary.dropped_frames += next->index - last - 1;
-    FrameResult& frame = summary.frames.emplace_back();
-    frame.frame = next->index;
-    frame.arrived = next->arrived;
-    return &frame;
-  };
-  const auto report = [&](FrameResult& frame) {
-    frame.lost = lost;
-    if (lost) ++summary.lost_frames;
-    evidence.lost = lost;
-    evidence.frames_since_registration = frame.frame - last_registration_frame;
-    evidence.frames_since_outside = last_outside_frame < 0 ? -1 : frame.frame - last_outside_frame;
-    frame.confidence = TrackingConfidence(evidence, options.confidence);
-    if (frame.registered && !lost) last_good = frame.world_from_cam;
-    frame.reported = std::chrono::steady_clock::now();
-    if (callback && !callback(frame.frame, frame)) go_on = false;
-  };
-
-  FrameResult* frame_ptr = next_frame();
-  const int first_index = frame_ptr->frame;
-  cv::Mat1f ref_depth = depth.Depth(first_index);
-  frame_ptr->depth_ms = depth.TakeMilliseconds();
-  frame_ptr->world_from_cam = initial_world_from_cam;
-  report(*frame_ptr);
-
-  if (options.mode == "r") {
-    Eigen::Isometry3d previous = initial_world_from_cam;
-    while ((frame_ptr = next_frame())) {
-      FrameResult& frame = *frame_ptr;
-      const int i = frame.frame;
-      const cv::Mat1f current = depth.Depth(i);
-      frame.depth_ms = depth.TakeMilliseconds();
-      const bool wall = wall_reference(i);
-      if (wall && options.wall_frames == "skip") {
-        frame.world_from_cam = previous;
-        report(frame);
-        schedule->Passed(i);
-        continue;
-      }
-      const auto t0 = std::chrono::steady_clock::now();
-      const RegistrationOutcome outcome =
-          register_once(for_registration(current), previous, last_good, false, recently_lost(i), wall);
-      frame.registration_ms = Milliseconds(t0);
-      previous = keep_inside(accept(outcome, previous, false, frame), frame);  // no ego-motion to carry a share
-      frame.world_from_cam = previous;
-      report(frame);
-      schedule->Passed(i);
-    }
-  } else {
-    int ref = first_index;
-    Eigen::Isometry3d world_from_ref = initial_world_from_cam;
-    const bool registering = options.mode == "er";
-    const bool realtime = options.schedule == "realtime";
-    const bool overlapped = realtime || options.overlap;
-    std::future<RegistrationOutcome> pending;
-    RegistrationOutcome offline_outcome;
-    bool wall_loop = false, skipped_loop = false;  // this loop's reference faced the wall; and is not registered
-    const auto start_registration = [&](const cv::Mat1f& reference, const Eigen::Isometry3d& guess, int frame) {
-      wall_loop = registering && wall_reference(frame);
-      skipped_loop = wall_loop && options.wall_frames == "skip";
-      if (!registering || skipped_loop) return;
-      const bool searching = !wall_loop && std::exchange(suspect, false);  // a wall's registration searches nothing
-      const bool was_lost = recently_lost(frame);
-      if (overlapped) {
-        pending = std::async(std::launch::async,
-                             [&register_once, reference, guess, good = last_good, searching, was_lost,
-                              wall = wall_loop] {
-                               return register_once(reference, guess, good, searching, was_lost, wall);
-                             });
-      } else {
-        offline_outcome = register_once(reference, guess, last_good, searching, was_lost, wall_loop);
-      }
-    };
-    const auto registration_done = [&] {
-      return !registering || skipped_loop || !realtime ||
-             pending.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
-    };
-    const auto ego_reference = [&](const cv::Mat1f& estimate) {
-      return options.ego_reference_depth == "model" ? renderer.RenderDepth(depth.DepthCamera(), world_from_ref)
-                                                    : estimate;
-    };
-    cv::Mat1f ego_ref_depth = ego_reference(ref_depth);
-    auto registration_started = std::chrono::steady_clock::now();
-    start_registration(for_registration(ref_depth), world_from_ref, first_index);
-    while ((frame_ptr = next_frame())) {
-      FrameResult& frame = *frame_ptr;
-      const int i = frame.frame;
-      const auto t0 = std::chrono::steady_clock::now();
-      const Eigen::Isometry3d ref_from_cur = ego_motion->RefFromCur(ref, ego_ref_depth, i, depth);
-      frame.depth_ms = depth.TakeMilliseconds();  // when the ego-motion asked for frame i's depth
-      frame.ego_ms = Milliseconds(t0) - frame.depth_ms;
-      frame.world_from_cam = keep_inside(world_from_ref * ref_from_cur, frame);
-      check_outside(frame, i);
-      if (i - ref >= options.m && registration_done()) {
-        if (registering && !skipped_loop) {
-          const RegistrationOutcome outcome = overlapped ? pending.get() : offline_outcome;
-          frame.registration_ms = realtime ? Milliseconds(registration_started) : outcome.summary.seconds * 1e3;
-          const Eigen::Isometry3d refined_world_from_ref = accept(outcome, world_from_ref, true, frame);
-          frame.world_from_cam = keep_inside(refined_world_from_ref * ref_from_cur, frame);
-        }
-        ref = i;
-        ref_depth = depth.Depth(i);
-        frame.depth_ms += depth.TakeMilliseconds();
-        world_from_ref = frame.world_from_cam;
-        ego_ref_depth = ego_reference(ref_depth);
-        registration_started = std::chrono::steady_clock::now();
-        start_registration(for_registration(ref_depth), world_from_ref, i);
-      }
-      report(frame);
-      schedule->Passed(ref - 1);  // the reference's frame is the flow's next start
-    }
-    if (pending.valid()) pending.wait();
-  }
-  if (lost) summary.unrecovered_frames = summary.frames.back().frame + 1 - lost_since;
-  summary.searches = searches_run;
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return summary;
+  return TrackRun(depth_source, ego_motion, renderer, initial_world_from_cam, options, depth_mask, callback, airway,
+                  schedule)
+      .Run();
 }
 
 }  // namespace ddvnb

@@ -126,8 +126,9 @@ TEST_F(TrackerTest, EachRegistrationRecordsItsStepAndTheShareTaken) {
   for (const FrameResult& f : tenth) EXPECT_DOUBLE_EQ(f.axial_share, 0.1);
   // 0.9 of each loop's drift stays: the error, and the step that sees it, grow towards ten loops' drift.
   EXPECT_LT(tenth.back().step_axial_mm, 3 * tenth[1].step_axial_mm);
-  for (const FrameResult& f : last_.frames)
+  for (const FrameResult& f : last_.frames) {
     if (!f.registered) EXPECT_EQ(f.axial_share, 0.0) << "frame " << f.frame;
+  }
 }
 
 // Towards the carina the match falls off along the axis (AxialSharpness): with axial_sharpness on, the step left to
