@@ -127,7 +127,9 @@ TEST_F(TrackerTest, EachRegistrationRecordsItsStepAndTheShareTaken) {
   // 0.9 of each loop's drift stays: the error, and the step that sees it, grow towards ten loops' drift.
   EXPECT_LT(tenth.back().step_axial_mm, 3 * tenth[1].step_axial_mm);
   for (const FrameResult& f : last_.frames) {
-    if (!f.registered) EXPECT_EQ(f.axial_share, 0.0) << "frame " << f.frame;
+    if (!f.registered) {
+      EXPECT_EQ(f.axial_share, 0.0) << "frame " << f.frame;
+    }
   }
 }
 
