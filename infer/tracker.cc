@@ -278,16 +278,11 @@ class TrackRun {
   bool go_on_ = true;  // the callback has not asked to stop
 };
 
-const TrackerOptions& Checked(const TrackerOptions& options) {
-  options.Check();
-  return options;
-}
-
 TrackRun::TrackRun(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
                    const cv::Mat1b& depth_mask, const TrackCallback& callback, const AirwayTree* airway,
                    FrameSchedule* schedule)
-    : options_(Checked(options)),
+    : options_(options),
       depth_(depth_source),
       ego_motion_(ego_motion),
       renderer_(renderer),
@@ -582,6 +577,7 @@ TrackSummary Track(DepthSource& depth_source, EgoMotionSource* ego_motion, const
                    const Eigen::Isometry3d& initial_world_from_cam, const TrackerOptions& options,
                    const cv::Mat1b& depth_mask, const TrackCallback& callback, const AirwayTree* airway,
                    FrameSchedule* schedule) {
+  options.Check();
   return TrackRun(depth_source, ego_motion, renderer, initial_world_from_cam, options, depth_mask, callback, airway,
                   schedule)
       .Run();
