@@ -12,6 +12,8 @@ tracker:
   schedule: offline      # offline (deterministic) or realtime (registration on a worker thread)
   m: 10                  # frames per registration loop (paper: 10 at 30 fps, 3 at 10-15 fps)
   lost_ncc: 0.6
+  lost_correction_mm: 5        # a registration that moves the pose further marks a loss (the default 10): chosen
+                               # on 39 whole procedures of the selection sets (docs/tuning.md)
   wall_frames: no_loss         # a reference facing the wall (infer/wall_view.h): a failed registration there is no
                                # loss and searches nothing; chosen on 14 selection procedures (docs/results.md)
   recover: true
