@@ -433,7 +433,7 @@ std::string FramesCsv(const TrackSummary& summary, const std::vector<double>& st
                       const std::vector<double>& latency_ms) {
   std::ostringstream csv;
   csv << "timestamp,mode,ncc,guess_ncc,registered,lost,confidence,searched,outside_mm,depth_ms,ego_ms,registration_ms,"
-         "step_axial_mm,step_lateral_mm,axial_share";
+         "step_axial_mm,step_lateral_mm,axial_share,axial_gain";
   if (airway) csv << ",branch,generation,lobe,from_carina_mm";
   if (target) csv << ",to_target_mm,next_branch";
   csv << ",latency_ms\n";
@@ -442,7 +442,7 @@ std::string FramesCsv(const TrackSummary& summary, const std::vector<double>& st
     csv << FormatExact(stamps[i]) << ',' << mode << ',' << f.ncc << ',' << f.guess_ncc << ',' << f.registered << ','
         << f.lost << ',' << f.confidence << ',' << f.searched << ',' << f.outside_mm << ',' << f.depth_ms << ','
         << f.ego_ms << ',' << f.registration_ms << ',' << f.step_axial_mm << ',' << f.step_lateral_mm << ','
-        << f.axial_share;
+        << f.axial_share << ',' << f.axial_gain;
     if (airway) {
       const AirwayLocation at = Locate(*airway, f.world_from_cam.translation());
       const Branch& branch = airway->branches[at.branch];

@@ -66,6 +66,13 @@ constexpr int kRecentLossFrames = 60;
 // fail.
 constexpr double kSearchNccMargin = 0.05;
 
+// The range of ego-motion's axial scale (TrackerOptions::axial_gain_rate), and the least advance along the axis of a
+// loop whose registration moves it: a loop that hardly moves shows no scale, and one withdrawing shows it wrong
+// (registration sees an estimate ahead of the scope weakly, and steps forwards by ~0.5 mm at the truth: measured on
+// the selection sets, docs/tuning.md).
+constexpr double kMinAxialGain = 0.8, kMaxAxialGain = 1.25;
+constexpr double kMinGainAdvanceMm = 1.0;
+
 // Stretches of one branch that overlap are searched once.
 std::vector<AxisStretch> MergedStretches(std::vector<AxisStretch> stretches) {
   std::sort(stretches.begin(), stretches.end(), [](const AxisStretch& a, const AxisStretch& b) {
@@ -121,6 +128,8 @@ void TrackerOptions::Check(const std::string& context) const {
               axial_probe_mm);
   CheckOption(roll_correction >= 0 && roll_correction <= 1, context, "roll_correction", "must be in [0, 1]",
               roll_correction);
+  CheckOption(std::isfinite(axial_gain_rate) && axial_gain_rate >= 0 && axial_gain_rate <= 1, context,
+              "axial_gain_rate", "must be in [0, 1]", axial_gain_rate);
   CheckOption(std::isfinite(lumen_margin_mm) && lumen_margin_mm >= 0, context, "lumen_margin_mm", "must be >= 0",
               lumen_margin_mm);
   CheckOption(std::isfinite(lost_outside_mm) && lost_outside_mm >= 0, context, "lost_outside_mm", "must be >= 0",
@@ -149,6 +158,7 @@ TrackerOptions ReadTrackerOptions(const ConfigReader& s) {
   o.axial_sharpness = s.Get<double>("axial_sharpness", o.axial_sharpness);
   o.axial_probe_mm = s.Get<double>("axial_probe_mm", o.axial_probe_mm);
   o.roll_correction = s.Get<double>("roll_correction", o.roll_correction);
+  o.axial_gain_rate = s.Get<double>("axial_gain_rate", o.axial_gain_rate);
   o.ego_reference_depth = s.Get<std::string>("ego_reference_depth", o.ego_reference_depth);
   o.lumen_margin_mm = s.Get<double>("lumen_margin_mm", o.lumen_margin_mm);
   o.lost_outside_mm = s.Get<double>("lost_outside_mm", o.lost_outside_mm);
@@ -245,6 +255,7 @@ class TrackRun {
   }
   Eigen::Isometry3d Accept(const RegistrationOutcome& outcome, const Eigen::Isometry3d& guess, bool ego_carries,
                            FrameResult& frame);
+  void LearnAxialGain(double step_axial_mm);
   void CheckOutside(const FrameResult& frame, int i);
   FrameResult* NextFrame();
   void Report(FrameResult& frame);
@@ -276,6 +287,10 @@ class TrackRun {
   ConfidenceEvidence evidence_;
   int last_registration_frame_ = 0, last_outside_frame_ = -1;
   bool go_on_ = true;  // the callback has not asked to stop
+  // Ego-motion's scale along the optical axis, and the advance along it of the loop that ended at the reference
+  // being registered (its ego-motion, scaled).
+  double axial_gain_ = 1;
+  double reference_loop_advance_mm_ = 0;
 };
 
 TrackRun::TrackRun(DepthSource& depth_source, EgoMotionSource* ego_motion, const DepthRenderer& renderer,
@@ -413,6 +428,7 @@ Eigen::Isometry3d TrackRun::Accept(const RegistrationOutcome& outcome, const Eig
   }
   lost_ = false;
   frame.axial_share = 1;
+  if (ego_carries && !outcome.searched) LearnAxialGain(frame.step_axial_mm);
   // A centreline search found the pose anew: none of the guess is kept.
   if (!ego_carries || outcome.searched || (options_.axial_correction == 1 && options_.roll_correction == 1))
     return outcome.summary.world_from_cam;
@@ -426,6 +442,14 @@ Eigen::Isometry3d TrackRun::Accept(const RegistrationOutcome& outcome, const Eig
   // The step is taken out of the registered pose and put back: rounding that would compound loop after loop.
   refined.linear() = Eigen::Quaterniond(refined.linear()).normalized().toRotationMatrix();
   return refined;
+}
+
+// A registration that holds finds the reference ahead of ego-motion's estimate where the loop before advanced
+// further than ego-motion measured: the axial scale rises, and falls the other way. It scales withdrawals too.
+void TrackRun::LearnAxialGain(double step_axial_mm) {
+  if (options_.axial_gain_rate == 0 || reference_loop_advance_mm_ < kMinGainAdvanceMm) return;
+  const double ratio = std::clamp(step_axial_mm / reference_loop_advance_mm_, -1.0, 1.0);
+  axial_gain_ = std::clamp(axial_gain_ + options_.axial_gain_rate * ratio, kMinAxialGain, kMaxAxialGain);
 }
 
 // Ego-motion that leaves the lumen is a loss, and makes the next registration search the centreline.
@@ -545,7 +569,9 @@ void TrackRun::TrackDualLoop(int first_index, cv::Mat1f ref_depth) {
     FrameResult& frame = *frame_ptr;
     const int i = frame.frame;
     const auto t0 = std::chrono::steady_clock::now();
-    const Eigen::Isometry3d ref_from_cur = ego_motion_->RefFromCur(ref, ego_ref_depth, i, depth_);
+    Eigen::Isometry3d ref_from_cur = ego_motion_->RefFromCur(ref, ego_ref_depth, i, depth_);
+    ref_from_cur.translation().z() *= axial_gain_;
+    frame.axial_gain = axial_gain_;
     frame.depth_ms = depth_.TakeMilliseconds();  // when the ego-motion asked for frame i's depth
     frame.ego_ms = Milliseconds(t0) - frame.depth_ms;
     frame.world_from_cam = KeepInside(world_from_ref * ref_from_cur, frame);
@@ -558,6 +584,7 @@ void TrackRun::TrackDualLoop(int first_index, cv::Mat1f ref_depth) {
         frame.world_from_cam = KeepInside(refined_world_from_ref * ref_from_cur, frame);
       }
       ref = i;
+      reference_loop_advance_mm_ = ref_from_cur.translation().z();
       ref_depth = depth_.Depth(i);
       frame.depth_ms += depth_.TakeMilliseconds();
       world_from_ref = frame.world_from_cam;

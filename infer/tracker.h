@@ -87,6 +87,14 @@ struct TrackerOptions {
   // Share of a registration's turn about the optical axis (roll) that is applied (1 = all, the paper). Depth does
   // not see roll in a round tube, and on estimated depth registration's roll wanders there; flow measures it.
   double roll_correction = 1.0;
+  // How fast ego-motion's scale along the optical axis is learnt from registration (0 = never: the axis as
+  // measured). Flow follows 0.96-0.98 of the scope's advance (light and the wall's expansion travel with it), so
+  // with little of registration's axial step taken the estimate lags behind an advance and runs deep on a
+  // withdrawal (docs/tuning.md). After each registration that holds, the scale moves by this times its axial step
+  // over the advance of the loop that led to it (the ratio within [-1, 1]; loops advancing at least 1 mm, since a
+  // withdrawal's registration misleads), and stays within [0.8, 1.25]: an integral term beside axial_correction's
+  // proportional one, applied to advances and withdrawals alike.
+  double axial_gain_rate = 0.0;
   // The reference depth map ego-motion is given: "estimate" (the depth net's, the paper) or "model" (the airway
   // model rendered at the reference's estimated pose). The model has the scale the depth net gets wrong; an error
   // of the pose along a tube hardly changes what it renders.
@@ -110,6 +118,7 @@ struct FrameResult {
   // and across it, and the share of the axial step the tracker took (0: none, the registration lost or not
   // applied; axial_correction, more where the match shows the axis; 1: all of it).
   double step_axial_mm = 0, step_lateral_mm = 0, axial_share = 0;
+  double axial_gain = 1;    // the scale of this frame's ego-motion along the optical axis (axial_gain_rate)
   double outside_mm = 0;    // how far the pose was moved back inside the lumen
   double confidence = 1;    // 0-1, how much the pose can be trusted (TrackingConfidence); 0 while lost
   double depth_ms = 0, ego_ms = 0, registration_ms = 0;

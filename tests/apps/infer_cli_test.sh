@@ -97,7 +97,7 @@ grep -q "against" "$work/moved.log" && fail "summarised against poses of another
 # candidate of every registration).
 # With the centreline beside the mesh, where the scope is: its branch, generation, lobe, distance from the carina.
 [ "$(head -1 "$work/track_frames.csv")" = \
-  "timestamp,mode,ncc,guess_ncc,registered,lost,confidence,searched,outside_mm,depth_ms,ego_ms,registration_ms,step_axial_mm,step_lateral_mm,axial_share,branch,generation,lobe,from_carina_mm,latency_ms" ] ||
+  "timestamp,mode,ncc,guess_ncc,registered,lost,confidence,searched,outside_mm,depth_ms,ego_ms,registration_ms,step_axial_mm,step_lateral_mm,axial_share,axial_gain,branch,generation,lobe,from_carina_mm,latency_ms" ] ||
   fail "track csv header: $(head -1 "$work/track_frames.csv")"
 # With a target (a main bronchus, below the trachea the scope goes down), the way there: the remaining distance
 # falls as the scope goes on.

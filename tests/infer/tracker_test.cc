@@ -37,6 +37,7 @@ class TrackerTest : public ::testing::Test {
     options.m = 10;
     options.schedule = schedule;
     options.overlap = overlap_;
+    options.axial_gain_rate = axial_gain_rate_;
     testing::MemoryDepthSource source = scene_->Source();
     const TrackSummary summary = Track(source, ego, *scene_->renderer, scene_->truth[0].world_from_cam, options);
     EXPECT_EQ(summary.frames.size(), scene_->truth.size());
@@ -45,6 +46,7 @@ class TrackerTest : public ::testing::Test {
   }
   TrackSummary last_;
   bool overlap_ = true;
+  double axial_gain_rate_ = 0;
 };
 testing::TrackingCase* TrackerTest::scene_ = nullptr;
 
@@ -131,6 +133,52 @@ TEST_F(TrackerTest, EachRegistrationRecordsItsStepAndTheShareTaken) {
       EXPECT_EQ(f.axial_share, 0.0) << "frame " << f.frame;
     }
   }
+}
+
+// Ego-motion that follows a share of the motion along the optical axis, as flow does (0.96-0.98 of it).
+class AxiallyShortEgoMotion : public EgoMotionSource {
+ public:
+  AxiallyShortEgoMotion(const Trajectory& truth, double share) : oracle_(truth), share_(share) {}
+  Eigen::Isometry3d RefFromCur(int ref_index, const cv::Mat1f& ref_depth, int cur_index, DepthSource& depth) override {
+    Eigen::Isometry3d ref_from_cur = oracle_.RefFromCur(ref_index, ref_depth, cur_index, depth);
+    ref_from_cur.translation().z() *= share_;
+    return ref_from_cur;
+  }
+
+ private:
+  OracleEgoMotion oracle_;
+  double share_;
+};
+
+// Ego-motion short by 15 % along the axis, a tenth of registration's axial step taken: the lag grows towards ten
+// loops' shortfall. Learning the axial scale from the steps brings it towards 1 / 0.85 and the lag down; the scale
+// stays 1 where it is not learnt, on frames before the first registration that holds, and on a withdrawal (the
+// same path backwards), which it is not learnt from.
+TEST_F(TrackerTest, EgoMotionsAxialScaleIsLearntFromRegistrationsSteps) {
+  AxiallyShortEgoMotion short_axially(scene_->truth, 0.85);
+  const TrajectoryMetrics lagging = Run("er", &short_axially, "offline", 0.1);
+  for (const FrameResult& f : last_.frames) EXPECT_EQ(f.axial_gain, 1.0) << "frame " << f.frame;
+  axial_gain_rate_ = 0.5;
+  const TrajectoryMetrics learnt = Run("er", &short_axially, "offline", 0.1);
+  axial_gain_rate_ = 0;
+  EXPECT_LT(learnt.ate_mean_mm, 0.6 * lagging.ate_mean_mm) << lagging.Table() << learnt.Table();
+  for (int i = 0; i <= 20; ++i) EXPECT_EQ(last_.frames[i].axial_gain, 1.0) << "frame " << i;
+  EXPECT_GT(last_.frames.back().axial_gain, 1.08);
+  EXPECT_LT(last_.frames.back().axial_gain, 1.25);
+  double highest = 0;
+  for (const FrameResult& f : last_.frames) highest = std::max(highest, f.axial_gain);
+  EXPECT_LE(highest, 1.25);
+
+  const Trajectory backwards(scene_->truth.rbegin(), scene_->truth.rend());
+  AxiallyShortEgoMotion withdrawing(backwards, 0.85);
+  testing::MemoryDepthSource source(std::vector<cv::Mat1f>(scene_->depth.rbegin(), scene_->depth.rend()),
+                                    scene_->camera);
+  TrackerOptions options;
+  options.axial_correction = 0.1;
+  options.axial_gain_rate = 0.5;
+  const TrackSummary withdrawn = Track(source, &withdrawing, *scene_->renderer, backwards[0].world_from_cam, options);
+  EXPECT_EQ(withdrawn.registrations, 8);
+  for (const FrameResult& f : withdrawn.frames) EXPECT_EQ(f.axial_gain, 1.0) << "frame " << f.frame;
 }
 
 // Towards the carina the match falls off along the axis (AxialSharpness): with axial_sharpness on, the step left to
