@@ -66,10 +66,8 @@ constexpr int kRecentLossFrames = 60;
 // fail.
 constexpr double kSearchNccMargin = 0.05;
 
-// The range of ego-motion's axial scale (TrackerOptions::axial_gain_rate), and the least advance along the axis of a
-// loop whose registration moves it: a loop that hardly moves shows no scale, and one withdrawing shows it wrong
-// (registration sees an estimate ahead of the scope weakly, and steps forwards by ~0.5 mm at the truth: measured on
-// the selection sets, docs/tuning.md).
+// The range of ego-motion's axial scale (TrackerOptions::axial_gain_rate), and the least motion along the axis of a
+// loop whose registration moves it: a loop that hardly moves shows no scale.
 constexpr double kMinAxialGain = 0.8, kMaxAxialGain = 1.25;
 constexpr double kMinGainAdvanceMm = 1.0;
 
@@ -445,9 +443,10 @@ Eigen::Isometry3d TrackRun::Accept(const RegistrationOutcome& outcome, const Eig
 }
 
 // A registration that holds finds the reference ahead of ego-motion's estimate where the loop before advanced
-// further than ego-motion measured: the axial scale rises, and falls the other way. It scales withdrawals too.
+// further than ego-motion measured, and behind it where it withdrew further: the axial scale rises, and falls the
+// other way.
 void TrackRun::LearnAxialGain(double step_axial_mm) {
-  if (options_.axial_gain_rate == 0 || reference_loop_advance_mm_ < kMinGainAdvanceMm) return;
+  if (options_.axial_gain_rate == 0 || std::abs(reference_loop_advance_mm_) < kMinGainAdvanceMm) return;
   const double ratio = std::clamp(step_axial_mm / reference_loop_advance_mm_, -1.0, 1.0);
   axial_gain_ = std::clamp(axial_gain_ + options_.axial_gain_rate * ratio, kMinAxialGain, kMaxAxialGain);
 }

@@ -91,9 +91,8 @@ struct TrackerOptions {
   // measured). Flow follows 0.96-0.98 of the scope's advance (light and the wall's expansion travel with it), so
   // with little of registration's axial step taken the estimate lags behind an advance and runs deep on a
   // withdrawal (docs/tuning.md). After each registration that holds, the scale moves by this times its axial step
-  // over the advance of the loop that led to it (the ratio within [-1, 1]; loops advancing at least 1 mm, since a
-  // withdrawal's registration misleads), and stays within [0.8, 1.25]: an integral term beside axial_correction's
-  // proportional one, applied to advances and withdrawals alike.
+  // over the axial motion of the loop that led to it (the ratio within [-1, 1]; loops moving at least 1 mm along the
+  // axis), and stays within [0.8, 1.25]: an integral term beside axial_correction's proportional one.
   double axial_gain_rate = 0.0;
   // The reference depth map ego-motion is given: "estimate" (the depth net's, the paper) or "model" (the airway
   // model rendered at the reference's estimated pose). The model has the scale the depth net gets wrong; an error

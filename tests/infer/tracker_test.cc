@@ -37,7 +37,6 @@ class TrackerTest : public ::testing::Test {
     options.m = 10;
     options.schedule = schedule;
     options.overlap = overlap_;
-    options.axial_gain_rate = axial_gain_rate_;
     testing::MemoryDepthSource source = scene_->Source();
     const TrackSummary summary = Track(source, ego, *scene_->renderer, scene_->truth[0].world_from_cam, options);
     EXPECT_EQ(summary.frames.size(), scene_->truth.size());
@@ -46,7 +45,6 @@ class TrackerTest : public ::testing::Test {
   }
   TrackSummary last_;
   bool overlap_ = true;
-  double axial_gain_rate_ = 0;
 };
 testing::TrackingCase* TrackerTest::scene_ = nullptr;
 
@@ -151,34 +149,36 @@ class AxiallyShortEgoMotion : public EgoMotionSource {
 };
 
 // Ego-motion short by 15 % along the axis, a tenth of registration's axial step taken: the lag grows towards ten
-// loops' shortfall. Learning the axial scale from the steps brings it towards 1 / 0.85 and the lag down; the scale
-// stays 1 where it is not learnt, on frames before the first registration that holds, and on a withdrawal (the
-// same path backwards), which it is not learnt from.
+// loops' shortfall. Learning the axial scale from the steps brings it towards 1 / 0.85 and the lag down, on the
+// advance and on its withdrawal (the same path backwards) alike; the scale stays 1 where it is not learnt and on
+// frames before the first registration that holds.
 TEST_F(TrackerTest, EgoMotionsAxialScaleIsLearntFromRegistrationsSteps) {
   AxiallyShortEgoMotion short_axially(scene_->truth, 0.85);
-  const TrajectoryMetrics lagging = Run("er", &short_axially, "offline", 0.1);
-  for (const FrameResult& f : last_.frames) EXPECT_EQ(f.axial_gain, 1.0) << "frame " << f.frame;
-  axial_gain_rate_ = 0.5;
-  const TrajectoryMetrics learnt = Run("er", &short_axially, "offline", 0.1);
-  axial_gain_rate_ = 0;
-  EXPECT_LT(learnt.ate_mean_mm, 0.6 * lagging.ate_mean_mm) << lagging.Table() << learnt.Table();
-  for (int i = 0; i <= 20; ++i) EXPECT_EQ(last_.frames[i].axial_gain, 1.0) << "frame " << i;
-  EXPECT_GT(last_.frames.back().axial_gain, 1.08);
-  EXPECT_LT(last_.frames.back().axial_gain, 1.25);
-  double highest = 0;
-  for (const FrameResult& f : last_.frames) highest = std::max(highest, f.axial_gain);
-  EXPECT_LE(highest, 1.25);
-
   const Trajectory backwards(scene_->truth.rbegin(), scene_->truth.rend());
-  AxiallyShortEgoMotion withdrawing(backwards, 0.85);
-  testing::MemoryDepthSource source(std::vector<cv::Mat1f>(scene_->depth.rbegin(), scene_->depth.rend()),
-                                    scene_->camera);
-  TrackerOptions options;
-  options.axial_correction = 0.1;
-  options.axial_gain_rate = 0.5;
-  const TrackSummary withdrawn = Track(source, &withdrawing, *scene_->renderer, backwards[0].world_from_cam, options);
-  EXPECT_EQ(withdrawn.registrations, 8);
-  for (const FrameResult& f : withdrawn.frames) EXPECT_EQ(f.axial_gain, 1.0) << "frame " << f.frame;
+  testing::MemoryDepthSource withdrawal(std::vector<cv::Mat1f>(scene_->depth.rbegin(), scene_->depth.rend()),
+                                        scene_->camera);
+  for (const bool advancing : {true, false}) {
+    const Trajectory& truth = advancing ? scene_->truth : backwards;
+    AxiallyShortEgoMotion short_axially(truth, 0.85);
+    const auto track = [&](double rate) {
+      TrackerOptions options;
+      options.axial_correction = 0.1;
+      options.axial_gain_rate = rate;
+      testing::MemoryDepthSource source = advancing ? scene_->Source() : withdrawal;
+      last_ = Track(source, &short_axially, *scene_->renderer, truth[0].world_from_cam, options);
+      EXPECT_EQ(last_.registrations, 8);
+      return EvaluateTrajectory(truth, ToTrajectory(last_, truth));
+    };
+    const TrajectoryMetrics lagging = track(0);
+    for (const FrameResult& f : last_.frames) EXPECT_EQ(f.axial_gain, 1.0) << "frame " << f.frame;
+    const TrajectoryMetrics learnt = track(0.5);
+    EXPECT_LT(learnt.ate_mean_mm, 0.6 * lagging.ate_mean_mm) << advancing << lagging.Table() << learnt.Table();
+    for (int i = 0; i <= 20; ++i) EXPECT_EQ(last_.frames[i].axial_gain, 1.0) << "frame " << i;
+    EXPECT_GT(last_.frames.back().axial_gain, 1.08) << advancing;
+    double highest = 0;
+    for (const FrameResult& f : last_.frames) highest = std::max(highest, f.axial_gain);
+    EXPECT_LE(highest, 1.25) << advancing;
+  }
 }
 
 // Towards the carina the match falls off along the axis (AxialSharpness): with axial_sharpness on, the step left to
