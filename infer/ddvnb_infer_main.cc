@@ -214,7 +214,6 @@ int main(int argc, char** argv) {
     request.igtl_device = igtl_device;
     request.igtl_frames = igtl_frames;
     request.igtl_status = igtl_status;
-    ddvnb::CatchInterrupts();
     const ddvnb::TrackOutcome outcome = ddvnb::RunTrackJob(request);
     std::cout << outcome.summary.BriefReport() << "\n" << outcome.EndToEndReport() << "\n" << outcome.latency_report
               << "\n";

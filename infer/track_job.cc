@@ -708,6 +708,9 @@ TrackOutcome RunTrackJob(const TrackRequest& request) {
   TrackedFrames tracked;
   std::optional<LiveSchedule> live_schedule;
   if (feed) live_schedule.emplace(*feed, first_frame);
+  // From here Ctrl-C stops the track and keeps what it has done; before, there is nothing to keep and it ends the
+  // command as any other's does (tests wait for the handler to tell that tracking has begun).
+  CatchInterrupts();
   ProgressBar bar("track", plan.live ? 0 : depth.Frames(), "frame");
   TrackOutcome outcome;
   outcome.summary = Track(

@@ -46,6 +46,24 @@ WRAPPER
   echo "$wrapper"
 }
 
+# interrupt_when_tracking PID SECONDS: Ctrl-C (SIGINT) to a `ddvnb-infer track` SECONDS after it has begun tracking,
+# which is when it catches SIGINT (/proc/PID/status, SigCgt): what it loads first takes a loaded machine longer than
+# a fixed wait, and a background job ignores SIGINT until then. Then its exit code; 124 where it never caught it
+# (60 s) or ended first.
+interrupt_when_tracking() {
+  local pid=$1 seconds=$2 waited=0 caught
+  while :; do
+    caught=$(awk '/^SigCgt:/ { print $2 }' "/proc/$pid/status" 2>/dev/null)
+    [ -n "$caught" ] && [ $((0x$caught & 2)) -ne 0 ] && break
+    if ! kill -0 "$pid" 2>/dev/null || [ $waited -ge 600 ]; then kill "$pid" 2>/dev/null; wait "$pid"; return 124; fi
+    sleep 0.1
+    waited=$((waited + 1))
+  done
+  sleep "$seconds"
+  kill -INT "$pid"
+  wait "$pid"
+}
+
 finish() {
   [ -s "$work/hung" ] && fail "$(cat "$work/hung")"
   if [ $failures -eq 0 ]; then echo "1 passed, 0 failed"; else echo "0 passed, 1 failed"; exit 1; fi

@@ -83,13 +83,10 @@ line=$(grep -o 'live feed: .*' "$work/camera.log")
 awk '!/^#/ { if (n == 0 && $1 != 0 || n && $1 <= last) bad = 1; last = $1; n++ } END { exit bad }' "$work/camera.txt" ||
   fail "camera: timestamps do not start at 0 and increase"
 
-# Ctrl-C two seconds into a 6 s replay: exit 130, the frames tracked written whole.
+# Ctrl-C two seconds into tracking a 6 s replay: exit 130, the frames tracked written whole.
 "$infer" "${track[@]}" --frames "$work/seq.avi" --paced --fps 10 --out "$work/stopped.txt" >"$work/stopped.out" \
   2>"$work/stopped.log" &
-pid=$!
-sleep 2
-kill -INT "$pid"
-wait "$pid"
+interrupt_when_tracking $! 2
 rc=$?
 [ $rc -eq 130 ] || fail "Ctrl-C on a live feed: exit $rc (want 130): $(tail -2 "$work/stopped.log")"
 kept=$(grep -vc '^#' "$work/stopped.txt")

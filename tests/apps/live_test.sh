@@ -81,17 +81,14 @@ grep -q "igtl 127.0.0.1:$port: 0 transforms, 0 images, 0 strings sent; 30 droppe
   fail "summary without a receiver: $(cat "$work/alone.out")"
 [ "$(grep -vc '^#' "$work/alone.txt")" -eq 30 ] || fail "the trajectory without a receiver is not whole"
 
-# Ctrl-C on a feed paced at 5 frames/s (6 s for 30 frames), two seconds in: exit 130, and the trajectory, frames.csv,
+# Ctrl-C on a feed paced at 5 frames/s (6 s for 30 frames), two seconds into tracking: exit 130, and the trajectory, frames.csv,
 # the plot and the markups hold the same frames, more than one and fewer than all.
 paced=(track --config "$config" --set image_size=64 --airway "$work/airway/airway.ply" --camera "$work/camera.yaml"
        --frames "$work/seq/rgb" --mode e --depth-source gt --gt-depth "$work/seq/depth" --ego-motion-source gt
        --gt-poses "$work/seq/poses.txt" --init-pose "$work/seq/poses.txt" --set tracker.schedule=realtime
        --set tracker.realtime_fps=5)
 "$infer" "${paced[@]}" --out "$work/stopped.txt" >"$work/stopped.out" 2>"$work/stopped.log" &
-pid=$!
-sleep 2
-kill -INT "$pid"
-wait "$pid"
+interrupt_when_tracking $! 2
 rc=$?
 [ $rc -eq 130 ] || fail "Ctrl-C: exit $rc (want 130): $(tail -2 "$work/stopped.log")"
 tail -1 "$work/stopped.log" | grep -Eq "^ddvnb-infer: interrupted: .*stopped.txt and the files beside it hold the [0-9]+ frames" ||
