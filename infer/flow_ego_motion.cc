@@ -57,19 +57,33 @@ double AtWidth(double px_at_128, int width) { return px_at_128 * width / 128; }
 // The frame's texture with the shading taken out: the light travels with the scope, so its falloff and the
 // vignetting stand still in the image while the wall's texture streams past, and flow on raw grey levels is held
 // back by them. Grey (smoothed by `presmooth_px`) minus its local plane, divided by the local contrast (the
-// auto-gain changes frame to frame).
-cv::Mat1b TextureOf(const cv::Mat3b& frame, const LocalPlaneFit& plane, const FlowEgoMotionOptions& options) {
+// auto-gain changes frame to frame); both of the pixels inside the scope mask `inside`, and outside it a flat grey.
+// The mask's rim stands still too, and it is the strongest edge in the frame: left in, it holds back the corners
+// near it, whose flow (outward as the scope advances) is the largest.
+cv::Mat1b TextureOf(const cv::Mat3b& frame, const LocalPlaneFit& plane, const cv::Mat1b& inside,
+                    const FlowEgoMotionOptions& options) {
   const double presmooth_px = AtWidth(options.presmooth_px, frame.cols);
   cv::Mat gray_8bit;
   cv::cvtColor(frame, gray_8bit, cv::COLOR_BGR2GRAY);
-  cv::Mat1f gray, contrast;
+  cv::Mat1f gray, weight;
   gray_8bit.convertTo(gray, CV_32F);
-  if (presmooth_px > 0) cv::GaussianBlur(gray, gray, cv::Size(), presmooth_px, 0, cv::BORDER_REPLICATE);
-  const cv::Mat1f detail = gray - plane.Apply(gray);
-  cv::GaussianBlur(cv::abs(detail), contrast, cv::Size(), 2 * AtWidth(options.texture_sigma_px, frame.cols), 0,
-                   cv::BORDER_REPLICATE);
+  const bool whole = cv::countNonZero(inside) == int(inside.total());
+  cv::Mat1b(inside > 0).convertTo(weight, CV_32F, 1.0 / 255);
+  // A blur of the pixels inside alone: of the image times the mask, over the blurred mask.
+  const auto blur_inside = [&](const cv::Mat1f& image, double sigma_px) {
+    cv::Mat1f blurred, norm;
+    cv::GaussianBlur(whole ? image : image.mul(weight), blurred, cv::Size(), sigma_px, 0, cv::BORDER_REPLICATE);
+    if (whole) return blurred;
+    cv::GaussianBlur(weight, norm, cv::Size(), sigma_px, 0, cv::BORDER_REPLICATE);
+    return cv::Mat1f(blurred / (norm + 1e-6f));
+  };
+  if (presmooth_px > 0) gray = blur_inside(gray, presmooth_px);
+  cv::Mat1f detail = gray - plane.Apply(gray);
+  if (!whole) detail = detail.mul(weight);
+  const cv::Mat1f contrast = blur_inside(cv::abs(detail), 2 * AtWidth(options.texture_sigma_px, frame.cols));
   cv::Mat1b texture;
   cv::Mat1f(detail / (contrast + 1.0f)).convertTo(texture, CV_8U, 40, 128);
+  texture.setTo(128, inside == 0);
   return texture;
 }
 
@@ -83,6 +97,13 @@ void CheckDepthCameraSize(const cv::Mat& image, const Camera& camera, const std:
                     camera.width, "x", camera.height));
 }
 
+// The scope mask at the depth camera's size, 255 everywhere where there is none.
+cv::Mat1b ScopeMask(cv::Mat1b mask, const Camera& camera) {
+  if (mask.empty()) return cv::Mat1b(camera.height, camera.width, uchar(255));
+  CheckDepthCameraSize(mask, camera, "mask");
+  return mask;
+}
+
 // A recording's frames, each checked against the camera now rather than when the flow reaches it.
 std::shared_ptr<const FrameStore> RecordingOfSize(std::vector<cv::Mat3b> frames, const Camera& camera) {
   for (size_t i = 0; i < frames.size(); ++i) CheckDepthCameraSize(frames[i], camera, Cat("frame ", i));
@@ -91,11 +112,17 @@ std::shared_ptr<const FrameStore> RecordingOfSize(std::vector<cv::Mat3b> frames,
 
 }  // namespace
 
-LocalPlaneFit::LocalPlaneFit(cv::Size size, double sigma_px)
+LocalPlaneFit::LocalPlaneFit(cv::Size size, double sigma_px, const cv::Mat1b& inside)
     : size_(size), kernel0_(OffsetKernel(sigma_px, 0)), kernel1_(OffsetKernel(sigma_px, 1)) {
+  if (!inside.empty()) {
+    if (inside.size() != size)
+      throw Error(Cat("local plane fit: the mask is ", inside.cols, "x", inside.rows, " but the fit is for ",
+                      size.width, "x", size.height));
+    cv::Mat1b(inside > 0).convertTo(inside_, CV_32F, 1.0 / 255);
+  }
   // The plane's value at the pixel is the first row of the inverse of the weighted normal matrix of (1, u, v) times
   // the weighted sums of the image times (1, u, v); the matrix depends on where the pixel is, not on the image.
-  const cv::Mat1f ones(size, 1.0f), kernel2 = OffsetKernel(sigma_px, 2);
+  const cv::Mat1f ones = inside_.empty() ? cv::Mat1f(size, 1.0f) : inside_, kernel2 = OffsetKernel(sigma_px, 2);
   const cv::Mat1f w = WeightedSum(ones, kernel0_, kernel0_), wu = WeightedSum(ones, kernel1_, kernel0_),
                   wv = WeightedSum(ones, kernel0_, kernel1_), wuu = WeightedSum(ones, kernel2, kernel0_),
                   wuv = WeightedSum(ones, kernel1_, kernel1_), wvv = WeightedSum(ones, kernel0_, kernel2);
@@ -104,7 +131,16 @@ LocalPlaneFit::LocalPlaneFit(cv::Size size, double sigma_px)
     for (int x = 0; x < size.width; ++x) {
       Eigen::Matrix3d normal;
       normal << w(y, x), wu(y, x), wv(y, x), wu(y, x), wuu(y, x), wuv(y, x), wv(y, x), wuv(y, x), wvv(y, x);
-      const Eigen::Vector3d first_row = normal.inverse().row(0);
+      // Far outside the mask nothing is fitted; where the pixels inside are too few or in a line to fix a slope
+      // (a sliver of the mask), their weighted mean.
+      Eigen::Vector3d first_row = Eigen::Vector3d::Zero();
+      if (w(y, x) > 1e-3) {
+        const double scale = w(y, x) * sigma_px * sigma_px;
+        if (std::abs(normal.determinant()) > 1e-6 * w(y, x) * scale * scale)
+          first_row = normal.inverse().row(0);
+        else
+          first_row(0) = 1 / w(y, x);
+      }
       row0_(y, x) = float(first_row(0)), row_u_(y, x) = float(first_row(1)), row_v_(y, x) = float(first_row(2));
     }
 }
@@ -113,8 +149,9 @@ cv::Mat1f LocalPlaneFit::Apply(const cv::Mat1f& image) const {
   if (image.size() != size_)
     throw Error(Cat("local plane fit: image is ", image.cols, "x", image.rows, " but the fit is for ", size_.width,
                     "x", size_.height));
-  return row0_.mul(WeightedSum(image, kernel0_, kernel0_)) + row_u_.mul(WeightedSum(image, kernel1_, kernel0_)) +
-         row_v_.mul(WeightedSum(image, kernel0_, kernel1_));
+  const cv::Mat1f counted = inside_.empty() ? image : image.mul(inside_);
+  return row0_.mul(WeightedSum(counted, kernel0_, kernel0_)) + row_u_.mul(WeightedSum(counted, kernel1_, kernel0_)) +
+         row_v_.mul(WeightedSum(counted, kernel0_, kernel1_));
 }
 
 cv::Mat1f DepthCarriedTo(const cv::Mat1f& ref_depth, const Camera& camera, const Eigen::Isometry3d& cur_from_ref,
@@ -194,15 +231,14 @@ FlowEgoMotion::FlowEgoMotion(std::shared_ptr<const FrameStore> frames, const Cam
                              const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback)
     : frames_(std::move(frames)),
       camera_(depth_camera),
+      scope_(ScopeMask(std::move(mask), depth_camera)),
       plane_(cv::Size(depth_camera.width, depth_camera.height),
-             AtWidth(Checked(options).texture_sigma_px, depth_camera.width)),
+             AtWidth(Checked(options).texture_sigma_px, depth_camera.width), scope_),
       options_(options),
       fallback_(std::move(fallback)) {
   cv::eigen2cv(camera_.K(), camera_matrix_);
-  if (mask.empty()) mask = cv::Mat1b(camera_.height, camera_.width, uchar(255));
-  CheckDepthCameraSize(mask, camera_, "mask");
   // Corners on the scope mask's rim or the image border are the edge, not texture.
-  cv::Mat1b inside = mask.clone();
+  cv::Mat1b inside = scope_.clone();
   cv::rectangle(inside, cv::Rect(0, 0, inside.cols, inside.rows), cv::Scalar(0), 1);
   cv::erode(inside, mask_, cv::Mat(), cv::Point(-1, -1), 3);
 }
@@ -212,7 +248,7 @@ const cv::Mat1b& FlowEgoMotion::Texture(int index) {
   if (texture.empty()) {
     const cv::Mat3b frame = frames_->Frame(index);
     CheckDepthCameraSize(frame, camera_, Cat("frame ", index));
-    texture = TextureOf(frame, plane_, options_);
+    texture = TextureOf(frame, plane_, scope_, options_);
   }
   return texture;
 }

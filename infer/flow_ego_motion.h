@@ -76,14 +76,16 @@ cv::Mat1f DepthCarriedTo(const cv::Mat1f& ref_depth, const Camera& camera, const
 // flow follows is the grey levels less this. Near the border a blur must invent what lies beyond: mirroring brings
 // in texture that moves the other way, and repeating the edge bends the vignetting's slope, which stands still in
 // the image; either leaves a band that holds the corners near the border back (docs/tuning.md). A plane follows a
-// slope to the edge and invents nothing.
+// slope to the edge and invents nothing. `inside` (optional, of `size`): the pixels that count, the scope mask; a
+// fit near its rim is of the pixels inside it, not of the black beyond (0 where none is near).
 class LocalPlaneFit {
  public:
-  LocalPlaneFit(cv::Size size, double sigma_px);
+  LocalPlaneFit(cv::Size size, double sigma_px, const cv::Mat1b& inside = cv::Mat1b());
   cv::Mat1f Apply(const cv::Mat1f& image) const;  // Error unless `image` is of the size given
 
  private:
   cv::Size size_;
+  cv::Mat1f inside_;                  // 1 inside, 0 outside; empty: every pixel
   cv::Mat1f kernel0_, kernel1_;       // the Gaussian weights, and times the offset
   cv::Mat1f row0_, row_u_, row_v_;   // per pixel, what the weighted sums of image, image * u, image * v count for
 };
@@ -126,9 +128,10 @@ class FlowEgoMotion : public EgoMotionSource {
   };
   std::map<int, FrameTexture> texture_;  // by frame, made once
   Camera camera_;
+  cv::Mat1b scope_;        // the scope mask as given (255 everywhere without one)
   LocalPlaneFit plane_;    // the shading the texture leaves out
   cv::Mat camera_matrix_;  // camera_.K() for OpenCV's PnP
-  cv::Mat1b mask_;
+  cv::Mat1b mask_;         // where corners are taken and kept: `scope_` less its rim and the image border
   FlowEgoMotionOptions options_;
   std::unique_ptr<EgoMotionSource> fallback_;
   FlowEgoMotionStats stats_;

@@ -278,6 +278,50 @@ TEST(FlowEgoMotionTest, FollowsAWithdrawalAsWellAsAnInsertion) {
   EXPECT_LT(out_error, 1.5 * in_error + 0.02 * in_mm);
 }
 
+// A scope's image is round: black beyond its rim, which stands still while the wall streams outward past it as the
+// scope advances, and is the strongest edge in the frame. Within the mask the flow must follow as closely as it
+// follows the whole frames, and what lies beyond the rim must not count.
+TEST(FlowEgoMotionTest, FollowsWithinTheScopeMaskAsWellAsTheWholeFrame) {
+  const TexturedCase c(31);
+  cv::Mat1b mask(c.camera.height, c.camera.width, uchar(0));
+  cv::circle(mask, cv::Point(64, 64), 56, cv::Scalar(255), cv::FILLED);
+  std::vector<cv::Mat3b> masked;
+  for (const cv::Mat3b& frame : c.frames) {
+    masked.emplace_back(frame.size(), cv::Vec3b(0, 0, 0));
+    frame.copyTo(masked.back(), mask);
+  }
+  // Loops of 10 frames: the loops' ends, the error (mm, summed) and the share of the axial motion followed (mean).
+  struct Followed {
+    std::vector<Eigen::Isometry3d> ends;
+    double error_mm = 0, along = 0, motion_mm = 0;
+  };
+  const auto follow = [&](const std::vector<cv::Mat3b>& frames, const cv::Mat1b& scope) {
+    FlowEgoMotion flow(frames, c.camera, scope, FlowEgoMotionOptions());
+    testing::MemoryDepthSource depth = c.Source();
+    Followed followed;
+    for (int ref : {0, 10, 20}) {
+      Eigen::Isometry3d estimate;
+      for (int cur = ref + 1; cur <= ref + 10; ++cur) estimate = flow.RefFromCur(ref, c.depth[ref], cur, depth);
+      const Eigen::Isometry3d truth = c.TrueRefFromCur(ref, ref + 10);
+      followed.ends.push_back(estimate);
+      followed.error_mm += (estimate.translation() - truth.translation()).norm();
+      followed.motion_mm += truth.translation().norm();
+      followed.along += estimate.translation().z() / truth.translation().z() / 3;
+    }
+    return followed;
+  };
+  const Followed whole = follow(c.frames, cv::Mat1b()), within = follow(masked, mask);
+  // Measured over the three loops' 10.1 mm: the whole frames (corners out to the image's corners, where the axial
+  // motion moves them most) 0.35 mm off, 0.98 of the axial motion followed; within the mask 0.89 mm and 0.97. With
+  // the rim and what lies beyond it in the texture the flow follows, 1.44 mm and 0.96 within the mask, and 1.15 mm
+  // on the whole frames with the same mask.
+  EXPECT_LT(within.error_mm, 0.11 * within.motion_mm);
+  EXPECT_LT(whole.error_mm, within.error_mm);
+  EXPECT_NEAR(within.along, whole.along, 0.02);
+  const Followed beyond = follow(c.frames, mask);
+  for (int loop = 0; loop < 3; ++loop) EXPECT_TRUE(beyond.ends[loop].isApprox(within.ends[loop], 1e-9)) << loop;
+}
+
 // A faint texture (a few grey levels, as on a silicone phantom) sliding sideways by `step_px` a frame under a
 // vignetting that stands still, with fresh sensor noise on each frame: what a scope moving sideways over a flat
 // wall sees.
@@ -463,6 +507,42 @@ TEST(LocalPlaneFitTest, IsTheWeightedFitOfThePixelsInside) {
     EXPECT_NEAR(fitted(pixel), normal.ldlt().solve(moments)(0), 1e-3) << pixel;
   }
   EXPECT_THROW(LocalPlaneFit(cv::Size(36, 31), sigma_px).Apply(image), Error);
+}
+
+// With a mask the fit is of the pixels inside it alone (a naive loop beside the separable sums), whatever lies
+// outside; a pixel whose neighbourhood inside is a line has no slope, and gets the weighted mean.
+TEST(LocalPlaneFitTest, IsTheWeightedFitOfThePixelsInsideTheMask) {
+  cv::Mat1f image(40, 40);
+  cv::RNG rng(8);
+  rng.fill(image, cv::RNG::UNIFORM, 0, 255);
+  cv::Mat1b inside(image.size(), uchar(0));
+  cv::circle(inside, cv::Point(15, 15), 11, cv::Scalar(255), cv::FILLED);
+  inside(37, 37) = 255;  // an island of one pixel: its neighbourhood inside is itself
+  const double sigma_px = 2.5;
+  const int radius = 8;
+  const LocalPlaneFit fit(image.size(), sigma_px, inside);
+  const cv::Mat1f fitted = fit.Apply(image);
+  cv::Mat1f scrambled(image.size());
+  rng.fill(scrambled, cv::RNG::UNIFORM, 0, 255);
+  image.copyTo(scrambled, inside);
+  EXPECT_LT(cv::norm(fit.Apply(scrambled), fitted, cv::NORM_INF, inside), 1e-3);
+  for (const cv::Point pixel : {cv::Point(15, 5), cv::Point(25, 15), cv::Point(8, 22), cv::Point(15, 15)}) {
+    ASSERT_TRUE(inside(pixel)) << pixel;
+    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d moments = Eigen::Vector3d::Zero();
+    for (int dv = -radius; dv <= radius; ++dv)
+      for (int du = -radius; du <= radius; ++du) {
+        const int u = pixel.x + du, v = pixel.y + dv;
+        if (u < 0 || v < 0 || u >= image.cols || v >= image.rows || !inside(v, u)) continue;
+        const double weight = std::exp(-(du * du + dv * dv) / (2 * sigma_px * sigma_px));
+        const Eigen::Vector3d basis(1, du, dv);
+        normal += weight * basis * basis.transpose();
+        moments += weight * image(v, u) * basis;
+      }
+    EXPECT_NEAR(fitted(pixel), normal.ldlt().solve(moments)(0), 1e-3) << pixel;
+  }
+  EXPECT_NEAR(fitted(37, 37), image(37, 37), 1e-3);
+  EXPECT_THROW(LocalPlaneFit(image.size(), sigma_px, cv::Mat1b(39, 40, uchar(255))), Error);
 }
 
 TEST(FlowEgoMotionTest, SizesThatDoNotMatchTheCameraAreErrors) {
