@@ -40,7 +40,9 @@ TEST(CpuBlas, FindsTheLibraryThatProvidesSgemm) {
   EXPECT_EQ(blas.library, MappedFileAt(sgemm));
   EXPECT_FALSE(blas.name.empty());
   EXPECT_NE(blas.Describe().find(blas.library), std::string::npos);
-  if (dlsym(RTLD_DEFAULT, "openblas_get_config") != nullptr) EXPECT_EQ(blas.name.rfind("OpenBLAS", 0), 0u) << blas.name;
+  if (dlsym(RTLD_DEFAULT, "openblas_get_config") != nullptr) {
+    EXPECT_EQ(blas.name.rfind("OpenBLAS", 0), 0u) << blas.name;
+  }
 }
 
 // scripts/install-deps.sh installs OpenBLAS for LibTorch; the figures in docs/performance.md are measured on it.
