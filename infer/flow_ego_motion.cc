@@ -57,18 +57,17 @@ double AtWidth(double px_at_128, int width) { return px_at_128 * width / 128; }
 // The frame's texture with the shading taken out: the light travels with the scope, so its falloff and the
 // vignetting stand still in the image while the wall's texture streams past, and flow on raw grey levels is held
 // back by them. Grey (smoothed by `presmooth_px`) minus its local plane, divided by the local contrast (the
-// auto-gain changes frame to frame); both of the pixels inside the scope mask `inside`, and outside it a flat grey.
-// The mask's rim stands still too, and it is the strongest edge in the frame: left in, it holds back the corners
+// auto-gain changes frame to frame); both of the pixels inside the scope mask (the plane fit's), and outside it a
+// flat grey. The mask's rim stands still too, and it is the strongest edge in the frame: left in, it holds back the corners
 // near it, whose flow (outward as the scope advances) is the largest.
-cv::Mat1b TextureOf(const cv::Mat3b& frame, const LocalPlaneFit& plane, const cv::Mat1b& inside,
-                    const FlowEgoMotionOptions& options) {
+cv::Mat1b TextureOf(const cv::Mat3b& frame, const LocalPlaneFit& plane, const FlowEgoMotionOptions& options) {
   const double presmooth_px = AtWidth(options.presmooth_px, frame.cols);
   cv::Mat gray_8bit;
   cv::cvtColor(frame, gray_8bit, cv::COLOR_BGR2GRAY);
-  cv::Mat1f gray, weight;
+  cv::Mat1f gray;
   gray_8bit.convertTo(gray, CV_32F);
-  const bool whole = cv::countNonZero(inside) == int(inside.total());
-  cv::Mat1b(inside > 0).convertTo(weight, CV_32F, 1.0 / 255);
+  const cv::Mat1f& weight = plane.Inside();
+  const bool whole = weight.empty();
   // A blur of the pixels inside alone: of the image times the mask, over the blurred mask.
   const auto blur_inside = [&](const cv::Mat1f& image, double sigma_px) {
     cv::Mat1f blurred, norm;
@@ -83,7 +82,7 @@ cv::Mat1b TextureOf(const cv::Mat3b& frame, const LocalPlaneFit& plane, const cv
   const cv::Mat1f contrast = blur_inside(cv::abs(detail), 2 * AtWidth(options.texture_sigma_px, frame.cols));
   cv::Mat1b texture;
   cv::Mat1f(detail / (contrast + 1.0f)).convertTo(texture, CV_8U, 40, 128);
-  texture.setTo(128, inside == 0);
+  if (!whole) texture.setTo(128, weight == 0);
   return texture;
 }
 
@@ -97,11 +96,11 @@ void CheckDepthCameraSize(const cv::Mat& image, const Camera& camera, const std:
                     camera.width, "x", camera.height));
 }
 
-// The scope mask at the depth camera's size, 255 everywhere where there is none.
-cv::Mat1b ScopeMask(cv::Mat1b mask, const Camera& camera) {
-  if (mask.empty()) return cv::Mat1b(camera.height, camera.width, uchar(255));
+// What the texture is made of: the scope mask where it hides part of the frame, else none (every pixel).
+cv::Mat1b TextureSupport(const cv::Mat1b& mask, const Camera& camera) {
+  if (mask.empty()) return mask;
   CheckDepthCameraSize(mask, camera, "mask");
-  return mask;
+  return cv::countNonZero(mask) == int(mask.total()) ? cv::Mat1b() : mask;
 }
 
 // A recording's frames, each checked against the camera now rather than when the flow reaches it.
@@ -231,14 +230,13 @@ FlowEgoMotion::FlowEgoMotion(std::shared_ptr<const FrameStore> frames, const Cam
                              const FlowEgoMotionOptions& options, std::unique_ptr<EgoMotionSource> fallback)
     : frames_(std::move(frames)),
       camera_(depth_camera),
-      scope_(ScopeMask(std::move(mask), depth_camera)),
       plane_(cv::Size(depth_camera.width, depth_camera.height),
-             AtWidth(Checked(options).texture_sigma_px, depth_camera.width), scope_),
+             AtWidth(Checked(options).texture_sigma_px, depth_camera.width), TextureSupport(mask, depth_camera)),
       options_(options),
       fallback_(std::move(fallback)) {
   cv::eigen2cv(camera_.K(), camera_matrix_);
   // Corners on the scope mask's rim or the image border are the edge, not texture.
-  cv::Mat1b inside = scope_.clone();
+  cv::Mat1b inside = mask.empty() ? cv::Mat1b(camera_.height, camera_.width, uchar(255)) : mask.clone();
   cv::rectangle(inside, cv::Rect(0, 0, inside.cols, inside.rows), cv::Scalar(0), 1);
   cv::erode(inside, mask_, cv::Mat(), cv::Point(-1, -1), 3);
 }
@@ -248,7 +246,7 @@ const cv::Mat1b& FlowEgoMotion::Texture(int index) {
   if (texture.empty()) {
     const cv::Mat3b frame = frames_->Frame(index);
     CheckDepthCameraSize(frame, camera_, Cat("frame ", index));
-    texture = TextureOf(frame, plane_, scope_, options_);
+    texture = TextureOf(frame, plane_, options_);
   }
   return texture;
 }

@@ -82,6 +82,7 @@ class LocalPlaneFit {
  public:
   LocalPlaneFit(cv::Size size, double sigma_px, const cv::Mat1b& inside = cv::Mat1b());
   cv::Mat1f Apply(const cv::Mat1f& image) const;  // Error unless `image` is of the size given
+  const cv::Mat1f& Inside() const { return inside_; }  // 1 inside, 0 outside; empty: every pixel
 
  private:
   cv::Size size_;
@@ -128,10 +129,9 @@ class FlowEgoMotion : public EgoMotionSource {
   };
   std::map<int, FrameTexture> texture_;  // by frame, made once
   Camera camera_;
-  cv::Mat1b scope_;        // the scope mask as given (255 everywhere without one)
   LocalPlaneFit plane_;    // the shading the texture leaves out
   cv::Mat camera_matrix_;  // camera_.K() for OpenCV's PnP
-  cv::Mat1b mask_;         // where corners are taken and kept: `scope_` less its rim and the image border
+  cv::Mat1b mask_;         // where corners are taken and kept: the scope mask less its rim and the image border
   FlowEgoMotionOptions options_;
   std::unique_ptr<EgoMotionSource> fallback_;
   FlowEgoMotionStats stats_;

@@ -484,27 +484,33 @@ TEST(LocalPlaneFitTest, APlaneComesBackWholeUpToTheBorder) {
   }
 }
 
+// The least-squares plane's value at `pixel`, fitted pixel by pixel with Gaussian weights out to 3 sigma to the
+// pixels of `image` (inside `inside`, where given).
+double NaivePlaneFit(const cv::Mat1f& image, cv::Point pixel, double sigma_px, const cv::Mat1b& inside = cv::Mat1b()) {
+  const int radius = int(std::ceil(3 * sigma_px));
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d moments = Eigen::Vector3d::Zero();
+  for (int dv = -radius; dv <= radius; ++dv)
+    for (int du = -radius; du <= radius; ++du) {
+      const int u = pixel.x + du, v = pixel.y + dv;
+      if (u < 0 || v < 0 || u >= image.cols || v >= image.rows || (!inside.empty() && !inside(v, u))) continue;
+      const double weight = std::exp(-(du * du + dv * dv) / (2 * sigma_px * sigma_px));
+      const Eigen::Vector3d basis(1, du, dv);
+      normal += weight * basis * basis.transpose();
+      moments += weight * image(v, u) * basis;
+    }
+  return normal.ldlt().solve(moments)(0);
+}
+
 // At a corner, on an edge and inside, the least-squares plane fitted pixel by pixel to a random image.
 TEST(LocalPlaneFitTest, IsTheWeightedFitOfThePixelsInside) {
   cv::Mat1f image(30, 36);
   cv::RNG rng(7);
   rng.fill(image, cv::RNG::UNIFORM, 0, 255);
   const double sigma_px = 2.5;
-  const int radius = 8;  // ceil(3 sigma)
   const cv::Mat1f fitted = LocalPlaneFit(image.size(), sigma_px).Apply(image);
   for (const cv::Point pixel : {cv::Point(0, 0), cv::Point(35, 12), cv::Point(3, 29), cv::Point(17, 15)}) {
-    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d moments = Eigen::Vector3d::Zero();
-    for (int dv = -radius; dv <= radius; ++dv)
-      for (int du = -radius; du <= radius; ++du) {
-        const int u = pixel.x + du, v = pixel.y + dv;
-        if (u < 0 || v < 0 || u >= image.cols || v >= image.rows) continue;
-        const double weight = std::exp(-(du * du + dv * dv) / (2 * sigma_px * sigma_px));
-        const Eigen::Vector3d basis(1, du, dv);
-        normal += weight * basis * basis.transpose();
-        moments += weight * image(v, u) * basis;
-      }
-    EXPECT_NEAR(fitted(pixel), normal.ldlt().solve(moments)(0), 1e-3) << pixel;
+    EXPECT_NEAR(fitted(pixel), NaivePlaneFit(image, pixel, sigma_px), 1e-3) << pixel;
   }
   EXPECT_THROW(LocalPlaneFit(cv::Size(36, 31), sigma_px).Apply(image), Error);
 }
@@ -519,7 +525,6 @@ TEST(LocalPlaneFitTest, IsTheWeightedFitOfThePixelsInsideTheMask) {
   cv::circle(inside, cv::Point(15, 15), 11, cv::Scalar(255), cv::FILLED);
   inside(37, 37) = 255;  // an island of one pixel: its neighbourhood inside is itself
   const double sigma_px = 2.5;
-  const int radius = 8;
   const LocalPlaneFit fit(image.size(), sigma_px, inside);
   const cv::Mat1f fitted = fit.Apply(image);
   cv::Mat1f scrambled(image.size());
@@ -528,18 +533,7 @@ TEST(LocalPlaneFitTest, IsTheWeightedFitOfThePixelsInsideTheMask) {
   EXPECT_LT(cv::norm(fit.Apply(scrambled), fitted, cv::NORM_INF, inside), 1e-3);
   for (const cv::Point pixel : {cv::Point(15, 5), cv::Point(25, 15), cv::Point(8, 22), cv::Point(15, 15)}) {
     ASSERT_TRUE(inside(pixel)) << pixel;
-    Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d moments = Eigen::Vector3d::Zero();
-    for (int dv = -radius; dv <= radius; ++dv)
-      for (int du = -radius; du <= radius; ++du) {
-        const int u = pixel.x + du, v = pixel.y + dv;
-        if (u < 0 || v < 0 || u >= image.cols || v >= image.rows || !inside(v, u)) continue;
-        const double weight = std::exp(-(du * du + dv * dv) / (2 * sigma_px * sigma_px));
-        const Eigen::Vector3d basis(1, du, dv);
-        normal += weight * basis * basis.transpose();
-        moments += weight * image(v, u) * basis;
-      }
-    EXPECT_NEAR(fitted(pixel), normal.ldlt().solve(moments)(0), 1e-3) << pixel;
+    EXPECT_NEAR(fitted(pixel), NaivePlaneFit(image, pixel, sigma_px, inside), 1e-3) << pixel;
   }
   EXPECT_NEAR(fitted(37, 37), image(37, 37), 1e-3);
   EXPECT_THROW(LocalPlaneFit(image.size(), sigma_px, cv::Mat1b(39, 40, uchar(255))), Error);
