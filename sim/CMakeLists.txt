@@ -26,6 +26,7 @@ add_library(ddvnb_sim
   mesh_voxelizer.cc
   osmesa_renderer.cc
   raycast_renderer.cc
+  scope_mask.cc
   sequence_scene.cc
   sequence_writer.cc
   triangle_mesh.cc

@@ -6,6 +6,7 @@
 #include <map>
 #include <random>
 
+#include <opencv2/imgproc.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include "core/atomic_file.h"
@@ -59,6 +60,11 @@ void DatasetOptions::Check(const std::string& context) const {
   mismatch.Check(context + " (mismatch)");
   artefacts.Check(context + " (artefacts)");
   CheckOption(!artefacts.Active() || rgb, context, "dataset.rgb", "must be true with artefacts", rgb);
+  scope_mask.Check(context);
+  CheckOption(!scope_mask.Active() || camera_mask.empty(), context, "scope_mask.shape",
+              "must be none when the camera names its own mask", scope_mask.shape);
+  CheckOption(camera_mask.empty() || (camera_mask.cols == camera.width && camera_mask.rows == camera.height), context,
+              "dataset.camera", "names a mask of another size than the camera", Cat(camera_mask.cols, "x", camera_mask.rows));
   CheckOption(!mismatch.Breathing() || backend == "raycast", context, "dataset.backend",
               "must be raycast with mismatch.breathing_mm (breathing refits the BVH each frame)", backend);
 }
@@ -85,10 +91,18 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   const fs::path camera_path(dataset.Get<std::string>("camera"));
   const std::string camera_file = (camera_path.is_absolute() ? camera_path : config_dir / camera_path).string();
   o.camera = LoadCamera(camera_file);
+  if (!o.camera.mask_path.empty()) {  // the scope's own image area, taken to the dataset's frames as the camera is
+    o.camera_mask = ReadMask(o.camera.mask_path);
+    if (o.camera_mask.cols != o.camera.width || o.camera_mask.rows != o.camera.height)
+      throw Error(Cat(o.camera.mask_path, ": mask is ", o.camera_mask.cols, "x", o.camera_mask.rows, " but ",
+                      camera_file, " is ", o.camera.width, "x", o.camera.height));
+    o.camera.mask_path.clear();
+  }
   if (dataset.Has("image_size")) {
     const int size = dataset.Get<int>("image_size");
     CheckOption(size >= 8 && size <= 4096, config.source(), "dataset.image_size", "must be in [8, 4096]", size);
     o.camera = o.camera.CenterSquare(size);
+    if (!o.camera_mask.empty()) o.camera_mask = CenterSquareResize(o.camera_mask, size, cv::INTER_NEAREST);
   }
   o.intrinsics_jitter = dataset.Get<double>("intrinsics_jitter", o.intrinsics_jitter);
   o.backend = dataset.Get<std::string>("backend", o.backend);
@@ -99,6 +113,7 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   if (config.Has("centerline")) o.import.centerline = ReadCenterlineExtractionOptions(config.Section("centerline"));
   o.mismatch = ReadBodyMotionOptions(config, "mismatch");
   o.artefacts = ReadArtefactOptions(config, "artefacts");
+  o.scope_mask = ReadScopeMaskOptions(config, "scope_mask");
   config.CheckNoUnknownKeys();
   o.Check(config.source());
   return o;
@@ -202,6 +217,8 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
       sequence_options.rings = &rings;
       sequence_options.noise_seed = sequence_seed;
       sequence_options.artefacts = options.artefacts;
+      sequence_options.scope_mask =
+          options.scope_mask.Active() ? DrawScopeMask(camera, options.scope_mask) : options.camera_mask;
       sequence_options.threads = threads;
       const SequenceSummary written =
           WriteSequence(*scene, camera, poses, (case_dir / sequence_name).string(), sequence_options);
@@ -240,6 +257,10 @@ DatasetSummary WriteDataset(const DatasetOptions& options, const std::string& ro
   meta["fps"] = options.path.fps;
   if (options.artefacts.Active()) RecordFields(ArtefactOptions::Fields(), options.artefacts, meta["artefacts"]);
   if (options.mismatch.Active()) RecordFields(BodyMotionOptions::Fields(), options.mismatch, meta["mismatch"]);
+  if (options.scope_mask.Active()) {
+    meta["scope_mask"]["shape"] = options.scope_mask.shape;
+    meta["scope_mask"]["radius"] = options.scope_mask.radius;
+  }
   meta["cases"] = cases_node;
   if (options.shard_count > 1) {  // last: the merge takes it out and leaves the rest as the whole dataset has it
     meta["shard"]["index"] = options.shard_index;

@@ -12,6 +12,7 @@
 #include "sim/body_motion.h"
 #include "sim/camera_path.h"
 #include "sim/frame_artefacts.h"
+#include "sim/scope_mask.h"
 
 namespace ddvnb {
 
@@ -46,13 +47,17 @@ struct DatasetOptions {
   // and breathing; its airway.ply stays the model. Off by default.
   BodyMotionOptions mismatch;
   ArtefactOptions artefacts;  // of the realistic frames (rgb); off by default
+  // The scope's image area drawn on every frame (round or octagonal, black beyond the rim); off by default. A
+  // dataset camera whose camera.yaml names its own mask has that instead (camera_mask), not both.
+  ScopeMaskOptions scope_mask;
+  cv::Mat1b camera_mask;  // the camera's own mask at the dataset's size (ReadDatasetOptions reads it); empty: none
 
   void Check(const std::string& context = "dataset") const;
 };
 
 // The sim config: sections dataset (camera and airways are paths relative to the config file), airway, mesher,
-// path, centerline (for imported surfaces), mismatch (BodyMotionOptions' fields) and artefacts
-// (ArtefactOptions'). With dataset.airways, dataset.cases may be left out.
+// path, centerline (for imported surfaces), mismatch (BodyMotionOptions' fields), artefacts (ArtefactOptions') and
+// scope_mask (ScopeMaskOptions'). With dataset.airways, dataset.cases may be left out.
 DatasetOptions ReadDatasetOptions(const ConfigReader& config);
 
 // Meshes `tree` and writes DIR/airway.ply, DIR/centerline.yaml and DIR/centerline.mrk.json (for 3D Slicer).

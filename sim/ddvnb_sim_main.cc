@@ -19,6 +19,7 @@
 #include "sim/airway_navigation.h"
 #include "sim/body_motion.h"
 #include "sim/frame_artefacts.h"
+#include "sim/scope_mask.h"
 #include "sim/branch_table.h"
 #include "sim/camera_path.h"
 #include "sim/centerline_accuracy.h"
@@ -271,6 +272,14 @@ int main(int argc, char** argv) {
         render->add_option(flag, artefact_rates.*member, "An artefact's rate (with --rgb; see sim/frame_artefacts.h)")
             ->check(ddvnb::FiniteRange(0, 1)));
   }
+  ddvnb::ScopeMaskOptions scope_mask;
+  render->add_option("--scope-mask", scope_mask.shape,
+                     "The scope's image area, black beyond its rim: none, round or octagon (default: the camera's own "
+                     "mask, if its YAML names one; else none)")
+      ->check(CLI::IsMember({"none", "round", "octagon"}));
+  render->add_option("--scope-mask-radius", scope_mask.radius,
+                     "The rim's distance from the principal point over half the frame's shorter side (1: touching the edges)")
+      ->check(ddvnb::FiniteRange(0.01, 2));
   render->callback([&] {
     const std::string rings_file =
         !centerline.empty() ? centerline : (fs::path(mesh).parent_path() / "centerline.yaml").string();
@@ -309,6 +318,16 @@ int main(int argc, char** argv) {
     options.rings = &rings;
     options.noise_seed = uint64_t(render_seed);
     options.artefacts = artefacts;
+    scope_mask.Check("ddvnb-sim render");
+    if (scope_mask.Active() && !cam.mask_path.empty())
+      throw ddvnb::Error(ddvnb::Cat("render: --scope-mask: ", camera, " names its own mask (", cam.mask_path, ")"));
+    options.scope_mask = scope_mask.Active()       ? ddvnb::DrawScopeMask(cam, scope_mask)
+                         : cam.mask_path.empty() ? cv::Mat1b()
+                                                 : ddvnb::ReadMask(cam.mask_path);
+    if (!options.scope_mask.empty() &&
+        (options.scope_mask.cols != cam.width || options.scope_mask.rows != cam.height))
+      throw ddvnb::Error(ddvnb::Cat(cam.mask_path, ": mask is ", options.scope_mask.cols, "x", options.scope_mask.rows,
+                                    " but ", camera, " is ", cam.width, "x", cam.height));
     options.threads = threads;
     options.name = fs::path(render_out).filename().string();
     ddvnb::WriteFolderAtomically(render_out, "ddvnb-sim render", [&](const std::string& folder) {

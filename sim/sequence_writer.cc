@@ -34,6 +34,10 @@ SequenceSummary WriteSequence(const SequenceScene& scene, const Camera& camera, 
     if (!IsValidPose(poses[i].world_from_cam, 1e-6))
       throw Error(Cat(name, ": pose ", i, " is not a finite rigid transform"));
   if (options.rgb && (!options.material || !options.rings)) throw Error("sequence: rgb needs a material");
+  const cv::Mat1b& mask = options.scope_mask;
+  if (!mask.empty() && (mask.cols != camera.width || mask.rows != camera.height))
+    throw Error(Cat(name, ": the scope mask is ", mask.cols, "x", mask.rows, " but the camera is ", camera.width, "x",
+                    camera.height));
   const auto start = std::chrono::steady_clock::now();
   fs::create_directories(out_dir);
   std::atomic<int> too_deep{0}, empty{0}, done{0};
@@ -62,6 +66,11 @@ SequenceSummary WriteSequence(const SequenceScene& scene, const Camera& camera, 
         frame = ApplyArtefacts(frame, surface.depth_mm, camera, cam_from_previous, options.artefacts, plan[i],
                                frame_seed ^ 0xDA4CF4A3E5ull);
       }
+      if (!mask.empty()) {  // the video processor blacks out what lies beyond the rim, after the optics
+        cv::Mat3b within(frame.size(), cv::Vec3b(0, 0, 0));
+        frame.copyTo(within, mask);
+        frame = within;
+      }
       WriteImage((fs::path(out_dir) / "rgb" / name).string(), frame);
     }
     const auto slot = std::find(shown.begin(), shown.end(), i);
@@ -89,7 +98,13 @@ SequenceSummary WriteSequence(const SequenceScene& scene, const Camera& camera, 
   std::string timestamps;
   for (const StampedPose& pose : poses) timestamps += FormatExact(pose.timestamp_s) + "\n";
   WriteFileAtomically((fs::path(out_dir) / "timestamps.txt").string(), timestamps);
-  SaveCamera(camera, (fs::path(out_dir) / "camera.yaml").string());
+  Camera written_camera = camera;
+  written_camera.mask_path.clear();
+  if (!mask.empty()) {
+    written_camera.mask_path = (fs::path(out_dir) / "mask.png").string();
+    WriteImage(written_camera.mask_path, mask);
+  }
+  SaveCamera(written_camera, (fs::path(out_dir) / "camera.yaml").string());
   if (artefacts) {
     std::string table = "frame,occluders,gain,dark\n";
     for (size_t i = 0; i < plan.size(); ++i)

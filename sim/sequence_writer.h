@@ -3,9 +3,13 @@
 // poses.txt (TUM), timestamps.txt, camera.yaml. Every file is written atomically; poses.txt comes last, so a
 // sequence without it is incomplete. Rendered from the body's airway (CT-to-body mismatch), poses.txt stays the
 // truth in the model's frame (where on the CT the scope is) and poses_body.txt is the scope in the body. With
-// artefacts, artefacts.csv says per frame what the frame has (occluders, gain, dark).
+// artefacts, artefacts.csv says per frame what the frame has (occluders, gain, dark). With a scope mask the frames are
+// black beyond the scope's rim, the mask is written as mask.png and camera.yaml names it; the depth stays the whole
+// frame's (the truth of every pixel; what the scope shows is the mask's to say).
 #include <cstdint>
 #include <string>
+
+#include <opencv2/core.hpp>
 
 #include "core/camera.h"
 #include "core/trajectory_io.h"
@@ -22,6 +26,7 @@ struct SequenceOptions {
   const std::vector<RingedSegment>* rings = nullptr;
   uint64_t noise_seed = 0;                       // sensor noise of frame i uses (noise_seed, i)
   ArtefactOptions artefacts;                     // with rgb; planned from noise_seed
+  cv::Mat1b scope_mask;                          // at the camera's size, 255 inside the rim; empty: the whole frame
   int threads = 1;
   bool show_progress = true;
   std::string name;  // the sequence's name in the progress bar and messages (default: out_dir's folder name)

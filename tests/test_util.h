@@ -1,6 +1,6 @@
 #pragma once
-// Helpers shared by the tests: a fresh temporary folder per test, and expecting an Error whose message
-// contains given words.
+// Helpers shared by the tests: a fresh temporary folder per test, a pinhole camera, and expecting an Error whose
+// message contains given words.
 #include <filesystem>
 #include <initializer_list>
 #include <string>
@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/camera.h"
 #include "core/error.h"
 
 namespace ddvnb::testing {
@@ -22,6 +23,18 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// A pinhole camera without a lens or a mask (near and far as Camera's defaults).
+inline Camera PinholeCamera(int width, int height, double fx, double fy, double cx, double cy) {
+  Camera camera;
+  camera.width = width;
+  camera.height = height;
+  camera.fx = fx;
+  camera.fy = fy;
+  camera.cx = cx;
+  camera.cy = cy;
+  return camera;
+}
 
 }  // namespace ddvnb::testing
 

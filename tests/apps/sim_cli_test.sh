@@ -62,6 +62,24 @@ expect_error "seq.txt" "video" -- "$sim" video --frames "$work/seq/rgb" --out "$
   --flat-normals --out "$work/flat" 2>/dev/null || fail "render with flat normals"
 cmp -s "$work/flat/rgb/000002.png" "$work/seq/rgb/000002.png" && fail "flat normals shaded as smooth ones"
 cmp -s "$work/flat/depth/000002.png" "$work/seq/depth/000002.png" || fail "flat normals changed the depth"
+# A scope mask: black beyond the rim, the mask beside the frames and named in camera.yaml, which a render with that
+# camera takes up again (its own mask); the depth is the whole frame's. Both at once are refused.
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/camera.yaml" --rgb \
+  --scope-mask octagon --scope-mask-radius 0.9 --out "$work/masked" 2>/dev/null || fail "render with a scope mask"
+grep -q "^mask: mask.png" "$work/masked/camera.yaml" || fail "the masked render's camera.yaml names no mask.png"
+[ -f "$work/masked/mask.png" ] || fail "the masked render wrote no mask.png"
+cmp -s "$work/masked/depth/000002.png" "$work/seq/depth/000002.png" || fail "the scope mask changed the depth"
+cmp -s "$work/masked/rgb/000002.png" "$work/seq/rgb/000002.png" && fail "the scope mask left the frame as it was"
+"$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/masked/camera.yaml" --rgb \
+  --out "$work/masked_again" 2>/dev/null || fail "render with a camera that names its mask"
+cmp -s "$work/masked_again/rgb/000002.png" "$work/masked/rgb/000002.png" || fail "the camera's own mask was not drawn"
+expect_error "--scope-mask" "names its own mask" -- "$sim" render --mesh "$work/airway/airway.ply" \
+  --poses "$work/three.txt" --camera "$work/masked/camera.yaml" --scope-mask round --out "$work/x"
+expect_error "--scope-mask" -- "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" \
+  --camera "$work/camera.yaml" --scope-mask oval --out "$work/x"
+printf 'width: 16\nheight: 16\nfx: 7\nfy: 7\ncx: 7.5\ncy: 7.5\nmask: masked/mask.png\n' >"$work/wrong_mask.yaml"
+expect_error "mask.png" "32x32" "wrong_mask.yaml" "16x16" -- "$sim" render --mesh "$work/airway/airway.ply" \
+  --poses "$work/three.txt" --camera "$work/wrong_mask.yaml" --rgb --out "$work/x"
 # Artefacts: the frames differ from the clean render's, the depth does not; artefacts.csv has a row per frame.
 "$sim" render --mesh "$work/airway/airway.ply" --poses "$work/three.txt" --camera "$work/camera.yaml" --rgb \
   --artefacts --occlusion-rate 1 --out "$work/artefacts" 2>/dev/null || fail "render with artefacts"

@@ -13,16 +13,7 @@
 namespace ddvnb {
 namespace {
 
-Camera TestCamera() {
-  Camera camera;
-  camera.width = 640;
-  camera.height = 480;
-  camera.fx = 300;
-  camera.fy = 310;
-  camera.cx = 319.5;
-  camera.cy = 239.5;
-  return camera;
-}
+Camera TestCamera() { return testing::PinholeCamera(640, 480, 300, 310, 319.5, 239.5); }
 
 TEST(Camera, BackProjectedPixelsProjectBack) {
   const Camera camera = TestCamera();

@@ -10,15 +10,7 @@
 namespace ddvnb {
 namespace {
 
-Camera TestCamera() {
-  Camera c;
-  c.width = 80;
-  c.height = 60;
-  c.fx = c.fy = 50;
-  c.cx = 39.5;
-  c.cy = 29.5;
-  return c;
-}
+Camera TestCamera() { return testing::PinholeCamera(80, 60, 50, 50, 39.5, 29.5); }
 
 cv::Mat3b Gradient(int width, int height) {
   cv::Mat3b image(height, width);

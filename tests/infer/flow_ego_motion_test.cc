@@ -87,20 +87,25 @@ TEST(FlowEgoMotionTest, FollowsTheTrueMotionAlongTheAirway) {
   EXPECT_TRUE(depth.asked.empty());
 }
 
-// Loops of 10 frames from frames 0, 10 and 20 as the tracker pairs them: the error at each loop's end (mm, summed),
-// and the motion it is of.
-double LoopEndErrors(const TexturedCase& c, FlowEgoMotion& flow, double* motion_mm) {
+// Loops of 10 frames from frames 0, 10 and 20 as the tracker pairs them: each loop's end, the error there (mm,
+// summed), the motion it is of, and the share of the axial motion followed (mean).
+struct LoopEnds {
+  std::vector<Eigen::Isometry3d> ends;
+  double error_mm = 0, motion_mm = 0, along = 0;
+};
+LoopEnds FollowLoops(const TexturedCase& c, FlowEgoMotion& flow) {
   testing::MemoryDepthSource depth = c.Source();
-  double error_mm = 0;
-  *motion_mm = 0;
+  LoopEnds loops;
   for (int ref : {0, 10, 20}) {
     Eigen::Isometry3d estimate;
     for (int cur = ref + 1; cur <= ref + 10; ++cur) estimate = flow.RefFromCur(ref, c.depth[ref], cur, depth);
     const Eigen::Isometry3d truth = c.TrueRefFromCur(ref, ref + 10);
-    error_mm += (estimate.translation() - truth.translation()).norm();
-    *motion_mm += truth.translation().norm();
+    loops.ends.push_back(estimate);
+    loops.error_mm += (estimate.translation() - truth.translation()).norm();
+    loops.motion_mm += truth.translation().norm();
+    loops.along += estimate.translation().z() / truth.translation().z() / 3;
   }
-  return error_mm;
+  return loops;
 }
 
 // The share of the last solve's inliers that must hold, as docs/tuning.md measured it.
@@ -114,11 +119,10 @@ TEST(FlowEgoMotionTest, TheLastSolvesInliersFollowAsWellAsRansac) {
   options.held_inliers = kHeldInliers;
   FlowEgoMotion ransac(c.frames, c.camera, cv::Mat1b(), FlowEgoMotionOptions()),
       held(c.frames, c.camera, cv::Mat1b(), options);
-  double motion_mm = 0;
-  const double ransac_mm = LoopEndErrors(c, ransac, &motion_mm), held_mm = LoopEndErrors(c, held, &motion_mm);
+  const LoopEnds by_ransac = FollowLoops(c, ransac), by_held = FollowLoops(c, held);
   EXPECT_EQ(ransac.Stats().held, 0);
   EXPECT_GT(held.Stats().held, 27 / 2);  // of the 27 frames after a loop's first
-  EXPECT_LT(held_mm, 1.2 * ransac_mm + 0.02 * motion_mm);
+  EXPECT_LT(by_held.error_mm, 1.2 * by_ransac.error_mm + 0.02 * by_ransac.motion_mm);
 }
 
 // From frame 25 on, the right half of each frame shows what it showed three frames earlier: the flow follows it
@@ -290,27 +294,11 @@ TEST(FlowEgoMotionTest, FollowsWithinTheScopeMaskAsWellAsTheWholeFrame) {
     masked.emplace_back(frame.size(), cv::Vec3b(0, 0, 0));
     frame.copyTo(masked.back(), mask);
   }
-  // Loops of 10 frames: the loops' ends, the error (mm, summed) and the share of the axial motion followed (mean).
-  struct Followed {
-    std::vector<Eigen::Isometry3d> ends;
-    double error_mm = 0, along = 0, motion_mm = 0;
-  };
   const auto follow = [&](const std::vector<cv::Mat3b>& frames, const cv::Mat1b& scope) {
     FlowEgoMotion flow(frames, c.camera, scope, FlowEgoMotionOptions());
-    testing::MemoryDepthSource depth = c.Source();
-    Followed followed;
-    for (int ref : {0, 10, 20}) {
-      Eigen::Isometry3d estimate;
-      for (int cur = ref + 1; cur <= ref + 10; ++cur) estimate = flow.RefFromCur(ref, c.depth[ref], cur, depth);
-      const Eigen::Isometry3d truth = c.TrueRefFromCur(ref, ref + 10);
-      followed.ends.push_back(estimate);
-      followed.error_mm += (estimate.translation() - truth.translation()).norm();
-      followed.motion_mm += truth.translation().norm();
-      followed.along += estimate.translation().z() / truth.translation().z() / 3;
-    }
-    return followed;
+    return FollowLoops(c, flow);
   };
-  const Followed whole = follow(c.frames, cv::Mat1b()), within = follow(masked, mask);
+  const LoopEnds whole = follow(c.frames, cv::Mat1b()), within = follow(masked, mask);
   // Measured over the three loops' 10.1 mm: the whole frames (corners out to the image's corners, where the axial
   // motion moves them most) 0.35 mm off, 0.98 of the axial motion followed; within the mask 0.89 mm and 0.97. With
   // the rim and what lies beyond it in the texture the flow follows, 1.44 mm and 0.96 within the mask, and 1.15 mm
@@ -318,7 +306,7 @@ TEST(FlowEgoMotionTest, FollowsWithinTheScopeMaskAsWellAsTheWholeFrame) {
   EXPECT_LT(within.error_mm, 0.11 * within.motion_mm);
   EXPECT_LT(whole.error_mm, within.error_mm);
   EXPECT_NEAR(within.along, whole.along, 0.02);
-  const Followed beyond = follow(c.frames, mask);
+  const LoopEnds beyond = follow(c.frames, mask);
   for (int loop = 0; loop < 3; ++loop) EXPECT_TRUE(beyond.ends[loop].isApprox(within.ends[loop], 1e-9)) << loop;
 }
 

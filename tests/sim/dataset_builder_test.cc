@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.h"
 #include "core/config.h"
+#include "core/frame_preparation.h"
 #include "core/image_io.h"
 #include "core/trajectory_io.h"
 #include "tests/test_util.h"
@@ -85,6 +86,75 @@ TEST(DatasetBuilder, WithAMismatchTheFramesAreTheBodysAndTheTruthStaysTheModels)
   EXPECT_ERROR_MENTIONS(
       ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"mismatch.breathing_mm=2", "dataset.backend=osmesa"})),
       "dataset.backend", "breathing", "raycast");
+}
+
+// A scope mask blacks out the frames beyond the rim and nothing else: inside it the frames are the unmasked
+// dataset's, the depth is the whole frame's, and the mask goes with the sequence, named in its camera.yaml.
+TEST(DatasetBuilder, AScopeMaskBlacksOutTheFramesBeyondTheRimAndGoesWithTheSequence) {
+  testing::TempDir dir;
+  const ConfigReader plain = ConfigReader::FromFile(kTiny, {"path.frames=3"});
+  const ConfigReader masked =
+      ConfigReader::FromFile(kTiny, {"path.frames=3", "scope_mask.shape=round", "scope_mask.radius=0.8"});
+  BuildDataset(ReadDatasetOptions(plain), dir.Path("plain"), plain.EffectiveYaml(), 2);
+  BuildDataset(ReadDatasetOptions(masked), dir.Path("masked"), masked.EffectiveYaml(), 2);
+  const std::string a = dir.Path("plain/case_000/seq_000"), b = dir.Path("masked/case_000/seq_000");
+  const Camera camera = LoadCamera(b + "/camera.yaml");
+  EXPECT_EQ(fs::path(camera.mask_path), fs::path(b + "/mask.png"));
+  EXPECT_TRUE(LoadCamera(a + "/camera.yaml").mask_path.empty());
+  const cv::Mat1b mask = ReadMask(camera.mask_path);
+  ScopeMaskOptions round;
+  round.shape = "round";
+  round.radius = 0.8;
+  EXPECT_EQ(cv::norm(mask, DrawScopeMask(camera, round), cv::NORM_INF), 0);
+  EXPECT_EQ(ReadFile(a + "/depth/000002.png"), ReadFile(b + "/depth/000002.png"));
+  const cv::Mat3b whole = ReadColorImage(a + "/rgb/000002.png"), within = ReadColorImage(b + "/rgb/000002.png");
+  int inside = 0, lit_beyond = 0, differ_inside = 0;
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u) {
+      if (!mask(v, u)) {
+        lit_beyond += within(v, u) != cv::Vec3b(0, 0, 0);
+        continue;
+      }
+      ++inside;
+      differ_inside += within(v, u) != whole(v, u);
+    }
+  EXPECT_GT(inside, int(0.4 * mask.total()));
+  EXPECT_LT(inside, int(0.6 * mask.total()));  // pi 0.8^2 / 4 = 0.50 of the frame
+  EXPECT_EQ(lit_beyond, 0);
+  EXPECT_EQ(differ_inside, 0);
+  // The net's frames are made with it: the pipeline reads the mask from camera.yaml.
+  EXPECT_FALSE(FramePreparer(camera, 32).SquareMask().empty());
+  const ConfigReader meta = ConfigReader::FromFile(dir.Path("masked/dataset.yaml"));
+  EXPECT_EQ(meta.Get<std::string>("scope_mask.shape"), "round");
+  EXPECT_FALSE(ConfigReader::FromFile(dir.Path("plain/dataset.yaml")).Has("scope_mask"));
+  EXPECT_ERROR_MENTIONS(ReadDatasetOptions(ConfigReader::FromFile(kTiny, {"scope_mask.shape=oval"})),
+                        "scope_mask.shape");
+}
+
+// A dataset camera whose camera.yaml names its own mask (a user's scope): the mask is taken to the dataset's frames
+// as the camera is (the centred square, resized), and a drawn mask beside it is refused.
+TEST(DatasetBuilder, TheCamerasOwnMaskIsTakenToTheDatasetsSize) {
+  testing::TempDir dir;
+  Camera camera = LoadCamera(std::string(DDVNB_SOURCE_DIR) + "/configs/camera.yaml");
+  camera.width = 480;  // 400 x 400 within a wider frame: the centred square is its middle
+  camera.cx += 40;
+  cv::Mat1b own(camera.height, camera.width, uchar(255));
+  own.colRange(0, 240).setTo(0);  // the left half of the frame, and of its centred square
+  WriteImage(dir.Path("own_mask.png"), own);
+  camera.mask_path = dir.Path("own_mask.png");
+  SaveCamera(camera, dir.Path("scope.yaml"));
+  const std::string camera_key = "dataset.camera=" + dir.Path("scope.yaml");
+  const ConfigReader config = ConfigReader::FromFile(kTiny, {"path.frames=2", camera_key});
+  BuildDataset(ReadDatasetOptions(config), dir.Path("ds"), config.EffectiveYaml(), 2);
+  const cv::Mat1b mask = ReadMask(dir.Path("ds/case_000/seq_000/mask.png"));
+  ASSERT_EQ(mask.size(), cv::Size(64, 64));
+  EXPECT_EQ(cv::countNonZero(mask.colRange(0, 32)), 0);
+  EXPECT_EQ(cv::countNonZero(mask.colRange(32, 64)), 32 * 64);
+  const cv::Mat3b frame = ReadColorImage(dir.Path("ds/case_000/seq_000/rgb/000001.png"));
+  EXPECT_EQ(cv::countNonZero(frame.reshape(1).colRange(0, 32 * 3)), 0);
+  EXPECT_ERROR_MENTIONS(
+      ReadDatasetOptions(ConfigReader::FromFile(kTiny, {camera_key, "scope_mask.shape=round"})), "scope_mask.shape",
+      "its own mask");
 }
 
 TEST(DatasetBuilder, EveryShippedSimConfigReads) {

@@ -4,9 +4,13 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -147,12 +151,31 @@ void ExpectSameWithinRounding(torch::nn::Module& a, torch::nn::Module& b, double
   }
 }
 
-// The log but its seconds: steps, losses and validation to the digits it prints.
-std::string LogWithoutSeconds(const std::string& csv) {
-  std::string rows;
+// The log's first `rows` rows after its header but their seconds (the last column): steps, losses and validation.
+std::vector<std::vector<double>> LogRows(const std::string& csv, size_t rows) {
+  std::vector<std::vector<double>> values;
   std::istringstream in(csv);
-  for (std::string line; std::getline(in, line);) rows += line.substr(0, line.rfind(',')) + "\n";
-  return rows;
+  std::string line;
+  std::getline(in, line);  // the header
+  while (values.size() < rows && std::getline(in, line)) {
+    std::istringstream fields(line.substr(0, line.rfind(',')));
+    values.emplace_back();
+    for (std::string field; std::getline(fields, field, ',');) values.back().push_back(std::stod(field));
+  }
+  return values;
+}
+
+// Two logs' first `rows` rows alike to the digits they print (6 significant): within 1e-5 of each value, as two sums
+// of the same terms in another order can round either side of a last digit (0.558339 and 0.55834).
+void ExpectSameLogs(const std::string& a_csv, const std::string& b_csv, size_t rows) {
+  const auto a = LogRows(a_csv, rows), b = LogRows(b_csv, rows);
+  ASSERT_EQ(a.size(), rows);
+  ASSERT_EQ(b.size(), rows);
+  for (size_t r = 0; r < rows; ++r) {
+    ASSERT_EQ(a[r].size(), b[r].size()) << "row " << r;
+    for (size_t c = 0; c < a[r].size(); ++c)
+      EXPECT_NEAR(a[r][c], b[r][c], 1e-5 * std::max(std::abs(a[r][c]), 1e-3)) << "row " << r << ", column " << c;
+  }
 }
 
 // Two ranks of batch 2 take the steps one process of batch 4 takes, on the same pairs in the same order.
@@ -170,8 +193,7 @@ TEST(DataParallel, TwoRanksTrainThePoseNetAsOneProcessOfTwiceTheBatch) {
   LoadNet(*a, options.net.Describe(), dir.Path("alone/pose_net.pt"));
   LoadNet(*b, options.net.Describe(), dir.Path("ranks/pose_net.pt"));
   ExpectSameWithinRounding(*a, *b, 1e-4);
-  EXPECT_EQ(LogWithoutSeconds(ReadFile(dir.Path("ranks/train_log.csv"))),
-            LogWithoutSeconds(ReadFile(dir.Path("alone/train_log.csv"))));
+  ExpectSameLogs(ReadFile(dir.Path("ranks/train_log.csv")), ReadFile(dir.Path("alone/train_log.csv")), 2);
   // Resumed, every rank restores the checkpoint: one epoch, then a resume to the second, is the straight run.
   AloneAndAsTwoRanks(dir, "true", train(2, dir.Path("resumed"), 1), "first");
   AloneAndAsTwoRanks(dir, "true", train(2, dir.Path("resumed")) + " --resume", "second");
@@ -195,14 +217,7 @@ TEST(DataParallel, TwoRanksTrainTheDepthNetAsOneProcessOfTwiceTheBatch) {
   const ConfigReader config = testing::ProfileConfig("lite/cyclegan.yaml", {"image_size=64"});
   const DepthTrainOptions options = ReadDepthTrainOptions(config);
   // The first epoch's two steps give the same losses to the digits logged (measured: the second epoch's to 4-5).
-  const std::string alone_log = LogWithoutSeconds(ReadFile(dir.Path("alone/train_log.csv")));
-  const std::string ranks_log = LogWithoutSeconds(ReadFile(dir.Path("ranks/train_log.csv")));
-  const auto rows = [](const std::string& log, int n) {
-    size_t end = 0;
-    for (int k = 0; k <= n; ++k) end = log.find('\n', end) + 1;
-    return log.substr(0, end);
-  };
-  EXPECT_EQ(rows(ranks_log, 1), rows(alone_log, 1));
+  ExpectSameLogs(ReadFile(dir.Path("ranks/train_log.csv")), ReadFile(dir.Path("alone/train_log.csv")), 1);
   const double adam_bound = 2 * options.lr * 4;  // 4 steps
   for (const char* file : {"g_depth.pt", "g_image.pt"}) {
     const ResnetGeneratorOptions& net = std::string(file) == "g_depth.pt" ? options.g_depth : options.g_image;
