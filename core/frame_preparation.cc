@@ -7,6 +7,15 @@
 
 namespace ddvnb {
 
+cv::Mat1b ReadScopeMask(const Camera& camera, const std::string& camera_name) {
+  if (camera.mask_path.empty()) return cv::Mat1b();
+  const cv::Mat1b mask = ReadMask(camera.mask_path);
+  if (mask.cols != camera.width || mask.rows != camera.height)
+    throw Error(Cat(camera.mask_path, ": mask is ", mask.cols, "x", mask.rows, " but ", camera_name, " is ",
+                    camera.width, "x", camera.height));
+  return mask;
+}
+
 FramePreparer::FramePreparer(const Camera& camera, int size)
     : camera_(camera), square_(camera.Undistorted().CenterSquare(size)), size_(size) {
   if (camera.HasDistortion()) {
@@ -22,11 +31,8 @@ FramePreparer::FramePreparer(const Camera& camera, int size)
         undistort_y_.at<float>(v, u) = static_cast<float>(camera.fy * seen.y() + camera.cy);
       }
   }
-  if (camera.mask_path.empty()) return;
-  mask_ = ReadMask(camera.mask_path);
-  if (mask_.cols != camera.width || mask_.rows != camera.height)
-    throw Error(Cat(camera.mask_path, ": mask is ", mask_.cols, "x", mask_.rows, " but the camera is ", camera.width,
-                    "x", camera.height));
+  mask_ = ReadScopeMask(camera);
+  if (mask_.empty()) return;
   if (camera.HasDistortion()) {
     cv::Mat1b undistorted;
     cv::remap(mask_, undistorted, undistort_x_, undistort_y_, cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);

@@ -11,6 +11,10 @@
 
 namespace ddvnb {
 
+// The scope mask camera.yaml names (camera.mask_path), at the camera's size; empty when it names none. Throws Error
+// "<mask>: mask is WxH but <camera_name> is WxH" when the sizes differ, or naming the file when it is unreadable.
+cv::Mat1b ReadScopeMask(const Camera& camera, const std::string& camera_name = "the camera");
+
 class FramePreparer {
  public:
   // Reads camera.mask_path when set; throws Error naming it when its size differs from the camera.

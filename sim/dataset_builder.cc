@@ -12,6 +12,7 @@
 #include "core/atomic_file.h"
 #include "core/config.h"
 #include "core/error.h"
+#include "core/frame_preparation.h"
 #include "core/image_io.h"
 #include "core/log.h"
 #include "sim/depth_renderer.h"
@@ -91,13 +92,8 @@ DatasetOptions ReadDatasetOptions(const ConfigReader& config) {
   const fs::path camera_path(dataset.Get<std::string>("camera"));
   const std::string camera_file = (camera_path.is_absolute() ? camera_path : config_dir / camera_path).string();
   o.camera = LoadCamera(camera_file);
-  if (!o.camera.mask_path.empty()) {  // the scope's own image area, taken to the dataset's frames as the camera is
-    o.camera_mask = ReadMask(o.camera.mask_path);
-    if (o.camera_mask.cols != o.camera.width || o.camera_mask.rows != o.camera.height)
-      throw Error(Cat(o.camera.mask_path, ": mask is ", o.camera_mask.cols, "x", o.camera_mask.rows, " but ",
-                      camera_file, " is ", o.camera.width, "x", o.camera.height));
-    o.camera.mask_path.clear();
-  }
+  o.camera_mask = ReadScopeMask(o.camera, camera_file);  // the scope's own, taken to the dataset's frames as the camera
+  o.camera.mask_path.clear();
   if (dataset.Has("image_size")) {
     const int size = dataset.Get<int>("image_size");
     CheckOption(size >= 8 && size <= 4096, config.source(), "dataset.image_size", "must be in [8, 4096]", size);

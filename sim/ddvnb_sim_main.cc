@@ -8,6 +8,7 @@
 #include "core/app.h"
 #include "core/config.h"
 #include "core/atomic_file.h"
+#include "core/frame_preparation.h"
 #include "core/error.h"
 #include "core/image_io.h"
 #include "core/input_guard.h"
@@ -318,16 +319,10 @@ int main(int argc, char** argv) {
     options.rings = &rings;
     options.noise_seed = uint64_t(render_seed);
     options.artefacts = artefacts;
-    scope_mask.Check("ddvnb-sim render");
     if (scope_mask.Active() && !cam.mask_path.empty())
       throw ddvnb::Error(ddvnb::Cat("render: --scope-mask: ", camera, " names its own mask (", cam.mask_path, ")"));
-    options.scope_mask = scope_mask.Active()       ? ddvnb::DrawScopeMask(cam, scope_mask)
-                         : cam.mask_path.empty() ? cv::Mat1b()
-                                                 : ddvnb::ReadMask(cam.mask_path);
-    if (!options.scope_mask.empty() &&
-        (options.scope_mask.cols != cam.width || options.scope_mask.rows != cam.height))
-      throw ddvnb::Error(ddvnb::Cat(cam.mask_path, ": mask is ", options.scope_mask.cols, "x", options.scope_mask.rows,
-                                    " but ", camera, " is ", cam.width, "x", cam.height));
+    options.scope_mask =
+        scope_mask.Active() ? ddvnb::DrawScopeMask(cam, scope_mask) : ddvnb::ReadScopeMask(cam, camera);
     options.threads = threads;
     options.name = fs::path(render_out).filename().string();
     ddvnb::WriteFolderAtomically(render_out, "ddvnb-sim render", [&](const std::string& folder) {
